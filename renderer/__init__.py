@@ -1,0 +1,54 @@
+"""An educational path tracer: numpy for shading, Embree for ray queries.
+
+The public API is shaped like Mitsuba 3's so that its users feel at home::
+
+    import renderer
+    scene = renderer.load_file("scene.xml", spp=64)      # or renderer.load_dict({...})
+    image, variance = renderer.render(scene, spp=64, seed=1, integrator="path")
+    renderer.write_exr("out.exr", image, variance)
+"""
+from __future__ import annotations
+
+from .imageio import read_exr, write_exr, write_png
+from .render import RenderResult
+from .scene.errors import SceneError
+
+__all__ = ["load_file", "load_dict", "load_builtin", "render", "read_exr", "write_exr",
+           "write_png", "RenderResult", "SceneError"]
+
+
+def load_file(path, **params):
+    """Load a Mitsuba 3 XML scene; `params` override its `<default>` parameters (like -D)."""
+    from .scene.load_xml import load_file as _load_file
+    return _load_file(path, **params)
+
+
+def load_dict(d, **kwargs):
+    """Load a scene from a dict in Mitsuba's `load_dict` schema."""
+    from .scene.load_dict import load_dict as _load_dict
+    return _load_dict(d, **kwargs)
+
+
+def load_builtin(name, **params):
+    """Load one of the scenes shipped with the package (`renderer scenes` lists them)."""
+    from .scene.builtin import load_builtin as _load_builtin
+    return _load_builtin(name, **params)
+
+
+def render(scene, spp: int | None = None, seed: int = 0, integrator=None, threads: int = 2,
+           progress: bool = False, **params) -> RenderResult:
+    """Render `scene` and return a `RenderResult` (unpacks as `image, variance`).
+
+    spp: samples per pixel (default: the scene's sampler `sample_count`).
+    integrator: a name (see `renderer.integrators.integrator_names()`), an `Integrator` object,
+    or None for the one the scene file asks for. params: integrator settings with Mitsuba's names
+    (max_depth, rr_depth, hide_emitters) overriding the scene's.
+    image and variance are (height, width, 3) float32 arrays; variance is that of the pixel mean.
+    """
+    from .integrators import Integrator, from_scene
+    from .render import render_samples
+
+    if not isinstance(integrator, Integrator):
+        integrator = from_scene(scene.integrator, integrator, **params)
+    return render_samples(scene, integrator, spp or scene.spp, seed=seed, threads=threads,
+                          progress=progress)

@@ -1,0 +1,45 @@
+"""Mitsuba's `diffuse`: the one-sided Lambertian BRDF f = ρ/π (chapter 4)."""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import BSDF, BSDFFlags, BSDFSample
+from ..sampling import cosine_hemisphere
+
+
+class Diffuse(BSDF):
+    """Lambertian reflection with albedo ρ (rgb, each channel in [0, 1]).
+
+    One-sided, as in Mitsuba: it reflects only when both wo and wi are above the surface
+    (wrap it in `TwoSided` to shade both faces).
+    """
+
+    flags = BSDFFlags.DIFFUSE
+
+    def __init__(self, reflectance):
+        self.reflectance = np.asarray(reflectance, np.float32).reshape(3)
+
+    def __repr__(self):
+        return f"Diffuse(reflectance={self.reflectance.tolist()})"
+
+    def albedo(self):
+        return self.reflectance
+
+    def eval(self, wo, wi):
+        # BEGIN EXERCISE ch04.lambertian-brdf
+        upper = (wo[2] > 0) & (wi[2] > 0)
+        # f_r = ρ/π: energy conserving, the same for every pair of directions
+        return np.where(upper, self.reflectance[:, None] / np.float32(np.pi), np.float32(0))
+        # END EXERCISE
+
+    def pdf(self, wo, wi):
+        upper = (wo[2] > 0) & (wi[2] > 0)
+        # cosine-weighted sampling: p(wi) = cos θ_i / π per steradian
+        return np.where(upper, wi[2] / np.float32(np.pi), np.float32(0)).astype(np.float32)
+
+    def sample(self, wo, u):
+        wi, pdf = cosine_hemisphere(u)
+        valid = (wo[2] > 0) & (pdf > 0)
+        # weight = f·cos/pdf = (ρ/π)·cos θ / (cos θ/π) = ρ: the cosine and 1/π cancel
+        weight = np.where(valid, self.reflectance[:, None], np.float32(0)).astype(np.float32)
+        return BSDFSample(wi, weight, np.where(valid, pdf, np.float32(0)), np.zeros(wi.shape[1], bool))

@@ -1,0 +1,45 @@
+"""Mitsuba's `twosided`: shades the back face with the same one-sided BSDF as the front."""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import BSDF, BSDFSample
+
+
+def _to_upper(w, flip):
+    """Mirror directions through the surface (z → −z) where `flip` is set."""
+    out = w.copy()
+    out[2] = np.where(flip, -w[2], w[2])
+    return out
+
+
+class TwoSided(BSDF):
+    """Wraps a one-sided BSDF so that both faces reflect.
+
+    Seen from below (wo.z < 0), both directions are mirrored to the upper side, the inner BSDF is
+    used there, and a sampled direction is mirrored back.
+    """
+
+    def __init__(self, inner: BSDF):
+        self.inner = inner
+        self.flags = inner.flags
+
+    def __repr__(self):
+        return f"TwoSided({self.inner!r})"
+
+    def albedo(self):
+        return self.inner.albedo()
+
+    def eval(self, wo, wi):
+        back = wo[2] < 0
+        return self.inner.eval(_to_upper(wo, back), _to_upper(wi, back))
+
+    def pdf(self, wo, wi):
+        back = wo[2] < 0
+        return self.inner.pdf(_to_upper(wo, back), _to_upper(wi, back))
+
+    def sample(self, wo, u):
+        back = wo[2] < 0
+        s = self.inner.sample(_to_upper(wo, back), u)
+        s.wi = _to_upper(s.wi, back)
+        return s

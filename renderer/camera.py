@@ -1,0 +1,94 @@
+"""Mitsuba's `perspective` sensor with a box pixel filter (chapter 1: camera rays).
+
+Camera space follows Mitsuba: +z looks forward, +y is up and +x is *left* (`left = cross(up, dir)`
+in `look_at`). Film coordinates (sx, sy) in [0, 1]² have (0, 0) at the top-left corner; row 0 of
+the image is the top.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+FOV_AXES = ("x", "y", "diagonal", "smaller", "larger")
+
+
+def horizontal_fov(fov_deg: float, fov_axis: str, width: int, height: int) -> float:
+    """Convert a field of view along `fov_axis` to the horizontal one, in degrees (Mitsuba's rule)."""
+    aspect = width / height
+    if fov_axis == "smaller":
+        fov_axis = "y" if aspect > 1 else "x"
+    elif fov_axis == "larger":
+        fov_axis = "x" if aspect > 1 else "y"
+    half = math.radians(fov_deg) / 2
+    if fov_axis == "x":
+        return fov_deg
+    if fov_axis == "y":
+        return math.degrees(2 * math.atan(math.tan(half) * aspect))
+    if fov_axis == "diagonal":
+        diagonal = 2 * math.tan(half)
+        width_on_plane = diagonal / math.sqrt(1 + 1 / aspect**2)
+        return math.degrees(2 * math.atan(width_on_plane / 2))
+    raise ValueError(f"fov_axis {fov_axis!r} is not one of {', '.join(FOV_AXES)}")
+
+
+class PerspectiveCamera:
+    """A pinhole camera.
+
+    to_world: (4, 4) camera-to-world matrix (columns: left, up, forward, position).
+    fov: field of view in degrees along `fov_axis`; width, height: film size in pixels.
+    near_clip: rays start this far along the view axis, as Mitsuba's `near_clip` (its `mint`).
+    """
+
+    def __init__(self, to_world, fov=39.3077, fov_axis="x", width=256, height=256,
+                 near_clip=0.01, far_clip=10000.0):
+        self.to_world = np.asarray(to_world, np.float64).reshape(4, 4)
+        self.fov = float(fov)
+        self.fov_axis = fov_axis
+        self.width, self.height = int(width), int(height)
+        self.near_clip, self.far_clip = float(near_clip), float(far_clip)
+        self.fov_x = horizontal_fov(self.fov, fov_axis, self.width, self.height)
+        self.tan_half_x = math.tan(math.radians(self.fov_x) / 2)
+        self.aspect = self.width / self.height
+
+    def __repr__(self):
+        return (f"PerspectiveCamera({self.width}x{self.height}, fov={self.fov} ({self.fov_axis}), "
+                f"position={self.position.tolist()})")
+
+    @property
+    def position(self) -> np.ndarray:
+        return self.to_world[:3, 3].copy()
+
+    def generate_rays(self, film_xy: np.ndarray):
+        """Rays through film positions `film_xy` (2, n) in [0, 1]² (0 at the top-left).
+
+        Returns (origins (3, n) float32, directions (3, n) float32 unit length). Origins sit on
+        the near-clip plane, like Mitsuba's rays whose `mint` is near_clip / cos.
+        """
+        # the point on the plane z = 1 in camera space; +x is left, so film x grows to the right
+        x = (1 - 2 * film_xy[0]) * self.tan_half_x
+        y = (1 - 2 * film_xy[1]) * self.tan_half_x / self.aspect
+        d_cam = np.stack([x, y, np.ones_like(x)]).astype(np.float64)
+        inv_len = 1.0 / np.sqrt((d_cam * d_cam).sum(0))
+        R = self.to_world[:3, :3]
+        d = R @ (d_cam * inv_len)
+        d /= np.sqrt((d * d).sum(0))
+        # mint = near_clip / cos(angle to the view axis): start on the near-clip plane
+        t_near = self.near_clip / (d_cam[2] * inv_len)
+        o = self.to_world[:3, 3:4] + d * t_near
+        return o.astype(np.float32), d.astype(np.float32)
+
+    def pixel_rays(self, rng: np.random.Generator, pixels: np.ndarray | None = None):
+        """One box-filtered camera ray per pixel.
+
+        pixels: flat pixel indices (n,) (row-major, row 0 on top); all pixels when None.
+        Returns (pixels (n,), origins (3, n), directions (3, n)); the sample is uniform in the pixel.
+        """
+        if pixels is None:
+            pixels = np.arange(self.width * self.height)
+        u = rng.random((2, pixels.size))
+        film = np.empty((2, pixels.size))
+        film[0] = (pixels % self.width + u[0]) / self.width
+        film[1] = (pixels // self.width + u[1]) / self.height
+        o, d = self.generate_rays(film)
+        return pixels, o, d

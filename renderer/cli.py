@@ -1,0 +1,133 @@
+"""The command line: `renderer render | scenes | compare | reference | bench | grade | course`.
+
+Every command returns an exit status: 0 success, 1 a check that did not pass, 2 bad input.
+Bad input is one line on stderr naming the file or key, never a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+
+def _parse_defines(pairs):
+    params = {}
+    for pair in pairs or []:
+        if "=" not in pair:
+            raise ValueError(f"-D expects name=value, got '{pair}'")
+        name, value = pair.split("=", 1)
+        params[name.strip()] = value.strip()
+    return params
+
+
+def load_scene(name_or_path: str, params: dict):
+    """A built-in scene by name, or a Mitsuba XML file by path."""
+    import renderer
+    from renderer.scene.builtin import BUILTIN_SCENES
+
+    if name_or_path in BUILTIN_SCENES:
+        return renderer.load_builtin(name_or_path, **params)
+    if not os.path.exists(name_or_path):
+        raise renderer.SceneError(
+            f"no such file, and not a built-in scene (built-ins: {', '.join(sorted(BUILTIN_SCENES))})",
+            name_or_path)
+    return renderer.load_file(name_or_path, **params)
+
+
+def cmd_render(args) -> int:
+    import numpy as np
+    import renderer
+    from renderer.integrators import from_scene
+
+    scene = load_scene(args.scene, _parse_defines(args.define))
+    integrator = from_scene(scene.integrator, args.integrator, max_depth=args.max_depth,
+                            rr_depth=args.rr_depth)
+    spp = args.spp or scene.spp
+    result = renderer.render(scene, spp=spp, seed=args.seed, integrator=integrator,
+                             threads=args.threads, progress=not args.quiet)
+    stem = args.out or (Path(args.scene).stem + ".exr")
+    exr = Path(stem if stem.endswith(".exr") else stem + ".exr")
+    exr.parent.mkdir(parents=True, exist_ok=True)
+    if result.channels[:3] == ("R", "G", "B"):
+        image, variance, layers = result.image, result.variance, {}
+    else:
+        # AOVs: the first three channels become R, G, B, all of them are kept as named layers
+        names = dict.fromkeys(c.split(".")[0] for c in result.channels)
+        layers = {name: np.squeeze(result.layer(name)) for name in names}
+        image, variance = result.image[..., :3], None
+    if not np.isfinite(image).all():
+        print(f"error: the render of {args.scene} produced NaN/Inf pixels; not writing {exr}",
+              file=sys.stderr)
+        return 1
+    renderer.write_exr(exr, image, variance, layers=layers)
+    png = exr.with_suffix(".png")
+    renderer.write_png(png, image)
+    s = result.stats
+    print(f"{exr} and {png}: {scene.camera.width}x{scene.camera.height}, {spp} spp, "
+          f"{integrator.name}, {s['time_s']:.2f} s, {s['samples_per_s'] / 1e6:.2f} M samples/s, "
+          f"{s['rays_per_s'] / 1e6:.2f} M rays/s ({s['threads']} threads)")
+    return 0
+
+
+def cmd_scenes(args) -> int:
+    from renderer.scene.builtin import list_builtins
+
+    for name, description in list_builtins():
+        print(f"{name:24s} {description}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from renderer.integrators import integrator_names
+
+    parser = argparse.ArgumentParser(prog="renderer", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("render", help="render a built-in scene or a Mitsuba 3 XML file")
+    p.add_argument("scene", nargs="?", default="cornell-box",
+                   help="a built-in scene name (see `renderer scenes`) or an XML file")
+    p.add_argument("--integrator", choices=integrator_names(),
+                   help="our integrator (default: the one the scene asks for)")
+    p.add_argument("--spp", type=int, help="samples per pixel (default: the scene's sample_count)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--max-depth", type=int, help="Mitsuba's max_depth (-1: unlimited)")
+    p.add_argument("--rr-depth", type=int, help="depth at which Russian roulette starts")
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--out", help="output NAME.exr (NAME.png is written beside it)")
+    p.add_argument("-D", dest="define", action="append", metavar="NAME=VALUE",
+                   help="override a <default> parameter of the scene file")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser("scenes", help="list the built-in scenes")
+    p.set_defaults(func=cmd_scenes)
+
+    for module in ("renderer.compare", "renderer.reference", "renderer.bench", "renderer.course.cli"):
+        try:
+            mod = __import__(module, fromlist=["add_subparsers"])
+        except ImportError as exc:
+            if exc.name and exc.name.startswith("renderer"):
+                continue  # that part of the tool is not installed in this copy
+            raise
+        mod.add_subparsers(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    from renderer.imageio import ImageError
+    from renderer.scene.errors import SceneError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (SceneError, ImageError, ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,61 @@
+"""The film: per-pixel mean and the variance of that mean (needed by every statistical image test).
+
+Samples arrive as (pixel index, value) batches. With a box filter of radius half a pixel every
+sample belongs to exactly one pixel, so the pixel value is the plain average of its samples and
+its uncertainty is the sample variance divided by the sample count.
+"""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+
+class Film:
+    """Running sums for `channels` values per pixel of a width × height image (float64 sums)."""
+
+    def __init__(self, width: int, height: int, channels: int = 3):
+        self.width, self.height, self.channels = width, height, channels
+        n = width * height
+        self.sum = np.zeros((channels, n))
+        self.sum_sq = np.zeros((channels, n))
+        self.count = np.zeros(n)
+        self.non_finite = 0
+
+    def add(self, pixels: np.ndarray, values: np.ndarray) -> None:
+        """Accumulate samples: pixels (n,) flat indices, values (channels, n)."""
+        finite = np.isfinite(values).all(0)
+        if not finite.all():
+            # a NaN/Inf sample is a bug upstream; count it, drop its value, and say so at the end
+            self.non_finite += int((~finite).sum())
+            values = np.where(finite, values, 0)
+        n = self.width * self.height
+        self.count += np.bincount(pixels, minlength=n)
+        v64 = values.astype(np.float64)
+        for c in range(self.channels):
+            self.sum[c] += np.bincount(pixels, weights=v64[c], minlength=n)
+            self.sum_sq[c] += np.bincount(pixels, weights=v64[c] * v64[c], minlength=n)
+
+    def merge(self, other: "Film") -> None:
+        self.sum += other.sum
+        self.sum_sq += other.sum_sq
+        self.count += other.count
+        self.non_finite += other.non_finite
+
+    def mean(self) -> np.ndarray:
+        """Per-pixel mean, (height, width, channels) float32."""
+        m = self.sum / np.maximum(self.count, 1)
+        return m.T.reshape(self.height, self.width, self.channels).astype(np.float32)
+
+    def variance_of_mean(self) -> np.ndarray:
+        """Unbiased estimate of Var[pixel mean] = s² / N, (height, width, channels) float32."""
+        n = np.maximum(self.count, 1)
+        mean = self.sum / n
+        s2 = np.maximum(self.sum_sq / n - mean * mean, 0) * n / np.maximum(n - 1, 1)
+        var = s2 / n
+        return var.T.reshape(self.height, self.width, self.channels).astype(np.float32)
+
+    def warn_non_finite(self, where: str) -> None:
+        if self.non_finite:
+            warnings.warn(f"{where}: {self.non_finite} samples were NaN or infinite and were "
+                          "counted as 0; this is a bug in the integrator or the scene", RuntimeWarning)

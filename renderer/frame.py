@@ -1,0 +1,27 @@
+"""Orthonormal shading frames: move directions between world space and the local frame (n = +z)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def coordinate_system(n: np.ndarray):
+    """Two unit tangents (s, t) with (s, t, n) right-handed, for unit normals n (3, n).
+
+    The branchless construction of Duff et al. (2017): no division by a small number anywhere.
+    """
+    sign = np.where(n[2] >= 0, np.float32(1), np.float32(-1))
+    a = -1.0 / (sign + n[2])
+    b = n[0] * n[1] * a
+    s = np.stack([1 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]])
+    t = np.stack([b, sign + n[1] * n[1] * a, -n[1]])
+    return s.astype(np.float32), t.astype(np.float32)
+
+
+def to_local(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """World directions v (3, n) into the frame (s, t, n): (3, n)."""
+    return np.stack([(v * s).sum(0), (v * t).sum(0), (v * n).sum(0)])
+
+
+def to_world(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """Local directions v (3, n) back to world space: (3, n)."""
+    return s * v[0] + t * v[1] + n * v[2]

@@ -1,0 +1,104 @@
+"""Image files: linear float32 EXR (with an optional per-pixel variance layer) and sRGB PNG.
+
+Images are numpy arrays of shape (height, width, 3), row 0 at the top, linear RGB.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+
+class ImageError(ValueError):
+    """An image file that cannot be read or written; the message names the file."""
+
+
+def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layers=None) -> None:
+    """Write `image` (H, W, 3) as channels R, G, B and `variance` (H, W, 3) as variance.R/G/B.
+
+    layers: optional {name: (H, W, 3) or (H, W)} extra layers (AOVs), written as name.R/G/B or name.Y.
+    """
+    import OpenEXR
+
+    image = np.asarray(image, np.float32)
+    if image.ndim != 3 or image.shape[2] != 3:
+        raise ImageError(f"{path}: expected an (H, W, 3) image, got shape {image.shape}")
+    channels = {c: np.ascontiguousarray(image[..., i]) for i, c in enumerate("RGB")}
+    extra = dict(layers or {})
+    if variance is not None:
+        extra["variance"] = variance
+    for name, layer in extra.items():
+        layer = np.asarray(layer, np.float32)
+        if layer.shape[:2] != image.shape[:2]:
+            raise ImageError(f"{path}: layer '{name}' has shape {layer.shape}, image {image.shape}")
+        if layer.ndim == 2:
+            channels[f"{name}.Y"] = np.ascontiguousarray(layer)
+        else:
+            for i, c in enumerate("RGB"):
+                channels[f"{name}.{c}"] = np.ascontiguousarray(layer[..., i])
+    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    with OpenEXR.File(header, channels) as f:
+        f.write(str(path))
+
+
+def read_exr(path, with_layers: bool = False):
+    """Read an EXR written by us or by Mitsuba.
+
+    Returns (image (H, W, 3) float32, variance (H, W, 3) float32 or None); with `with_layers`,
+    also a dict of the other layers.
+    """
+    import OpenEXR
+
+    if not os.path.exists(path):
+        raise ImageError(f"{path}: no such file")
+    try:
+        with OpenEXR.File(str(path), separate_channels=True) as f:
+            ch = {name: np.asarray(c.pixels, np.float32) for name, c in f.channels().items()}
+    except Exception as exc:  # OpenEXR raises plain exceptions with terse messages
+        raise ImageError(f"{path}: not a readable OpenEXR file ({exc})") from None
+    if all(c in ch for c in "RGB"):
+        image = np.stack([ch["R"], ch["G"], ch["B"]], -1)
+    elif "Y" in ch:
+        image = np.repeat(ch["Y"][..., None], 3, -1)
+    else:
+        raise ImageError(f"{path}: has channels {sorted(ch)}, expected R, G, B (or Y)")
+    variance = None
+    if all(f"variance.{c}" in ch for c in "RGB"):
+        variance = np.stack([ch[f"variance.{c}"] for c in "RGB"], -1)
+    if not with_layers:
+        return image, variance
+    layers = {}
+    for name in ch:
+        if "." in name:
+            layer, c = name.rsplit(".", 1)
+            if layer == "variance":
+                continue
+            if c == "Y":
+                layers[layer] = ch[name]
+            elif all(f"{layer}.{k}" in ch for k in "RGB"):
+                layers[layer] = np.stack([ch[f"{layer}.{k}"] for k in "RGB"], -1)
+    return image, variance, layers
+
+
+def linear_to_srgb(x: np.ndarray) -> np.ndarray:
+    """The sRGB transfer curve on linear values in [0, 1] (values outside are clipped first)."""
+    x = np.clip(x, 0.0, 1.0)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+
+
+def to_srgb8(image: np.ndarray, exposure: float = 0.0) -> np.ndarray:
+    """Tone-map a linear image (H, W, 3) to 8-bit sRGB (clip, no other curve), as Mitsuba's PNGs."""
+    scaled = np.nan_to_num(np.asarray(image, np.float64) * 2.0**exposure, nan=0.0, posinf=1.0)
+    return np.round(linear_to_srgb(scaled) * 255).astype(np.uint8)
+
+
+def write_png(path, image: np.ndarray, exposure: float = 0.0, srgb: bool = True) -> None:
+    """Write an 8-bit RGB PNG: linear input is sRGB-encoded, or `srgb=False` for data in [0, 1]."""
+    img = np.asarray(image)
+    if img.dtype != np.uint8:
+        img = to_srgb8(img, exposure) if srgb else np.round(np.clip(img, 0, 1) * 255).astype(np.uint8)
+    if img.ndim == 2:
+        img = np.repeat(img[..., None], 3, -1)
+    from skimage.io import imsave
+
+    imsave(str(path), img, check_contrast=False)

@@ -1,0 +1,82 @@
+"""What every integrator shares: settings with Mitsuba's names, and the per-material shading step."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..accel import spawn_origin
+from ..frame import to_local, to_world
+
+
+class Integrator:
+    """Base class. An integrator turns camera rays into radiance samples.
+
+    Settings follow Mitsuba: `max_depth` counts path vertices (1: only emitters seen directly,
+    2: direct lighting, -1: no limit), `rr_depth` is the depth at which Russian roulette starts,
+    `hide_emitters` hides emitters seen directly by the camera.
+    """
+
+    name = "base"
+    chapter = 0
+    channels = ("R", "G", "B")
+    #: the parameters this integrator reads, with their defaults
+    defaults: dict = {}
+
+    def __init__(self, **params):
+        unknown = sorted(set(params) - set(self.defaults))
+        if unknown:
+            raise ValueError(f"integrator '{self.name}' has no parameter {', '.join(unknown)}; "
+                             f"it takes {', '.join(sorted(self.defaults)) or 'none'}")
+        settings = {**self.defaults, **params}
+        for key, value in settings.items():
+            setattr(self, key, value)
+        self.settings = settings
+
+    def __repr__(self):
+        args = ", ".join(f"{k}={v}" for k, v in self.settings.items())
+        return f"{type(self).__name__}({args})"
+
+    def radiance(self, scene, origins: np.ndarray, directions: np.ndarray,
+                 rng: np.random.Generator) -> np.ndarray:
+        """Estimates of L along each camera ray: (len(channels), n) float32."""
+        raise NotImplementedError
+
+
+def depth_limit(max_depth: int) -> float:
+    """Mitsuba's max_depth = -1 means no limit."""
+    return float("inf") if max_depth < 0 else max_depth
+
+
+def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:
+    """L_e(x, ω_o) at surface hits toward wo (3, m): area emitters emit on their front side only."""
+    Le = np.zeros((3, si.prim.size), np.float32)
+    for e, emitter in enumerate(scene.area_emitters):
+        on = si.emitter == e
+        if on.any():
+            cos_o = (si.n[:, on] * wo_world[:, on]).sum(0)
+            Le[:, on] = emitter.eval(cos_o)
+    return Le
+
+
+def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
+    """Sample each hit's BSDF, one material at a time.
+
+    Returns (wi_world (3, m), weight (3, m) = f·|cos|/pdf, pdf (m,) per steradian, is_delta (m,)).
+    """
+    m = si.prim.size
+    wo = to_local(wo_world, si.s, si.t, si.n)
+    wi = np.zeros((3, m), np.float32)
+    weight = np.zeros((3, m), np.float32)
+    pdf = np.zeros(m, np.float32)
+    is_delta = np.zeros(m, bool)
+    for b, bsdf in enumerate(scene.bsdfs):
+        on = si.material == b
+        if not on.any():
+            continue
+        s = bsdf.sample(wo[:, on], u[:, on])
+        wi[:, on], weight[:, on], pdf[on], is_delta[on] = s.wi, s.weight, s.pdf, s.is_delta
+    return to_world(wi, si.s, si.t, si.n), weight, pdf, is_delta
+
+
+def continue_rays(scene, si, wi_world: np.ndarray):
+    """Origins for rays leaving the hit points along wi, offset off the surface."""
+    return spawn_origin(si.p, si.ng, wi_world, scene.accel.epsilon)

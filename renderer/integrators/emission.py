@@ -1,0 +1,35 @@
+"""Chapter 1: the first hit only. Shows emitted light seen directly (Mitsuba's max_depth = 1)."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..interaction import surface_interaction
+from .base import Integrator, emitted_radiance
+
+
+class EmissionIntegrator(Integrator):
+    """L = L_e at the first hit, or the environment's radiance for rays that escape.
+
+    Leaves out every bounce: no reflected light at all. `hide_emitters` makes it black.
+    """
+
+    name = "emission"
+    chapter = 1
+    defaults = {"hide_emitters": False}
+
+    def radiance(self, scene, origins, directions, rng):
+        n = origins.shape[1]
+        L = np.zeros((3, n), np.float32)
+        if self.hide_emitters:
+            return L
+        hit = scene.accel.intersect(origins, directions)
+        miss = ~hit.valid
+        # L_i from the sky for rays that hit nothing
+        if scene.environment is not None and miss.any():
+            L[:, miss] = scene.environment.eval(directions[:, miss])
+        idx = np.flatnonzero(hit.valid)
+        if idx.size:
+            si = surface_interaction(scene, hit.prim[idx], hit.u[idx], hit.v[idx], hit.t[idx])
+            # L_e: what the surface emits back along the camera ray
+            L[:, idx] = emitted_radiance(scene, si, -directions[:, idx])
+        return L

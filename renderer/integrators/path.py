@@ -1,0 +1,63 @@
+"""Chapter 7: the iterative path tracer (throughput form) with Russian roulette (chapter 6).
+
+Only BSDF sampling: a path finds light by hitting an emitter. NEE and MIS come in chapter 9.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..interaction import surface_interaction
+from .base import Integrator, continue_rays, depth_limit, emitted_radiance, sample_bsdfs
+
+
+class PathIntegrator(Integrator):
+    """Iterative unidirectional path tracer, L = Σ_k β_k·L_e(x_k).
+
+    β (beta) is the path throughput, the product of f·cos/pdf over the bounces so far.
+    Russian roulette follows Mitsuba's rule: from depth `rr_depth` on, a path survives with
+    q = min(max(β), 0.95) and is divided by q when it does.
+    """
+
+    name = "path"
+    chapter = 7
+    defaults = {"max_depth": -1, "rr_depth": 5, "hide_emitters": False}
+
+    def radiance(self, scene, origins, directions, rng):
+        n = origins.shape[1]
+        L = np.zeros((3, n), np.float32)
+        beta = np.ones((3, n), np.float32)
+        alive = np.arange(n)          # which camera sample each live path belongs to
+        o, d = origins, directions
+        max_depth = depth_limit(self.max_depth)
+        depth = 0
+        while alive.size and depth < max_depth:
+            hit = scene.accel.intersect(o, d)
+            # --- L_i from the sky: paths that escape ---
+            miss = ~hit.valid
+            if scene.environment is not None and miss.any() and not (self.hide_emitters and depth == 0):
+                L[:, alive[miss]] += beta[:, miss] * scene.environment.eval(d[:, miss])
+            keep = np.flatnonzero(hit.valid)
+            alive, beta, d = alive[keep], beta[:, keep], d[:, keep]
+            si = surface_interaction(scene, hit.prim[keep], hit.u[keep], hit.v[keep], hit.t[keep])
+            wo = -d
+            # --- L_e: emission at the hit point, weighted by the throughput ---
+            if scene.area_emitters and not (self.hide_emitters and depth == 0):
+                L[:, alive] += beta * emitted_radiance(scene, si, wo)
+            depth += 1
+            if depth >= max_depth:
+                break
+            # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
+            wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, rng.random((2, alive.size), np.float32))
+            beta = beta * weight
+            live = beta.max(0) > 0
+            # --- Russian roulette: survive with q, divide by q to stay unbiased ---
+            if depth >= self.rr_depth:
+                q = np.minimum(beta.max(0), np.float32(0.95))
+                survive = rng.random(alive.size, np.float32) < q
+                beta = beta / np.where(survive, q, np.float32(1))
+                live &= survive
+            keep = np.flatnonzero(live)
+            alive, beta = alive[keep], beta[:, keep]
+            d = wi[:, keep]
+            o = continue_rays(scene, si, wi)[:, keep]
+        return L

@@ -1,0 +1,190 @@
+"""The in-memory scene: world-space triangle meshes, materials, lights, camera and settings.
+
+`Scene.build()` flattens every mesh into one triangle soup with per-triangle material and emitter
+ids, computes what the scene contains (`SceneFeatures`) and builds the Embree BVH once.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..bsdf import BSDF, BSDFFlags
+from ..camera import PerspectiveCamera
+from ..emitters import AreaEmitter, ConstantEmitter
+from .errors import SceneError
+
+
+@dataclass
+class Mesh:
+    """One shape after loading, in world space.
+
+    vertices: (V, 3) float32 positions; faces: (F, 3) int32 vertex indices, counter-clockwise
+    around the outward (front) normal; normals: (V, 3) float32 unit vertex normals for smooth
+    shading, or None for flat shading with the geometric normal.
+    """
+
+    name: str
+    vertices: np.ndarray
+    faces: np.ndarray
+    bsdf: BSDF
+    normals: np.ndarray | None = None
+    emitter: AreaEmitter | None = None
+
+    def __post_init__(self):
+        self.vertices = np.ascontiguousarray(self.vertices, np.float32).reshape(-1, 3)
+        self.faces = np.ascontiguousarray(self.faces, np.int32).reshape(-1, 3)
+        if self.normals is not None:
+            self.normals = np.ascontiguousarray(self.normals, np.float32).reshape(-1, 3)
+
+    def triangle_areas(self) -> np.ndarray:
+        v = self.vertices.astype(np.float64)
+        e1 = v[self.faces[:, 1]] - v[self.faces[:, 0]]
+        e2 = v[self.faces[:, 2]] - v[self.faces[:, 0]]
+        return 0.5 * np.linalg.norm(np.cross(e1, e2), axis=1)
+
+    def surface_area(self) -> float:
+        return float(self.triangle_areas().sum())
+
+
+@dataclass
+class IntegratorSpec:
+    """The scene file's `<integrator>`: its Mitsuba type and parameters (max_depth, rr_depth...)."""
+
+    type: str = "path"
+    params: dict = field(default_factory=dict)
+
+
+@dataclass
+class SceneFeatures:
+    """What a scene contains, so that integrators can skip what it does not need."""
+
+    n_triangles: int = 0
+    n_area_lights: int = 0
+    n_point_lights: int = 0
+    has_environment: bool = False
+    has_delta_bsdf: bool = False
+    has_glossy_bsdf: bool = False
+    has_media: bool = False
+    emitters_visible: bool = False
+
+    @property
+    def n_lights(self) -> int:
+        return self.n_area_lights + self.n_point_lights + int(self.has_environment)
+
+
+class Scene:
+    """Everything a render needs.
+
+    After `build()` the triangle soup is available as structure-of-arrays float32 fields:
+    `tri_p0`, `tri_e1`, `tri_e2` (3, T) (first vertex and the two edges), `tri_ng` (3, T) unit
+    geometric normals, `tri_material` (T,) int32 index into `bsdfs`, `tri_emitter` (T,) int32 index
+    into `area_emitters` or -1, `tri_area` (T,) float32, and, for smooth shading, `tri_n0/1/2`.
+    """
+
+    def __init__(self, meshes, camera: PerspectiveCamera, spp: int = 16,
+                 integrator: IntegratorSpec | None = None,
+                 environment: ConstantEmitter | None = None, lights=(), source: str = "<dict>",
+                 params: dict | None = None):
+        self.meshes = list(meshes)
+        self.camera = camera
+        self.spp = int(spp)
+        self.integrator = integrator or IntegratorSpec()
+        self.environment = environment
+        self.lights = list(lights)
+        self.source = source
+        self.params = dict(params or {})
+        self._accel = None
+        self.features = SceneFeatures()
+
+    def __repr__(self):
+        return (f"Scene({self.source}: {len(self.meshes)} shapes, "
+                f"{sum(len(m.faces) for m in self.meshes)} triangles, {self.camera!r})")
+
+    # -- flattening ---------------------------------------------------------------------------
+    def build(self) -> "Scene":
+        """Flatten meshes into per-triangle arrays and build the ray-query structure (once)."""
+        if self._accel is not None:
+            return self
+        if not self.meshes:
+            raise SceneError("the scene has no shapes; add at least one <shape>", self.source)
+        bsdfs, bsdf_index = [], {}
+        emitters, emitter_meshes = [], []
+        p0, e1, e2, ng, n0, n1, n2, mat, emi, smooth = [], [], [], [], [], [], [], [], [], []
+        vertices, faces, offset = [], [], 0
+        for mesh in self.meshes:
+            if id(mesh.bsdf) not in bsdf_index:
+                bsdf_index[id(mesh.bsdf)] = len(bsdfs)
+                bsdfs.append(mesh.bsdf)
+            v = mesh.vertices.astype(np.float64)
+            f = mesh.faces
+            a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+            cross = np.cross(b - a, c - a)
+            length = np.linalg.norm(cross, axis=1)
+            if np.any(length <= 0):
+                bad = int(np.argmin(length))
+                raise SceneError(f"shape '{mesh.name}' has a degenerate (zero-area) triangle "
+                                 f"(face {bad})", self.source)
+            p0.append(a); e1.append(b - a); e2.append(c - a); ng.append(cross / length[:, None])
+            if mesh.normals is not None:
+                nv = mesh.normals.astype(np.float64)
+                n0.append(nv[f[:, 0]]); n1.append(nv[f[:, 1]]); n2.append(nv[f[:, 2]])
+                smooth.append(np.ones(len(f), bool))
+            else:
+                geo = cross / length[:, None]
+                n0.append(geo); n1.append(geo); n2.append(geo)
+                smooth.append(np.zeros(len(f), bool))
+            mat.append(np.full(len(f), bsdf_index[id(mesh.bsdf)], np.int32))
+            if mesh.emitter is not None:
+                emi.append(np.full(len(f), len(emitters), np.int32))
+                emitters.append(mesh.emitter)
+                emitter_meshes.append(mesh)
+            else:
+                emi.append(np.full(len(f), -1, np.int32))
+            vertices.append(mesh.vertices)
+            faces.append(f + offset)
+            offset += len(mesh.vertices)
+
+        def soa(parts):
+            return np.ascontiguousarray(np.concatenate(parts).T, np.float32)
+
+        self.bsdfs = bsdfs
+        self.area_emitters = emitters
+        self.emitter_meshes = emitter_meshes
+        self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng = soa(p0), soa(e1), soa(e2), soa(ng)
+        self.tri_n0, self.tri_n1, self.tri_n2 = soa(n0), soa(n1), soa(n2)
+        self.tri_smooth = np.concatenate(smooth)
+        self.tri_material = np.concatenate(mat)
+        self.tri_emitter = np.concatenate(emi)
+        self.tri_area = (0.5 * np.linalg.norm(np.concatenate([np.cross(x, y) for x, y in zip(e1, e2)]),
+                                              axis=1)).astype(np.float32)
+        self.all_vertices = np.concatenate(vertices).astype(np.float32)
+        self.all_faces = np.concatenate(faces).astype(np.int32)
+        lo, hi = self.all_vertices.min(0), self.all_vertices.max(0)
+        self.bbox = (lo, hi)
+        self.scale = float(max(np.abs(np.concatenate([lo, hi])).max(), np.linalg.norm(hi - lo), 1e-3))
+        self.features = self._features()
+        from ..accel import Accel
+        self._accel = Accel(self.all_vertices, self.all_faces, self.scale)
+        return self
+
+    def _features(self) -> SceneFeatures:
+        flags = BSDFFlags.NONE
+        for b in self.bsdfs:
+            flags |= b.flags
+        return SceneFeatures(
+            n_triangles=int(self.tri_material.size),
+            n_area_lights=len(self.area_emitters),
+            n_point_lights=len(self.lights),
+            has_environment=self.environment is not None,
+            has_delta_bsdf=bool(flags & BSDFFlags.DELTA),
+            has_glossy_bsdf=bool(flags & BSDFFlags.GLOSSY),
+            has_media=False,
+            emitters_visible=len(self.area_emitters) > 0 or self.environment is not None,
+        )
+
+    @property
+    def accel(self):
+        if self._accel is None:
+            self.build()
+        return self._accel
