@@ -4,9 +4,12 @@ from __future__ import annotations
 from .aov import AOVIntegrator
 from .base import Integrator
 from .emission import EmissionIntegrator
+from .hemisphere import HemisphereIntegrator
 from .path import PathIntegrator
+from .path_recursive import RecursivePathIntegrator
 
-INTEGRATORS = {cls.name: cls for cls in (EmissionIntegrator, AOVIntegrator, PathIntegrator)}
+INTEGRATORS = {cls.name: cls for cls in (EmissionIntegrator, AOVIntegrator, HemisphereIntegrator,
+                                         RecursivePathIntegrator, PathIntegrator)}
 
 #: how Mitsuba's integrator types map onto ours
 MITSUBA_TYPES = {"path": "path", "aov": "aov"}

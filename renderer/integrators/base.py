@@ -80,3 +80,39 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
 def continue_rays(scene, si, wi_world: np.ndarray):
     """Origins for rays leaving the hit points along wi, offset off the surface."""
     return spawn_origin(si.p, si.ng, wi_world, scene.accel.epsilon)
+
+
+#: directions an integrator can draw from the hemisphere, instead of asking the BSDF
+HEMISPHERE_STRATEGIES = ("uniform", "cosine")
+
+
+def sample_hemisphere(scene, si, wo_world: np.ndarray, u: np.ndarray, strategy: str):
+    """Draw ω_i from the hemisphere on the side of wo, and weight it by f·|cos θ_i| / p(ω_i).
+
+    The BSDF is only evaluated here, never sampled, so delta lobes (mirrors) contribute nothing:
+    hemisphere sampling cannot find a direction of zero measure.
+    Returns (wi_world (3, m), weight (3, m), pdf (m,) per steradian).
+    """
+    from ..sampling import cosine_hemisphere, uniform_hemisphere
+
+    if strategy == "uniform":
+        wi, pdf = uniform_hemisphere(u)
+    elif strategy == "cosine":
+        wi, pdf = cosine_hemisphere(u)
+    else:
+        raise ValueError(f"unknown hemisphere strategy '{strategy}'; choose one of "
+                         f"{', '.join(HEMISPHERE_STRATEGIES)}")
+    wo = to_local(wo_world, si.s, si.t, si.n)
+    # the hemisphere the viewer is in: flip the samples below the surface when wo is
+    wi = wi.copy()
+    wi[2] = np.where(wo[2] < 0, -wi[2], wi[2])
+    f = np.zeros((3, wi.shape[1]), np.float32)
+    for b, bsdf in enumerate(scene.bsdfs):
+        on = si.material == b
+        if on.any():
+            f[:, on] = bsdf.eval(wo[:, on], wi[:, on])
+    # BEGIN EXERCISE ch05.hemisphere-estimator
+    # one sample of ∫ f L_i cos dω: f·cos/p times the L_i the caller finds along wi
+    weight = f * np.abs(wi[2]) / np.maximum(pdf, np.float32(1e-20))
+    # END EXERCISE
+    return to_world(wi, si.s, si.t, si.n), weight.astype(np.float32), pdf

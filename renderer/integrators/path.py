@@ -8,19 +8,21 @@ import numpy as np
 
 from ..interaction import surface_interaction
 from .base import Integrator, continue_rays, depth_limit, emitted_radiance, sample_bsdfs
+from .russian_roulette import russian_roulette
 
 
 class PathIntegrator(Integrator):
     """Iterative unidirectional path tracer, L = Σ_k β_k·L_e(x_k).
 
     β (beta) is the path throughput, the product of f·cos/pdf over the bounces so far.
-    Russian roulette follows Mitsuba's rule: from depth `rr_depth` on, a path survives with
-    q = min(max(β), 0.95) and is divided by q when it does.
+    Russian roulette (chapter 6) starts at depth `rr_depth`; `rr` picks the survival rule:
+    "mitsuba" (q = min(max β, 0.95), the default, to match Mitsuba), "seed" (the lesson's
+    clamp(max β, 0.05, 0.95)) or "none" (stop only at max_depth).
     """
 
     name = "path"
     chapter = 7
-    defaults = {"max_depth": -1, "rr_depth": 5, "hide_emitters": False}
+    defaults = {"max_depth": -1, "rr_depth": 5, "rr": "mitsuba", "hide_emitters": False}
 
     def radiance(self, scene, origins, directions, rng):
         n = origins.shape[1]
@@ -47,16 +49,13 @@ class PathIntegrator(Integrator):
             if depth >= max_depth:
                 break
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
+            # BEGIN EXERCISE ch07.iterative-path
             wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, rng.random((2, alive.size), np.float32))
             beta = beta * weight
-            live = beta.max(0) > 0
+            # END EXERCISE
             # --- Russian roulette: survive with q, divide by q to stay unbiased ---
-            if depth >= self.rr_depth:
-                q = np.minimum(beta.max(0), np.float32(0.95))
-                survive = rng.random(alive.size, np.float32) < q
-                beta = beta / np.where(survive, q, np.float32(1))
-                live &= survive
-            keep = np.flatnonzero(live)
+            survive, beta = russian_roulette(beta, depth, rng, self.rr, self.rr_depth)
+            keep = np.flatnonzero(survive & (beta.max(0) > 0))
             alive, beta = alive[keep], beta[:, keep]
             d = wi[:, keep]
             o = continue_rays(scene, si, wi)[:, keep]

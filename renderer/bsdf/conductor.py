@@ -1,0 +1,57 @@
+"""Mitsuba's `conductor`: a smooth metal, i.e. a mirror with Fresnel reflectance (chapter 4)."""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import BSDF, BSDFFlags, BSDFSample
+from .fresnel import fresnel_conductor
+
+
+def reflect(w: np.ndarray) -> np.ndarray:
+    """Mirror directions w (3, n) about the local normal +z."""
+    return np.stack([-w[0], -w[1], w[2]])
+
+
+class Conductor(BSDF):
+    """A perfect specular reflector: f is a delta lobe at the mirror direction.
+
+    With Mitsuba's default `material = "none"` the Fresnel factor is 1 (an ideal mirror);
+    with `eta`, `k` (rgb) it is the exact conductor Fresnel term. `specular_reflectance` scales it.
+    Its `eval` and `pdf` are 0 for every pair of directions: a delta can only be sampled.
+    """
+
+    flags = BSDFFlags.DELTA
+
+    def __init__(self, eta=None, k=None, specular_reflectance=1.0):
+        self.eta = None if eta is None else np.broadcast_to(np.asarray(eta, np.float32), (3,)).copy()
+        self.k = None if k is None else np.broadcast_to(np.asarray(k, np.float32), (3,)).copy()
+        self.specular_reflectance = np.broadcast_to(
+            np.asarray(specular_reflectance, np.float32), (3,)).copy()
+
+    def __repr__(self):
+        kind = "ideal mirror" if self.eta is None else f"eta={self.eta.tolist()}, k={self.k.tolist()}"
+        return f"Conductor({kind})"
+
+    def albedo(self):
+        return self.specular_reflectance
+
+    def fresnel(self, cos_i: np.ndarray) -> np.ndarray:
+        if self.eta is None:
+            return np.ones((3, cos_i.size), np.float32)
+        return fresnel_conductor(cos_i, self.eta, self.k)
+
+    def eval(self, wo, wi):
+        return np.zeros((3, wo.shape[1]), np.float32)
+
+    def pdf(self, wo, wi):
+        return np.zeros(wo.shape[1], np.float32)
+
+    def sample(self, wo, u):
+        # BEGIN EXERCISE ch04.mirror
+        wi = reflect(wo)
+        upper = wo[2] > 0
+        # the delta's f·cos/pdf is just the reflectance: the cosine and the delta's 1/cos cancel
+        weight = np.where(upper, self.fresnel(wo[2]) * self.specular_reflectance[:, None], np.float32(0))
+        # END EXERCISE
+        return BSDFSample(wi.astype(np.float32), weight.astype(np.float32),
+                          np.zeros(wo.shape[1], np.float32), upper.copy())

@@ -1,0 +1,53 @@
+"""Fresnel reflectance of smooth interfaces: conductors (complex IOR) and dielectrics."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def fresnel_conductor(cos_i: np.ndarray, eta: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Unpolarised reflectance of a conductor with complex IOR η + ik, per rgb channel.
+
+    cos_i: (n,) cosine of the incident angle (≥ 0); eta, k: (3,). Returns (3, n) float32.
+    Exact formula for the average of the s- and p-polarised reflectances.
+    """
+    c = np.clip(cos_i, 0, 1).astype(np.float64)[None, :]
+    eta = np.asarray(eta, np.float64).reshape(3, 1)
+    k = np.asarray(k, np.float64).reshape(3, 1)
+    c2 = c * c
+    s2 = 1 - c2
+    t0 = eta * eta - k * k - s2
+    a2b2 = np.sqrt(t0 * t0 + 4 * eta * eta * k * k)
+    a = np.sqrt(np.maximum(0.5 * (a2b2 + t0), 0))
+    # s-polarised
+    t1 = a2b2 + c2
+    t2 = 2 * a * c
+    rs = (t1 - t2) / np.maximum(t1 + t2, 1e-30)
+    # p-polarised
+    t3 = c2 * a2b2 + s2 * s2
+    t4 = t2 * s2
+    rp = rs * (t3 - t4) / np.maximum(t3 + t4, 1e-30)
+    return (0.5 * (rs + rp)).astype(np.float32)
+
+
+def fresnel_dielectric(cos_i: np.ndarray, eta: float):
+    """Reflectance of a smooth dielectric interface with relative IOR η = η_inside / η_outside.
+
+    cos_i: (n,) signed cosine of the incident direction with the normal (> 0: arriving from
+    outside). Returns (F (n,), cos_t (n,) signed cosine of the refracted direction — negative
+    on the opposite side —, eta_it (n,) the relative IOR across the crossing, 1/eta_it = η_t/η_i).
+    Total internal reflection gives F = 1 and cos_t = 0.
+    """
+    cos_i = np.asarray(cos_i, np.float64)
+    outside = cos_i >= 0
+    eta_it = np.where(outside, eta, 1 / eta)
+    eta_ti = 1 / eta_it
+    # Snell: sin²θ_t = sin²θ_i / η²
+    cos_t2 = 1 - (1 - cos_i * cos_i) * (eta_ti * eta_ti)
+    tir = cos_t2 <= 0
+    ci = np.abs(cos_i)
+    ct = np.sqrt(np.maximum(cos_t2, 0))
+    a_s = (ci - eta_it * ct) / np.maximum(ci + eta_it * ct, 1e-30)
+    a_p = (eta_it * ci - ct) / np.maximum(eta_it * ci + ct, 1e-30)
+    F = np.where(tir, 1.0, 0.5 * (a_s * a_s + a_p * a_p))
+    cos_t = np.where(outside, -ct, ct)
+    return F.astype(np.float32), np.where(tir, 0.0, cos_t).astype(np.float32), eta_it.astype(np.float32)

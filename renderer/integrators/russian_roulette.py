@@ -1,0 +1,47 @@
+"""Chapter 6: Russian roulette, the unbiased way to end paths.
+
+A path continues with probability q and, when it does, its throughput is divided by q, so the
+expected contribution is unchanged: E = q·(β/q)·L + (1 − q)·0 = β·L.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: the survival rules we offer: Mitsuba's (to match its references) and the seed lesson's
+RR_MODES = ("mitsuba", "seed", "none")
+
+
+def survival_probability(beta: np.ndarray, mode: str) -> np.ndarray:
+    """q per path from the throughput β (3, n): (n,) float32.
+
+    mitsuba: q = min(max(β), 0.95) — a path whose throughput has dropped is likely to stop.
+    seed:    q = clamp(max(β), 0.05, 0.95) — never below 5 %, so dark paths still have a chance.
+    """
+    peak = beta.max(0)
+    if mode == "mitsuba":
+        return np.minimum(peak, np.float32(0.95))
+    if mode == "seed":
+        return np.clip(peak, np.float32(0.05), np.float32(0.95))
+    raise ValueError(f"unknown Russian roulette mode '{mode}'; choose one of {', '.join(RR_MODES)}")
+
+
+def russian_roulette(beta: np.ndarray, depth: int, rng: np.random.Generator, mode: str = "mitsuba",
+                     rr_depth: int = 5, throughput: np.ndarray | None = None):
+    """Decide which paths survive this bounce.
+
+    beta: (3, n) the factor to divide by q — the path throughput after this bounce's BSDF weight
+    (iterative form) or this bounce's weight alone (recursive form, which then passes the full
+    `throughput` (3, n) that q is computed from). depth: path vertices so far.
+    Returns (survive (n,) bool, beta (3, n) with survivors divided by their q).
+    Before `rr_depth`, or with mode "none", every path survives unchanged.
+    """
+    n = beta.shape[1]
+    if mode == "none" or depth < rr_depth:
+        return np.ones(n, bool), beta
+    q = survival_probability(beta if throughput is None else throughput, mode)
+    # BEGIN EXERCISE ch06.russian-roulette
+    survive = rng.random(n, dtype=np.float32) < q
+    # divide by the survival probability: keeps the estimator unbiased
+    beta = beta / np.where(survive, q, np.float32(1))
+    # END EXERCISE
+    return survive, beta
