@@ -10,7 +10,7 @@ The public API is shaped like Mitsuba 3's so that its users feel at home::
 from __future__ import annotations
 
 from .imageio import read_exr, write_exr, write_png
-from .render import RenderResult
+from .engine import RenderResult
 from .scene.errors import SceneError
 
 __all__ = ["load_file", "load_dict", "load_builtin", "render", "read_exr", "write_exr",
@@ -46,7 +46,7 @@ def render(scene, spp: int | None = None, seed: int = 0, integrator=None, thread
     image and variance are (height, width, 3) float32 arrays; variance is that of the pixel mean.
     """
     from .integrators import Integrator, from_scene
-    from .render import render_samples
+    from .engine import render_samples
 
     if not isinstance(integrator, Integrator):
         integrator = from_scene(scene.integrator, integrator, **params)

@@ -49,3 +49,32 @@ class PointLight:
 
     def __repr__(self):
         return f"PointLight(position={self.position.tolist()}, intensity={self.intensity.tolist()})"
+
+
+class SpotLight:
+    """Mitsuba's `spot`: a point light whose intensity falls off with the angle to its axis.
+
+    to_world: (4, 4), the light shines along its local +z. Intensity is full inside
+    `beam_width` (degrees) and falls linearly in angle to 0 at `cutoff_angle` (default 20°,
+    beam_width default ¾ of it), as Mitsuba's spot does.
+    """
+
+    def __init__(self, to_world, intensity, cutoff_angle=20.0, beam_width=None):
+        m = np.asarray(to_world, np.float64).reshape(4, 4)
+        self.position = m[:3, 3].copy()
+        axis = m[:3, 2]
+        self.axis = axis / np.linalg.norm(axis)
+        self.intensity = np.broadcast_to(np.asarray(intensity, np.float32), (3,)).copy()
+        self.cutoff = np.radians(cutoff_angle)
+        self.beam = np.radians(0.75 * cutoff_angle if beam_width is None else beam_width)
+
+    def __repr__(self):
+        return (f"SpotLight(position={self.position.tolist()}, intensity={self.intensity.tolist()}, "
+                f"cutoff={np.degrees(self.cutoff):.4g}°)")
+
+    def falloff(self, directions: np.ndarray) -> np.ndarray:
+        """Angular factor in [0, 1] toward world directions (3, n) leaving the light: (n,)."""
+        cos = np.clip((self.axis[:, None] * directions).sum(0), -1, 1)
+        angle = np.arccos(cos)
+        ramp = (self.cutoff - angle) / max(self.cutoff - self.beam, 1e-12)
+        return np.clip(np.where(angle <= self.beam, 1.0, ramp), 0, 1).astype(np.float32)

@@ -6,10 +6,12 @@ from .base import Integrator
 from .emission import EmissionIntegrator
 from .hemisphere import HemisphereIntegrator
 from .path import PathIntegrator
+from .path_nee import MISPathIntegrator, NEEPathIntegrator
 from .path_recursive import RecursivePathIntegrator
 
 INTEGRATORS = {cls.name: cls for cls in (EmissionIntegrator, AOVIntegrator, HemisphereIntegrator,
-                                         RecursivePathIntegrator, PathIntegrator)}
+                                         RecursivePathIntegrator, PathIntegrator,
+                                         NEEPathIntegrator, MISPathIntegrator)}
 
 #: how Mitsuba's integrator types map onto ours
 MITSUBA_TYPES = {"path": "path", "aov": "aov"}

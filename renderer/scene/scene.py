@@ -95,6 +95,7 @@ class Scene:
         self.source = source
         self.params = dict(params or {})
         self._accel = None
+        self._light_samplers = {}
         self.features = SceneFeatures()
 
     def __repr__(self):
@@ -182,6 +183,14 @@ class Scene:
             has_media=False,
             emitters_visible=len(self.area_emitters) > 0 or self.environment is not None,
         )
+
+    def light_sampler(self, selection: str = "uniform"):
+        """The NEE light sampler of this scene for a selection rule, built once per rule."""
+        from ..lights import LightSampler
+
+        if selection not in self._light_samplers:
+            self._light_samplers[selection] = LightSampler(self.build(), selection)
+        return self._light_samplers[selection]
 
     @property
     def accel(self):

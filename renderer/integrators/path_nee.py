@@ -1,0 +1,161 @@
+"""Chapter 9: the path tracer with next-event estimation, and with multiple importance sampling.
+
+At every non-delta vertex a light is sampled directly and a shadow ray checks that it is visible
+(next-event estimation). A BSDF-sampled ray that then hits an emitter finds the same light a
+second way; the two estimates are combined with MIS weights that sum to one:
+
+- `heuristic = "none"` (path_nee): the light sample takes all the weight; emitters hit by BSDF
+  rays count only after delta bounces (mirrors, glass), where NEE cannot help.
+- `heuristic = "balance"` or `"power"` (path_mis): w_s = p_s^β / Σ_k p_k^β with β = 1 or 2,
+  the densities compared per steradian. This is Mitsuba's `path`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..frame import to_local
+from ..interaction import surface_interaction
+from ..lights import shadow_distance
+from ..sampling import balance_heuristic, power_heuristic
+from .base import Integrator, continue_rays, depth_limit, emitted_radiance, sample_bsdfs
+from .russian_roulette import russian_roulette
+
+HEURISTICS = {"balance": balance_heuristic, "power": power_heuristic}
+
+
+def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray):
+    """f (3, m) and the BSDF's sampling pdf (m,) per steradian, one material at a time."""
+    m = si.prim.size
+    f = np.zeros((3, m), np.float32)
+    pdf = np.zeros(m, np.float32)
+    for b, bsdf in enumerate(scene.bsdfs):
+        on = si.material == b
+        if on.any() and not bsdf.is_delta:
+            f[:, on] = bsdf.eval(wo_local[:, on], wi_local[:, on])
+            pdf[on] = bsdf.pdf(wo_local[:, on], wi_local[:, on])
+    return f, pdf
+
+
+class NEEPathIntegrator(Integrator):
+    """Iterative path tracer with next-event estimation (no MIS).
+
+    Same settings as `path` plus `light_selection` ("uniform", as Mitsuba, or "power").
+    """
+
+    name = "path_nee"
+    chapter = 9
+    defaults = {"max_depth": -1, "rr_depth": 5, "rr": "mitsuba", "hide_emitters": False,
+                "light_selection": "uniform"}
+    heuristic = "none"
+
+    def _weight(self, p_this, p_other):
+        """MIS weight of a strategy with density p_this against the other's p_other."""
+        if self.heuristic == "none":
+            return None
+        return HEURISTICS[self.heuristic](p_this, p_other).astype(np.float32)
+
+    def radiance(self, scene, origins, directions, rng):
+        lights = scene.light_sampler(self.light_selection)
+        n = origins.shape[1]
+        L = np.zeros((3, n), np.float32)
+        beta = np.ones((3, n), np.float32)
+        alive = np.arange(n)
+        o, d = origins, directions
+        prev_p = origins.copy()               # previous vertex, for the MIS density of hits
+        prev_pdf = np.zeros(n, np.float32)    # BSDF pdf of the ray that got here (0: camera)
+        prev_delta = np.ones(n, bool)         # camera rays and delta bounces: no NEE competed
+        max_depth = depth_limit(self.max_depth)
+        depth = 0
+        while alive.size and depth < max_depth:
+            hit = scene.accel.intersect(o, d)
+            show = not (self.hide_emitters and depth == 0)
+            # --- L_i from the sky for escaping paths, weighted against NEE's environment samples ---
+            miss = np.flatnonzero(~hit.valid)
+            if scene.environment is not None and miss.size and show:
+                w = self._emission_weight(prev_delta[miss], prev_pdf[miss], lights.pdf_environment(miss.size))
+                L[:, alive[miss]] += w * beta[:, miss] * scene.environment.eval(d[:, miss])
+            keep = np.flatnonzero(hit.valid)
+            alive, beta, d = alive[keep], beta[:, keep], d[:, keep]
+            prev_p, prev_pdf, prev_delta = prev_p[:, keep], prev_pdf[keep], prev_delta[keep]
+            si = surface_interaction(scene, hit.prim[keep], hit.u[keep], hit.v[keep], hit.t[keep])
+            wo = -d
+            # --- L_e found by the BSDF sample, weighted against NEE's density for the same point ---
+            if scene.area_emitters and show:
+                Le = emitted_radiance(scene, si, wo)
+                lit = np.flatnonzero(Le.max(0) > 0)
+                if lit.size:
+                    p_light = lights.pdf_area_hit(prev_p[:, lit], _subset(si, lit))
+                    w = self._emission_weight(prev_delta[lit], prev_pdf[lit], p_light)
+                    L[:, alive[lit]] += w * beta[:, lit] * Le[:, lit]
+            depth += 1
+            if depth >= max_depth:
+                break
+            wo_local = to_local(wo, si.s, si.t, si.n)
+            # --- next-event estimation: a light sample and a shadow ray ---
+            if not lights.empty:
+                self._next_event(scene, lights, si, wo_local, beta, alive, L, rng)
+            # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
+            wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((2, alive.size), np.float32))
+            beta = beta * weight
+            survive, beta = russian_roulette(beta, depth, rng, self.rr, self.rr_depth)
+            keep = np.flatnonzero(survive & (beta.max(0) > 0))
+            alive, beta = alive[keep], beta[:, keep]
+            prev_p, prev_pdf, prev_delta = si.p[:, keep], pdf[keep], is_delta[keep]
+            d = wi[:, keep]
+            o = continue_rays(scene, si, wi)[:, keep]
+        return L
+
+    def _emission_weight(self, prev_delta, prev_pdf, p_light):
+        """Weight (m,) of emission found by a BSDF ray: 1 after a delta bounce or the camera."""
+        if self.heuristic == "none":
+            return np.where(prev_delta, np.float32(1), np.float32(0))
+        # BEGIN EXERCISE ch09.mis-emission
+        w = self._weight(prev_pdf, p_light)
+        # END EXERCISE
+        return np.where(prev_delta, np.float32(1), w)
+
+    def _next_event(self, scene, lights, si, wo_local, beta, alive, L, rng):
+        """Add β·f·cos·L_e/p_light (times its MIS weight) for one light sample per path."""
+        u = rng.random((3, alive.size), np.float32)
+        ls = lights.sample(si.p, u)
+        wi_local = to_local(ls.wi, si.s, si.t, si.n)
+        f, bsdf_pdf = eval_bsdfs(scene, si, wo_local, wi_local)
+        # BEGIN EXERCISE ch09.nee
+        # f·|cos θ_i|·L_e/p: one sample of the direct-light integral
+        contrib = beta * f * np.abs(wi_local[2]) * ls.radiance_over_pdf
+        # END EXERCISE
+        w = self._weight(ls.pdf, bsdf_pdf)
+        if w is not None:
+            # a delta light cannot be found by a BSDF sample: its sample keeps all the weight
+            contrib *= np.where(ls.is_delta, np.float32(1), w)
+        useful = np.flatnonzero(contrib.max(0) > 0)
+        if useful.size == 0:
+            return
+        origin = continue_rays(scene, _subset(si, useful), ls.wi[:, useful])
+        blocked = scene.accel.occluded(origin, ls.wi[:, useful],
+                                       shadow_distance(_sample_subset(ls, useful), scene.accel.epsilon))
+        visible = useful[~blocked]
+        L[:, alive[visible]] += contrib[:, visible]
+
+
+class MISPathIntegrator(NEEPathIntegrator):
+    """The path tracer with NEE and MIS (power heuristic by default): Mitsuba's `path`."""
+
+    name = "path_mis"
+    defaults = {**NEEPathIntegrator.defaults, "heuristic": "power"}
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        if self.heuristic not in HEURISTICS:
+            raise ValueError(f"heuristic '{self.heuristic}' is not one of {', '.join(HEURISTICS)}")
+
+
+def _subset(si, idx):
+    """The interactions at positions idx."""
+    from dataclasses import fields, replace
+    return replace(si, **{f.name: (getattr(si, f.name)[..., idx]) for f in fields(si)})
+
+
+def _sample_subset(ls, idx):
+    from dataclasses import fields, replace
+    return replace(ls, **{f.name: getattr(ls, f.name)[..., idx] for f in fields(ls)})

@@ -1,0 +1,182 @@
+"""Chapter 9: sampling the lights for next-event estimation.
+
+A light is chosen from one discrete distribution over every emitting triangle, every point or
+spot light and the environment. Selection is uniform over lights (as Mitsuba does) or
+proportional to their power; within an area light a triangle is chosen in proportion to its
+area, then a point uniformly on it. Densities are reported per steradian as seen from the
+shading point, converting from area with the Jacobian r² / |cos θ_light|.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .emitters import SpotLight
+from .sampling import uniform_sphere, uniform_triangle_barycentric
+
+SELECTION = ("uniform", "power")
+_FAR = np.float32(3.0e38)
+
+
+@dataclass
+class LightSample:
+    """One light sample per shading point.
+
+    wi: (3, m) unit direction toward the light; distance: (m,) to the sampled point (inf for the
+    environment); radiance_over_pdf: (3, m) L_e toward the point divided by the solid-angle pdf
+    (intensity / (r²·p_select) for point lights); pdf: (m,) per steradian (0 for delta lights,
+    which MIS must not weight); is_delta: (m,).
+    """
+
+    wi: np.ndarray
+    distance: np.ndarray
+    radiance_over_pdf: np.ndarray
+    pdf: np.ndarray
+    is_delta: np.ndarray
+
+
+def _luminance(rgb):
+    return float(np.dot([0.2126, 0.7152, 0.0722], rgb))
+
+
+class LightSampler:
+    """Chooses lights and points on them for a built scene."""
+
+    def __init__(self, scene, selection: str = "uniform"):
+        if selection not in SELECTION:
+            raise ValueError(f"light selection '{selection}' is not one of {', '.join(SELECTION)}")
+        self.scene = scene
+        emitter_tris = np.flatnonzero(scene.tri_emitter >= 0)
+        tri_emitter = scene.tri_emitter[emitter_tris]
+        n_area = len(scene.area_emitters)
+        self.emitter_area = np.bincount(tri_emitter, weights=scene.tri_area[emitter_tris],
+                                        minlength=n_area)
+        lights = [(("area", e), np.pi * self.emitter_area[e] * _luminance(em.radiance))
+                  for e, em in enumerate(scene.area_emitters)]
+        lights += [(("point", i), 4 * np.pi * _luminance(l.intensity)) for i, l in enumerate(scene.lights)]
+        if scene.environment is not None:
+            # an environment's power depends on the scene's size: take the power it delivers to
+            # the scene's bounding sphere, irradiance πL over the area 4πr²
+            r = 0.5 * float(np.linalg.norm(scene.bbox[1] - scene.bbox[0]))
+            lights.append((("env", 0), np.pi * np.pi * r * r * 4 * _luminance(scene.environment.radiance)))
+        self.n_lights = len(lights)
+        if self.n_lights == 0:
+            self.select = np.zeros(0)
+        elif selection == "uniform":
+            self.select = np.full(self.n_lights, 1.0 / self.n_lights)
+        else:
+            power = np.array([max(p, 0.0) for _, p in lights])
+            self.select = power / power.sum() if power.sum() > 0 else np.full(self.n_lights, 1 / self.n_lights)
+        kinds = [k for k, _ in lights]
+        # probability of choosing each area emitter / point light / the environment
+        self.p_area = np.array([self.select[j] for j, (k, _) in enumerate(kinds) if k == "area"])
+        self.p_point = np.array([self.select[j] for j, (k, _) in enumerate(kinds) if k == "point"])
+        self.p_env = float(self.select[-1]) if scene.environment is not None else 0.0
+        # one discrete distribution: emitting triangles (∝ area within their light), then the
+        # point/spot lights, then the environment
+        tri_p = self.p_area[tri_emitter] * scene.tri_area[emitter_tris] / self.emitter_area[tri_emitter] \
+            if n_area else np.zeros(0)
+        self.entries = np.concatenate([tri_p, self.p_point, [self.p_env] if scene.environment is not None else []])
+        self.emitter_tris = emitter_tris
+        self.cdf = np.cumsum(self.entries)
+        if self.cdf.size:
+            self.cdf /= self.cdf[-1]
+
+    @property
+    def empty(self) -> bool:
+        return self.n_lights == 0
+
+    # ------------------------------------------------------------------------------------------
+    def sample(self, x: np.ndarray, u: np.ndarray) -> LightSample:
+        """Sample a light for shading points x (3, m) with uniform numbers u (3, m)."""
+        scene = self.scene
+        m = x.shape[1]
+        wi = np.zeros((3, m), np.float32)
+        wi[2] = 1
+        dist = np.zeros(m, np.float32)
+        value = np.zeros((3, m), np.float32)
+        pdf = np.zeros(m, np.float32)
+        delta = np.zeros(m, bool)
+        entry = np.minimum(np.searchsorted(self.cdf, u[0], side="right"), self.cdf.size - 1)
+        n_tri = self.emitter_tris.size
+        n_point = len(scene.lights)
+
+        # --- area lights: a point uniform on the chosen triangle ---
+        sel = np.flatnonzero(entry < n_tri)
+        if sel.size:
+            tri = self.emitter_tris[entry[sel]]
+            b = uniform_triangle_barycentric(u[1:, sel])
+            take = lambda a: np.take(a, tri, axis=1)
+            p0 = take(scene.tri_p0)
+            y = p0 + take(scene.tri_e1) * b[1] + take(scene.tri_e2) * b[2]
+            n_y = take(scene.tri_n0) * b[0] + take(scene.tri_n1) * b[1] + take(scene.tri_n2) * b[2]
+            n_y /= np.sqrt((n_y * n_y).sum(0))
+            to_light = y - x[:, sel]
+            d2 = (to_light * to_light).sum(0)
+            d = np.sqrt(d2)
+            w = to_light / d
+            cos_light = -(n_y * w).sum(0)
+            e = scene.tri_emitter[tri]
+            # area density p_select/A converted to solid angle: · r² / |cos θ_light|
+            pdf_area = self.p_area[e] / self.emitter_area[e]
+            p = (pdf_area * d2 / np.maximum(np.abs(cos_light), 1e-12)).astype(np.float32)
+            Le = np.zeros((3, sel.size), np.float32)
+            for k, emitter in enumerate(scene.area_emitters):
+                on = e == k
+                if on.any():
+                    Le[:, on] = emitter.eval(cos_light[on])
+            wi[:, sel], dist[sel], pdf[sel] = w, d, p
+            value[:, sel] = np.where(p > 0, Le / np.maximum(p, 1e-30), 0)
+
+        # --- point and spot lights: a delta in position, weight I / (r² p_select) ---
+        sel = np.flatnonzero((entry >= n_tri) & (entry < n_tri + n_point))
+        for k, light in enumerate(scene.lights):
+            on = sel[entry[sel] - n_tri == k]
+            if on.size == 0:
+                continue
+            to_light = light.position[:, None] - x[:, on]
+            d2 = (to_light * to_light).sum(0)
+            d = np.sqrt(d2)
+            w = to_light / d
+            intensity = light.intensity[:, None]
+            if isinstance(light, SpotLight):
+                intensity = intensity * light.falloff(-w)
+            wi[:, on], dist[on], delta[on] = w, d, True
+            value[:, on] = intensity / (d2 * self.p_point[k])
+
+        # --- the environment: a direction uniform on the sphere ---
+        if scene.environment is not None:
+            on = np.flatnonzero(entry == self.cdf.size - 1)
+            if on.size:
+                w, p_dir = uniform_sphere(u[1:, on])
+                p = p_dir * self.p_env
+                wi[:, on], dist[on], pdf[on] = w, np.inf, p
+                value[:, on] = scene.environment.eval(w) / p
+        return LightSample(wi, dist, value, pdf, delta)
+
+    # ------------------------------------------------------------------------------------------
+    def pdf_area_hit(self, x_prev: np.ndarray, si) -> np.ndarray:
+        """Solid-angle density with which `sample` would have chosen the emitter points si.p as
+        seen from x_prev (3, m): what MIS needs when a BSDF sample hits an emitter. (m,)."""
+        e = si.emitter
+        on = e >= 0
+        out = np.zeros(e.size, np.float32)
+        if not on.any():
+            return out
+        to_y = si.p[:, on] - x_prev[:, on]
+        d2 = (to_y * to_y).sum(0)
+        cos_light = np.abs((si.n[:, on] * to_y).sum(0)) / np.sqrt(d2)
+        out[on] = self.p_area[e[on]] / self.emitter_area[e[on]] * d2 / np.maximum(cos_light, 1e-12)
+        return out
+
+    def pdf_environment(self, n: int) -> np.ndarray:
+        """Solid-angle density of choosing any escaping direction by sampling the environment."""
+        return np.full(n, self.p_env / (4 * np.pi), np.float32)
+
+
+def shadow_distance(sample: LightSample, epsilon: float) -> np.ndarray:
+    """How far a shadow ray may go: stop short of the light point so it does not hit the light."""
+    far = ~np.isfinite(sample.distance)
+    t = np.maximum(sample.distance * np.float32(1 - 1e-4) - np.float32(epsilon), 0)
+    return np.where(far, _FAR, t).astype(np.float32)

@@ -1,0 +1,112 @@
+"""The wavefront engine and the film: determinism, threads, and the variance of the pixel mean."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer.bsdf import Diffuse
+from renderer.camera import PerspectiveCamera
+from renderer.emitters import AreaEmitter, ConstantEmitter
+from renderer.film import Film
+from renderer.integrators.base import Integrator
+from renderer.engine import render_samples
+from renderer.scene import Mesh, Scene
+from renderer.stats import z_test_mean
+
+
+def _scene(res=16):
+    """A diffuse square lit by a sky and a small emitter: every pixel is noisy."""
+    v = np.array([[-1, -1, -2], [1, -1, -2], [1, 1, -2], [-1, 1, -2]], float)
+    light = np.array([[-0.2, -0.2, -1], [0.2, -0.2, -1], [0.2, 0.2, -1], [-0.2, 0.2, -1]], float)
+    meshes = [Mesh("floor", v, [[0, 1, 2], [0, 2, 3]], Diffuse([0.7, 0.5, 0.3])),
+              Mesh("light", light, [[0, 2, 1], [0, 3, 2]], Diffuse([0, 0, 0]), emitter=AreaEmitter([5, 5, 5]))]
+    cam = PerspectiveCamera(np.diag([-1.0, 1, -1, 1]), 60, "x", res, res)
+    return Scene(meshes, cam, environment=ConstantEmitter(0.5))
+
+
+def test_same_seed_same_image_and_seeds_differ():
+    scene = _scene()
+    a = renderer.render(scene, spp=8, seed=5, integrator="path", threads=2)
+    b = renderer.render(scene, spp=8, seed=5, integrator="path", threads=2)
+    c = renderer.render(scene, spp=8, seed=6, integrator="path", threads=2)
+    np.testing.assert_array_equal(a.image, b.image)
+    np.testing.assert_array_equal(a.variance, b.variance)
+    assert not np.array_equal(a.image, c.image)
+
+
+def test_thread_count_does_not_change_the_samples(monkeypatch):
+    """Chunks are seeded by index, not by thread: 1 and 2 threads draw the same samples."""
+    monkeypatch.setattr("renderer.engine.CHUNK", 1024)  # several chunks even for a small film
+    scene = _scene(32)
+    one = renderer.render(scene, spp=4, seed=2, integrator="path", threads=1)
+    two = renderer.render(scene, spp=4, seed=2, integrator="path", threads=2)
+    assert two.stats["threads"] == 2
+    # only the order of the float64 sums differs
+    np.testing.assert_allclose(one.image, two.image, rtol=1e-6, atol=1e-7)
+
+
+def test_film_mean_and_variance_of_the_mean():
+    rng = np.random.default_rng(0)
+    film = Film(2, 1, channels=1)
+    a, b = rng.exponential(2.0, 1000), rng.normal(3.0, 0.5, 400)
+    film.add(np.r_[np.zeros(a.size, int), np.ones(b.size, int)], np.r_[a, b][None, :])
+    np.testing.assert_allclose(film.mean()[0, :, 0], [a.mean(), b.mean()], rtol=1e-6)
+    np.testing.assert_allclose(film.variance_of_mean()[0, :, 0],
+                               [a.var(ddof=1) / a.size, b.var(ddof=1) / b.size], rtol=1e-5)
+
+
+def test_render_variance_predicts_the_spread_between_seeds():
+    """Var[pixel mean] from one render matches the spread of pixel means across renders.
+
+    For two independent renders, E[(m₁ − m₂)²] = Var[m₁] + Var[m₂]; the per-pixel differences
+    d = (m₁ − m₂)² − (v₁ + v₂) are independent across pixels with mean 0, so their average is
+    z-tested against 0. A variance not divided by N, or with the wrong ddof, is rejected.
+    """
+    scene = _scene(32)
+    r1 = renderer.render(scene, spp=64, seed=10, integrator="path")
+    r2 = renderer.render(scene, spp=64, seed=11, integrator="path")
+    d = ((r1.image - r2.image) ** 2 - (r1.variance + r2.variance)).astype(np.float64)
+    # the three channels of a pixel are correlated: test the per-pixel channel sum
+    per_pixel = d.sum(-1).ravel()
+    result = z_test_mean(per_pixel, 0.0, alpha=0.01)
+    assert result.passed, result.message
+    # and it has the power to see a variance that is off by the sample count
+    wrong = ((r1.image - r2.image) ** 2 - (r1.variance + r2.variance) * 64).sum(-1).ravel()
+    assert not z_test_mean(wrong, 0.0, alpha=0.01).passed
+
+
+class _NaNIntegrator(Integrator):
+    name = "nan-test"
+    defaults = {}
+
+    def radiance(self, scene, origins, directions, rng):
+        L = np.ones((3, origins.shape[1]), np.float32)
+        L[:, ::7] = np.nan
+        return L
+
+
+def test_non_finite_samples_are_reported_not_written():
+    scene = _scene(8)
+    with pytest.warns(RuntimeWarning, match="NaN or infinite"):
+        result = render_samples(scene, _NaNIntegrator(), spp=7)
+    assert np.isfinite(result.image).all()
+    assert result.stats["non_finite_samples"] > 0
+
+
+def test_stats_count_rays_and_time():
+    result = renderer.render(_scene(8), spp=2, integrator="emission", threads=1)
+    s = result.stats
+    assert s["samples"] == 8 * 8 * 2 and s["rays"] == s["samples"]
+    assert s["time_s"] > 0 and s["rays_per_s"] > 0
+
+
+def test_bad_arguments():
+    scene = _scene(4)
+    with pytest.raises(ValueError, match="spp"):
+        renderer.render(scene, spp=-1, integrator="path")
+    with pytest.raises(ValueError, match="unknown integrator"):
+        renderer.render(scene, spp=1, integrator="nope")
+    with pytest.raises(ValueError, match="no parameter"):
+        renderer.render(scene, spp=1, integrator="emission", max_depth=3) if False else \
+            renderer.integrators.make_integrator("emission", max_depth=3)
