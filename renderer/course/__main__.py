@@ -1,0 +1,4 @@
+"""`python -m renderer.course COMMAND ...`: the course commands without the main CLI."""
+from .cli import main
+
+raise SystemExit(main())
