@@ -12,9 +12,10 @@ from __future__ import annotations
 from .imageio import read_exr, write_exr, write_png
 from .engine import RenderResult
 from .scene.errors import SceneError
+from .scene.transform import look_at, rotate, scale, translate
 
 __all__ = ["load_file", "load_dict", "load_builtin", "render", "read_exr", "write_exr",
-           "write_png", "RenderResult", "SceneError"]
+           "write_png", "RenderResult", "SceneError", "look_at", "rotate", "scale", "translate"]
 
 
 def load_file(path, **params):

@@ -55,10 +55,60 @@ class BSDF:
         raise NotImplementedError(f"{type(self).__name__}.sample")
 
     def albedo(self) -> np.ndarray:
-        """A representative reflectance `(3,)` for the albedo AOV."""
-        return np.zeros(3, np.float32)
+        """A representative reflectance for the albedo AOV: (3, 1), or (3, n) per ray."""
+        return np.zeros((3, 1), np.float32)
+
+    def batch_key(self):
+        """BSDFs with the same non-None key can be shaded in one call (see `gather`)."""
+        return None
+
+    @staticmethod
+    def gather(bsdfs, which: np.ndarray) -> "BSDF":
+        """One BSDF whose parameters are those of `bsdfs[which[j]]` for ray j.
+
+        Lets a scene with many materials of one kind (the Cornell box's three diffuse walls)
+        shade them in a single vectorised call instead of one call per material.
+        """
+        raise NotImplementedError(f"{type(bsdfs[0]).__name__} cannot be gathered")
 
     @property
     def is_delta(self) -> bool:
         """True when every lobe is a delta (no eval/pdf to speak of)."""
         return self.flags == BSDFFlags.DELTA
+
+
+class BSDFGroup:
+    """Materials shaded together: their indices into the scene's BSDF list and how to shade them."""
+
+    def __init__(self, members: list[int], bsdfs: list[BSDF], n_materials: int):
+        self.members = np.asarray(members)
+        self.bsdfs = [bsdfs[m] for m in members]
+        self.is_delta = self.bsdfs[0].is_delta
+        self.in_group = np.zeros(n_materials, bool)
+        self.in_group[self.members] = True
+        self.position = np.zeros(n_materials, np.int64)
+        self.position[self.members] = np.arange(len(members))
+
+    def select(self, material: np.ndarray):
+        """For per-ray material ids (m,): (mask of the rays in this group, the BSDF to call)."""
+        if len(self.members) == 1:
+            return material == self.members[0], self.bsdfs[0]
+        on = self.in_group[material]
+        which = self.position[material[on]]
+        return on, type(self.bsdfs[0]).gather(self.bsdfs, which)
+
+
+def group_bsdfs(bsdfs: list[BSDF]) -> list[BSDFGroup]:
+    """Partition a scene's BSDFs into groups that can be shaded in one call each."""
+    by_key: dict = {}
+    groups = []
+    for i, bsdf in enumerate(bsdfs):
+        key = bsdf.batch_key()
+        if key is None:
+            groups.append([i])
+        elif key in by_key:
+            by_key[key].append(i)
+        else:
+            by_key[key] = [i]
+            groups.append(by_key[key])
+    return [BSDFGroup(g, bsdfs, len(bsdfs)) for g in groups]

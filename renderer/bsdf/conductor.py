@@ -33,7 +33,7 @@ class Conductor(BSDF):
         return f"Conductor({kind})"
 
     def albedo(self):
-        return self.specular_reflectance
+        return self.specular_reflectance[:, None]
 
     def fresnel(self, cos_i: np.ndarray) -> np.ndarray:
         if self.eta is None:

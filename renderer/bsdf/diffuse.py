@@ -17,19 +17,33 @@ class Diffuse(BSDF):
     flags = BSDFFlags.DIFFUSE
 
     def __init__(self, reflectance):
-        self.reflectance = np.asarray(reflectance, np.float32).reshape(3)
+        rho = np.asarray(reflectance, np.float32)
+        # ρ as a column (3, 1), or one column per ray (3, n) when several materials are gathered
+        self.rho = rho.reshape(3, 1) if rho.size == 3 else rho.reshape(3, -1)
+
+    @property
+    def reflectance(self) -> np.ndarray:
+        """ρ of a single material, (3,)."""
+        return self.rho[:, 0]
 
     def __repr__(self):
-        return f"Diffuse(reflectance={self.reflectance.tolist()})"
+        return f"Diffuse(reflectance={self.rho[:, 0].tolist()})"
 
     def albedo(self):
-        return self.reflectance
+        return self.rho
+
+    def batch_key(self):
+        return ("diffuse",)
+
+    @staticmethod
+    def gather(bsdfs, which):
+        return Diffuse(np.take(np.concatenate([b.rho for b in bsdfs], 1), which, axis=1))
 
     def eval(self, wo, wi):
         # BEGIN EXERCISE ch04.lambertian-brdf
         upper = (wo[2] > 0) & (wi[2] > 0)
         # f_r = ρ/π: energy conserving, the same for every pair of directions
-        return np.where(upper, self.reflectance[:, None] / np.float32(np.pi), np.float32(0))
+        return np.where(upper, self.rho / np.float32(np.pi), np.float32(0))
         # END EXERCISE
 
     def pdf(self, wo, wi):
@@ -41,5 +55,5 @@ class Diffuse(BSDF):
         wi, pdf = cosine_hemisphere(u)
         valid = (wo[2] > 0) & (pdf > 0)
         # weight = f·cos/pdf = (ρ/π)·cos θ / (cos θ/π) = ρ: the cosine and 1/π cancel
-        weight = np.where(valid, self.reflectance[:, None], np.float32(0)).astype(np.float32)
+        weight = np.where(valid, self.rho, np.float32(0)).astype(np.float32)
         return BSDFSample(wi, weight, np.where(valid, pdf, np.float32(0)), np.zeros(wi.shape[1], bool))

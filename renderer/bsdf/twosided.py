@@ -30,6 +30,15 @@ class TwoSided(BSDF):
     def albedo(self):
         return self.inner.albedo()
 
+    def batch_key(self):
+        inner = self.inner.batch_key()
+        return None if inner is None else ("twosided",) + inner
+
+    @staticmethod
+    def gather(bsdfs, which):
+        inner = [b.inner for b in bsdfs]
+        return TwoSided(type(inner[0]).gather(inner, which))
+
     def eval(self, wo, wi):
         back = wo[2] < 0
         return self.inner.eval(_to_upper(wo, back), _to_upper(wi, back))

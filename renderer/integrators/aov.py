@@ -26,9 +26,9 @@ class AOVIntegrator(Integrator):
             return out
         si = surface_interaction(scene, hit.prim[idx], hit.u[idx], hit.v[idx], hit.t[idx])
         albedo = np.zeros((3, idx.size), np.float32)
-        for b, bsdf in enumerate(scene.bsdfs):
-            on = si.material == b
-            albedo[:, on] = bsdf.albedo()[:, None]
+        for group in scene.bsdf_groups:
+            on, bsdf = group.select(si.material)
+            albedo[:, on] = bsdf.albedo()
         out[0:3, idx] = albedo
         out[3:6, idx] = si.n
         out[6, idx] = si.distance

@@ -68,8 +68,8 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
     weight = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32)
     is_delta = np.zeros(m, bool)
-    for b, bsdf in enumerate(scene.bsdfs):
-        on = si.material == b
+    for group in scene.bsdf_groups:
+        on, bsdf = group.select(si.material)
         if not on.any():
             continue
         s = bsdf.sample(wo[:, on], u[:, on])
@@ -103,12 +103,14 @@ def sample_hemisphere(scene, si, wo_world: np.ndarray, u: np.ndarray, strategy: 
         raise ValueError(f"unknown hemisphere strategy '{strategy}'; choose one of "
                          f"{', '.join(HEMISPHERE_STRATEGIES)}")
     wo = to_local(wo_world, si.s, si.t, si.n)
+    # BEGIN EXERCISE ch05.hemisphere-estimator
     # the hemisphere the viewer is in: flip the samples below the surface when wo is
     wi = wi.copy()
     wi[2] = np.where(wo[2] < 0, -wi[2], wi[2])
+    # END EXERCISE
     f = np.zeros((3, wi.shape[1]), np.float32)
-    for b, bsdf in enumerate(scene.bsdfs):
-        on = si.material == b
+    for group in scene.bsdf_groups:
+        on, bsdf = group.select(si.material)
         if on.any():
             f[:, on] = bsdf.eval(wo[:, on], wi[:, on])
     # BEGIN EXERCISE ch05.hemisphere-estimator

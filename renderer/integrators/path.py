@@ -36,18 +36,23 @@ class PathIntegrator(Integrator):
             hit = scene.accel.intersect(o, d)
             # --- L_i from the sky: paths that escape ---
             miss = ~hit.valid
+            # BEGIN EXERCISE ch07.environment
             if scene.environment is not None and miss.any() and not (self.hide_emitters and depth == 0):
                 L[:, alive[miss]] += beta[:, miss] * scene.environment.eval(d[:, miss])
+            # END EXERCISE
             keep = np.flatnonzero(hit.valid)
             alive, beta, d = alive[keep], beta[:, keep], d[:, keep]
             si = surface_interaction(scene, hit.prim[keep], hit.u[keep], hit.v[keep], hit.t[keep])
             wo = -d
+            # BEGIN EXERCISE ch07.iterative-path
             # --- L_e: emission at the hit point, weighted by the throughput ---
             if scene.area_emitters and not (self.hide_emitters and depth == 0):
                 L[:, alive] += beta * emitted_radiance(scene, si, wo)
+            # this hit was path vertex number `depth`: stop after max_depth of them
             depth += 1
             if depth >= max_depth:
                 break
+            # END EXERCISE
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
             # BEGIN EXERCISE ch07.iterative-path
             wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, rng.random((2, alive.size), np.float32))

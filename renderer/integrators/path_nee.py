@@ -28,9 +28,11 @@ def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray):
     m = si.prim.size
     f = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32)
-    for b, bsdf in enumerate(scene.bsdfs):
-        on = si.material == b
-        if on.any() and not bsdf.is_delta:
+    for group in scene.bsdf_groups:
+        if group.is_delta:
+            continue
+        on, bsdf = group.select(si.material)
+        if on.any():
             f[:, on] = bsdf.eval(wo_local[:, on], wi_local[:, on])
             pdf[on] = bsdf.pdf(wo_local[:, on], wi_local[:, on])
     return f, pdf

@@ -52,11 +52,14 @@ class RecursivePathIntegrator(Integrator):
             return L
         si = surface_interaction(scene, hit.prim[idx], hit.u[idx], hit.v[idx], hit.t[idx])
         wo = -d[:, idx]
+        # BEGIN EXERCISE ch05.recursive-path
         # L_e: emission at this vertex
         if show:
             L[:, idx] = emitted_radiance(scene, si, wo)
+        # this hit is path vertex number `depth`: a path of max_depth vertices ends here
         if depth >= depth_limit(self.max_depth):
             return L
+        # END EXERCISE
         u = rng.random((2, idx.size), np.float32)
         if self.sampling == "bsdf":
             wi, weight, _, _ = sample_bsdfs(scene, si, wo, u)

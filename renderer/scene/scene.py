@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..bsdf import BSDF, BSDFFlags
+from ..bsdf.base import group_bsdfs
 from ..camera import PerspectiveCamera
 from ..emitters import AreaEmitter, ConstantEmitter
 from .errors import SceneError
@@ -79,7 +80,8 @@ class Scene:
     After `build()` the triangle soup is available as structure-of-arrays float32 fields:
     `tri_p0`, `tri_e1`, `tri_e2` (3, T) (first vertex and the two edges), `tri_ng` (3, T) unit
     geometric normals, `tri_material` (T,) int32 index into `bsdfs`, `tri_emitter` (T,) int32 index
-    into `area_emitters` or -1, `tri_area` (T,) float32, and, for smooth shading, `tri_n0/1/2`.
+    into `area_emitters` or -1, `tri_area` (T,) float32, and, for smooth shading, `tri_n0/1/2`;
+    `bsdf_groups` lists the materials that can be shaded in one call (`BSDFGroup`).
     """
 
     def __init__(self, meshes, camera: PerspectiveCamera, spp: int = 16,
@@ -150,6 +152,7 @@ class Scene:
             return np.ascontiguousarray(np.concatenate(parts).T, np.float32)
 
         self.bsdfs = bsdfs
+        self.bsdf_groups = group_bsdfs(bsdfs)
         self.area_emitters = emitters
         self.emitter_meshes = emitter_meshes
         self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng = soa(p0), soa(e1), soa(e2), soa(ng)

@@ -1,0 +1,366 @@
+"""Microfacet normal distributions, Smith shadowing–masking and normal sampling (chapter 9).
+
+A rough surface is pictured as a field of tiny mirrors (microfacets). Their normals m are spread
+around the macroscopic normal n = +z with the *normal distribution function* D(m), a density per
+steradian of m normalised so that the microfacets' projected area equals the macro area:
+
+    ∫ D(m) cos θ_m dω_m = 1.
+
+Roughness α follows Mitsuba: it is α itself (not α², not a "roughness" that is squared later).
+Two shapes of D are offered, both written with the per-axis roughness α_u (along x) and α_v
+(along y) of an anisotropic surface (α_u = α_v for an isotropic one):
+
+- Beckmann (Mitsuba's default): slopes (the tangent of the facet tilt) are Gaussian,
+  D(m) = exp(−[(m_x/α_u)² + (m_y/α_v)²] / m_z²) / (π α_u α_v m_z⁴);
+- GGX (Trowbridge–Reitz): longer tails,
+  D(m) = 1 / (π α_u α_v [(m_x/α_u)² + (m_y/α_v)² + m_z²]²).
+
+Smith's masking function G1(w, m) is the fraction of the facets with normal m that are visible
+from w. With the separable Smith model (the one Mitsuba uses), G1 = χ⁺(w·m / w·n) / (1 + Λ(w)),
+where Λ(w) measures how much back-facing microsurface a ray from w would pass over; it depends
+on w only through a = 1 / (α_w tan θ_w), α_w the roughness in the plane of w:
+
+- Beckmann: Λ = [exp(−a²) / (a √π) − erfc(a)] / 2, exact (Mitsuba uses a rational fit to it);
+- GGX:      Λ = [√(1 + 1/a²) − 1] / 2.
+
+Shadowing from the light and masking toward the viewer are treated as independent:
+G(wo, wi, m) = G1(wo, m) G1(wi, m).
+
+Two ways of sampling a normal are provided, each with its density per steradian of m:
+
+- `sample_normal`: m ∝ D(m) cos θ_m (the classic choice; pdf D(m) cos θ_m);
+- `sample_visible`: only the normals the viewer can see, in proportion to their visible projected
+  area, the distribution of visible normals D_wo(m) = G1(wo, m) max(0, wo·m) D(m) / cos θ_o.
+  Heitz (2018) for GGX; for Beckmann the slope inversion of Heitz & d'Eon (2014), solved to
+  float64 round-off by a safeguarded Newton iteration (so the sampler matches D_wo exactly).
+
+Everything is computed in float64 and returned as float32: directions (3, n), scalars (n,).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import special
+
+__all__ = ["MicrofacetDistribution", "ALPHA_MIN"]
+
+#: Mitsuba clamps α to at least 1e-4 so that D stays finite; we do the same
+ALPHA_MIN = 1e-4
+
+_SQRT_PI = np.sqrt(np.pi)
+# the visible-slope inversion brackets its root in [−_SLOPE_MAX, _SLOPE_MAX]: a standard
+# Gaussian slope beyond 6 has probability below erfc(6) ≈ 2e−17, far under float32 resolution
+_SLOPE_MAX = 6.0
+# uniform numbers are kept away from 0 and 1, where the inverse CDFs reach ±∞
+_U_EPS = 2.0 ** -40
+
+
+def _as64(w) -> np.ndarray:
+    return np.asarray(w, dtype=np.float64)
+
+
+def _normalize(v: np.ndarray) -> np.ndarray:
+    """Unit vectors (3, n) float64 from vectors v (3, n); a zero vector stays zero."""
+    length2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+    return v * (1.0 / np.sqrt(np.maximum(length2, 1e-300)))
+
+
+def _uniforms(u) -> np.ndarray:
+    u = np.asarray(u, dtype=np.float64)
+    if u.ndim != 2 or u.shape[0] != 2:
+        raise ValueError(f"u must be a (2, n) array of uniform numbers in [0, 1), got shape {u.shape}")
+    return np.clip(u, _U_EPS, 1.0 - _U_EPS)
+
+
+def _cos_sin_2pi(u: np.ndarray):
+    """(cos 2πu, sin 2πu) as float64 (n,), evaluated in float32: the angles only place a
+    sample, whose direction is returned in float32 anyway, and float32 trigonometry is several
+    times faster."""
+    phi = (2.0 * np.pi * u).astype(np.float32)
+    return np.cos(phi).astype(np.float64), np.sin(phi).astype(np.float64)
+
+
+class MicrofacetDistribution:
+    """A microfacet normal distribution: D, Smith's Λ / G1 / G, and two normal samplers.
+
+    kind: "beckmann" (Mitsuba's default) or "ggx". alpha_u, alpha_v: roughness α along x and y
+    of the local frame (alpha_v defaults to alpha_u: isotropic); values below `ALPHA_MIN` are
+    raised to it, as Mitsuba does. beckmann_g1: "exact" (the closed-form Λ above, the default)
+    or "mitsuba" (the rational approximation of Walter et al. 2007 that Mitsuba 3 evaluates,
+    within 0.35 % of the exact G1, for comparisons digit for digit); GGX's G1 is always exact.
+    """
+
+    def __init__(self, kind: str = "beckmann", alpha_u: float = 0.1, alpha_v: float | None = None,
+                 beckmann_g1: str = "exact"):
+        kind = str(kind).lower()
+        if kind not in ("beckmann", "ggx"):
+            raise ValueError(f"microfacet distribution must be 'beckmann' or 'ggx', got {kind!r}")
+        if beckmann_g1 not in ("exact", "mitsuba"):
+            raise ValueError(f"beckmann_g1 must be 'exact' or 'mitsuba', got {beckmann_g1!r}")
+        alpha_v = alpha_u if alpha_v is None else alpha_v
+        for name, a in (("alpha_u", alpha_u), ("alpha_v", alpha_v)):
+            if not np.isfinite(a) or a < 0:
+                raise ValueError(f"{name} must be a finite roughness ≥ 0, got {a!r}")
+        self.kind = kind
+        self.alpha_u = max(float(alpha_u), ALPHA_MIN)
+        self.alpha_v = max(float(alpha_v), ALPHA_MIN)
+        self.beckmann_g1 = beckmann_g1
+
+    def __repr__(self):
+        return f"MicrofacetDistribution({self.kind!r}, alpha_u={self.alpha_u:g}, alpha_v={self.alpha_v:g})"
+
+    @property
+    def isotropic(self) -> bool:
+        return self.alpha_u == self.alpha_v
+
+    # -----------------------------------------------------------------------------------------
+    # the distribution of normals
+    # -----------------------------------------------------------------------------------------
+
+    def D(self, m) -> np.ndarray:
+        """Density of microfacet normals m (3, n), per steradian of m; 0 for m_z ≤ 0. (n,) float32."""
+        return self._D(_as64(m)).astype(np.float32)
+
+    def _D(self, m: np.ndarray) -> np.ndarray:
+        au, av = self.alpha_u, self.alpha_v
+        cos2 = m[2] * m[2]
+        # the squared slope in the stretched frame: tan²θ_m weighted per axis by 1/α²
+        sx, sy = m[0] / au, m[1] / av
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if self.kind == "beckmann":
+                # Gaussian slopes: exp(−tan²θ/α²) over the Jacobian cos⁴θ from slopes to normals
+                d = np.exp(-(sx * sx + sy * sy) / cos2) / (np.pi * au * av * cos2 * cos2)
+            else:
+                t = sx * sx + sy * sy + cos2
+                d = 1.0 / (np.pi * au * av * t * t)
+        # below the surface (and at the horizon, where the formulas give 0/0) there are no facets
+        return np.where(m[2] > 0, d, 0.0)
+
+    # -----------------------------------------------------------------------------------------
+    # Smith shadowing-masking
+    # -----------------------------------------------------------------------------------------
+
+    def _a(self, w: np.ndarray) -> np.ndarray:
+        """a = 1 / (α_w tan θ_w) for directions w (3, n); +inf at the normal, 0 at the horizon."""
+        xy = (self.alpha_u * w[0]) ** 2 + (self.alpha_v * w[1]) ** 2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.abs(w[2]) / np.sqrt(xy)
+
+    def smith_lambda(self, w) -> np.ndarray:
+        """Smith's Λ(w) for directions w (3, n): (n,) float32, 0 at the normal, +inf at the horizon."""
+        return self._lambda(self._a(_as64(w))).astype(np.float32)
+
+    def _lambda(self, a: np.ndarray) -> np.ndarray:
+        # both formulas give 0 at a = ∞ (looking straight down: nothing hidden) and ∞ at a = 0
+        # (grazing: everything hidden) without special cases
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if self.kind == "beckmann":
+                return 0.5 * (np.exp(-a * a) / (a * _SQRT_PI) - special.erfc(a))
+            return 0.5 * (np.sqrt(1.0 + 1.0 / (a * a)) - 1.0)
+
+    def G1(self, w, m) -> np.ndarray:
+        """Smith's masking: the fraction of facets with normal m seen from w. (n,) float32.
+
+        w, m: (3, n). 0 when w sees the back of the facet (w·m and w·n of opposite signs).
+        """
+        return self._G1(_as64(w), _as64(m)).astype(np.float32)
+
+    def _G1(self, w: np.ndarray, m: np.ndarray) -> np.ndarray:
+        a = self._a(w)
+        if self.kind == "beckmann" and self.beckmann_g1 == "mitsuba":
+            # Mitsuba's rational fit of 1/(1 + Λ), 1 for a ≥ 1.6
+            with np.errstate(invalid="ignore"):
+                g = np.where(a >= 1.6, 1.0,
+                             (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a))
+        else:
+            g = 1.0 / (1.0 + self._lambda(a))
+        # χ⁺: a facet can only be seen from the side its normal points to
+        facing = (w[0] * m[0] + w[1] * m[1] + w[2] * m[2]) * w[2] > 0
+        return np.where(facing, g, 0.0)
+
+    def G(self, wo, wi, m) -> np.ndarray:
+        """Separable Smith shadowing–masking G1(wo, m) G1(wi, m). wo, wi, m: (3, n). (n,) float32."""
+        wo, wi, m = _as64(wo), _as64(wi), _as64(m)
+        return (self._G1(wo, m) * self._G1(wi, m)).astype(np.float32)
+
+    # -----------------------------------------------------------------------------------------
+    # sampling normals proportionally to D(m) cos θ_m
+    # -----------------------------------------------------------------------------------------
+
+    def sample_normal(self, u):
+        """Normals m with density D(m) cos θ_m per steradian of m.
+
+        u: (2, n) uniform in [0, 1). Returns (m (3, n) float32 with m_z > 0, pdf (n,) float32).
+        D(m) cos θ_m dω_m is the distribution of slopes (x, y) = (−m_x/m_z, −m_y/m_z), so the
+        slopes are drawn from it in the stretched frame (α = 1, isotropic), where the radius r
+        and the angle φ separate, and the frame is then stretched back by (α_u, α_v).
+        """
+        m = self._normals(_uniforms(u)).astype(np.float32)
+        return m, self.pdf_normal(m)
+
+    def _normals(self, u: np.ndarray) -> np.ndarray:
+        """The normals (3, n) float64 of `sample_normal`, for clamped u (2, n)."""
+        if self.kind == "beckmann":
+            # Gaussian slopes exp(−r²)/π: P(radius ≤ r) = 1 − exp(−r²)
+            r = np.sqrt(-np.log1p(-u[0]))
+        else:
+            # GGX slopes 1/(π (1 + r²)²): P(radius ≤ r) = r² / (1 + r²)
+            r = np.sqrt(u[0] / (1.0 - u[0]))
+        cos_p, sin_p = _cos_sin_2pi(u[1])
+        return self._normal_from_slopes(r * cos_p, r * sin_p)
+
+    def pdf_normal(self, m) -> np.ndarray:
+        """Density of `sample_normal` at m (3, n): D(m) cos θ_m per steradian. (n,) float32."""
+        return self._pdf_normal(_as64(m)).astype(np.float32)
+
+    def _pdf_normal(self, m: np.ndarray) -> np.ndarray:
+        return self._D(m) * np.maximum(m[2], 0.0)
+
+    def _normal_from_slopes(self, sx: np.ndarray, sy: np.ndarray) -> np.ndarray:
+        """Unit normals (3, n) float64 of the facets with stretched-frame slopes (sx, sy).
+
+        Stretching back multiplies the slopes by (α_u, α_v); a facet with slopes (x, y) has the
+        normal (−x, −y, 1) / |(−x, −y, 1)|.
+        """
+        x, y = self.alpha_u * sx, self.alpha_v * sy
+        return _normalize(np.stack([-x, -y, np.ones_like(x)]))
+
+    # -----------------------------------------------------------------------------------------
+    # sampling the visible normals
+    # -----------------------------------------------------------------------------------------
+
+    def pdf_visible(self, wo, m) -> np.ndarray:
+        """Density of `sample_visible` at m (3, n) given the view direction wo (3, n).
+
+        D_wo(m) = G1(wo, m) max(0, wo·m) D(m) / cos θ_o per steradian of m; 0 for wo.z ≤ 0.
+        It integrates to 1 over m exactly because Λ is the right one: ∫ max(0, wo·m) D(m) dω_m
+        = cos θ_o (1 + Λ(wo)). Returns (n,) float32.
+        """
+        return self._pdf_visible(_as64(wo), _as64(m)).astype(np.float32)
+
+    def _pdf_visible(self, wo: np.ndarray, m: np.ndarray) -> np.ndarray:
+        cos_o = wo[2]
+        dot = wo[0] * m[0] + wo[1] * m[1] + wo[2] * m[2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pdf = self._G1(wo, m) * np.maximum(dot, 0.0) * self._D(m) / cos_o
+        return np.where(cos_o > 0, pdf, 0.0)
+
+    def sample_visible(self, wo, u):
+        """Normals m visible from wo, with density D_wo(m) (see `pdf_visible`) per steradian.
+
+        wo: (3, n) unit view directions with wo.z > 0 (others give pdf 0); u: (2, n) uniform in
+        [0, 1). Returns (m (3, n) float32, pdf (n,) float32).
+
+        Both distributions are stretch-invariant: stretching the surface by 1/(α_u, α_v) turns
+        it into the isotropic α = 1 one, and the view direction with it. The visible normals
+        are drawn there and the result is stretched back.
+        """
+        m = self._visible_normals(_as64(wo), _uniforms(u)).astype(np.float32)
+        # the density at the float32 normal returned, so that it equals pdf_visible(wo, m)
+        return m, self.pdf_visible(wo, m)
+
+    def _visible_normals(self, wo: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The normals (3, n) float64 of `sample_visible`, for float64 wo (3, n) and clamped u."""
+        upper = wo[2] > 0
+        # the view direction in the stretched (α = 1) configuration (straight up if wo is below)
+        v = _normalize(np.stack([np.where(upper, self.alpha_u * wo[0], 0.0),
+                                 np.where(upper, self.alpha_v * wo[1], 0.0),
+                                 np.where(upper, wo[2], 1.0)]))
+        if self.kind == "ggx":
+            return self._sample_visible_ggx(v, u)
+        return self._sample_visible_beckmann(v, u)
+
+    def _sample_visible_ggx(self, v: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Heitz (2018). With α = 1 the GGX microsurface is statistically a unit hemisphere:
+        its visible normals are the points of the hemisphere seen from v, chosen uniformly in
+        the projected area (a disk perpendicular to v, of which the half behind the hemisphere's
+        rim is squashed to an ellipse of height v_z)."""
+        vx, vy, vz = v
+        # an orthonormal basis (t1, t2, v) around the view direction: t1 horizontal
+        lensq = vx * vx + vy * vy
+        tilted = lensq > 0
+        inv = 1.0 / np.sqrt(np.where(tilted, lensq, 1.0))
+        t1x = np.where(tilted, -vy * inv, 1.0)
+        t1y = np.where(tilted, vx * inv, 0.0)
+        # t2 = v × t1 (t1 has no z component)
+        t2x, t2y, t2z = -vz * t1y, vz * t1x, vx * t1y - vy * t1x
+        # a uniform point (p1, p2) on the unit disk seen along v
+        r = np.sqrt(u[0])
+        cos_p, sin_p = _cos_sin_2pi(u[1])
+        p1, p2 = r * cos_p, r * sin_p
+        # the projected hemisphere: the upper half-disk, plus the lower half squashed by v_z;
+        # moving p2 toward the rim by (1 − s) keeps the density uniform over that shape
+        s = 0.5 * (1.0 + vz)
+        p2 = (1.0 - s) * np.sqrt(np.maximum(0.0, 1.0 - p1 * p1)) + s * p2
+        # back onto the hemisphere along v
+        pz = np.sqrt(np.maximum(0.0, 1.0 - p1 * p1 - p2 * p2))
+        # un-stretch: normals transform with the inverse transpose, i.e. multiply by (α_u, α_v)
+        return _normalize(np.stack([self.alpha_u * (p1 * t1x + p2 * t2x + pz * vx),
+                                    self.alpha_v * (p1 * t1y + p2 * t2y + pz * vy),
+                                    np.maximum(p2 * t2z + pz * vz, 0.0)]))
+
+    def _sample_visible_beckmann(self, v: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Heitz & d'Eon (2014), in slope space with α = 1, the view direction rotated into the
+        xz-plane (azimuth 0, polar angle θ).
+
+        A facet with slopes (x, y) has projected area toward v proportional to
+        cos θ − x sin θ (for x < cot θ, else it faces away), so the visible slopes have the
+        density (cos θ − x sin θ)⁺ exp(−x² − y²) / π, up to normalisation: y stays a Gaussian
+        of variance 1/2, and x has the CDF
+            C(x) = [cos θ (1 + erf x) / 2 + sin θ exp(−x²) / (2√π)] / C(cot θ),
+        inverted numerically. The slopes are rotated back to the view azimuth and stretched.
+        """
+        sin_t = np.sqrt(np.maximum(0.0, 1.0 - v[2] * v[2]))
+        cos_t = v[2]
+        x = self._invert_visible_slope_cdf(cos_t, sin_t, u[0])
+        y = special.erfinv(2.0 * u[1] - 1.0)
+        # rotate from azimuth 0 to the azimuth of v
+        norm_xy = np.sqrt(v[0] * v[0] + v[1] * v[1])
+        safe = np.where(norm_xy > 0, norm_xy, 1.0)
+        cos_p = np.where(norm_xy > 0, v[0] / safe, 1.0)
+        sin_p = np.where(norm_xy > 0, v[1] / safe, 0.0)
+        sx = cos_p * x - sin_p * y
+        sy = sin_p * x + cos_p * y
+        return self._normal_from_slopes(sx, sy)
+
+    @staticmethod
+    def _invert_visible_slope_cdf(cos_t: np.ndarray, sin_t: np.ndarray, u: np.ndarray,
+                                  max_iter: int = 60) -> np.ndarray:
+        """Solve C(x) = u for the visible-slope CDF of `_sample_visible_beckmann` (float64 (n,)).
+
+        The unknown is t = erf(x) rather than x: as a function of t the unnormalised CDF
+        g(t) = cos θ (1 + t)/2 + sin θ exp(−x²)/(2√π) has the simple derivative
+        (cos θ − x sin θ)/2 and is concave, so Newton's method converges in a handful of steps
+        (in x the CDF has exponentially flat tails and Newton overshoots). Each iterate also
+        shrinks a bracket [lo, hi] around the root; a step that would leave it is replaced by
+        bisection, so the iteration cannot diverge. Only unconverged samples keep iterating.
+        """
+        def g(t, x, c, s):
+            return 0.5 * c * (1.0 + t) + 0.5 * s * np.exp(-x * x) / _SQRT_PI
+
+        with np.errstate(divide="ignore"):
+            cot = np.where(sin_t > 0, cos_t / np.where(sin_t > 0, sin_t, 1.0), np.inf)
+        # facets with slope x > cot θ face away from the viewer: the support ends there
+        x_max = np.minimum(cot, _SLOPE_MAX)
+        t_max = special.erf(x_max)
+        target = u * g(t_max, x_max, cos_t, sin_t)
+        # a first guess linear in u (exact at normal incidence, where g is linear in t)
+        t = -1.0 + (t_max + 1.0) * u
+        lo = np.full_like(t, -1.0)
+        hi = t_max.copy()
+        live = np.arange(t.size)
+        for _ in range(max_iter):
+            tl, c, s = t[live], cos_t[live], sin_t[live]
+            x = special.erfinv(tl)
+            f = g(tl, x, c, s) - target[live]
+            above = f > 0
+            hi[live] = np.where(above, tl, hi[live])
+            lo[live] = np.where(above, lo[live], tl)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t_new = tl - f / (0.5 * (c - x * s))
+            inside = (t_new >= lo[live]) & (t_new <= hi[live])
+            t_new = np.where(inside, t_new, 0.5 * (lo[live] + hi[live]))
+            t[live] = t_new
+            live = live[~(np.abs(t_new - tl) <= 1e-9)]
+            if live.size == 0:
+                break
+        return special.erfinv(t)

@@ -1,0 +1,187 @@
+"""Mitsuba's `roughconductor`: a rough metal, the microfacet BRDF of Cook–Torrance/Walter (chapter 9).
+
+Every microfacet is a perfect mirror, so light from wi reaches wo only through the facets whose
+normal is the half vector h = (wo + wi)/|wo + wi|. Counting those facets (D), the ones neither
+shadowed nor masked (G), their Fresnel reflectance (F) and the change of measure from facet
+normals to reflected directions gives
+
+    f(wo, wi) = F(wo·h) D(h) G(wo, wi, h) / (4 cos θ_o cos θ_i).
+
+Sampling draws a facet normal m and mirrors wo about it: wi = 2(wo·m)m − wo. Reflection maps
+a solid angle dω_m around m onto dω_i = 4 |wo·m| dω_m around wi, so a normal density p(m) per
+steradian of m becomes p(m) / (4 |wo·m|) per steradian of wi.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import BSDF, BSDFFlags, BSDFSample
+from .fresnel import fresnel_conductor
+from .microfacet import MicrofacetDistribution, _normalize, _uniforms
+
+__all__ = ["RoughConductor", "CONDUCTOR_PRESETS", "conductor_ior"]
+
+#: Mitsuba's named conductors (`material`), as the (eta, k) rgb triples its rgb variants use:
+#: read from Mitsuba 3.9 (`scalar_rgb`, the spectral data integrated against the sRGB
+#: curves). Only metals whose rgb values Mitsuba does not clip to the gamut are listed;
+#: "none" is Mitsuba's default, η = 0, k = 1, for which the Fresnel factor is exactly 1.
+CONDUCTOR_PRESETS = {
+    "none": ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0)),
+    "Ag": ((0.1552762, 0.116728, 0.1383876), (4.828354, 3.122222, 2.146901)),
+    "Al": ((1.657501, 0.8804047, 0.5212445), (9.223811, 6.269502, 4.837004)),
+    "Au": ((0.143036, 0.3753071, 1.442045), (3.982997, 2.385556, 1.603359)),
+    "Be": ((4.185012, 3.185029, 2.784061), (3.835466, 3.010122, 2.868994)),
+    "Cr": ((4.369668, 2.916505, 1.654905), (5.206547, 4.231306, 3.754699)),
+    "Cu": ((0.2010055, 0.9237495, 1.102215), (3.913262, 2.453045, 2.14209)),
+    "Hg": ((2.398939, 1.440028, 0.9095704), (6.327587, 4.371925, 3.421764)),
+    "Ir": ((3.0863, 2.082191, 1.617915), (5.592153, 4.067088, 3.267312)),
+    "K": ((0.06404319, 0.04640977, 0.03818491), (2.1042, 1.34894, 0.9131259)),
+    "Li": ((0.2657909, 0.1956183, 0.2209486), (3.540155, 2.311123, 1.668607)),
+    "Mo": ((4.483974, 3.525131, 2.77631), (4.111437, 3.420827, 3.150607)),
+    "Nb": ((3.420074, 2.790093, 2.395629), (3.441395, 2.737666, 2.579746)),
+    "Rh": ((2.585793, 1.860216, 1.554263), (6.78226, 4.702987, 3.976073)),
+    "Ta": ((2.062721, 2.392939, 2.627929), (2.40836, 1.741486, 1.947028)),
+    "TiC": ((3.700528, 2.837422, 2.582287), (3.265635, 2.351589, 2.172791)),
+    "TiN": ((1.64845, 1.150516, 1.379823), (3.368328, 1.943498, 1.102068)),
+    "VC": ((3.657566, 2.752736, 2.532672), (3.068301, 2.198687, 1.963193)),
+    "VN": ((2.865602, 2.119189, 1.940091), (3.032243, 2.056116, 1.616306)),
+    "W": ((4.370817, 3.300246, 2.998407), (3.500641, 2.604874, 2.273233)),
+}
+
+
+def _rgb(value, name: str) -> np.ndarray:
+    v = np.asarray(value, dtype=np.float64)
+    if v.size not in (1, 3) or not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be a finite number or an rgb triple, got {value!r}")
+    return np.broadcast_to(v.reshape(-1), (3,)).astype(np.float32)
+
+
+def conductor_ior(material: str = "none", eta=None, k=None):
+    """The complex IOR (eta (3,), k (3,) float32) of a conductor, following Mitsuba's rules.
+
+    With `eta` given or `material = "none"`, eta and k default to 0 and 1 (a perfect mirror);
+    otherwise `material` names a preset of `CONDUCTOR_PRESETS`. Giving both `eta` and a
+    material other than "none" is an error, as in Mitsuba.
+    """
+    if eta is not None or material == "none":
+        if material != "none":
+            raise ValueError(f"give either eta/k or material ({material!r}), not both")
+        return _rgb(0.0 if eta is None else eta, "eta"), _rgb(1.0 if k is None else k, "k")
+    if k is not None:
+        raise ValueError(f"k is given without eta for material {material!r}: give both eta and k, "
+                         "or a material alone")
+    if material not in CONDUCTOR_PRESETS:
+        raise ValueError(f"unknown conductor material {material!r}; supported: "
+                         f"{', '.join(CONDUCTOR_PRESETS)} (or give eta and k as rgb)")
+    e, kk = CONDUCTOR_PRESETS[material]
+    return _rgb(e, "eta"), _rgb(kk, "k")
+
+
+class RoughConductor(BSDF):
+    """Mitsuba's `roughconductor`: microfacet reflection from a metal, one-sided (0 below).
+
+    distribution: "beckmann" (default) or "ggx". alpha: isotropic roughness α (default 0.1),
+    or alpha_u and alpha_v together for an anisotropic surface (α along the local x and y).
+    material / eta / k: the complex IOR, see `conductor_ior` (default: material "none", F = 1).
+    specular_reflectance: rgb factor on top of Fresnel (default 1). sample_visible: sample the
+    visible normals (default, as in Mitsuba) or normals ∝ D(m) cos θ_m. beckmann_g1: "exact"
+    (default) or "mitsuba" (Mitsuba's rational fit of the Beckmann G1, see `microfacet.py`).
+    """
+
+    flags = BSDFFlags.GLOSSY
+
+    def __init__(self, distribution: str = "beckmann", alpha=None, alpha_u=None, alpha_v=None,
+                 material: str = "none", eta=None, k=None, specular_reflectance=1.0,
+                 sample_visible: bool = True, beckmann_g1: str = "exact"):
+        if (alpha_u is None) != (alpha_v is None):
+            raise ValueError("an anisotropic roughness needs both alpha_u and alpha_v")
+        if alpha_u is not None and alpha is not None:
+            raise ValueError("give either alpha or alpha_u/alpha_v, not both")
+        if alpha_u is None:
+            alpha_u = alpha_v = 0.1 if alpha is None else alpha
+        self.distribution = MicrofacetDistribution(distribution, float(alpha_u), float(alpha_v),
+                                                   beckmann_g1=beckmann_g1)
+        self.eta, self.k = conductor_ior(material, eta, k)
+        self.perfect_mirror = bool(np.all(self.eta == 0) and np.all(self.k == 1))
+        self.specular_reflectance = _rgb(specular_reflectance, "specular_reflectance")
+        self.sample_visible = bool(sample_visible)
+
+    def __repr__(self):
+        d = self.distribution
+        return (f"RoughConductor({d.kind}, alpha_u={d.alpha_u:g}, alpha_v={d.alpha_v:g}, "
+                f"eta={self.eta.tolist()}, k={self.k.tolist()}, "
+                f"sample_visible={self.sample_visible})")
+
+    def albedo(self):
+        return (self.fresnel(np.ones(1))[:, 0] * self.specular_reflectance).astype(np.float32)
+
+    def fresnel(self, cos_h: np.ndarray) -> np.ndarray:
+        """F(cos θ_h) (3, n) for the cosine between the view direction and the facet normal."""
+        if self.perfect_mirror:
+            return np.ones((3, np.size(cos_h)), np.float32)
+        return fresnel_conductor(np.asarray(cos_h), self.eta, self.k)
+
+    def _terms(self, wo, wi):
+        """The pieces shared by eval, pdf and sample, float64: (upper, cos_o, cos_i, D, G1(wo),
+        G1(wi), wo·h, h_z) for the half vector h of wo and wi, both (3, n)."""
+        wo = np.asarray(wo, dtype=np.float64)
+        wi = np.asarray(wi, dtype=np.float64)
+        d = self.distribution
+        cos_o, cos_i = wo[2], wi[2]
+        # one-sided: reflection needs both directions above the surface
+        upper = (cos_o > 0) & (cos_i > 0)
+        h = _normalize(wo + wi)
+        D = d._D(h)
+        g1_o, g1_i = d._G1(wo, h), d._G1(wi, h)
+        dot = wo[0] * h[0] + wo[1] * h[1] + wo[2] * h[2]
+        return upper, cos_o, cos_i, D, g1_o, g1_i, dot, h[2]
+
+    def eval(self, wo, wi):
+        upper, cos_o, cos_i, D, g1_o, g1_i, dot, _ = self._terms(wo, wi)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            # D G / (4 cos θ_o cos θ_i): the microfacet model without Fresnel
+            value = D * g1_o * g1_i / (4.0 * cos_o * cos_i)
+        value = np.where(upper & (D > 0), value, 0.0)
+        f = self.fresnel(dot) * self.specular_reflectance[:, None] * value
+        return f.astype(np.float32)
+
+    def pdf(self, wo, wi):
+        return self._pdf(*self._terms(wo, wi)).astype(np.float32)
+
+    def _pdf(self, upper, cos_o, cos_i, D, g1_o, g1_i, dot, h_z):
+        """Density per steradian of wi: the normal density over the Jacobian 4 |wo·h|."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.sample_visible:
+                # D_wo(h) / (4 wo·h) = G1(wo, h) D(h) / (4 cos θ_o): the wo·h cancels
+                pdf = g1_o * D / (4.0 * cos_o)
+            else:
+                # D(h) cos θ_h / (4 wo·h)
+                pdf = D * h_z / (4.0 * dot)
+        # the facet must face both directions (G1's χ⁺ tests the same in eval)
+        return np.where(upper & (dot > 0) & (D > 0), pdf, 0.0)
+
+    def sample(self, wo, u):
+        wo = np.asarray(wo, dtype=np.float32)
+        d = self.distribution
+        wo64 = wo.astype(np.float64)
+        u = _uniforms(u)
+        m = d._visible_normals(wo64, u) if self.sample_visible else d._normals(u)
+        # mirror wo about the facet normal
+        wi = (2.0 * (wo64[0] * m[0] + wo64[1] * m[1] + wo64[2] * m[2]) * m - wo64).astype(np.float32)
+        # pdf and weight are evaluated at the float32 direction returned, so that they agree
+        # with pdf(wo, wi) and eval(wo, wi) to rounding
+        terms = self._terms(wo, wi)
+        upper, cos_o, cos_i, D, g1_o, g1_i, dot, h_z = terms
+        pdf = self._pdf(*terms)
+        valid = pdf > 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.sample_visible:
+                # f cos θ_i / pdf: D, G1(wo) and 4 cos θ_o cancel, leaving F G1(wi, h)
+                scalar = g1_i
+            else:
+                # f cos θ_i / pdf = F G (wo·h) / (cos θ_o cos θ_h)
+                scalar = g1_o * g1_i * dot / (cos_o * h_z)
+        scalar = np.where(valid, scalar, 0.0)
+        weight = self.fresnel(dot) * self.specular_reflectance[:, None] * scalar
+        return BSDFSample(wi, weight.astype(np.float32), pdf.astype(np.float32),
+                          np.zeros(wi.shape[1], bool))

@@ -1,0 +1,413 @@
+"""Mitsuba 3 XML scene files (`<scene version="3.0.0">`).
+
+The file is parsed with expat (the parser under `xml.etree`), keeping the line of every element,
+into the nested-dict form of `load_dict` (`Located` dicts that remember their element and line),
+and then built by the same `build_scene` as dicts are. What the XML layer itself handles:
+
+- `<default name="spp" value="64"/>` declares a parameter, `$spp` in any attribute value is
+  replaced by it, and `load_file(path, spp=128)` (the command line's `-D spp=128`) overrides it.
+  As in Mitsuba, a `$name` with no value is an error, and so is an override the scene never uses.
+- Property tags: `integer`, `float`, `boolean`, `string`, `rgb`, `spectrum` (a constant value),
+  `point`, `vector` and `transform`, whose children `translate`, `rotate`, `scale`, `matrix` and
+  `lookat` are composed in document order, each applied after the previous ones.
+- `<ref id="..."/>` (optionally with a `name`), `id` attributes, `<include filename="..."/>`.
+- Versions 2.x and 3.x (Mitsuba 3 reads both with the same names); older files used other
+  property names and are rejected.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from xml.parsers import expat
+
+import numpy as np
+
+from . import transform as tf
+from .errors import SceneError
+from .load_dict import Located, Where, build_scene
+
+__all__ = ["load_file", "load_string"]
+
+OBJECT_TAGS = ("shape", "bsdf", "emitter", "sensor", "film", "rfilter", "sampler", "integrator",
+               "texture", "medium", "phase", "volume")
+PROPERTY_TAGS = ("integer", "float", "boolean", "string", "rgb", "spectrum", "point", "vector",
+                 "transform")
+TRANSFORM_TAGS = ("translate", "rotate", "scale", "matrix", "lookat")
+
+_INT = re.compile(r"[+-]?[0-9]+")
+_FLOAT = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+_PARAM = re.compile(r"\$([A-Za-z_][A-Za-z0-9_]*)")
+_VERSION = re.compile(r"([0-9]+)\.([0-9]+)(?:\.([0-9]+))?")
+
+
+class _Element:
+    """An XML element with the line it starts on."""
+
+    __slots__ = ("tag", "attrib", "children", "line", "source")
+
+    def __init__(self, tag, attrib, line, source):
+        self.tag, self.attrib, self.line, self.source = tag, attrib, line, source
+        self.children: list[_Element] = []
+
+    def describe(self) -> str:
+        keys = [k for k in ("type", "name", "id") if k in self.attrib]
+        return "<" + " ".join([self.tag] + [f'{k}="{self.attrib[k]}"' for k in keys]) + ">"
+
+
+def _parse(data: bytes, source: str) -> _Element:
+    """Parse XML bytes into `_Element`s, or raise a SceneError naming the line."""
+    parser = expat.ParserCreate()
+    stack: list[_Element] = []
+    roots: list[_Element] = []
+
+    def start(tag, attrib):
+        el = _Element(tag, attrib, parser.CurrentLineNumber, source)
+        (stack[-1].children if stack else roots).append(el)
+        stack.append(el)
+
+    def end(tag):
+        stack.pop()
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = end
+    try:
+        parser.Parse(data, True)
+    except expat.ExpatError as e:
+        raise SceneError(f"malformed XML: {expat.ErrorString(e.code)} (column {e.offset + 1})",
+                         source, line=e.lineno) from None
+    return roots[0]
+
+
+class _Converter:
+    """Turns XML elements into `Located` dicts, substituting parameters on the way."""
+
+    def __init__(self, overrides: dict):
+        self.overrides = {str(k): str(v) for k, v in overrides.items()}
+        self.values: dict[str, str] = dict(self.overrides)
+        self.used: set[str] = set()
+        self.files: list[Path] = []
+
+    # -- helpers ---------------------------------------------------------------------------
+    def where(self, el: _Element) -> Where:
+        return Where(el.source, el.describe(), el.line, self.files[-1].parent)
+
+    def fail(self, el: _Element, message: str) -> SceneError:
+        return self.where(el).error(message)
+
+    def attr(self, el: _Element, name: str, default=None, required=False) -> str | None:
+        """An attribute's value with `$params` substituted."""
+        if name not in el.attrib:
+            if required:
+                raise self.fail(el, f"missing the attribute '{name}'")
+            return default
+        value = el.attrib[name]
+
+        def substitute(match):
+            key = match.group(1)
+            if key not in self.values:
+                declared = ", ".join(sorted(self.values)) or "none"
+                raise self.fail(el, f"undefined parameter ${key} in {name}=\"{value}\" "
+                                    f"(declare it with <default name=\"{key}\" value=\"...\"/> or "
+                                    f"pass {key}=...; parameters defined: {declared})")
+            self.used.add(key)
+            return self.values[key]
+
+        return _PARAM.sub(substitute, value)
+
+    def check_attrs(self, el: _Element, allowed):
+        for name in el.attrib:
+            if name not in allowed:
+                raise self.fail(el, f"unexpected attribute '{name}' on <{el.tag}> "
+                                    f"(allowed: {', '.join(allowed)})")
+
+    def number(self, el: _Element, text: str, what: str) -> float:
+        token = text.strip()
+        if token.lower().lstrip("+-") in ("nan", "inf", "infinity"):
+            raise self.fail(el, f"{what} '{text}' is not finite: NaN and Inf are not allowed")
+        if not _FLOAT.fullmatch(token):
+            raise self.fail(el, f"could not parse {what} '{text}' as a number")
+        return float(token)
+
+    def numbers(self, el: _Element, text: str, what: str, counts) -> list[float]:
+        tokens = [t for t in re.split(r"[\s,]+", text.strip()) if t]
+        if len(tokens) not in counts:
+            raise self.fail(el, f"{what} needs {' or '.join(map(str, counts))} numbers, got "
+                                f"{len(tokens)} in '{text}'")
+        return [self.number(el, t, what) for t in tokens]
+
+    # -- files -----------------------------------------------------------------------------
+    def read(self, path: Path, shown: str, el: _Element | None = None) -> _Element:
+        if not path.is_file():
+            message = f"cannot read the scene file '{shown}': file not found"
+            raise self.fail(el, message) if el is not None else SceneError(message, shown)
+        return self.check_root(_parse(path.read_bytes(), shown), shown)
+
+    def check_root(self, root: _Element, shown: str) -> _Element:
+        """The root must be a `<scene>` with a Mitsuba 2.x or 3.x version."""
+        if root.tag != "scene":
+            raise SceneError(f"the root element must be <scene>, found <{root.tag}>", shown,
+                             line=root.line)
+        self.check_attrs(root, ("version",))
+        version = root.attrib.get("version")
+        if version is None:
+            raise SceneError('<scene> is missing the version attribute (write <scene '
+                             'version="3.0.0">)', shown, line=root.line)
+        match = _VERSION.fullmatch(version.strip())
+        if match is None:
+            raise SceneError(f"<scene version=\"{version}\">: not a version number like 3.0.0",
+                             shown, line=root.line)
+        if int(match.group(1)) not in (2, 3):
+            raise SceneError(f"<scene version=\"{version}\">: only Mitsuba 2.x and 3.x scenes "
+                             "are supported (older ones use other property names)", shown,
+                             line=root.line)
+        return root
+
+    def convert_file(self, path: Path, shown: str) -> Located:
+        self.files.append(path.resolve())
+        root = self.read(path, shown)
+        scene = Located(Where(shown, "<scene>", root.line, path.resolve().parent), "scene")
+        scene["type"] = "scene"
+        self.scene_children(root, scene)
+        self.files.pop()
+        return scene
+
+    def scene_children(self, root: _Element, scene: Located):
+        """The children of a `<scene>` (or of an included one) into the scene dict."""
+        for el in root.children:
+            if el.tag == "default":
+                self.check_attrs(el, ("name", "value"))
+                name = self.attr(el, "name", required=True)
+                value = el.attrib.get("value")
+                if value is None:
+                    raise self.fail(el, "missing the attribute 'value'")
+                if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+                    raise self.fail(el, f"'{name}' is not a valid parameter name")
+                self.values.setdefault(name, value)
+            elif el.tag == "include":
+                self.include(el, scene)
+            elif el.tag in OBJECT_TAGS:
+                self.check_attrs(el, ("type", "id"))
+                obj = self.object(el)
+                ident = self.attr(el, "id")
+                if ident is not None:
+                    if ident in scene:
+                        raise self.fail(el, f"the id '{ident}' is used twice")
+                    key = ident
+                else:
+                    key = self.fresh_key(scene, obj["type"])
+                    scene.generated.add(key)
+                scene[key] = obj
+                scene.entry_where[key] = obj.where
+            elif el.tag in PROPERTY_TAGS or el.tag == "ref":
+                raise self.fail(el, f"<{el.tag}> cannot stand directly inside <scene>; put it "
+                                    "inside the plugin it belongs to")
+            else:
+                raise self.fail(el, f"unknown tag <{el.tag}> in <scene> (supported: shape, "
+                                    "bsdf, emitter, sensor, integrator, default, include)")
+
+    @staticmethod
+    def fresh_key(d: dict, base: str) -> str:
+        k = 0
+        while f"{base}_{k}" in d:
+            k += 1
+        return f"{base}_{k}"
+
+    def include(self, el: _Element, scene: Located):
+        self.check_attrs(el, ("filename",))
+        filename = self.attr(el, "filename", required=True)
+        path = Path(filename)
+        if not path.is_absolute():
+            path = self.files[-1].parent / path
+        if path.resolve() in self.files:
+            raise self.fail(el, f"'{filename}' includes itself")
+        shown = str(path)
+        self.files.append(path.resolve())
+        root = self.read(path, shown, el)
+        self.scene_children(root, scene)
+        self.files.pop()
+
+    # -- plugins and properties ------------------------------------------------------------
+    def object(self, el: _Element) -> Located:
+        t = self.attr(el, "type", required=True)
+        obj = Located(self.where(el), el.tag)
+        obj["type"] = t
+        for child in el.children:
+            if child.tag in PROPERTY_TAGS:
+                key, value = self.property(child)
+            elif child.tag in OBJECT_TAGS:
+                self.check_attrs(child, ("type", "id", "name"))
+                value = self.object(child)
+                ident = self.attr(child, "id")
+                if ident is not None:
+                    value["id"] = ident
+                key = self.attr(child, "name") or self.fresh_key(obj, f"_{child.tag}")
+            elif child.tag == "ref":
+                self.check_attrs(child, ("id", "name"))
+                value = Located(self.where(child), None)
+                value["type"] = "ref"
+                value["id"] = self.attr(child, "id", required=True)
+                key = self.attr(child, "name") or self.fresh_key(obj, "_ref")
+            elif child.tag in ("default", "include"):
+                raise self.fail(child, f"<{child.tag}> must be directly inside <scene>")
+            else:
+                raise self.fail(child, f"unknown tag <{child.tag}> inside <{el.tag}> (supported: "
+                                       f"{', '.join(PROPERTY_TAGS + OBJECT_TAGS[:8] + ('ref',))})")
+            if key in obj:
+                raise self.fail(child, f"the property '{key}' is given twice in {el.describe()}")
+            obj[key] = value
+            obj.entry_where[key] = self.where(child)
+        return obj
+
+    def property(self, el: _Element):
+        tag = el.tag
+        if tag == "transform":
+            self.check_attrs(el, ("name",))
+            return self.attr(el, "name", required=True), self.transform(el)
+        if tag == "spectrum":
+            self.check_attrs(el, ("name", "value", "filename"))
+        elif tag in ("point", "vector"):
+            self.check_attrs(el, ("name", "value", "x", "y", "z"))
+        else:
+            self.check_attrs(el, ("name", "value"))
+        if el.children:
+            raise self.fail(el, f"<{tag}> cannot have child elements")
+        name = self.attr(el, "name", required=True)
+        if tag in ("point", "vector"):
+            return name, self.vector(el, default=None)
+        if tag == "spectrum" and "filename" in el.attrib:
+            if "value" in el.attrib:
+                raise self.fail(el, "give a spectrum either a value or a filename")
+            return name, {"type": "spectrum", "filename": self.attr(el, "filename")}
+        text = self.attr(el, "value", required=True)
+        if tag == "integer":
+            if not _INT.fullmatch(text.strip()):
+                raise self.fail(el, f"could not parse '{text}' as an integer")
+            return name, int(text)
+        if tag == "float":
+            return name, self.number(el, text, name)
+        if tag == "boolean":
+            lowered = text.strip().lower()
+            if lowered not in ("true", "false"):
+                raise self.fail(el, f"could not parse '{text}' as a boolean: it must be true or "
+                                    "false")
+            return name, lowered == "true"
+        if tag == "string":
+            return name, text
+        if tag == "rgb":
+            return name, {"type": "rgb", "value": self.numbers(el, text, name, (1, 3))}
+        # a spectrum: one constant value, or wavelength:value pairs (which are not supported)
+        tokens = [t for t in re.split(r"[\s,]+", text.strip()) if t]
+        if len(tokens) == 1 and ":" not in tokens[0]:
+            return name, {"type": "spectrum", "value": self.number(el, tokens[0], name)}
+        pairs = []
+        for token in tokens:
+            parts = token.split(":")
+            if len(parts) != 2:
+                raise self.fail(el, f"could not parse the spectrum '{text}': expected one value "
+                                    "or wavelength:value pairs")
+            pairs.append(tuple(self.number(el, x, name) for x in parts))
+        return name, {"type": "spectrum", "value": pairs}
+
+    def vector(self, el: _Element, default) -> np.ndarray:
+        """A 3-vector from `value="x, y, z"` or from the x, y, z attributes (missing: `default`)."""
+        if "value" in el.attrib:
+            if any(k in el.attrib for k in "xyz"):
+                raise self.fail(el, "give either value or x, y, z, not both")
+            counts = (3,) if default is None else (1, 3)
+            values = self.numbers(el, self.attr(el, "value"), f"<{el.tag}> value", counts)
+            return np.broadcast_to(np.array(values, np.float64), (3,)).copy()
+        out = []
+        for axis in "xyz":
+            text = self.attr(el, axis)
+            if text is None:
+                if default is None:
+                    raise self.fail(el, f"missing the attribute '{axis}' (or give "
+                                        "value=\"x, y, z\")")
+                out.append(default)
+            else:
+                out.append(self.number(el, text, axis))
+        return np.array(out, np.float64)
+
+    def transform(self, el: _Element) -> np.ndarray:
+        """Compose the steps of a `<transform>` in document order: M ← step · M."""
+        m = np.eye(4)
+        for step in el.children:
+            if step.tag not in TRANSFORM_TAGS:
+                raise self.fail(step, f"unknown tag <{step.tag}> inside <transform> (supported: "
+                                      f"{', '.join(TRANSFORM_TAGS)})")
+            try:
+                m = self.step(step) @ m
+            except SceneError:
+                raise
+            except ValueError as e:
+                raise self.fail(step, str(e)) from None
+            if not np.all(np.isfinite(m)):
+                raise self.fail(step, "the transform is no longer finite after this step")
+        return m
+
+    def step(self, el: _Element) -> np.ndarray:
+        tag = el.tag
+        if el.children:
+            raise self.fail(el, f"<{tag}> cannot have child elements")
+        if tag == "translate":
+            self.check_attrs(el, ("value", "x", "y", "z"))
+            return tf.translate(self.vector(el, 0.0))
+        if tag == "scale":
+            self.check_attrs(el, ("value", "x", "y", "z"))
+            return tf.scale(self.vector(el, 1.0))
+        if tag == "rotate":
+            self.check_attrs(el, ("value", "x", "y", "z", "angle"))
+            angle = self.number(el, self.attr(el, "angle", required=True), "angle")
+            axis = self.vector(el, 0.0)
+            length = float(np.linalg.norm(axis))
+            if length > 0 and abs(length - 1) > 1e-3:
+                raise self.fail(el, f"the rotation axis {tuple(axis.tolist())} is not a unit "
+                                    f"vector (length {length:.4g}): Mitsuba 3 uses the axis as "
+                                    "given, so it would also scale and shear; normalise it")
+            return tf.rotate(axis, angle)
+        if tag == "matrix":
+            self.check_attrs(el, ("value",))
+            values = self.numbers(el, self.attr(el, "value", required=True), "<matrix> value",
+                                  (16, 9))
+            return tf.as_matrix(np.array(values).reshape((4, 4) if len(values) == 16 else (3, 3)))
+        self.check_attrs(el, ("origin", "target", "up"))
+        origin, target = (self.numbers(el, self.attr(el, k, required=True), k, (3,))
+                          for k in ("origin", "target"))
+        up = self.attr(el, "up")
+        return tf.look_at(origin, target, None if up is None else self.numbers(el, up, "up", (3,)))
+
+    def check_overrides(self, source: str):
+        unused = sorted(set(self.overrides) - self.used)
+        if unused:
+            declared = sorted(self.used | (set(self.values) - set(self.overrides)))
+            raise SceneError(f"parameter {', '.join(unused)} was given but the scene never uses "
+                             f"${unused[0]} (its parameters: {', '.join(declared) or 'none'})",
+                             source)
+
+
+def load_file(path, **params):
+    """Load a Mitsuba 3 XML scene file into a `Scene`.
+
+    `params` override the file's `<default>` parameters (strings or numbers, like `-D name=value`
+    on the command line). Relative mesh file names are resolved against the file's folder.
+    """
+    shown = str(path)
+    conv = _Converter(params)
+    root = conv.convert_file(Path(path), shown)
+    conv.check_overrides(shown)
+    effective = {k: v for k, v in conv.values.items()}
+    return build_scene(root, root.where, params=effective)
+
+
+def load_string(text: str, base_dir=None, source: str = "<string>", **params):
+    """Load a scene from XML text; mesh files are relative to `base_dir` (default: the current
+    folder) and `source` names the text in error messages."""
+    conv = _Converter(params)
+    base = (Path(base_dir) if base_dir is not None else Path.cwd()).resolve()
+    conv.files.append(base / source)
+    root = conv.check_root(_parse(text.encode("utf-8"), source), source)
+    scene = Located(Where(source, "<scene>", root.line, base), "scene")
+    scene["type"] = "scene"
+    conv.scene_children(root, scene)
+    conv.check_overrides(source)
+    return build_scene(scene, scene.where, params=dict(conv.values))

@@ -1,0 +1,253 @@
+"""Mitsuba's shapes as triangle meshes.
+
+Each builder returns object-space arrays `(vertices (V, 3), faces (F, 3), normals (V, 3) or
+None)` with faces counter-clockwise around the outward (front) normal; `place()` then applies
+`to_world` and `flip_normals` and checks the result.
+
+Object spaces, as in Mitsuba:
+- `rectangle`: the square [-1, 1]² in the plane z = 0, front normal +z (area 4).
+- `cube`: [-1, 1]³, outward normals, 6 faces of 2 triangles (area 24).
+- `disk`: the unit disk in z = 0, front normal +z (area π).
+- `sphere`: the unit sphere, outward normals (area 4π).
+
+Mitsuba intersects disks and spheres analytically; here they are tessellated, so their area and
+the solid angle they subtend are slightly smaller than the exact ones (the polygon is inscribed).
+
+Disk: a fan of `segments` triangles (default 256). Its area is (N/2)·sin(2π/N), so the relative
+area error is 1 − sin(2π/N)/(2π/N) ≈ (2π/N)²/6: 1.0e-4 for N = 256, 4.0e-4 for N = 128.
+
+Sphere: a latitude–longitude grid with `segments` = N longitudes (default 128) and N/2
+latitude bands, vertices exactly on the sphere (the poles and the six axis points are vertices,
+so the bounding box is exact), smooth vertex normals. Measured relative errors (the test suite
+checks every entry on a subset of the directions):
+
+| N   | triangles | area    | Ω far away | Ω from 2r | Ω from 1.2r |
+|-----|-----------|---------|------------|-----------|-------------|
+| 64  | 3 968     | 2.0e-3  | 2.9e-3     | 2.6e-3    | 3.4e-3      |
+| 128 | 16 128    | 5.0e-4  | 7.2e-4     | 6.5e-4    | 8.4e-4      |
+| 256 | 65 024    | 1.3e-4  | 1.8e-4     | 1.6e-4    | 2.0e-4      |
+
+"Ω far away" is the error of the projected area (the solid angle times distance² for a distant
+viewer) and "Ω from d" that of the solid angle seen from distance d to the centre, each the
+worst found over about a thousand viewing directions (the tessellation repeats every 2π/N in
+longitude, so the directions cover one such wedge, densely near the poles where the error of
+the far view peaks). The exact area and solid angle are always larger than the tessellated ones.
+All scale as 1/N². The `segments` property (ours, not Mitsuba's) raises the tessellation of a
+disk or a sphere.
+
+File meshes (`obj`, `ply`) are read by trimesh. With `face_normals` the mesh is flat shaded;
+otherwise the file's vertex normals are used, and when the file has none they are computed as
+Mitsuba does, on the world-space mesh: the average of the adjacent face normals weighted by the
+angle of each face at the vertex.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import transform as tf
+from .errors import SceneError
+
+DISK_SEGMENTS = 256
+SPHERE_SEGMENTS = 128
+
+
+# -- object-space builders ---------------------------------------------------------------------
+def rectangle():
+    """[-1, 1]² in z = 0 with front normal +z: 4 vertices, 2 triangles (Mitsuba's layout)."""
+    v = np.array([[-1, -1, 0], [1, -1, 0], [-1, 1, 0], [1, 1, 0]], np.float64)
+    f = np.array([[1, 2, 0], [1, 3, 2]], np.int64)
+    return v, f, None
+
+
+def cube():
+    """[-1, 1]³ with outward normals: 4 vertices per face (flat shading), 12 triangles."""
+    vertices, faces = [], []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            n = np.zeros(3)
+            n[axis] = sign
+            u = np.zeros(3)
+            u[(axis + 1) % 3] = 1.0
+            w = np.cross(n, u)                      # (u, w) spans the face, cross(u, w) = n
+            base = len(vertices)
+            vertices += [n - u - w, n + u - w, n + u + w, n - u + w]
+            faces += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
+    return np.array(vertices), np.array(faces, np.int64), None
+
+
+def _check_segments(segments, multiple: int, minimum: int) -> int:
+    if isinstance(segments, bool) or int(segments) != segments or segments < minimum \
+            or segments % multiple:
+        raise SceneError(f"segments must be an integer multiple of {multiple}, at least {minimum}; "
+                         f"got {segments}")
+    return int(segments)
+
+
+def _circle(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of n equally spaced angles from 0, exact at multiples of 90°."""
+    k = np.arange(n)
+    phi = 2 * np.pi * k / n
+    c, s = np.cos(phi), np.sin(phi)
+    quarter = (4 * k) % n == 0
+    q = (4 * k[quarter]) // n
+    c[quarter] = np.array([1.0, 0.0, -1.0, 0.0])[q]
+    s[quarter] = np.array([0.0, 1.0, 0.0, -1.0])[q]
+    return c, s
+
+
+def disk(segments: int = DISK_SEGMENTS):
+    """The unit disk in z = 0, front normal +z, as a fan of `segments` triangles."""
+    n = _check_segments(segments, 4, 8)
+    c, s = _circle(n)
+    v = np.concatenate([[[0.0, 0.0, 0.0]], np.stack([c, s, np.zeros(n)], 1)])
+    k = np.arange(n)
+    f = np.stack([np.zeros(n, np.int64), 1 + k, 1 + (k + 1) % n], 1)
+    return v, f, None
+
+
+def sphere(segments: int = SPHERE_SEGMENTS):
+    """The unit sphere as a latitude–longitude grid; normals are the (exact) positions."""
+    n = _check_segments(segments, 4, 8)
+    rings = n // 2
+    c, s = _circle(n)
+    ct, st = _circle(2 * rings)                     # polar angles θ = π·i / rings
+    ct, st = ct[1:rings], st[1:rings]               # the rings strictly between the poles
+    ring_v = np.stack([st[:, None] * c, st[:, None] * s, np.repeat(ct[:, None], n, 1)], -1)
+    v = np.concatenate([[[0.0, 0.0, 1.0]], ring_v.reshape(-1, 3), [[0.0, 0.0, -1.0]]])
+    south = len(v) - 1
+    j = np.arange(n)
+    jn = (j + 1) % n
+
+    def idx(i, jj):
+        return 1 + i * n + jj
+
+    faces = [np.stack([np.zeros(n, np.int64), idx(0, j), idx(0, jn)], 1)]
+    for i in range(rings - 2):
+        a, b, c2, d = idx(i, j), idx(i + 1, j), idx(i + 1, jn), idx(i, jn)
+        faces += [np.stack([a, b, c2], 1), np.stack([a, c2, d], 1)]
+    faces.append(np.stack([np.full(n, south), idx(rings - 2, jn), idx(rings - 2, j)], 1))
+    return v, np.concatenate(faces).astype(np.int64), v.copy()
+
+
+# -- meshes from files -------------------------------------------------------------------------
+def angle_weighted_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """Vertex normals: adjacent unit face normals weighted by the corner angle (Mitsuba's rule)."""
+    p = v[f]                                        # (F, 3 corners, 3)
+    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    length = np.linalg.norm(face_n, axis=1, keepdims=True)
+    face_n = np.divide(face_n, length, out=np.zeros_like(face_n), where=length > 0)
+    out = np.zeros((len(v), 3))
+    for corner in range(3):
+        d0 = p[:, (corner + 1) % 3] - p[:, corner]
+        d1 = p[:, (corner + 2) % 3] - p[:, corner]
+        l0 = np.linalg.norm(d0, axis=1)
+        l1 = np.linalg.norm(d1, axis=1)
+        ok = (l0 > 0) & (l1 > 0)
+        cos = np.zeros(len(f))
+        cos[ok] = (d0[ok] * d1[ok]).sum(1) / (l0[ok] * l1[ok])
+        angle = np.where(ok, np.arccos(np.clip(cos, -1, 1)), 0.0)
+        for k in range(3):
+            out[:, k] += np.bincount(f[:, corner], face_n[:, k] * angle, minlength=len(v))
+    length = np.linalg.norm(out, axis=1, keepdims=True)
+    unused = length[:, 0] == 0
+    out[unused] = [0.0, 0.0, 1.0]                   # vertices no face uses: any unit vector
+    length[unused] = 1.0
+    return out / length
+
+
+def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool):
+    """Read an `obj` or `ply` file: (vertices, faces, normals) in object space.
+
+    normals are the file's vertex normals, or None when the file has none or `face_normals` asks
+    for flat shading. `shown` is the file name as the scene wrote it, used in error messages.
+    """
+    import trimesh
+
+    if not path.is_file():
+        raise SceneError(f"cannot read {fmt} file '{shown}': file not found "
+                         f"(looked for {path})")
+    try:
+        if fmt == "obj":
+            with open(path, "r", encoding="utf-8", errors="replace") as fh:
+                data = trimesh.exchange.obj.load_obj(fh)
+            parts = list(data["geometry"].values()) if "geometry" in data else [data]
+        else:
+            with open(path, "rb") as fh:
+                parts = [trimesh.exchange.ply.load_ply(fh)]
+        vertices, faces, normals, offset = [], [], [], 0
+        for part in parts:
+            if len(part.get("faces", ())) == 0:
+                continue
+            mesh = trimesh.Trimesh(vertices=part["vertices"], faces=part["faces"], process=False)
+            vertices.append(np.asarray(mesh.vertices, np.float64))
+            faces.append(np.asarray(mesh.faces, np.int64) + offset)
+            vn = part.get("vertex_normals")
+            normals.append(None if vn is None else np.asarray(vn, np.float64).reshape(-1, 3))
+            offset += len(mesh.vertices)
+    except (OSError, ValueError, KeyError, IndexError, TypeError, AttributeError) as e:
+        raise SceneError(f"cannot parse {fmt} file '{shown}': {e}") from None
+    if not faces or sum(len(x) for x in faces) == 0:
+        raise SceneError(f"{fmt} file '{shown}' has no faces")
+    v = np.concatenate(vertices)
+    f = np.concatenate(faces)
+    if f.min() < 0 or f.max() >= len(v):
+        raise SceneError(f"{fmt} file '{shown}' has a face index outside its {len(v)} vertices")
+    if face_normals:
+        return v, f, None
+    if all(n is not None and len(n) == len(x) for n, x in zip(normals, vertices)):
+        n = np.concatenate(normals)
+        length = np.linalg.norm(n, axis=1)
+        if np.all(np.isfinite(n)) and np.all(length > 0):
+            return v, f, n / length[:, None]
+    return v, f, None
+
+
+# -- placing a shape in the world --------------------------------------------------------------
+def place(v, f, n, to_world, flip_normals: bool, normals_define_front: bool = True):
+    """Apply `to_world` and `flip_normals`; returns world-space (vertices, faces, normals).
+
+    Positions go through M, normals through (M⁻¹)ᵀ. A mirroring M (negative determinant)
+    reverses the winding relative to (M⁻¹)ᵀ n; Mitsuba's shading follows the transformed
+    normals, so the faces are re-wound to keep them counter-clockwise around the front normal.
+    Flat meshes loaded from files (`normals_define_front=False`) have no normals to follow: their
+    front stays on the side their transformed winding gives, as in Mitsuba.
+    `flip_normals` reverses the winding and negates the normals: the back becomes the front.
+    """
+    m = tf.as_matrix(to_world)
+    tf.check_affine(m)
+    v = tf.apply_points(m, np.asarray(v, np.float64))
+    f = np.asarray(f, np.int64)
+    mirrored = np.linalg.det(m[:3, :3]) < 0
+    if n is not None:
+        n = tf.apply_normals(m, np.asarray(n, np.float64))
+    if (mirrored and (n is not None or normals_define_front)) != bool(flip_normals):
+        f = f[:, [0, 2, 1]]
+    if flip_normals and n is not None:
+        n = -n
+    return v, f, n
+
+
+def check_mesh(v: np.ndarray, f: np.ndarray, what: str) -> None:
+    """Reject non-finite vertices and zero-area triangles (in the float32 the renderer uses)."""
+    v32 = np.asarray(v, np.float32).astype(np.float64)
+    if not np.all(np.isfinite(v32)):
+        raise SceneError(f"{what} has non-finite vertex positions (NaN or Inf, or beyond float32)")
+    areas = triangle_areas(v32, f)
+    if areas.sum() <= 0:
+        raise SceneError(f"{what} has zero area")
+    if np.any(areas <= 0):
+        bad = np.flatnonzero(areas <= 0)
+        raise SceneError(f"{what} has {bad.size} zero-area triangle(s) (first: face {int(bad[0])})")
+
+
+def triangle_areas(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    v = np.asarray(v, np.float64)
+    return 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
+
+
+def drop_degenerate(v: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, int]:
+    """Faces of a file mesh without its zero-area triangles, and how many were dropped."""
+    keep = triangle_areas(np.asarray(v, np.float32), f) > 0
+    return f[keep], int((~keep).sum())

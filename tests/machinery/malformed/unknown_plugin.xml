@@ -1,0 +1,7 @@
+<!-- expect: unknown_plugin.xml:6 | <shape type="teapot"> | unknown shape type 'teapot' | rectangle, cube, disk, sphere, obj, ply -->
+<scene version="3.0.0">
+  <sensor type="perspective">
+    <film type="hdrfilm"><rfilter type="box"/></film>
+  </sensor>
+  <shape type="teapot"/>
+</scene>
