@@ -7,6 +7,7 @@ Embree always starts rays at t = 0, so callers offset origins with `spawn_origin
 from __future__ import annotations
 
 import threading
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,12 +58,19 @@ class Accel:
         self.epsilon = RAY_EPSILON * max(scale, 1e-3)
         self._lock = threading.Lock()
         self.rays_traced = 0
+        # seconds spent inside Embree, summed over threads: the engine reports its share
+        self.seconds = 0.0
         # Embree builds the BVH on the first query: do it now, on one thread, before any pool
         self._scene.run(np.zeros((1, 3), np.float32), np.array([[0, 0, 1]], np.float32))
 
-    def _count(self, n: int):
+    def _run(self, o, d, **kwargs):
+        start = time.perf_counter()
+        result = self._scene.run(o, d, **kwargs)
+        elapsed = time.perf_counter() - start
         with self._lock:
-            self.rays_traced += n
+            self.rays_traced += o.shape[0]
+            self.seconds += elapsed
+        return result
 
     def intersect(self, origins: np.ndarray, directions: np.ndarray) -> Hit:
         """Closest hit along each ray; directions should be unit length so t is a distance."""
@@ -72,8 +80,7 @@ class Accel:
         if n == 0:
             z = np.zeros(0, np.float32)
             return Hit(np.zeros(0, bool), np.zeros(0, np.int32), z, z, z)
-        self._count(n)
-        res = self._scene.run(o, d, output=1)
+        res = self._run(o, d, output=1)
         prim = res["primID"]
         return Hit(prim >= 0, prim, res["tfar"], res["u"], res["v"])
 
@@ -90,9 +97,8 @@ class Accel:
             raise ValueError(f"t_max has {t_max.size} values, expected {n}")
         if n == 0:
             return np.zeros(0, bool)
-        self._count(n)
         # embreex mutates `dists` in place, hence the copy; 0 means occluded, -1 visible
-        res = self._scene.run(o, d, dists=t_max.copy(), query="OCCLUDED")
+        res = self._run(o, d, dists=t_max.copy(), query="OCCLUDED")
         return res == 0
 
 

@@ -65,18 +65,19 @@ class PerspectiveCamera:
         Returns (origins (3, n) float32, directions (3, n) float32 unit length). Origins sit on
         the near-clip plane, like Mitsuba's rays whose `mint` is near_clip / cos.
         """
+        f32 = np.float32
+        film_xy = np.asarray(film_xy, f32)
         # the point on the plane z = 1 in camera space; +x is left, so film x grows to the right
-        x = (1 - 2 * film_xy[0]) * self.tan_half_x
-        y = (1 - 2 * film_xy[1]) * self.tan_half_x / self.aspect
-        d_cam = np.stack([x, y, np.ones_like(x)]).astype(np.float64)
-        inv_len = 1.0 / np.sqrt((d_cam * d_cam).sum(0))
-        R = self.to_world[:3, :3]
-        d = R @ (d_cam * inv_len)
+        x = (f32(1) - f32(2) * film_xy[0]) * f32(self.tan_half_x)
+        y = (f32(1) - f32(2) * film_xy[1]) * f32(self.tan_half_x / self.aspect)
+        inv_len = f32(1) / np.sqrt(x * x + y * y + f32(1))
+        R = self.to_world[:3, :3].astype(f32)
+        # rotate the unit direction (x, y, 1)/|…| into the world
+        d = (R[:, 0:1] * x + R[:, 1:2] * y + R[:, 2:3]) * inv_len
         d /= np.sqrt((d * d).sum(0))
         # mint = near_clip / cos(angle to the view axis): start on the near-clip plane
-        t_near = self.near_clip / (d_cam[2] * inv_len)
-        o = self.to_world[:3, 3:4] + d * t_near
-        return o.astype(np.float32), d.astype(np.float32)
+        o = self.to_world[:3, 3:4].astype(f32) + d * (f32(self.near_clip) / inv_len)
+        return o, d
 
     def pixel_rays(self, rng: np.random.Generator, pixels: np.ndarray | None = None):
         """One box-filtered camera ray per pixel.
@@ -86,9 +87,9 @@ class PerspectiveCamera:
         """
         if pixels is None:
             pixels = np.arange(self.width * self.height)
-        u = rng.random((2, pixels.size))
-        film = np.empty((2, pixels.size))
-        film[0] = (pixels % self.width + u[0]) / self.width
-        film[1] = (pixels // self.width + u[1]) / self.height
+        u = rng.random((2, pixels.size), dtype=np.float32)
+        film = np.empty((2, pixels.size), np.float32)
+        film[0] = ((pixels % self.width) + u[0]) * np.float32(1 / self.width)
+        film[1] = ((pixels // self.width) + u[1]) * np.float32(1 / self.height)
         o, d = self.generate_rays(film)
         return pixels, o, d

@@ -63,7 +63,7 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
         from tqdm import tqdm
         bar = tqdm(total=total, unit="spl", unit_scale=True, desc=f"{integrator.name}", leave=False)
     bar_lock = threading.Lock()
-    rays_before = scene.accel.rays_traced
+    rays_before, embree_before = scene.accel.rays_traced, scene.accel.seconds
 
     def work(worker: int):
         film = films[worker]
@@ -93,7 +93,10 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
         film.merge(other)
     film.warn_non_finite(f"render of {scene.source} with {integrator.name}")
     rays = scene.accel.rays_traced - rays_before
+    embree_s = scene.accel.seconds - embree_before
     stats = {"time_s": elapsed, "spp": spp, "samples": total, "rays": rays, "threads": threads,
              "samples_per_s": total / elapsed, "rays_per_s": rays / elapsed,
+             # share of the threads' wall time spent inside Embree
+             "embree_share": embree_s / (threads * elapsed),
              "non_finite_samples": film.non_finite, "integrator": repr(integrator)}
     return RenderResult(film.mean(), film.variance_of_mean(), tuple(integrator.channels), stats)

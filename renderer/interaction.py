@@ -33,12 +33,22 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
                         distance: np.ndarray) -> SurfaceInteraction:
     """Reconstruct hit points from triangle ids and barycentrics (more precise than o + t·d)."""
     take = lambda a: np.take(a, prim, axis=1)
-    p = take(scene.tri_p0) + take(scene.tri_e1) * u + take(scene.tri_e2) * v
-    ng = take(scene.tri_ng)
-    w = 1 - u - v
-    n = take(scene.tri_n0) * w + take(scene.tri_n1) * u + take(scene.tri_n2) * v
-    n /= np.sqrt((n * n).sum(0))
-    s, t = coordinate_system(n)
-    return SurfaceInteraction(p.astype(np.float32), ng, n.astype(np.float32), s, t, prim,
+    p = take(scene.tri_p0)
+    p += take(scene.tri_e1) * u
+    p += take(scene.tri_e2) * v
+    # flat triangles: the shading frame is the geometric one, computed once per triangle
+    ng, s, t = take(scene.tri_ng), take(scene.tri_s), take(scene.tri_t)
+    n = ng
+    if scene.has_smooth:
+        smooth = np.flatnonzero(np.take(scene.tri_smooth, prim))
+        if smooth.size:
+            ps, us, vs = prim[smooth], u[smooth], v[smooth]
+            ns = (np.take(scene.tri_n0, ps, axis=1) * (1 - us - vs)
+                  + np.take(scene.tri_n1, ps, axis=1) * us + np.take(scene.tri_n2, ps, axis=1) * vs)
+            ns /= np.sqrt((ns * ns).sum(0))
+            n = ng.copy()
+            n[:, smooth] = ns
+            s[:, smooth], t[:, smooth] = coordinate_system(ns)
+    return SurfaceInteraction(p, ng, n, s, t, prim,
                               np.take(scene.tri_material, prim), np.take(scene.tri_emitter, prim),
                               distance)

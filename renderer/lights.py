@@ -110,8 +110,11 @@ class LightSampler:
             take = lambda a: np.take(a, tri, axis=1)
             p0 = take(scene.tri_p0)
             y = p0 + take(scene.tri_e1) * b[1] + take(scene.tri_e2) * b[2]
-            n_y = take(scene.tri_n0) * b[0] + take(scene.tri_n1) * b[1] + take(scene.tri_n2) * b[2]
-            n_y /= np.sqrt((n_y * n_y).sum(0))
+            if scene.has_smooth:
+                n_y = take(scene.tri_n0) * b[0] + take(scene.tri_n1) * b[1] + take(scene.tri_n2) * b[2]
+                n_y /= np.sqrt((n_y * n_y).sum(0))
+            else:
+                n_y = take(scene.tri_ng)
             to_light = y - x[:, sel]
             d2 = (to_light * to_light).sum(0)
             d = np.sqrt(d2)
@@ -121,13 +124,21 @@ class LightSampler:
             # area density p_select/A converted to solid angle: · r² / |cos θ_light|
             pdf_area = self.p_area[e] / self.emitter_area[e]
             p = (pdf_area * d2 / np.maximum(np.abs(cos_light), 1e-12)).astype(np.float32)
-            Le = np.zeros((3, sel.size), np.float32)
-            for k, emitter in enumerate(scene.area_emitters):
-                on = e == k
-                if on.any():
-                    Le[:, on] = emitter.eval(cos_light[on])
+            if len(scene.area_emitters) == 1:
+                Le = scene.area_emitters[0].eval(cos_light)
+            else:
+                Le = np.zeros((3, sel.size), np.float32)
+                for k, emitter in enumerate(scene.area_emitters):
+                    on = e == k
+                    if on.any():
+                        Le[:, on] = emitter.eval(cos_light[on])
+            radiance_over_pdf = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
+            if sel.size == m:
+                # only area lights were chosen: no scatter needed
+                return LightSample(w.astype(np.float32), d.astype(np.float32),
+                                   radiance_over_pdf.astype(np.float32), p, delta)
             wi[:, sel], dist[sel], pdf[sel] = w, d, p
-            value[:, sel] = np.where(p > 0, Le / np.maximum(p, 1e-30), 0)
+            value[:, sel] = radiance_over_pdf
 
         # --- point and spot lights: a delta in position, weight I / (r² p_select) ---
         sel = np.flatnonzero((entry >= n_tri) & (entry < n_tri + n_point))
@@ -156,27 +167,26 @@ class LightSampler:
         return LightSample(wi, dist, value, pdf, delta)
 
     # ------------------------------------------------------------------------------------------
-    def pdf_area_hit(self, x_prev: np.ndarray, si) -> np.ndarray:
-        """Solid-angle density with which `sample` would have chosen the emitter points si.p as
-        seen from x_prev (3, m): what MIS needs when a BSDF sample hits an emitter. (m,)."""
-        e = si.emitter
-        on = e >= 0
-        out = np.zeros(e.size, np.float32)
-        if not on.any():
-            return out
-        to_y = si.p[:, on] - x_prev[:, on]
+    def pdf_area_hit(self, x_prev: np.ndarray, y: np.ndarray, n_y: np.ndarray,
+                     emitter: np.ndarray) -> np.ndarray:
+        """Solid-angle density with which `sample` would have chosen the emitter points y (3, m)
+        (normals n_y, emitter ids (m,), all ≥ 0) as seen from x_prev (3, m): what MIS needs when
+        a BSDF sample hits an emitter. Returns (m,) per steradian."""
+        to_y = y - x_prev
         d2 = (to_y * to_y).sum(0)
-        cos_light = np.abs((si.n[:, on] * to_y).sum(0)) / np.sqrt(d2)
-        out[on] = self.p_area[e[on]] / self.emitter_area[e[on]] * d2 / np.maximum(cos_light, 1e-12)
-        return out
+        cos_light = np.abs((n_y * to_y).sum(0)) / np.sqrt(d2)
+        # area density p_select/A times the Jacobian r²/|cos θ_light|
+        pdf = self.p_area[emitter] / self.emitter_area[emitter] * d2 / np.maximum(cos_light, 1e-12)
+        return pdf.astype(np.float32)
 
     def pdf_environment(self, n: int) -> np.ndarray:
         """Solid-angle density of choosing any escaping direction by sampling the environment."""
         return np.full(n, self.p_env / (4 * np.pi), np.float32)
 
 
-def shadow_distance(sample: LightSample, epsilon: float) -> np.ndarray:
-    """How far a shadow ray may go: stop short of the light point so it does not hit the light."""
-    far = ~np.isfinite(sample.distance)
-    t = np.maximum(sample.distance * np.float32(1 - 1e-4) - np.float32(epsilon), 0)
+def shadow_distance(distance: np.ndarray, epsilon: float) -> np.ndarray:
+    """How far shadow rays to lights at `distance` (m,) may go: stop short of the light point so
+    that it does not hit the light itself; unbounded toward the environment (distance inf)."""
+    far = ~np.isfinite(distance)
+    t = np.maximum(distance * np.float32(1 - 1e-4) - np.float32(epsilon), 0)
     return np.where(far, _FAR, t).astype(np.float32)

@@ -49,11 +49,15 @@ def depth_limit(max_depth: int) -> float:
 def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:
     """L_e(x, ω_o) at surface hits toward wo (3, m): area emitters emit on their front side only."""
     Le = np.zeros((3, si.prim.size), np.float32)
+    lit = np.flatnonzero(si.emitter >= 0)
+    if lit.size == 0:
+        return Le
+    which = si.emitter[lit]
+    cos_o = (np.take(si.n, lit, axis=1) * np.take(wo_world, lit, axis=1)).sum(0)
     for e, emitter in enumerate(scene.area_emitters):
-        on = si.emitter == e
+        on = which == e
         if on.any():
-            cos_o = (si.n[:, on] * wo_world[:, on]).sum(0)
-            Le[:, on] = emitter.eval(cos_o)
+            Le[:, lit[on]] = emitter.eval(cos_o[on])
     return Le
 
 
@@ -70,6 +74,10 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
     is_delta = np.zeros(m, bool)
     for group in scene.bsdf_groups:
         on, bsdf = group.select(si.material)
+        if on.all():
+            # every ray has this kind of material: no masking needed
+            s = bsdf.sample(wo, u)
+            return to_world(s.wi, si.s, si.t, si.n), s.weight, s.pdf, s.is_delta
         if not on.any():
             continue
         s = bsdf.sample(wo[:, on], u[:, on])

@@ -41,7 +41,7 @@ class PathIntegrator(Integrator):
                 L[:, alive[miss]] += beta[:, miss] * scene.environment.eval(d[:, miss])
             # END EXERCISE
             keep = np.flatnonzero(hit.valid)
-            alive, beta, d = alive[keep], beta[:, keep], d[:, keep]
+            alive, beta, d = alive[keep], np.take(beta, keep, axis=1), np.take(d, keep, axis=1)
             si = surface_interaction(scene, hit.prim[keep], hit.u[keep], hit.v[keep], hit.t[keep])
             wo = -d
             # BEGIN EXERCISE ch07.iterative-path
@@ -61,7 +61,7 @@ class PathIntegrator(Integrator):
             # --- Russian roulette: survive with q, divide by q to stay unbiased ---
             survive, beta = russian_roulette(beta, depth, rng, self.rr, self.rr_depth)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))
-            alive, beta = alive[keep], beta[:, keep]
-            d = wi[:, keep]
-            o = continue_rays(scene, si, wi)[:, keep]
+            alive, beta = alive[keep], np.take(beta, keep, axis=1)
+            d = np.take(wi, keep, axis=1)
+            o = np.take(continue_rays(scene, si, wi), keep, axis=1)
         return L

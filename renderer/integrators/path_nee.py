@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..accel import spawn_origin
 from ..frame import to_local
 from ..interaction import surface_interaction
 from ..lights import shadow_distance
@@ -32,6 +33,8 @@ def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray):
         if group.is_delta:
             continue
         on, bsdf = group.select(si.material)
+        if on.all():
+            return bsdf.eval(wo_local, wi_local), bsdf.pdf(wo_local, wi_local)
         if on.any():
             f[:, on] = bsdf.eval(wo_local[:, on], wi_local[:, on])
             pdf[on] = bsdf.pdf(wo_local[:, on], wi_local[:, on])
@@ -86,7 +89,8 @@ class NEEPathIntegrator(Integrator):
                 Le = emitted_radiance(scene, si, wo)
                 lit = np.flatnonzero(Le.max(0) > 0)
                 if lit.size:
-                    p_light = lights.pdf_area_hit(prev_p[:, lit], _subset(si, lit))
+                    p_light = lights.pdf_area_hit(np.take(prev_p, lit, axis=1), np.take(si.p, lit, axis=1),
+                                                  np.take(si.n, lit, axis=1), si.emitter[lit])
                     w = self._emission_weight(prev_delta[lit], prev_pdf[lit], p_light)
                     L[:, alive[lit]] += w * beta[:, lit] * Le[:, lit]
             depth += 1
@@ -133,9 +137,11 @@ class NEEPathIntegrator(Integrator):
         useful = np.flatnonzero(contrib.max(0) > 0)
         if useful.size == 0:
             return
-        origin = continue_rays(scene, _subset(si, useful), ls.wi[:, useful])
-        blocked = scene.accel.occluded(origin, ls.wi[:, useful],
-                                       shadow_distance(_sample_subset(ls, useful), scene.accel.epsilon))
+        wi = np.take(ls.wi, useful, axis=1)
+        origin = spawn_origin(np.take(si.p, useful, axis=1), np.take(si.ng, useful, axis=1), wi,
+                              scene.accel.epsilon)
+        t_max = shadow_distance(ls.distance[useful], scene.accel.epsilon)
+        blocked = scene.accel.occluded(origin, wi, t_max)
         visible = useful[~blocked]
         L[:, alive[visible]] += contrib[:, visible]
 
@@ -150,14 +156,3 @@ class MISPathIntegrator(NEEPathIntegrator):
         super().__init__(**params)
         if self.heuristic not in HEURISTICS:
             raise ValueError(f"heuristic '{self.heuristic}' is not one of {', '.join(HEURISTICS)}")
-
-
-def _subset(si, idx):
-    """The interactions at positions idx."""
-    from dataclasses import fields, replace
-    return replace(si, **{f.name: (getattr(si, f.name)[..., idx]) for f in fields(si)})
-
-
-def _sample_subset(ls, idx):
-    from dataclasses import fields, replace
-    return replace(ls, **{f.name: getattr(ls, f.name)[..., idx] for f in fields(ls)})

@@ -13,6 +13,7 @@ from ..bsdf import BSDF, BSDFFlags
 from ..bsdf.base import group_bsdfs
 from ..camera import PerspectiveCamera
 from ..emitters import AreaEmitter, ConstantEmitter
+from ..frame import coordinate_system
 from .errors import SceneError
 
 
@@ -79,7 +80,7 @@ class Scene:
 
     After `build()` the triangle soup is available as structure-of-arrays float32 fields:
     `tri_p0`, `tri_e1`, `tri_e2` (3, T) (first vertex and the two edges), `tri_ng` (3, T) unit
-    geometric normals, `tri_material` (T,) int32 index into `bsdfs`, `tri_emitter` (T,) int32 index
+    geometric normals with `tri_s`, `tri_t` the tangents of their frame, `tri_material` (T,) int32 index into `bsdfs`, `tri_emitter` (T,) int32 index
     into `area_emitters` or -1, `tri_area` (T,) float32, and, for smooth shading, `tri_n0/1/2`;
     `bsdf_groups` lists the materials that can be shaded in one call (`BSDFGroup`).
     """
@@ -158,6 +159,8 @@ class Scene:
         self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng = soa(p0), soa(e1), soa(e2), soa(ng)
         self.tri_n0, self.tri_n1, self.tri_n2 = soa(n0), soa(n1), soa(n2)
         self.tri_smooth = np.concatenate(smooth)
+        self.has_smooth = bool(self.tri_smooth.any())
+        self.tri_s, self.tri_t = coordinate_system(self.tri_ng)
         self.tri_material = np.concatenate(mat)
         self.tri_emitter = np.concatenate(emi)
         self.tri_area = (0.5 * np.linalg.norm(np.concatenate([np.cross(x, y) for x, y in zip(e1, e2)]),
