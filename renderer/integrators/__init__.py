@@ -13,8 +13,9 @@ INTEGRATORS = {cls.name: cls for cls in (EmissionIntegrator, AOVIntegrator, Hemi
                                          RecursivePathIntegrator, PathIntegrator,
                                          NEEPathIntegrator, MISPathIntegrator)}
 
-#: how Mitsuba's integrator types map onto ours
-MITSUBA_TYPES = {"path": "path", "aov": "aov"}
+#: how Mitsuba's integrator types map onto ours: Mitsuba's `path` does NEE with MIS (power
+#: heuristic), which is our `path_mis`; `--integrator path` picks the BSDF-sampling-only tracer
+MITSUBA_TYPES = {"path": "path_mis", "aov": "aov"}
 
 
 def integrator_names():
