@@ -22,8 +22,11 @@ class AreaEmitter:
 
     def eval(self, cos_theta_o: np.ndarray) -> np.ndarray:
         """L_e toward directions with cosine `cos_theta_o` (n,) to the normal: `(3, n)`."""
+        # BEGIN EXERCISE ch04.emission
+        # one-sided: only directions on the side the normal points to see the emission
         front = cos_theta_o > 0
         return np.where(front, self.radiance[:, None], np.float32(0)).astype(np.float32)
+        # END EXERCISE
 
 
 class ConstantEmitter:

@@ -1,0 +1,126 @@
+"""Chapter 6: Russian roulette ends paths at random without changing the expected value.
+
+At each bounce from `rr_depth` on, a path survives with probability q and its throughput is
+divided by q: E[β'] = q·(β/q) + (1 − q)·0 = β. Two survival rules: "mitsuba", q = min(max β,
+0.95), and the lesson's "seed", q = clamp(max β, 0.05, 0.95).
+
+The checks are z-tests at α = 0.01, Šidák-corrected over the M statistical tests of this file:
+the survival rate and the expectation of β' of the function itself; the white furnace without
+a depth limit, whose closed form is L_e/(1 − a) (a the albedo); and roulette against no
+roulette at the same max_depth, which must agree while the paths get shorter. Path lengths are
+measured as rays traced per camera sample (`stats['rays'] / stats['samples']`).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer.integrators.russian_roulette import russian_roulette, survival_probability
+from renderer.stats import z_test_estimate, z_test_mean
+
+from scenes_for_tests import (agree_with_each_other, cornell_box, failures, furnace_box,
+                              furnace_radiance, pixel_average, quadrants, summary)
+
+pytestmark = pytest.mark.chapter(6)
+
+MODES = ("mitsuba", "seed")
+UNIT_CASES = [("mitsuba", 0.3, 0.3), ("seed", 0.3, 0.3), ("seed", 0.01, 0.05)]   # mode, max β, q
+FURNACE_CASES = [(mode, integrator) for mode in MODES for integrator in ("path_recursive", "path")]
+FURNACES = [(0.7, 2), (0.2, 3)]                                                  # albedo, rr_depth
+# statistical tests: survival rate and expectation (2 × 3), furnaces (2 × 4), truncated
+# furnace (2), Cornell box roulette vs none (4 quadrants × 3 channels)
+M = 2 * len(UNIT_CASES) + len(FURNACES) * len(FURNACE_CASES) + len(MODES) + 12
+ALPHA = 0.01
+FLOAT32 = 2.0 ** -24
+N = 200_000
+
+
+def throughputs(peak, n):
+    """(3, n) float32 throughputs whose largest channel is `peak`."""
+    return np.tile(np.array([[peak], [0.5 * peak], [0.2 * peak]], np.float32), (1, n))
+
+
+@pytest.mark.item("ch06.russian-roulette")
+def test_no_roulette_before_rr_depth_or_when_off():
+    beta = throughputs(0.3, 1000)
+    rng = np.random.default_rng(1)
+    for depth, mode in [(2, "mitsuba"), (4, "seed"), (9, "none")]:
+        survive, out = russian_roulette(beta, depth, rng, mode, rr_depth=5)
+        assert survive.all() and np.array_equal(out, beta), f"depth {depth}, mode {mode}"
+
+
+@pytest.mark.item("ch06.russian-roulette")
+@pytest.mark.parametrize("mode, peak, q", UNIT_CASES)
+def test_paths_survive_with_probability_q(mode, peak, q):
+    beta = throughputs(peak, N)
+    assert np.allclose(survival_probability(beta, mode), q, rtol=FLOAT32 * 4)
+    survive, _ = russian_roulette(beta, 5, np.random.default_rng([2, int(peak * 100)]), mode, rr_depth=5)
+    r = z_test_mean(survive.astype(float), q, alpha=ALPHA, m=M)
+    assert r.passed, f"survival rate with max β = {peak} ({mode}): {r.message}"
+
+
+@pytest.mark.item("ch06.russian-roulette")
+@pytest.mark.parametrize("mode, peak, q", UNIT_CASES)
+def test_survivors_are_divided_by_q_so_the_mean_is_unchanged(mode, peak, q):
+    beta = throughputs(peak, N)
+    survive, out = russian_roulette(beta, 5, np.random.default_rng([3, int(peak * 100)]), mode, rr_depth=5)
+    assert np.abs(out[:, survive] - beta[:, survive] / np.float32(q)).max() <= 4 * FLOAT32 * peak / q, \
+        "a survivor's throughput must be β/q"
+    r = z_test_mean(np.where(survive, out[0], 0).astype(float), peak, alpha=ALPHA, m=M)
+    assert r.passed, f"E[β'] with max β = {peak} ({mode}): {r.message}"
+
+
+@pytest.mark.item("ch06.russian-roulette")
+@pytest.mark.parametrize("albedo, rr_depth", FURNACES)
+@pytest.mark.parametrize("mode, integrator", FURNACE_CASES)
+def test_white_furnace_converges_to_the_infinite_series(mode, integrator, albedo, rr_depth):
+    """No depth limit: E[L] = L_e Σ a^j = L_e/(1 − a). With a = 0.2 the throughput falls below
+    0.05 by the third vertex, where the two survival rules differ (q = β against q = 0.05)."""
+    Le = 1.0
+    case = FURNACE_CASES.index((mode, integrator)) + 10 * FURNACES.index((albedo, rr_depth))
+    result = renderer.render(furnace_box(albedo, Le, res=16), spp=64, seed=7 + case,
+                             integrator=integrator, max_depth=-1, rr=mode, rr_depth=rr_depth)
+    mean, var = pixel_average(result)
+    r = z_test_estimate((mean[0], var[0]), furnace_radiance(albedo, Le, -1), alpha=ALPHA, m=M)
+    print(f"furnace a = {albedo}, {integrator}, rr {mode} from vertex {rr_depth}: {r.message}, "
+          f"{result.stats['rays'] / result.stats['samples']:.3f} rays per sample")
+    assert r.passed, f"{integrator} with rr = {mode}, a = {albedo}: {r.message}"
+
+
+@pytest.mark.item("ch06.russian-roulette")
+@pytest.mark.parametrize("mode", MODES)
+def test_roulette_keeps_the_truncated_furnace_and_shortens_paths(mode):
+    """At max_depth 12 the furnace without roulette is exactly L_e (1 − a¹²)/(1 − a) and
+    traces 12 rays per sample; with roulette the expectation is the same, the paths shorter."""
+    a, Le, depth = 0.7, 1.0, 12
+    scene = furnace_box(a, Le, res=16)
+    exact = furnace_radiance(a, Le, depth)
+    plain = renderer.render(scene, spp=64, seed=11, integrator="path", max_depth=depth, rr="none")
+    rr = renderer.render(scene, spp=64, seed=12 + MODES.index(mode), integrator="path", max_depth=depth,
+                         rr=mode, rr_depth=2)
+    assert np.abs(plain.image - exact).max() <= 2 * (depth + 1) * FLOAT32 * exact
+    mean, var = pixel_average(rr)
+    r = z_test_estimate((mean[0], var[0]), exact, alpha=ALPHA, m=M)
+    length_plain = plain.stats["rays"] / plain.stats["samples"]
+    length_rr = rr.stats["rays"] / rr.stats["samples"]
+    print(f"truncated furnace, rr {mode}: {r.message}; rays per sample {length_rr:.3f} with "
+          f"roulette vs {length_plain:.3f} without")
+    assert r.passed, f"rr = {mode}: {r.message}"
+    assert length_plain == depth
+    assert length_rr < length_plain, f"{length_rr:.3f} rays per sample with roulette vs {length_plain}"
+
+
+@pytest.mark.item("ch06.russian-roulette")
+def test_roulette_agrees_with_no_roulette_on_a_cornell_box():
+    scene = cornell_box(res=16)
+    plain = renderer.render(scene, spp=256, seed=21, integrator="path", max_depth=10, rr="none")
+    rr = renderer.render(scene, spp=256, seed=22, integrator="path", max_depth=10, rr="mitsuba", rr_depth=2)
+    results = agree_with_each_other(plain, rr, quadrants(16, 16), ALPHA, M)
+    length_plain = plain.stats["rays"] / plain.stats["samples"]
+    length_rr = rr.stats["rays"] / rr.stats["samples"]
+    print(f"Cornell box at max_depth 10: rays per sample {length_rr:.3f} with roulette vs "
+          f"{length_plain:.3f} without; worst p = {min(r.p_value for r in results):.3g}")
+    print(summary(results))
+    assert all(r.passed for r in results), failures(results)
+    assert length_rr < length_plain, f"{length_rr:.3f} rays per sample with roulette vs {length_plain:.3f}"
