@@ -117,7 +117,8 @@ class MicrofacetDistribution:
     # -----------------------------------------------------------------------------------------
 
     def D(self, m) -> np.ndarray:
-        """Density of microfacet normals m (3, n), per steradian of m; 0 for m_z ≤ 0. (n,) float32."""
+        """Density of microfacet normals m (3, n), per steradian of m; 0 for m_z ≤ 0 and where
+        D cos θ_m ≤ 1e-20 (as in Mitsuba). (n,) float32."""
         return self._D(_as64(m)).astype(np.float32)
 
     def _D(self, m: np.ndarray) -> np.ndarray:
@@ -132,8 +133,12 @@ class MicrofacetDistribution:
             else:
                 t = sx * sx + sy * sy + cos2
                 d = 1.0 / (np.pi * au * av * t * t)
-        # below the surface (and at the horizon, where the formulas give 0/0) there are no facets
-        return np.where(m[2] > 0, d, 0.0)
+        # below the surface (and at the horizon, where the formulas give 0/0) there are no
+        # facets; like Mitsuba, densities with D cos θ_m ≤ 1e-20 are flushed to 0, so that the
+        # float32 results of eval and pdf (both ∝ D) become 0 together instead of one of them
+        # rounding to a denormal and the other to 0
+        with np.errstate(invalid="ignore"):
+            return np.where((m[2] > 0) & (d * m[2] > 1e-20), d, 0.0)
 
     # -----------------------------------------------------------------------------------------
     # Smith shadowing-masking
@@ -328,39 +333,45 @@ class MicrofacetDistribution:
         """Solve C(x) = u for the visible-slope CDF of `_sample_visible_beckmann` (float64 (n,)).
 
         The unknown is t = erf(x) rather than x: as a function of t the unnormalised CDF
-        g(t) = cos θ (1 + t)/2 + sin θ exp(−x²)/(2√π) has the simple derivative
-        (cos θ − x sin θ)/2 and is concave, so Newton's method converges in a handful of steps
-        (in x the CDF has exponentially flat tails and Newton overshoots). Each iterate also
-        shrinks a bracket [lo, hi] around the root; a step that would leave it is replaced by
-        bisection, so the iteration cannot diverge. Only unconverged samples keep iterating.
+        g(t) = cos θ (1 + t)/2 + k exp(−x²), k = sin θ / (2√π), has the simple derivative
+        (cos θ − x sin θ)/2 and is concave, so Newton's method converges in a few steps (in x
+        the CDF has exponentially flat tails and Newton overshoots). The first guess replaces
+        exp(−x²) by 1 − t² (equal at t = 0 and ±1), which makes g a quadratic in t. Every
+        iterate shrinks a bracket [lo, hi] around the root and a step that would leave it is
+        replaced by bisection, so the iteration cannot diverge. A sample stops once its Newton
+        step is below 1e-9 (quadratic convergence: the last step leaves an error far smaller).
         """
-        def g(t, x, c, s):
-            return 0.5 * c * (1.0 + t) + 0.5 * s * np.exp(-x * x) / _SQRT_PI
-
+        k_all = sin_t / (2.0 * _SQRT_PI)
         with np.errstate(divide="ignore"):
             cot = np.where(sin_t > 0, cos_t / np.where(sin_t > 0, sin_t, 1.0), np.inf)
         # facets with slope x > cot θ face away from the viewer: the support ends there
         x_max = np.minimum(cot, _SLOPE_MAX)
         t_max = special.erf(x_max)
-        target = u * g(t_max, x_max, cos_t, sin_t)
-        # a first guess linear in u (exact at normal incidence, where g is linear in t)
-        t = -1.0 + (t_max + 1.0) * u
-        lo = np.full_like(t, -1.0)
-        hi = t_max.copy()
-        live = np.arange(t.size)
+        target_all = u * (0.5 * cos_t * (1.0 + t_max) + k_all * np.exp(-x_max * x_max))
+        # the first guess: the smaller root of k t² − (cos θ/2) t − e = 0 (stable form), with the
+        # quadratic model's own normalisation so that u ∈ (0, 1) maps into (−1, t_max)
+        e = 0.5 * cos_t + k_all - u * (0.5 * cos_t * (1.0 + t_max) + k_all * (1.0 - t_max * t_max))
+        disc = np.sqrt(np.maximum(0.25 * cos_t * cos_t + 4.0 * k_all * e, 0.0))
+        t_all = np.clip(-2.0 * e / (0.5 * cos_t + disc), -1.0, t_max)
+
+        # the samples still iterating, with their own compact copies of everything they need
+        live = np.arange(t_all.size)
+        t, lo, hi = t_all.copy(), np.full_like(t_all, -1.0), t_max.copy()
+        c, k, s, target = cos_t, k_all, sin_t, target_all
         for _ in range(max_iter):
-            tl, c, s = t[live], cos_t[live], sin_t[live]
-            x = special.erfinv(tl)
-            f = g(tl, x, c, s) - target[live]
+            x = special.erfinv(t)
+            f = 0.5 * c * (1.0 + t) + k * np.exp(-x * x) - target
             above = f > 0
-            hi[live] = np.where(above, tl, hi[live])
-            lo[live] = np.where(above, lo[live], tl)
+            hi = np.where(above, t, hi)
+            lo = np.where(above, lo, t)
             with np.errstate(divide="ignore", invalid="ignore"):
-                t_new = tl - f / (0.5 * (c - x * s))
-            inside = (t_new >= lo[live]) & (t_new <= hi[live])
-            t_new = np.where(inside, t_new, 0.5 * (lo[live] + hi[live]))
-            t[live] = t_new
-            live = live[~(np.abs(t_new - tl) <= 1e-9)]
-            if live.size == 0:
+                t_new = t - f / (0.5 * (c - x * s))
+            t_new = np.where((t_new >= lo) & (t_new <= hi), t_new, 0.5 * (lo + hi))
+            going = ~(np.abs(t_new - t) <= 1e-9)
+            t_all[live] = t_new
+            if not going.any():
                 break
-        return special.erfinv(t)
+            live, t, lo, hi = live[going], t_new[going], lo[going], hi[going]
+            c, k, s, target = c[going], k[going], s[going], target[going]
+        # t = −1 would be an infinite slope; the bracket of the support keeps x finite
+        return np.clip(special.erfinv(t_all), -_SLOPE_MAX, x_max)

@@ -137,6 +137,7 @@ class RoughConductor(BSDF):
         return upper, cos_o, cos_i, D, g1_o, g1_i, dot, h[2]
 
     def eval(self, wo, wi):
+        """f(wo, wi) (3, n) float32 in 1/sr, without the cosine; 0 unless both are above."""
         upper, cos_o, cos_i, D, g1_o, g1_i, dot, _ = self._terms(wo, wi)
         with np.errstate(divide="ignore", invalid="ignore"):
             # D G / (4 cos θ_o cos θ_i): the microfacet model without Fresnel
@@ -146,6 +147,7 @@ class RoughConductor(BSDF):
         return f.astype(np.float32)
 
     def pdf(self, wo, wi):
+        """Density (n,) float32 of `sample` choosing wi given wo, per steradian of wi."""
         return self._pdf(*self._terms(wo, wi)).astype(np.float32)
 
     def _pdf(self, upper, cos_o, cos_i, D, g1_o, g1_i, dot, h_z):
@@ -161,6 +163,11 @@ class RoughConductor(BSDF):
         return np.where(upper & (dot > 0) & (D > 0), pdf, 0.0)
 
     def sample(self, wo, u):
+        """Mirror wo (3, n) about a sampled facet normal; u (2, n) picks the normal.
+
+        Returns BSDFSample(wi, weight = f cos θ_i / pdf, pdf per steradian of wi, is_delta
+        False). Directions below the surface get pdf 0 and weight 0 (the sample is lost).
+        """
         wo = np.asarray(wo, dtype=np.float32)
         d = self.distribution
         wo64 = wo.astype(np.float64)

@@ -46,18 +46,29 @@ def depth_limit(max_depth: int) -> float:
     return float("inf") if max_depth < 0 else max_depth
 
 
-def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:
-    """L_e(x, ω_o) at surface hits toward wo (3, m): area emitters emit on their front side only."""
-    Le = np.zeros((3, si.prim.size), np.float32)
+def emitter_hits(scene, si, wo_world: np.ndarray):
+    """The hits that landed on an area emitter, and what they emit toward wo.
+
+    Returns (lit (k,) positions into the m hits, L_e (3, k)); emitters are one-sided.
+    """
     lit = np.flatnonzero(si.emitter >= 0)
+    Le = np.zeros((3, lit.size), np.float32)
     if lit.size == 0:
-        return Le
+        return lit, Le
     which = si.emitter[lit]
     cos_o = (np.take(si.n, lit, axis=1) * np.take(wo_world, lit, axis=1)).sum(0)
     for e, emitter in enumerate(scene.area_emitters):
         on = which == e
         if on.any():
-            Le[:, lit[on]] = emitter.eval(cos_o[on])
+            Le[:, on] = emitter.eval(cos_o[on])
+    return lit, Le
+
+
+def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:
+    """L_e(x, ω_o) at every surface hit toward wo (3, m): 0 where the surface does not emit."""
+    Le = np.zeros((3, si.prim.size), np.float32)
+    lit, Le_lit = emitter_hits(scene, si, wo_world)
+    Le[:, lit] = Le_lit
     return Le
 
 

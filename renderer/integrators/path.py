@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..interaction import surface_interaction
-from .base import Integrator, continue_rays, depth_limit, emitted_radiance, sample_bsdfs
+from .base import Integrator, continue_rays, depth_limit, emitter_hits, sample_bsdfs
 from .russian_roulette import russian_roulette
 
 
@@ -47,7 +47,8 @@ class PathIntegrator(Integrator):
             # BEGIN EXERCISE ch07.iterative-path
             # --- L_e: emission at the hit point, weighted by the throughput ---
             if scene.area_emitters and not (self.hide_emitters and depth == 0):
-                L[:, alive] += beta * emitted_radiance(scene, si, wo)
+                lit, Le = emitter_hits(scene, si, wo)
+                L[:, alive[lit]] += beta[:, lit] * Le
             # this hit was path vertex number `depth`: stop after max_depth of them
             depth += 1
             if depth >= max_depth:

@@ -18,7 +18,7 @@ from ..frame import to_local
 from ..interaction import surface_interaction
 from ..lights import shadow_distance
 from ..sampling import balance_heuristic, power_heuristic
-from .base import Integrator, continue_rays, depth_limit, emitted_radiance, sample_bsdfs
+from .base import Integrator, continue_rays, depth_limit, emitter_hits, sample_bsdfs
 from .russian_roulette import russian_roulette
 
 HEURISTICS = {"balance": balance_heuristic, "power": power_heuristic}
@@ -86,13 +86,12 @@ class NEEPathIntegrator(Integrator):
             wo = -d
             # --- L_e found by the BSDF sample, weighted against NEE's density for the same point ---
             if scene.area_emitters and show:
-                Le = emitted_radiance(scene, si, wo)
-                lit = np.flatnonzero(Le.max(0) > 0)
+                lit, Le = emitter_hits(scene, si, wo)
                 if lit.size:
                     p_light = lights.pdf_area_hit(np.take(prev_p, lit, axis=1), np.take(si.p, lit, axis=1),
                                                   np.take(si.n, lit, axis=1), si.emitter[lit])
                     w = self._emission_weight(prev_delta[lit], prev_pdf[lit], p_light)
-                    L[:, alive[lit]] += w * beta[:, lit] * Le[:, lit]
+                    L[:, alive[lit]] += w * beta[:, lit] * Le
             depth += 1
             if depth >= max_depth:
                 break
