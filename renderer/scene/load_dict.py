@@ -28,8 +28,9 @@ The supported subset, with Mitsuba's names and defaults:
 - bsdfs `diffuse` (`reflectance`), `twosided` (one nested bsdf), `conductor` (`material` 'none',
   or `eta` and `k`; `specular_reflectance`). Colours are constants: a float, 3 numbers, an rgb or
   a constant spectrum; textures are refused.
-- emitters `constant` (`radiance`, the environment, at most one) and `point` (`position` or
-  `to_world`, `intensity`) at the top level.
+- emitters `constant` (`radiance`, the environment, at most one), `point` (`position` or
+  `to_world`, `intensity`) and `spot` (`to_world`, `intensity`, `cutoff_angle` 20°,
+  `beam_width` ¾ of the cutoff) at the top level.
 - one `perspective` sensor (`fov` + `fov_axis`, or `focal_length`, default 50mm; `near_clip`,
   `far_clip`, `to_world` without scale) holding an `hdrfilm` (`width` 768, `height` 576) and a
   sampler. The film must have an explicit `box` rfilter: Mitsuba's default is gaussian, which
@@ -54,7 +55,7 @@ import numpy as np
 
 from ..bsdf import Conductor, Diffuse, TwoSided
 from ..camera import FOV_AXES, PerspectiveCamera
-from ..emitters import AreaEmitter, ConstantEmitter, PointLight
+from ..emitters import AreaEmitter, ConstantEmitter, PointLight, SpotLight
 from . import shapes as sh
 from . import transform as tf
 from .errors import SceneError
@@ -167,7 +168,7 @@ INTEGRATOR_TYPES = ("path", "direct", "volpath", "volpathmis", "ptracer", "aov",
 SUPPORTED = {
     "shape": ("rectangle", "cube", "disk", "sphere", "obj", "ply"),
     "bsdf": tuple(BSDF_BUILDERS),
-    "emitter": ("area", "constant", "point"),
+    "emitter": ("area", "constant", "point", "spot"),
     "sensor": ("perspective",),
     "film": ("hdrfilm",),
     "rfilter": ("box",),
@@ -526,6 +527,8 @@ class Builder:
                     if environment is not None:
                         raise ow.error("only one environment emitter can be specified per scene")
                     environment = self.constant(value, ow)
+                elif t == "spot":
+                    lights.append(self.spot(value, ow))
                 else:
                     lights.append(self.point(value, ow))
             elif kind == "sensor":
@@ -657,6 +660,18 @@ class Builder:
         intensity = p.color("intensity", 1.0)
         p.finish()
         return PointLight(position, intensity)
+
+    def spot(self, d, where) -> SpotLight:
+        p = self.plugin(d, where, "emitter")
+        to_world = p.matrix("to_world")
+        intensity = p.color("intensity", 1.0)
+        cutoff = p.float("cutoff_angle", 20.0, positive=True)
+        beam = p.float("beam_width", 0.75 * cutoff, nonnegative=True)
+        if not (0 < cutoff < 180) or beam > cutoff:
+            raise where.error(f"a spot light needs 0 < beam_width ≤ cutoff_angle < 180 degrees, got "
+                              f"beam_width {beam}, cutoff_angle {cutoff}")
+        p.finish()
+        return SpotLight(to_world, intensity, cutoff, beam)
 
     # sensor ------------------------------------------------------------------------------
     def sensor(self, d, where):
