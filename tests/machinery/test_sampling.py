@@ -95,12 +95,14 @@ def test_uniform_cone_samples_and_pdf(cos_max):
 
 @pytest.mark.parametrize("cos_max", CONES)
 def test_uniform_cone_chi2(cos_max):
+    # (one seed per cone: with a shared seed the three histograms would be the same one,
+    # since z = 1 − u₀(1 − cos θ_max) maps u₀ onto the z cells identically for every cone)
     # cells in z over the cap only; a sample outside the cap would land in the empty "rest"
     # cell (the pdf integrates to 1 over the cap) and fail the test
     # (the warp compares with cos θ_max rounded to float32, so the cells start there too)
     rim = float(np.float32(cos_max))
     r = chi2_sphere(lambda u: sampling.uniform_cone(u, cos_max), cone_pdf(cos_max), n=N,
-                    res=(24, 48), z_range=(rim, 1.0), seed=4, alpha=ALPHA)
+                    res=(24, 48), z_range=(rim, 1.0), seed=[4, CONES.index(cos_max)], alpha=ALPHA)
     assert r.passed, r.message
     assert r.outside == 0
 

@@ -5,10 +5,12 @@ A hypothesis test is only useful if
   the course reports bugs that are not there), and
 - under a slightly wrong implementation it fails (otherwise it reports nothing).
 
-The first is checked by repeating small tests over many seeds and testing the number of
-rejections against Binomial(runs, α) with a binomial test at a tiny significance (the kit is
-wrong if its false-alarm rate is far above α — or far below, which would mean a test without
-power). The second by feeding the kit samplers and estimators with small, known mistakes.
+The first is checked by repeating small tests over many seeds: the number of rejections is
+tested against Binomial(runs, α) at a tiny significance (the kit is wrong if its false-alarm
+rate is far above α — or far below, which would mean a test without power), and the p-values
+must be uniform on [0, 1] (Kolmogorov–Smirnov), which is what "p-value" means under the null
+hypothesis and what catches, say, a one-sided p-value reported as two-sided. The second is
+checked by feeding the kit samplers and estimators with small, known mistakes.
 Each single verdict below uses α = 0.01 Šidák-corrected over the verdicts of this file.
 """
 
@@ -16,12 +18,13 @@ import math
 
 import numpy as np
 import pytest
-from scipy.stats import binomtest
+from scipy.stats import binomtest, kstest
 
 from renderer import sampling, stats
 
-# the Šidák family: every call of the kit at level ALPHA in this file (recount when adding one)
-N_VERDICTS = 31
+# the Šidák family: every call of the kit at level ALPHA in this file, each parametrized case
+# counted (recount when adding one)
+N_VERDICTS = 32
 ALPHA = stats.sidak(0.01, N_VERDICTS)
 
 # calibration: RUNS repetitions of a test at level ALPHA_RUN; the rejection count is checked
@@ -31,12 +34,18 @@ ALPHA_RUN = 0.05
 ALPHA_META = 1e-3
 
 
-def assert_calibrated(rejections: int, runs: int = RUNS, rate: float = ALPHA_RUN):
-    """The rejection count is consistent with `rate`: not significantly above, nor below."""
+def assert_calibrated(results, rate: float = ALPHA_RUN):
+    """Results of repeated tests of a true null hypothesis, at level `rate`: the rejection
+    count is consistent with Binomial(runs, rate) (not significantly above, nor below) and the
+    p-values are uniform."""
+    runs = len(results)
+    rejections = sum(not r.passed for r in results)
     above = binomtest(rejections, runs, rate, alternative="greater").pvalue
     below = binomtest(rejections, runs, rate, alternative="less").pvalue
     assert above >= ALPHA_META, f"{rejections}/{runs} rejections: false alarms above α = {rate} (p = {above:.2g})"
     assert below >= ALPHA_META, f"{rejections}/{runs} rejections: far fewer than α = {rate} (p = {below:.2g})"
+    uniform = kstest([r.p_value for r in results], "uniform").pvalue
+    assert uniform >= ALPHA_META, f"the p-values of {runs} runs are not uniform on [0, 1] (KS p = {uniform:.2g})"
 
 
 # --- samplers with a known, small mistake -------------------------------------------------
@@ -122,16 +131,22 @@ def test_pearson_fails_on_samples_where_the_pdf_is_zero():
     assert r.passed and r.dof == 1
 
 
-def test_expected_counts_are_the_integrals_of_the_pdf():
-    # the cosine pdf is linear in z, so its cell integrals have a closed form:
-    # ∫∫ z/π dz dφ = (z1² − z0²)/(2π) · Δφ on z > 0, and 0 below the horizon
+@pytest.mark.parametrize("exponent", [1, 4])
+def test_expected_counts_are_the_integrals_of_the_pdf(exponent):
+    # the density (e + 1)/(2π) cos^e θ on the upper hemisphere has closed-form cell integrals:
+    # ∫∫ (e + 1)/(2π) z^e dz dφ = (z1^(e+1) − z0^(e+1))/(2π) · Δφ on z > 0, and 0 below;
+    # e = 4 is curved enough that a crude rule (one midpoint per piece) would be visibly off
+    e = exponent
     n, res = 100_000, (8, 12)
-    r = stats.chi2_sphere(sampling.cosine_hemisphere, sampling.cosine_hemisphere_pdf,
-                          n=n, res=res, seed=3, alpha=ALPHA)
+
+    def pdf(w):
+        return np.where(w[2] > 0, (e + 1) / (2 * np.pi) * np.maximum(w[2], 0) ** e, 0.0)
+
+    r = stats.chi2_sphere(cosine_power_sampler(e), pdf, n=n, res=res, seed=3, alpha=ALPHA)
     z = np.linspace(-1, 1, res[0] + 1)
     z0, z1 = np.maximum(z[:-1], 0), np.maximum(z[1:], 0)
-    closed = n * (z1 ** 2 - z0 ** 2)[:, None] / (2 * np.pi) * (2 * np.pi / res[1]) * np.ones(res[1])
-    np.testing.assert_allclose(r.expected, closed, rtol=1e-5, atol=1e-6 * n)
+    closed = n * (z1 ** (e + 1) - z0 ** (e + 1))[:, None] / (2 * np.pi) * (2 * np.pi / res[1]) * np.ones(res[1])
+    np.testing.assert_allclose(r.expected, closed, rtol=1e-6, atol=1e-9 * n)
     assert r.integral == pytest.approx(1.0, abs=1e-6)
     assert r.observed.sum() == n and r.observed[: res[0] // 2].sum() == 0
     assert r.passed, r.message
@@ -161,11 +176,10 @@ def test_zero_cells_next_to_the_support_are_pooled_far_ones_fail():
 # --- calibration: a correct sampler or estimator fails at rate α ----------------------------
 
 def test_chi2_sphere_false_alarm_rate_is_alpha():
-    rejections = sum(
-        not stats.chi2_sphere(sampling.uniform_sphere, sampling.uniform_sphere_pdf, n=20_000,
-                              res=(8, 16), seed=[101, k], alpha=ALPHA_RUN).passed
-        for k in range(RUNS))
-    assert_calibrated(rejections)
+    assert_calibrated([
+        stats.chi2_sphere(sampling.uniform_sphere, sampling.uniform_sphere_pdf, n=20_000,
+                          res=(8, 16), seed=[101, k], alpha=ALPHA_RUN)
+        for k in range(RUNS)])
 
 
 def test_chi2_planar_false_alarm_rate_is_alpha():
@@ -176,11 +190,9 @@ def test_chi2_planar_false_alarm_rate_is_alpha():
     def pdf(p):
         return 4.0 * p[0] * p[1]
 
-    rejections = sum(
-        not stats.chi2_planar(sample, pdf, n=20_000, res=(10, 10), seed=[202, k],
-                              alpha=ALPHA_RUN).passed
-        for k in range(RUNS))
-    assert_calibrated(rejections)
+    assert_calibrated([
+        stats.chi2_planar(sample, pdf, n=20_000, res=(10, 10), seed=[202, k], alpha=ALPHA_RUN)
+        for k in range(RUNS)])
 
 
 def uniform_hemisphere_estimates(rng, n, bias=1.0):
@@ -190,31 +202,30 @@ def uniform_hemisphere_estimates(rng, n, bias=1.0):
 
 
 def test_z_test_false_alarm_rate_is_alpha():
-    rejections = 0
-    for k in range(RUNS):
-        x = uniform_hemisphere_estimates(np.random.default_rng([303, k]), 2_000)
-        rejections += not stats.z_test_mean(x, np.pi, alpha=ALPHA_RUN).passed
-    assert_calibrated(rejections)
+    assert_calibrated([
+        stats.z_test_mean(uniform_hemisphere_estimates(np.random.default_rng([303, k]), 2_000),
+                          np.pi, alpha=ALPHA_RUN)
+        for k in range(RUNS)])
 
 
 def test_t_test_false_alarm_rate_is_alpha_for_small_samples():
-    # Student's t is exact for normal samples, even with n = 8
-    rejections = 0
-    for k in range(RUNS):
-        x = np.random.default_rng([404, k]).normal(2.0, 3.0, size=8)
-        rejections += not stats.t_test_mean(x, 2.0, alpha=ALPHA_RUN).passed
-    assert_calibrated(rejections)
+    # Student's t is exact for normal samples, even with n = 4 (where the normal
+    # approximation would reject about 15 % of the time instead of 5 %)
+    assert_calibrated([
+        stats.t_test_mean(np.random.default_rng([404, k]).normal(2.0, 3.0, size=4), 2.0,
+                          alpha=ALPHA_RUN)
+        for k in range(RUNS)])
 
 
 def test_welch_false_alarm_rate_is_alpha():
     # two unbiased estimators of π with very different variances and sample counts
-    rejections = 0
+    results = []
     for k in range(RUNS):
         rng = np.random.default_rng([505, k])
         a = uniform_hemisphere_estimates(rng, 3_000)
         b = rng.normal(np.pi, 0.1, size=200)
-        rejections += not stats.two_sample_test(a, b, alpha=ALPHA_RUN).passed
-    assert_calibrated(rejections)
+        results.append(stats.two_sample_test(a, b, alpha=ALPHA_RUN))
+    assert_calibrated(results)
 
 
 # --- power: small mistakes are rejected -----------------------------------------------------
