@@ -145,10 +145,12 @@ def cosine_hemisphere(u):
     """
     u = _uniform_pair(u)
     # BEGIN EXERCISE ch05.cosine-sampling
-    # a uniform point on the unit disk (concentric map keeps stratification)
-    r, phi = _concentric_polar(u)
-    # lift it onto the hemisphere: z = √(1 − r²), and z > 0 because |r| < 1 for clamped u
-    z = np.sqrt(np.maximum(np.float32(0), np.float32(1) - r * r))
+    # a uniform point on the unit disk in polar form: the area inside radius r grows as r²,
+    # so r = √u₀; our samples are independent, so the concentric map's stratification buys nothing
+    r = np.sqrt(u[0])
+    phi = _TWO_PI * u[1]
+    # lift it onto the hemisphere: z = √(1 − r²) = √(1 − u₀), and z > 0 for clamped u
+    z = np.sqrt(np.float32(1) - u[0])
     w = _directions(r, phi, z)
     # the density per steradian is the disk's 1/π times the projection factor cos θ = z
     pdf = z * _INV_PI
