@@ -105,8 +105,10 @@ class LightSampler:
         # --- area lights: a point uniform on the chosen triangle ---
         sel = np.flatnonzero(entry < n_tri)
         if sel.size:
-            tri = self.emitter_tris[entry[sel]]
-            b = uniform_triangle_barycentric(u[1:, sel])
+            # only area lights in the scene: every sample is one, and nothing needs gathering
+            every = sel.size == m
+            tri = self.emitter_tris[entry] if every else self.emitter_tris[entry[sel]]
+            b = uniform_triangle_barycentric(u[1:] if every else u[1:, sel])
             take = lambda a: np.take(a, tri, axis=1)
             p0 = take(scene.tri_p0)
             y = p0 + take(scene.tri_e1) * b[1] + take(scene.tri_e2) * b[2]
@@ -115,7 +117,7 @@ class LightSampler:
                 n_y /= np.sqrt((n_y * n_y).sum(0))
             else:
                 n_y = take(scene.tri_ng)
-            to_light = y - x[:, sel]
+            to_light = y - (x if every else np.take(x, sel, axis=1))
             d2 = (to_light * to_light).sum(0)
             d = np.sqrt(d2)
             w = to_light / d
@@ -133,8 +135,7 @@ class LightSampler:
                     if on.any():
                         Le[:, on] = emitter.eval(cos_light[on])
             radiance_over_pdf = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
-            if sel.size == m:
-                # only area lights were chosen: no scatter needed
+            if every:
                 return LightSample(w.astype(np.float32), d.astype(np.float32),
                                    radiance_over_pdf.astype(np.float32), p, delta)
             wi[:, sel], dist[sel], pdf[sel] = w, d, p
