@@ -1,0 +1,411 @@
+"""Time against error: `renderer bench [SCENE]`.
+
+For each of our integrators and each rung of a samples-per-pixel ladder, render the scene (two
+threads by default), time it by the wall clock, and measure the error against the scene's
+Mitsuba reference from `reference/`: RMSE, relMSE, SSIM, the edge-masked RMSE, and the
+efficiency 1 / (MSE · time) — the quantity a better estimator improves (halving the variance at
+the same cost doubles it). With `--mitsuba` the same scene — exported from our loaded Scene, as
+for the references — is rendered by Mitsuba's scalar_rgb and (when a libLLVM ≥ 16 works)
+llvm_ad_rgb at the same ladder in the same run, alternating with ours at every rung so that a
+change in the machine's speed hits all of them. Every renderer renders once, untimed, before the
+ladder: that builds our BVH and JIT-compiles Mitsuba's LLVM kernels.
+
+The reference has noise of its own (its rms σ is printed); RMSEs near it measure the reference.
+
+`--raw-embree` adds a second measurement: the primary-ray rate of our first-hit render (the
+`emission` integrator: one ray per sample) against `Accel.intersect` alone on the same rays,
+generated beforehand, with one and two threads — how much of Embree's speed the numpy around it
+leaves.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from . import metrics
+
+__all__ = ["COLUMNS", "run_bench", "time_to_reach", "crossing_report", "format_table", "write_csv",
+           "plot_bench", "raw_embree", "add_subparsers"]
+
+#: the columns of the table and of the CSV file, in order
+COLUMNS = ("curve", "renderer", "integrator", "variant", "spp", "time_s", "samples_per_s",
+           "rays_per_s", "rmse", "relmse", "ssim", "rmse_masked", "efficiency")
+DEFAULT_LADDER = (1, 4, 16, 64, 256)
+
+
+def _errors(image, reference, mask) -> dict:
+    mse = metrics.mse(image, reference)
+    return {"rmse": math.sqrt(mse), "relmse": metrics.relmse(image, reference),
+            "ssim": metrics.ssim(image, reference),
+            "rmse_masked": metrics.rmse_masked(image, reference, mask), "_mse": mse}
+
+
+class _Ours:
+    def __init__(self, scene, integrator: str, threads: int, seed: int):
+        self.scene, self.integrator, self.threads, self.seed = scene, integrator, threads, seed
+        self.curve = f"ours {integrator}"
+
+    def run(self, spp: int):
+        import renderer
+
+        t0 = time.perf_counter()
+        result = renderer.render(self.scene, spp=spp, seed=self.seed + spp,
+                                 integrator=self.integrator, threads=self.threads)
+        wall = time.perf_counter() - t0
+        return result.image, wall, result.stats.get("rays", float("nan"))
+
+    def row(self):
+        return {"renderer": "ours", "integrator": self.integrator, "variant": "numpy+embree"}
+
+
+class _Mitsuba:
+    def __init__(self, scene, variant: str, threads: int, seed: int, workdir: str):
+        from .reference import mitsuba as mt
+
+        self.variant, self.seed = variant, seed
+        self.mi = mt.import_mitsuba(variant, threads=threads)
+        self.integrator = mt.integrator_to_mitsuba(scene.integrator)
+        self.mi_scene = self.mi.load_dict(mt.scene_to_mitsuba(scene, workdir))
+        self.curve = f"mitsuba {variant}"
+
+    def run(self, spp: int):
+        self.mi.set_variant(self.variant)
+        t0 = time.perf_counter()
+        image = np.array(self.mi.render(self.mi_scene, spp=spp, seed=self.seed + spp),
+                         dtype=np.float32)[..., :3]
+        wall = time.perf_counter() - t0
+        return image, wall, float("nan")
+
+    def row(self):
+        return {"renderer": "mitsuba", "integrator": self.integrator["type"],
+                "variant": self.variant}
+
+
+def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAULT_LADDER,
+              mitsuba_variants=(), threads: int = 2, seed: int = 0, log=None) -> list[dict]:
+    """Render `scene` at every spp of `ladder` with each runner and measure it against `reference`.
+
+    integrators: our integrator names; mitsuba_variants: Mitsuba variants to run as well.
+    Runners alternate at every rung (ours, then each Mitsuba variant). Returns one dict per
+    render with the keys of `COLUMNS`.
+    """
+    import tempfile
+
+    scene.build()
+    reference = np.asarray(reference, np.float32)[..., :3]
+    cam = scene.camera
+    if reference.shape[:2] != (cam.height, cam.width):
+        raise ValueError(f"the reference is {reference.shape[1]}x{reference.shape[0]}, the scene "
+                         f"renders {cam.width}x{cam.height}")
+    mask = metrics.edge_mask(reference)
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="renderer-bench-") as tmp:
+        runners = [_Ours(scene, name, threads, seed) for name in integrators]
+        runners += [_Mitsuba(scene, v, threads, seed, f"{tmp}/{v}") for v in mitsuba_variants]
+        for runner in runners:
+            runner.run(1)                     # warm-up: BVH build, JIT compilation
+        for spp in ladder:
+            for runner in runners:
+                image, wall, rays = runner.run(int(spp))
+                samples = cam.width * cam.height * int(spp)
+                err = _errors(image, reference, mask)
+                row = {"curve": runner.curve, **runner.row(), "spp": int(spp), "time_s": wall,
+                       "samples_per_s": samples / wall, "rays_per_s": rays / wall,
+                       **{k: v for k, v in err.items() if not k.startswith("_")},
+                       "efficiency": 1.0 / (err["_mse"] * wall) if err["_mse"] > 0 else math.inf}
+                rows.append(row)
+                if log:
+                    log(f"  {runner.curve:24s} {spp:>6d} spp  {wall:8.3f} s  "
+                        f"RMSE {row['rmse']:.4g}")
+    return rows
+
+
+# ---------------------------------------------------------------------------------------------
+# reading the curves
+# ---------------------------------------------------------------------------------------------
+
+def time_to_reach(times, errors, target: float) -> float | None:
+    """The time at which a curve first reaches `target` error, by log-log interpolation.
+
+    times, errors: the curve's points (any order; sorted by time here). Between two points
+    log(time) is linear in log(error), which is exact for error = c · time^(-k). Returns None
+    when the curve never gets down to `target`, or starts below it (no bracketing points).
+    """
+    t = np.asarray(times, np.float64)
+    e = np.asarray(errors, np.float64)
+    order = np.argsort(t)
+    t, e = t[order], e[order]
+    if target <= 0 or t.size < 2:
+        return None
+    for i in range(t.size - 1):
+        e0, e1 = e[i], e[i + 1]
+        if e0 == target:
+            return float(t[i])
+        if e0 > target >= e1 and e1 > 0 and t[i] > 0:
+            if e1 == target:
+                return float(t[i + 1])
+            s = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
+            return float(math.exp(math.log(t[i]) + s * (math.log(t[i + 1]) - math.log(t[i]))))
+    return None
+
+
+def _curves(rows) -> dict[str, tuple[list, list]]:
+    out: dict[str, tuple[list, list]] = {}
+    for r in rows:
+        ts, es = out.setdefault(r["curve"], ([], []))
+        ts.append(r["time_s"])
+        es.append(r["rmse"])
+    return out
+
+
+def crossing_report(rows, fixed=(0.01,)) -> list[str]:
+    """Lines "time to reach RMSE X: ours / Mitsuba" for every pair of (our curve, Mitsuba curve).
+
+    X is the lowest RMSE both curves reach (within both ranges), and each of `fixed` that both
+    reach.
+    """
+    curves = _curves(rows)
+    ours = [c for c in curves if c.startswith("ours")]
+    theirs = [c for c in curves if c.startswith("mitsuba")]
+    lines = []
+    for a in ours:
+        for b in theirs:
+            ta, ea = curves[a]
+            tb, eb = curves[b]
+            low = max(min(ea), min(eb))
+            high = min(max(ea), max(eb))
+            targets = ([low] if low < high else []) + [x for x in fixed if low <= x < high]
+            if not targets:
+                lines.append(f"{a} and {b}: their RMSE ranges do not overlap")
+            for x in targets:
+                t_a, t_b = time_to_reach(ta, ea, x), time_to_reach(tb, eb, x)
+                if t_a is None or t_b is None:
+                    continue
+                lines.append(f"time to reach RMSE {x:.4g}: {a} {t_a:.3g} s / {b} {t_b:.3g} s "
+                             f"= {t_a / t_b:.3g}x")
+    return lines
+
+
+def _fmt(value, key: str) -> str:
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    if key in ("samples_per_s", "rays_per_s"):
+        return f"{value / 1e6:.3g}M"
+    return f"{value:.4g}"
+
+
+def format_table(rows) -> str:
+    """A plain-text table of the rows, one line per render, with the columns of `COLUMNS`."""
+    header = list(COLUMNS)
+    body = [[_fmt(r.get(k), k) for k in header] for r in rows]
+    widths = [max(len(h), *(len(line[i]) for line in body)) if body else len(h)
+              for i, h in enumerate(header)]
+    out = ["  ".join(h.ljust(w) for h, w in zip(header, widths))]
+    out += ["  ".join(c.rjust(w) if i >= 4 else c.ljust(w) for i, (c, w) in
+                      enumerate(zip(line, widths))) for line in body]
+    return "\n".join(out)
+
+
+def write_csv(rows, path) -> None:
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(COLUMNS), extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k) for k in COLUMNS})
+
+
+def plot_bench(rows, path, title: str = "", reference_sigma: float | None = None) -> None:
+    """Log-log RMSE against wall time, one line per curve, each point labelled with its spp."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=120)
+    for name, (ts, es) in _curves(rows).items():
+        spps = [r["spp"] for r in rows if r["curve"] == name]
+        ax.loglog(ts, es, "o-", label=name)
+        for t, e, s in zip(ts, es, spps):
+            ax.annotate(str(s), (t, e), textcoords="offset points", xytext=(3, 3), fontsize=7)
+    if reference_sigma:
+        ax.axhline(reference_sigma, color="grey", ls=":", lw=1, label="reference noise (rms σ)")
+    ax.set_xlabel("wall time (s)")
+    ax.set_ylabel("RMSE against the reference")
+    ax.set_title(title or "time against error")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------------
+# our first-hit render against Embree alone
+# ---------------------------------------------------------------------------------------------
+
+def raw_embree(scene, spp: int = 8, threads: int = 2, seed: int = 0) -> dict:
+    """Primary rays per second: our first-hit render, and `Accel.intersect` alone on its rays.
+
+    The render is the `emission` integrator (one camera ray per sample). The same number of
+    camera rays is generated beforehand, in the engine's chunk size, and only the intersection
+    calls are timed, on one thread and split over `threads` threads.
+    """
+    import renderer
+    from .engine import CHUNK
+
+    scene.build()
+    cam = scene.camera
+    renderer.render(scene, spp=1, seed=seed, integrator="emission", threads=threads)
+    result = renderer.render(scene, spp=spp, seed=seed, integrator="emission", threads=threads)
+    render_rate = result.stats["rays"] / result.stats["time_s"]
+
+    total = cam.width * cam.height * spp
+    rng = np.random.default_rng(seed)
+    batches = []
+    for start in range(0, total, CHUNK):
+        pixels = np.arange(start, min(start + CHUNK, total)) % (cam.width * cam.height)
+        _, o, d = cam.pixel_rays(rng, pixels)
+        batches.append((o, d))
+    accel = scene.accel
+    accel.intersect(*batches[0])
+
+    def trace(part):
+        for o, d in part:
+            accel.intersect(o, d)
+
+    t0 = time.perf_counter()
+    trace(batches)
+    one = total / (time.perf_counter() - t0)
+    parts = [batches[i::threads] for i in range(threads)]
+    t0 = time.perf_counter()
+    with ThreadPoolExecutor(threads) as pool:
+        list(pool.map(trace, parts))
+    many = total / (time.perf_counter() - t0)
+    return {"rays": total, "render_rays_per_s": render_rate, "intersect_1_thread": one,
+            f"intersect_{threads}_threads": many, "threads": threads,
+            "ratio": render_rate / many}
+
+
+def _plot_embree(info: dict, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = info["threads"]
+    labels = ["first-hit render", "intersect, 1 thread", f"intersect, {n} threads"]
+    values = [info["render_rays_per_s"], info["intersect_1_thread"], info[f"intersect_{n}_threads"]]
+    fig, ax = plt.subplots(figsize=(5.6, 3.2), dpi=120)
+    ax.barh(labels, [v / 1e6 for v in values], color=["#b40426", "#8db0fe", "#3b4cc0"])
+    ax.set_xlabel("million primary rays per second")
+    ax.set_title(f"our render reaches {100 * info['ratio']:.0f} % of Embree's rate")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------------
+# command line
+# ---------------------------------------------------------------------------------------------
+
+def _ladder(text: str) -> list[int]:
+    try:
+        values = [int(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise ValueError(f"--spp-ladder expects comma-separated integers, got '{text}'") from None
+    if not values or min(values) < 1:
+        raise ValueError(f"--spp-ladder needs positive integers, got '{text}'")
+    return values
+
+
+def cmd_bench(args) -> int:
+    from .integrators import integrator_names
+    from .reference import load_reference
+    from .reference import mitsuba as mt
+
+    integrators = [x.strip() for x in args.integrators.split(",") if x.strip()]
+    unknown = sorted(set(integrators) - set(integrator_names()))
+    if unknown:
+        print(f"error: unknown integrator {', '.join(unknown)}; choose from "
+              f"{', '.join(integrator_names())}", file=sys.stderr)
+        return 2
+    ladder = _ladder(args.spp_ladder)
+    ref = load_reference(args.scene)
+    scene = ref.scene()
+    variants = []
+    if args.mitsuba:
+        try:
+            best, _, note = mt.choose_variant("auto")
+        except mt.MitsubaUnavailable as exc:
+            print(f"error: --mitsuba: {exc}", file=sys.stderr)
+            return 2
+        variants = ["scalar_rgb"] + (["llvm_ad_rgb"] if best == "llvm_ad_rgb" else [])
+        print(f"Mitsuba {mt.mitsuba_version()}: {', '.join(variants)} ({note})")
+    cam = scene.camera
+    sigma = float(np.sqrt(np.mean(ref.variance)))
+    print(f"bench {args.scene}: {cam.width}x{cam.height}, ladder {ladder} spp, {args.threads} "
+          f"threads; reference {ref.entry['spp']} spp {ref.entry['mitsuba']['variant']}, "
+          f"rms σ {sigma:.3g}")
+    rows = run_bench(scene, ref.image, integrators, ladder, variants, threads=args.threads,
+                     seed=args.seed, log=None if args.quiet else print)
+    print(format_table(rows))
+    for line in crossing_report(rows):
+        print(line)
+    if args.csv:
+        write_csv(rows, args.csv)
+        print(f"wrote {args.csv}")
+    if args.plot:
+        try:
+            plot_bench(rows, args.plot, f"{args.scene} {cam.width}x{cam.height}", sigma)
+            print(f"wrote {args.plot}")
+        except ImportError:
+            print("note: matplotlib is not installed; no plot (pip install matplotlib)",
+                  file=sys.stderr)
+    if args.raw_embree:
+        info = raw_embree(scene, spp=args.embree_spp, threads=args.threads, seed=args.seed)
+        n = info["threads"]
+        print(f"primary rays: our first-hit render {info['render_rays_per_s'] / 1e6:.3g} M rays/s; "
+              f"Accel.intersect alone on the same {info['rays']} rays "
+              f"{info['intersect_1_thread'] / 1e6:.3g} M rays/s (1 thread), "
+              f"{info[f'intersect_{n}_threads'] / 1e6:.3g} M rays/s ({n} threads); "
+              f"ratio render / intersect = {info['ratio']:.3f}")
+        if args.plot:
+            path = Path(args.plot)
+            out = path.with_name(path.stem + "-embree" + path.suffix)
+            try:
+                _plot_embree(info, out)
+                print(f"wrote {out}")
+            except ImportError:
+                pass
+    return 0
+
+
+def add_subparsers(sub) -> None:
+    """Register `renderer bench`."""
+    p = sub.add_parser("bench", help="time against error for our integrators (and Mitsuba)")
+    p.add_argument("scene", nargs="?", default="cornell-box-256",
+                   help="a reference name from reference/manifest.json (default cornell-box-256)")
+    p.add_argument("--integrators", default="path", help="comma-separated integrator names")
+    p.add_argument("--spp-ladder", default=",".join(map(str, DEFAULT_LADDER)),
+                   help="comma-separated samples per pixel (default 1,4,16,64,256)")
+    p.add_argument("--mitsuba", action="store_true",
+                   help="also render with Mitsuba scalar_rgb and llvm_ad_rgb, alternating")
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--csv", help="write the table as CSV")
+    p.add_argument("--plot", help="write the log-log plot (PNG)")
+    p.add_argument("--raw-embree", action="store_true",
+                   help="compare our first-hit ray rate with Accel.intersect alone")
+    p.add_argument("--embree-spp", type=int, default=8, help="samples per pixel for --raw-embree")
+    p.add_argument("--quiet", action="store_true", help="no per-render lines")
+    p.set_defaults(func=cmd_bench)

@@ -1,0 +1,387 @@
+"""Mitsuba 3 as the reference renderer: choosing a variant, exporting our scene, chunked renders.
+
+Mitsuba is an optional dependency (`pip install mitsuba`); nothing here imports it at module
+load. Its `llvm_ad_rgb` variant JIT-compiles with LLVM and is ~10× faster than `scalar_rgb`, but
+needs libLLVM ≥ 16, and loading an unsuitable libLLVM kills the process. So the library is
+first tried in a child process (`probe_llvm`), and `choose_variant("auto")` falls back to
+`scalar_rgb` when no candidate passes.
+
+The export renders *our* loaded `Scene` — the triangles our loader produced (as PLY files), our
+camera, our materials and lights, our integrator settings — so the reference tests our whole
+pipeline from the scene file on, not just the integrator.
+"""
+from __future__ import annotations
+
+import glob
+import os
+import re
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+#: the oldest LLVM that Dr.Jit's LLVM backend supports
+LLVM_MIN_MAJOR = 16
+VARIANTS = ("scalar_rgb", "llvm_ad_rgb")
+LIB_DIRS = ("/usr/lib/x86_64-linux-gnu", "/usr/lib/aarch64-linux-gnu", "/usr/lib64", "/usr/lib",
+            "/usr/local/lib", "/lib/x86_64-linux-gnu", "/opt/homebrew/opt/llvm/lib",
+            "/usr/local/opt/llvm/lib")
+
+# a tiny path-traced render: simple arithmetic kernels can work where a renderer's kernels
+# make an unsuitable LLVM abort inside its code generator
+_PROBE = """
+import numpy as np
+import mitsuba as mi
+mi.set_variant("llvm_ad_rgb")
+d = mi.cornell_box()
+d["sensor"]["film"]["width"] = d["sensor"]["film"]["height"] = 8
+image = np.array(mi.render(mi.load_dict(d), spp=2))
+assert image.shape == (8, 8, 3) and np.isfinite(image).all() and image.mean() > 0, image.mean()
+print("ok")
+"""
+
+
+class MitsubaUnavailable(RuntimeError):
+    """Mitsuba (or the requested variant) cannot be used here; the message says why."""
+
+
+def have_mitsuba() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("mitsuba") is not None
+
+
+def _llvm_major(path: str) -> int | None:
+    name = os.path.basename(path)
+    m = re.match(r"libLLVM(?:-(\d+)(?:\.\d+)*\.(?:so|dylib)|\.so\.(\d+)|\.(\d+)(?:\.\d+)*\.dylib)",
+                 name)
+    if not m:
+        return None
+    return int(next(g for g in m.groups() if g))
+
+
+def libllvm_candidates() -> list[str]:
+    """libLLVM files worth trying, newest first: $DRJIT_LIBLLVM_PATH alone if it is set."""
+    env = os.environ.get("DRJIT_LIBLLVM_PATH")
+    if env:
+        return [env]
+    found = {}
+    for d in LIB_DIRS + tuple(sorted(glob.glob("/usr/lib/llvm-*/lib"))):
+        for pattern in ("libLLVM.so.*", "libLLVM-*.so*", "libLLVM*.dylib"):
+            for path in glob.glob(os.path.join(d, pattern)):
+                major = _llvm_major(path)
+                if major is not None and major >= LLVM_MIN_MAJOR and os.path.isfile(path):
+                    real = os.path.realpath(path)
+                    found.setdefault(real, (major, path))
+    return [path for major, path in sorted(found.values(), key=lambda mp: -mp[0])]
+
+
+def probe_llvm(libllvm: str, timeout: float = 180.0) -> tuple[bool, str]:
+    """Try `llvm_ad_rgb` with this libLLVM in a child process: (works, reason if not)."""
+    env = dict(os.environ, DRJIT_LIBLLVM_PATH=libllvm)
+    try:
+        out = subprocess.run([sys.executable, "-c", _PROBE], env=env, capture_output=True,
+                             text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return False, f"{libllvm}: the probe did not finish within {timeout:.0f} s"
+    if out.returncode == 0 and "ok" in out.stdout:
+        return True, ""
+    last = (out.stderr or out.stdout).strip().splitlines()[-1:]
+    return False, f"{libllvm}: exit status {out.returncode}" + (f": {last[0]}" if last else "")
+
+
+_CHOICE: dict = {}
+
+
+def choose_variant(request: str = "auto") -> tuple[str, str | None, str]:
+    """(variant, libLLVM path or None, a note) for `request` auto | scalar_rgb | llvm_ad_rgb.
+
+    "auto" prefers llvm_ad_rgb when a libLLVM ≥ 16 passes the probe. Asking for llvm_ad_rgb
+    when none works is an error. The answer is cached for the process, and the chosen library
+    is put in DRJIT_LIBLLVM_PATH before Mitsuba is imported.
+    """
+    if request not in ("auto",) + VARIANTS:
+        raise ValueError(f"unknown Mitsuba variant '{request}'; choose auto, {', '.join(VARIANTS)}")
+    if not have_mitsuba():
+        raise MitsubaUnavailable("Mitsuba 3 is not installed (pip install 'mitsuba>=3.5', or "
+                                 "install this package with the [reference] extra)")
+    if request == "scalar_rgb":
+        return "scalar_rgb", None, "scalar_rgb requested"
+    if "llvm" not in _CHOICE:
+        reasons = []
+        for lib in libllvm_candidates():
+            ok, why = probe_llvm(lib)
+            if ok:
+                _CHOICE["llvm"] = (lib, f"llvm_ad_rgb with {lib}")
+                break
+            reasons.append(why)
+        else:
+            _CHOICE["llvm"] = (None, "no working libLLVM >= 16 found" +
+                               (f" ({'; '.join(reasons)})" if reasons else
+                                " (install libllvm19, or set DRJIT_LIBLLVM_PATH)"))
+    lib, note = _CHOICE["llvm"]
+    if lib is None:
+        if request == "llvm_ad_rgb":
+            raise MitsubaUnavailable(f"llvm_ad_rgb is not usable here: {note}")
+        return "scalar_rgb", None, f"{note}; using scalar_rgb"
+    os.environ["DRJIT_LIBLLVM_PATH"] = lib
+    return "llvm_ad_rgb", lib, note
+
+
+def import_mitsuba(variant: str, threads: int | None = None):
+    """Import Mitsuba, select `variant`, and (optionally) set the number of worker threads."""
+    if variant == "llvm_ad_rgb" and "DRJIT_LIBLLVM_PATH" not in os.environ:
+        choose_variant("llvm_ad_rgb")
+    import mitsuba as mi
+
+    mi.set_variant(variant)
+    if threads:
+        import drjit as dr
+
+        dr.set_thread_count(int(threads))
+    mi.set_log_level(mi.LogLevel.Warn)
+    return mi
+
+
+def mitsuba_version() -> str:
+    from importlib.metadata import version
+
+    return version("mitsuba")
+
+
+# ---------------------------------------------------------------------------------------------
+# our Scene -> a Mitsuba scene dict
+# ---------------------------------------------------------------------------------------------
+
+def write_ply(path, vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray | None = None):
+    """A binary little-endian PLY with float32 positions (and normals) and int32 triangles."""
+    vertices = np.asarray(vertices, np.float32)
+    faces = np.asarray(faces, np.int32)
+    props = ["x", "y", "z"] + (["nx", "ny", "nz"] if normals is not None else [])
+    vert = np.empty(len(vertices), [(p, "<f4") for p in props])
+    for i, p in enumerate("xyz"):
+        vert[p] = vertices[:, i]
+    if normals is not None:
+        for i, p in enumerate(("nx", "ny", "nz")):
+            vert[p] = np.asarray(normals, np.float32)[:, i]
+    face = np.empty(len(faces), [("n", "u1"), ("idx", "<i4", (3,))])
+    face["n"] = 3
+    face["idx"] = faces
+    header = ["ply", "format binary_little_endian 1.0", f"element vertex {len(vertices)}"]
+    header += [f"property float {p}" for p in props]
+    header += [f"element face {len(faces)}", "property list uchar int vertex_indices", "end_header"]
+    with open(path, "wb") as fh:
+        fh.write(("\n".join(header) + "\n").encode("ascii"))
+        fh.write(vert.tobytes())
+        fh.write(face.tobytes())
+
+
+def _rgb(value) -> dict:
+    return {"type": "rgb", "value": [float(x) for x in np.asarray(value, np.float64).reshape(3)]}
+
+
+def bsdf_to_mitsuba(bsdf) -> dict:
+    """A Mitsuba BSDF dict for one of our BSDF objects.
+
+    A BSDF class can describe itself with a `to_mitsuba()` method returning the dict; the ones
+    below are known here. (Our `roughconductor` can use the exact Beckmann G1 where Mitsuba uses
+    a rational fit; the export cannot carry that choice.)
+    """
+    if hasattr(bsdf, "to_mitsuba"):
+        return bsdf.to_mitsuba()
+    from ..bsdf.conductor import Conductor
+    from ..bsdf.dielectric import Dielectric
+    from ..bsdf.diffuse import Diffuse
+    from ..bsdf.roughconductor import RoughConductor
+    from ..bsdf.twosided import TwoSided
+
+    if isinstance(bsdf, TwoSided):
+        return {"type": "twosided", "bsdf": bsdf_to_mitsuba(bsdf.inner)}
+    if isinstance(bsdf, Diffuse):
+        return {"type": "diffuse", "reflectance": _rgb(bsdf.reflectance)}
+    if isinstance(bsdf, Conductor):
+        d = {"type": "conductor", "specular_reflectance": _rgb(bsdf.specular_reflectance)}
+        if bsdf.eta is None:
+            d["material"] = "none"
+        else:
+            d.update(eta=_rgb(bsdf.eta), k=_rgb(bsdf.k))
+        return d
+    if isinstance(bsdf, RoughConductor):
+        dist = bsdf.distribution
+        d = {"type": "roughconductor", "distribution": dist.kind, "alpha_u": float(dist.alpha_u),
+             "alpha_v": float(dist.alpha_v), "sample_visible": bool(bsdf.sample_visible),
+             "specular_reflectance": _rgb(bsdf.specular_reflectance)}
+        if bsdf.perfect_mirror:
+            d["material"] = "none"
+        else:
+            d.update(eta=_rgb(bsdf.eta), k=_rgb(bsdf.k))
+        return d
+    if isinstance(bsdf, Dielectric):
+        return {"type": "dielectric", "int_ior": float(bsdf.int_ior),
+                "ext_ior": float(bsdf.ext_ior),
+                "specular_reflectance": _rgb(bsdf.specular_reflectance),
+                "specular_transmittance": _rgb(bsdf.specular_transmittance)}
+    raise ValueError(f"cannot export BSDF {bsdf!r} to Mitsuba: give {type(bsdf).__name__} a "
+                     "to_mitsuba() method returning its Mitsuba dict")
+
+
+def light_to_mitsuba(light) -> dict:
+    """A Mitsuba emitter dict for one of our non-area lights."""
+    if hasattr(light, "to_mitsuba"):
+        return light.to_mitsuba()
+    from ..emitters import ConstantEmitter, PointLight, SpotLight
+
+    if isinstance(light, ConstantEmitter):
+        return {"type": "constant", "radiance": _rgb(light.radiance)}
+    if isinstance(light, PointLight):
+        return {"type": "point", "position": [float(x) for x in light.position],
+                "intensity": _rgb(light.intensity)}
+    if isinstance(light, SpotLight):
+        import mitsuba as mi
+
+        # the spot is symmetric about its axis, so any frame with +z along the axis will do
+        axis = np.asarray(light.axis, np.float64)
+        up = [0.0, 0.0, 1.0] if abs(axis[2]) < 0.9 else [1.0, 0.0, 0.0]
+        return {"type": "spot", "intensity": _rgb(light.intensity),
+                "cutoff_angle": float(np.degrees(light.cutoff)),
+                "beam_width": float(np.degrees(light.beam)),
+                "to_world": mi.ScalarTransform4f().look_at(
+                    origin=light.position.tolist(), target=(light.position + axis).tolist(),
+                    up=up)}
+    raise ValueError(f"cannot export light {light!r} to Mitsuba: give {type(light).__name__} a "
+                     "to_mitsuba() method returning its Mitsuba dict")
+
+
+def integrator_to_mitsuba(spec, overrides: dict | None = None) -> dict:
+    """The scene's <integrator> as a Mitsuba dict: type, max_depth, rr_depth, hide_emitters."""
+    params = {k: v for k, v in dict(spec.params).items()
+              if k in ("max_depth", "rr_depth", "hide_emitters")}
+    params.update({k: v for k, v in (overrides or {}).items() if v is not None})
+    out = {"type": spec.type}
+    for key, value in params.items():
+        out[key] = bool(value) if key == "hide_emitters" else int(value)
+    return out
+
+
+def scene_to_mitsuba(scene, workdir, spp: int = 16, integrator: dict | None = None) -> dict:
+    """Our loaded `Scene` as a Mitsuba scene dict; each mesh is written as a PLY into `workdir`.
+
+    Camera: our to_world, the horizontal field of view (fov_axis x), film size, near/far clip,
+    a box pixel filter, an independent sampler with `spp`. Meshes are in world space, flat ones
+    with face_normals (Mitsuba would otherwise smooth them). integrator: a Mitsuba integrator
+    dict (default: the scene's own).
+    """
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    cam = scene.camera
+    d = {
+        "type": "scene",
+        "integrator": integrator or integrator_to_mitsuba(scene.integrator),
+        "sensor": {
+            "type": "perspective",
+            "to_world": _transform(cam.to_world),
+            "fov": float(cam.fov_x),
+            "fov_axis": "x",
+            "near_clip": float(cam.near_clip),
+            "far_clip": float(cam.far_clip),
+            "film": {"type": "hdrfilm", "width": int(cam.width), "height": int(cam.height),
+                     "rfilter": {"type": "box"}, "pixel_format": "rgb",
+                     "component_format": "float32"},
+            "sampler": {"type": "independent", "sample_count": int(spp)},
+        },
+    }
+    for i, mesh in enumerate(scene.meshes):
+        path = workdir / f"mesh_{i:03d}.ply"
+        write_ply(path, mesh.vertices, mesh.faces, mesh.normals)
+        shape = {"type": "ply", "filename": str(path), "face_normals": mesh.normals is None,
+                 "bsdf": bsdf_to_mitsuba(mesh.bsdf)}
+        if mesh.emitter is not None:
+            shape["emitter"] = {"type": "area", "radiance": _rgb(mesh.emitter.radiance)}
+        d[f"shape_{i:03d}"] = shape
+    if scene.environment is not None:
+        d["environment"] = light_to_mitsuba(scene.environment)
+    for i, light in enumerate(scene.lights):
+        d[f"light_{i:03d}"] = light_to_mitsuba(light)
+    return d
+
+
+def _transform(matrix) -> "object":
+    import mitsuba as mi
+
+    return mi.ScalarTransform4f(np.asarray(matrix, np.float64).tolist())
+
+
+# ---------------------------------------------------------------------------------------------
+# rendering in chunks
+# ---------------------------------------------------------------------------------------------
+
+@dataclass
+class ChunkedRender:
+    """K chunks of s spp each, with distinct seeds, in two independent halves.
+
+    mean, variance: (H, W, 3) the mean of all K chunk images and the variance of that mean,
+    (sample variance of the chunk means) / K; half_mean[i], half_variance[i] the same for each
+    half; seeds: the seed of every chunk; time_s: wall time of the renders.
+    """
+
+    mean: np.ndarray
+    variance: np.ndarray
+    half_mean: list
+    half_variance: list
+    seeds: list
+    spp_per_chunk: int
+    time_s: float
+    variant: str
+
+    @property
+    def chunks(self) -> int:
+        return len(self.seeds)
+
+    @property
+    def spp(self) -> int:
+        return self.chunks * self.spp_per_chunk
+
+
+def _mean_and_variance(stack: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    k = stack.shape[0]
+    mean = stack.mean(0)
+    var = stack.var(0, ddof=1) / k
+    return mean.astype(np.float32), var.astype(np.float32)
+
+
+def render_chunks(mi, mi_scene, spp: int, chunks: int = 32, seed: int = 0,
+                  progress: bool = True, desc: str = "mitsuba") -> ChunkedRender:
+    """Render `spp` samples per pixel as `chunks` renders of spp / chunks, seeds seed, seed+1, ...
+
+    `chunks` must be even and at least 16 (the variance of the mean comes from the spread of
+    the chunk means, with chunks − 1 degrees of freedom); spp is rounded up to a multiple.
+    """
+    if chunks < 16 or chunks % 2:
+        raise ValueError(f"chunks must be an even number ≥ 16, got {chunks}")
+    per = max(1, -(-int(spp) // chunks))
+    seeds = [int(seed) + k for k in range(chunks)]
+    images = []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=chunks, unit="chunk", desc=desc, leave=False)
+    t0 = time.perf_counter()
+    for s in seeds:
+        img = np.array(mi.render(mi_scene, spp=per, seed=s), dtype=np.float32)
+        images.append(img[..., :3])
+        if bar is not None:
+            bar.update(1)
+    elapsed = time.perf_counter() - t0
+    if bar is not None:
+        bar.close()
+    stack = np.stack(images).astype(np.float64)
+    if not np.isfinite(stack).all():
+        raise RuntimeError(f"Mitsuba produced {int((~np.isfinite(stack)).sum())} NaN/Inf values")
+    mean, var = _mean_and_variance(stack)
+    half = chunks // 2
+    halves = [_mean_and_variance(stack[:half]), _mean_and_variance(stack[half:])]
+    return ChunkedRender(mean, var, [h[0] for h in halves], [h[1] for h in halves], seeds, per,
+                         elapsed, mi.variant())

@@ -1,0 +1,126 @@
+"""The time-against-error benchmark (`renderer.bench`): its table, CSV, plot and interpolation.
+
+A tiny bench (Cornell box at 32 × 32, 1 and 4 spp, against a reference rendered here by our
+own path tracer) checks the columns and that the numbers are consistent with each other. The
+crossing-time interpolation is checked on curves error = c · time^(-k), where log-log
+interpolation is exact. Nothing here asserts a speed.
+"""
+from __future__ import annotations
+
+import csv
+import importlib.util
+import math
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer import bench
+from renderer.cli import main
+
+HAVE_MITSUBA = importlib.util.find_spec("mitsuba") is not None
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    scene = renderer.load_builtin("cornell-box", res=32)
+    reference = renderer.render(scene, spp=256, seed=99, integrator="path").image
+    return scene, reference
+
+
+@pytest.fixture(scope="module")
+def rows(tiny):
+    scene, reference = tiny
+    return bench.run_bench(scene, reference, ["path", "emission"], [1, 4])
+
+
+def test_rows_have_every_column_and_consistent_values(rows):
+    assert len(rows) == 4
+    assert [(r["curve"], r["spp"]) for r in rows] == [
+        ("ours path", 1), ("ours emission", 1), ("ours path", 4), ("ours emission", 4)]
+    for r in rows:
+        assert set(bench.COLUMNS) <= set(r)
+        assert r["time_s"] > 0 and r["rays_per_s"] > 0
+        assert r["samples_per_s"] == pytest.approx(32 * 32 * r["spp"] / r["time_s"])
+        assert r["efficiency"] == pytest.approx(1 / (r["rmse"] ** 2 * r["time_s"]))
+        assert r["rmse_masked"] <= r["rmse"] + 1e-12
+        assert -1 <= r["ssim"] <= 1 and r["relmse"] > 0
+
+
+def test_table_and_csv_list_the_columns(rows, tmp_path):
+    table = bench.format_table(rows).splitlines()
+    assert table[0].split() == list(bench.COLUMNS)
+    assert len(table) == 1 + len(rows)
+    path = tmp_path / "bench.csv"
+    bench.write_csv(rows, path)
+    with open(path, newline="") as fh:
+        read = list(csv.DictReader(fh))
+    assert list(read[0]) == list(bench.COLUMNS)
+    assert [int(r["spp"]) for r in read] == [1, 1, 4, 4]
+    assert float(read[2]["rmse"]) == pytest.approx(rows[2]["rmse"])
+
+
+def test_plot_is_written(rows, tmp_path):
+    pytest.importorskip("matplotlib")
+    bench.plot_bench(rows, tmp_path / "bench.png", "tiny", reference_sigma=0.01)
+    assert (tmp_path / "bench.png").stat().st_size > 0
+
+
+def test_time_to_reach_is_exact_on_power_laws():
+    for c, k in ((0.5, 0.5), (2.0, 0.25), (0.03, 1.0)):
+        times = np.array([0.1, 0.4, 1.6, 6.4, 25.6])
+        errors = c * times ** -k
+        for target in (c * 0.2 ** -k, c * 3.0 ** -k, c * 20.0 ** -k):
+            expected = (c / target) ** (1 / k)
+            assert bench.time_to_reach(times, errors, target) == pytest.approx(expected, rel=1e-12)
+        # out of range: never reached, or already below at the first point
+        assert bench.time_to_reach(times, errors, errors.min() / 2) is None
+        assert bench.time_to_reach(times, errors, errors.max() * 2) is None
+    # the points may come in any order
+    assert bench.time_to_reach([4.0, 1.0], [0.5, 1.0], 0.5 ** 0.5) == pytest.approx(2.0)
+
+
+def test_crossing_report_compares_at_the_lowest_common_error():
+    t = np.array([1.0, 4.0, 16.0, 64.0])
+    rows = [{"curve": "ours path", "time_s": x, "rmse": 0.2 / math.sqrt(x), "spp": 1} for x in t]
+    rows += [{"curve": "mitsuba llvm_ad_rgb", "time_s": x / 10, "rmse": 0.1 / math.sqrt(x),
+              "spp": 1} for x in t]
+    lines = bench.crossing_report(rows, fixed=(0.05,))
+    # lowest error both reach: max(0.2/8, 0.1/8) = 0.025; ours needs (0.2/0.025)² = 64 s and
+    # Mitsuba (0.1/0.025)² / 10 = 1.6 s; at 0.05: 16 s and 0.4 s
+    assert lines == ["time to reach RMSE 0.025: ours path 64 s / mitsuba llvm_ad_rgb 1.6 s = 40x",
+                     "time to reach RMSE 0.05: ours path 16 s / mitsuba llvm_ad_rgb 0.4 s = 40x"]
+
+
+def test_raw_embree_reports_rates_for_the_same_rays(tiny):
+    scene, _ = tiny
+    info = bench.raw_embree(scene, spp=2, threads=2)
+    assert info["rays"] == 32 * 32 * 2
+    assert info["render_rays_per_s"] > 0 and info["intersect_1_thread"] > 0
+    assert info["ratio"] == pytest.approx(info["render_rays_per_s"] / info["intersect_2_threads"])
+
+
+def test_command_line_bench_writes_table_and_csv(tmp_path, capsys):
+    out = tmp_path / "b.csv"
+    assert main(["bench", "cornell-box", "--spp-ladder", "1", "--csv", str(out), "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "ours path" in text and "rmse" in text
+    assert out.exists()
+    assert main(["bench", "cornell-box", "--integrators", "nope"]) == 2
+    with pytest.raises(SystemExit):
+        main(["bench", "--spp-ladder"])
+
+
+def test_bad_ladder_is_a_clear_error(capsys):
+    assert main(["bench", "cornell-box", "--spp-ladder", "1,x"]) == 2
+    assert "--spp-ladder" in capsys.readouterr().err
+
+
+@pytest.mark.mitsuba
+@pytest.mark.skipif(not HAVE_MITSUBA, reason="Mitsuba 3 is not installed")
+def test_bench_runs_mitsuba_in_the_same_run(tiny):
+    scene, reference = tiny
+    rows = bench.run_bench(scene, reference, ["path"], [1, 2], mitsuba_variants=["scalar_rgb"])
+    assert [r["curve"] for r in rows] == ["ours path", "mitsuba scalar_rgb"] * 2
+    assert all(r["renderer"] == "mitsuba" and math.isnan(r["rays_per_s"])
+               for r in rows if r["curve"].startswith("mitsuba"))
