@@ -121,9 +121,10 @@ class RoughConductor(BSDF):
             return np.ones((3, np.size(cos_h)), np.float32)
         return fresnel_conductor(np.asarray(cos_h), self.eta, self.k)
 
-    def _terms(self, wo, wi):
+    def _terms(self, wo, wi, shadowing: bool = True):
         """The pieces shared by eval, pdf and sample, float64: (upper, cos_o, cos_i, D, G1(wo),
-        G1(wi), wo·h, h_z) for the half vector h of wo and wi, both (3, n)."""
+        G1(wi), wo·h, h_z) for the half vector h of wo and wi, both (3, n). With
+        `shadowing=False` G1(wi) is left out (None): the pdf does not need it."""
         wo = np.asarray(wo, dtype=np.float64)
         wi = np.asarray(wi, dtype=np.float64)
         d = self.distribution
@@ -132,7 +133,8 @@ class RoughConductor(BSDF):
         upper = (cos_o > 0) & (cos_i > 0)
         h = _normalize(wo + wi)
         D = d._D(h)
-        g1_o, g1_i = d._G1(wo, h), d._G1(wi, h)
+        g1_o = d._G1(wo, h)
+        g1_i = d._G1(wi, h) if shadowing else None
         dot = wo[0] * h[0] + wo[1] * h[1] + wo[2] * h[2]
         return upper, cos_o, cos_i, D, g1_o, g1_i, dot, h[2]
 
@@ -148,7 +150,7 @@ class RoughConductor(BSDF):
 
     def pdf(self, wo, wi):
         """Density (n,) float32 of `sample` choosing wi given wo, per steradian of wi."""
-        return self._pdf(*self._terms(wo, wi)).astype(np.float32)
+        return self._pdf(*self._terms(wo, wi, shadowing=False)).astype(np.float32)
 
     def _pdf(self, upper, cos_o, cos_i, D, g1_o, g1_i, dot, h_z):
         """Density per steradian of wi: the normal density over the Jacobian 4 |wo·h|."""

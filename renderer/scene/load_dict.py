@@ -26,7 +26,10 @@ The supported subset, with Mitsuba's names and defaults:
   with reflectance 0.5) and an optional `area` emitter (`radiance`, default 1). Disks and spheres
   are tessellated (see `shapes.py` for the accuracy and our `segments` property).
 - bsdfs `diffuse` (`reflectance`), `twosided` (one nested bsdf), `conductor` (`material` 'none',
-  or `eta` and `k`; `specular_reflectance`). Colours are constants: a float, 3 numbers, an rgb or
+  or `eta` and `k`; `specular_reflectance`), `roughconductor` (`distribution` beckmann or ggx,
+  `alpha` or `alpha_u`/`alpha_v`, `material` or `eta`/`k`, `specular_reflectance`,
+  `sample_visible`) and `dielectric` (`int_ior`, `ext_ior` as numbers or Mitsuba's names,
+  `specular_reflectance`, `specular_transmittance`). Colours are constants: a float, 3 numbers, an rgb or
   a constant spectrum; textures are refused.
 - emitters `constant` (`radiance`, the environment, at most one), `point` (`position` or
   `to_world`, `intensity`) and `spot` (`to_world`, `intensity`, `cutoff_angle` 20°,
@@ -54,6 +57,8 @@ from pathlib import Path
 import numpy as np
 
 from ..bsdf import Conductor, Diffuse, TwoSided
+from ..bsdf.dielectric import Dielectric
+from ..bsdf.roughconductor import RoughConductor
 from ..camera import FOV_AXES, PerspectiveCamera
 from ..emitters import AreaEmitter, ConstantEmitter, PointLight, SpotLight
 from . import shapes as sh
@@ -157,8 +162,41 @@ def _conductor(builder, p):
     return Conductor(eta, k, p.color("specular_reflectance", 1.0))
 
 
+def _roughconductor(builder, p):
+    kwargs = {"distribution": p.string("distribution", "beckmann", choices=("beckmann", "ggx")),
+              "material": p.string("material", "none"),
+              "specular_reflectance": p.color("specular_reflectance", 1.0),
+              "sample_visible": p.bool("sample_visible", True)}
+    for key in ("alpha", "alpha_u", "alpha_v"):
+        if p.has(key):
+            kwargs[key] = p.float(key, nonnegative=True)
+    for key in ("eta", "k"):
+        if p.has(key):
+            kwargs[key] = p.color(key)
+    with located(p.where):
+        return RoughConductor(**kwargs)
+
+
+def _ior(p, key, default):
+    """An index of refraction: a number, or one of the names Mitsuba knows ('bk7', 'water'...)."""
+    if not p.has(key):
+        return default
+    try:
+        return p.float(key, positive=True)
+    except SceneError:
+        return p.string(key)
+
+
+def _dielectric(builder, p):
+    int_ior, ext_ior = _ior(p, "int_ior", "bk7"), _ior(p, "ext_ior", "air")
+    with located(p.where):
+        return Dielectric(int_ior, ext_ior, p.color("specular_reflectance", 1.0),
+                          p.color("specular_transmittance", 1.0))
+
+
 #: bsdf type -> function(builder, plugin) -> BSDF; add an entry to support another Mitsuba BSDF
-BSDF_BUILDERS = {"diffuse": _diffuse, "twosided": _twosided, "conductor": _conductor}
+BSDF_BUILDERS = {"diffuse": _diffuse, "twosided": _twosided, "conductor": _conductor,
+                 "roughconductor": _roughconductor, "dielectric": _dielectric}
 
 #: Mitsuba's integrator types: the scene keeps the name (the engine says which ones it can run)
 INTEGRATOR_TYPES = ("path", "direct", "volpath", "volpathmis", "ptracer", "aov", "depth",
