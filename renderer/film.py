@@ -23,15 +23,27 @@ class Film:
         self.non_finite = 0
 
     def add(self, pixels: np.ndarray, values: np.ndarray) -> None:
-        """Accumulate samples: pixels (n,) flat indices, values (channels, n)."""
+        """Accumulate samples: pixels (n,) flat indices, values (channels, n).
+
+        A run of consecutive distinct pixels is added in place; anything else goes through
+        np.bincount (never np.add.at, which is slow).
+        """
         finite = np.isfinite(values).all(0)
         if not finite.all():
             # a NaN/Inf sample is a bug upstream; count it, drop its value, and say so at the end
             self.non_finite += int((~finite).sum())
             values = np.where(finite, values, 0)
         n = self.width * self.height
-        self.count += np.bincount(pixels, minlength=n)
         v64 = values.astype(np.float64)
+        if pixels.size and pixels.size <= n and pixels[-1] - pixels[0] == pixels.size - 1 \
+                and pixels[0] >= 0 and pixels[-1] < n:
+            # a run of consecutive pixels, one sample each (the engine's usual chunk): add in place
+            run = slice(int(pixels[0]), int(pixels[-1]) + 1)
+            self.count[run] += 1
+            self.sum[:, run] += v64
+            self.sum_sq[:, run] += v64 * v64
+            return
+        self.count += np.bincount(pixels, minlength=n)
         for c in range(self.channels):
             self.sum[c] += np.bincount(pixels, weights=v64[c], minlength=n)
             self.sum_sq[c] += np.bincount(pixels, weights=v64[c] * v64[c], minlength=n)

@@ -27,9 +27,11 @@ class EmissionIntegrator(Integrator):
         # L_i from the sky for rays that hit nothing
         if scene.environment is not None and miss.any():
             L[:, miss] = scene.environment.eval(directions[:, miss])
-        idx = np.flatnonzero(hit.valid)
+        # only hits on emitting triangles can contribute: shade just those
+        on_emitter = hit.valid & (np.take(scene.tri_emitter, hit.prim) >= 0)
+        idx = np.flatnonzero(on_emitter)
         if idx.size:
             si = surface_interaction(scene, hit.prim[idx], hit.u[idx], hit.v[idx], hit.t[idx])
             # L_e: what the surface emits back along the camera ray
-            L[:, idx] = emitted_radiance(scene, si, -directions[:, idx])
+            L[:, idx] = emitted_radiance(scene, si, -np.take(directions, idx, axis=1))
         return L
