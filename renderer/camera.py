@@ -50,6 +50,9 @@ class PerspectiveCamera:
         self.fov_x = horizontal_fov(self.fov, fov_axis, self.width, self.height)
         self.tan_half_x = math.tan(math.radians(self.fov_x) / 2)
         self.aspect = self.width / self.height
+        # the camera's axes in the world, normalised so that rotated directions stay unit length
+        R = self.to_world[:3, :3]
+        self._rotation = (R / np.linalg.norm(R, axis=0)).astype(np.float32)
 
     def __repr__(self):
         return (f"PerspectiveCamera({self.width}x{self.height}, fov={self.fov} ({self.fov_axis}), "
@@ -71,10 +74,9 @@ class PerspectiveCamera:
         x = (f32(1) - f32(2) * film_xy[0]) * f32(self.tan_half_x)
         y = (f32(1) - f32(2) * film_xy[1]) * f32(self.tan_half_x / self.aspect)
         inv_len = f32(1) / np.sqrt(x * x + y * y + f32(1))
-        R = self.to_world[:3, :3].astype(f32)
-        # rotate the unit direction (x, y, 1)/|…| into the world
+        R = self._rotation
+        # rotate the unit direction (x, y, 1)/|…| into the world (R is orthonormal: stays unit)
         d = (R[:, 0:1] * x + R[:, 1:2] * y + R[:, 2:3]) * inv_len
-        d /= np.sqrt((d * d).sum(0))
         # mint = near_clip / cos(angle to the view axis): start on the near-clip plane
         o = self.to_world[:3, 3:4].astype(f32) + d * (f32(self.near_clip) / inv_len)
         return o, d

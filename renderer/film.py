@@ -34,15 +34,16 @@ class Film:
             self.non_finite += int((~finite).sum())
             values = np.where(finite, values, 0)
         n = self.width * self.height
-        v64 = values.astype(np.float64)
         if pixels.size and pixels.size <= n and pixels[-1] - pixels[0] == pixels.size - 1 \
                 and pixels[0] >= 0 and pixels[-1] < n:
-            # a run of consecutive pixels, one sample each (the engine's usual chunk): add in place
+            # a run of consecutive pixels, one sample each (the engine's usual chunk): add in
+            # place; numpy widens the float32 values to the float64 sums as it adds
             run = slice(int(pixels[0]), int(pixels[-1]) + 1)
             self.count[run] += 1
-            self.sum[:, run] += v64
-            self.sum_sq[:, run] += v64 * v64
+            self.sum[:, run] += values
+            self.sum_sq[:, run] += np.square(values, dtype=np.float64)
             return
+        v64 = values.astype(np.float64)
         self.count += np.bincount(pixels, minlength=n)
         for c in range(self.channels):
             self.sum[c] += np.bincount(pixels, weights=v64[c], minlength=n)
