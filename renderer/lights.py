@@ -124,8 +124,10 @@ class LightSampler:
             cos_light = -(n_y * w).sum(0)
             e = scene.tri_emitter[tri]
             # area density p_select/A converted to solid angle: · r² / |cos θ_light|
+            # BEGIN EXERCISE ch09.light-sampling
             pdf_area = self.p_area[e] / self.emitter_area[e]
             p = (pdf_area * d2 / np.maximum(np.abs(cos_light), 1e-12)).astype(np.float32)
+            # END EXERCISE
             if len(scene.area_emitters) == 1:
                 Le = scene.area_emitters[0].eval(cos_light)
             else:

@@ -113,7 +113,10 @@ class NEEPathIntegrator(Integrator):
     def _emission_weight(self, prev_delta, prev_pdf, p_light):
         """Weight (m,) of emission found by a BSDF ray: 1 after a delta bounce or the camera."""
         if self.heuristic == "none":
+            # BEGIN EXERCISE ch09.nee
+            # NEE already counted this light at the previous vertex, unless it was a delta bounce
             return np.where(prev_delta, np.float32(1), np.float32(0))
+            # END EXERCISE
         # BEGIN EXERCISE ch09.mis-emission
         w = self._weight(prev_pdf, p_light)
         # END EXERCISE
@@ -137,9 +140,18 @@ class NEEPathIntegrator(Integrator):
         if useful.size == 0:
             return
         wi = np.take(ls.wi, useful, axis=1)
-        origin = spawn_origin(np.take(si.p, useful, axis=1), np.take(si.ng, useful, axis=1), wi,
-                              scene.accel.epsilon)
-        t_max = shadow_distance(ls.distance[useful], scene.accel.epsilon)
+        p = np.take(si.p, useful, axis=1)
+        origin = spawn_origin(p, np.take(si.ng, useful, axis=1), wi, scene.accel.epsilon)
+        # aim the shadow ray from its offset origin at the sampled point itself (Mitsuba's
+        # spawn_ray_to): along wi, the offset would reach a light seen at a grazing angle up to
+        # ε/cos θ_light early, and the light would shadow itself
+        distance = ls.distance[useful]
+        finite = np.flatnonzero(np.isfinite(distance))
+        if finite.size:
+            to_y = p[:, finite] + wi[:, finite] * distance[finite] - origin[:, finite]
+            distance[finite] = np.sqrt((to_y * to_y).sum(0))
+            wi[:, finite] = to_y / distance[finite]
+        t_max = shadow_distance(distance, scene.accel.epsilon)
         blocked = scene.accel.occluded(origin, wi, t_max)
         visible = useful[~blocked]
         L[:, alive[visible]] += contrib[:, visible]
