@@ -293,8 +293,10 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
 
     # --- per-pixel z with the variance floors ---
     rounding = EXACT_RTOL * np.maximum(np.abs(a), np.abs(b)) + EXACT_ATOL
-    quiet_a = var_a <= rounding**2
-    quiet_b = var_b <= rounding**2
+    # noise-free: a spread within the rounding of its own value (the absolute part of `rounding`
+    # is for comparing values near 0, not for calling a faint but noisy pixel noise-free)
+    quiet_a = var_a <= (EXACT_RTOL * np.abs(a)) ** 2
+    quiet_b = var_b <= (EXACT_RTOL * np.abs(b)) ** 2
     exact = quiet_a & quiet_b
     floor_a = _variance_floor(var_a, window)
     floor_b = _variance_floor(var_b, window)

@@ -215,6 +215,19 @@ def test_noise_free_pixels_compare_within_float32_rounding():
     assert (bad.worst[0]["row"], bad.worst[0]["col"]) == (5, 5)
 
 
+def test_faint_but_noisy_pixels_are_not_noise_free():
+    """A pixel of value ~1e-7 whose variance is ~1e-15 is noisy relative to itself: it must be
+    z-tested, not compared as an exact pixel (found on Veach's plates: 5.1e-8 vs 2.1e-7)."""
+    rng = np.random.default_rng(4)
+    mu = _truth(16, 16)
+    a, va = _gaussian_estimate(mu, 64, rng)
+    b, vb = _gaussian_estimate(mu, 64, rng)
+    a[3, 3], va[3, 3] = 5.142914e-08, 2.6449565e-15
+    b[3, 3], vb[3, 3] = 2.0672368e-07, 4.3377574e-15
+    result = metrics.image_z_test(a, va, b, vb)
+    assert result.passed, result.message
+
+
 def test_a_quiet_side_is_tested_only_where_enough_of_its_window_is_noisy():
     rng = np.random.default_rng(4)
     mu = _truth(24, 24)

@@ -1,0 +1,53 @@
+"""Chapter 9's integrators against the committed Mitsuba 3 references in `reference/`.
+
+Mitsuba's `path` samples lights and BSDFs and combines them with the power heuristic; our
+`path_mis` must agree with it on scenes where each strategy matters: the Cornell box (a small
+light: NEE), mirror and glass spheres (delta BSDFs: emission after a delta bounce weighs 1), a
+rough gold sphere under a sky (glossy BSDF sampling against environment sampling) and Veach's
+plates (every mix of roughness and light size). `path_nee` must agree on the Cornell box too.
+The statistical image test is `renderer.metrics.image_z_test`, at α = 0.01 Šidák-corrected over
+the N_TESTS comparisons of this file; nothing here needs Mitsuba, only the EXR files.
+"""
+from __future__ import annotations
+
+import pytest
+
+import renderer
+from renderer.compare import assert_images_agree
+from renderer.reference import load_reference
+from renderer.stats import sidak
+
+pytestmark = pytest.mark.chapter(9)
+
+N_TESTS = 5
+ALPHA = sidak(0.01, N_TESTS)
+
+
+def _render_and_compare(name: str, integrator: str, spp: int, seed: int, request):
+    ref = load_reference(name)
+    scene = ref.scene()
+    result = renderer.render(scene, spp=spp, seed=seed, integrator=integrator)
+    return assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                               name=request.node.name, alpha=ALPHA, request=request)
+
+
+@pytest.mark.item("ch09.nee")
+@pytest.mark.parametrize("integrator", ["path_nee", "path_mis"])
+def test_nee_and_mis_match_mitsuba_on_the_cornell_box(integrator, request):
+    _render_and_compare("cornell-box", integrator, spp=32, seed=21, request=request)
+
+
+@pytest.mark.item("ch09.mis-emission")
+def test_mis_matches_mitsuba_through_mirror_and_glass(request):
+    """Caustics and reflections reach the camera only along BSDF-sampled delta bounces."""
+    _render_and_compare("cornell-glass-mirror", "path_mis", spp=64, seed=22, request=request)
+
+
+@pytest.mark.item("ch09.bsdf-sampling")
+def test_mis_matches_mitsuba_on_a_rough_gold_sphere_under_a_sky(request):
+    _render_and_compare("gold-sphere-env", "path_mis", spp=32, seed=23, request=request)
+
+
+@pytest.mark.item("ch09.mis-weights")
+def test_mis_matches_mitsuba_on_veach_plates(request):
+    _render_and_compare("veach-mis", "path_mis", spp=64, seed=24, request=request)
