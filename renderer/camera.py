@@ -53,6 +53,7 @@ class PerspectiveCamera:
         # the camera's axes in the world, normalised so that rotated directions stay unit length
         R = self.to_world[:3, :3]
         self._rotation = (R / np.linalg.norm(R, axis=0)).astype(np.float32)
+        self._column = self._row = None
 
     def __repr__(self):
         return (f"PerspectiveCamera({self.width}x{self.height}, fov={self.fov} ({self.fov_axis}), "
@@ -91,7 +92,12 @@ class PerspectiveCamera:
             pixels = np.arange(self.width * self.height)
         u = rng.random((2, pixels.size), dtype=np.float32)
         film = np.empty((2, pixels.size), np.float32)
-        film[0] = ((pixels % self.width) + u[0]) * np.float32(1 / self.width)
-        film[1] = ((pixels // self.width) + u[1]) * np.float32(1 / self.height)
+        if self._column is None:
+            # each pixel's column and row as float32, computed once: integer division is slow
+            flat = np.arange(self.width * self.height)
+            self._column = (flat % self.width).astype(np.float32)
+            self._row = (flat // self.width).astype(np.float32)
+        film[0] = (np.take(self._column, pixels) + u[0]) * np.float32(1 / self.width)
+        film[1] = (np.take(self._row, pixels) + u[1]) * np.float32(1 / self.height)
         o, d = self.generate_rays(film)
         return pixels, o, d
