@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from pathlib import Path
 
 
@@ -118,6 +119,8 @@ def main(argv=None) -> int:
     from renderer.imageio import ImageError
     from renderer.scene.errors import SceneError
 
+    # warnings are for the user of the command line: one line each, without source locations
+    warnings.formatwarning = lambda message, category, *rest, **kw: f"warning: {message}\n"
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

@@ -1,6 +1,8 @@
 """Integrators by name. Each file is one integrator and names its chapter."""
 from __future__ import annotations
 
+import warnings
+
 from .aov import AOVIntegrator
 from .base import Integrator
 from .emission import EmissionIntegrator
@@ -44,5 +46,10 @@ def from_scene(spec, name: str | None = None, **overrides) -> Integrator:
     if cls is None:
         raise ValueError(f"unknown integrator '{chosen}'; choose one of {', '.join(integrator_names())}")
     params = {k: v for k, v in spec.params.items() if k in cls.defaults}
-    params.update({k: v for k, v in overrides.items() if v is not None and k in cls.defaults})
+    given = {k: v for k, v in overrides.items() if v is not None}
+    ignored = sorted(set(given) - set(cls.defaults))
+    if ignored:
+        warnings.warn(f"integrator '{chosen}' has no parameter {', '.join(ignored)}; ignored "
+                      f"(it takes {', '.join(sorted(cls.defaults)) or 'none'})", stacklevel=2)
+    params.update({k: v for k, v in given.items() if k in cls.defaults})
     return cls(**params)
