@@ -67,7 +67,7 @@ def cmd_render(args) -> int:
     s = result.stats
     print(f"{exr} and {png}: {scene.camera.width}x{scene.camera.height}, {spp} spp, "
           f"{integrator.name}, {s['time_s']:.2f} s, {s['samples_per_s'] / 1e6:.2f} M samples/s, "
-          f"{s['rays_per_s'] / 1e6:.2f} M rays/s ({s['threads']} threads)")
+          f"{s['rays_per_s'] / 1e6:.2f} M rays/s ({s['threads']} thread{'s' * (s['threads'] != 1)})")
     return 0
 
 
