@@ -53,7 +53,7 @@ class PerspectiveCamera:
         # the camera's axes in the world, normalised so that rotated directions stay unit length
         R = self.to_world[:3, :3]
         self._rotation = (R / np.linalg.norm(R, axis=0)).astype(np.float32)
-        self._column = self._row = None
+        self._grid = None
 
     def __repr__(self):
         return (f"PerspectiveCamera({self.width}x{self.height}, fov={self.fov} ({self.fov_axis}), "
@@ -92,12 +92,14 @@ class PerspectiveCamera:
             pixels = np.arange(self.width * self.height)
         u = rng.random((2, pixels.size), dtype=np.float32)
         film = np.empty((2, pixels.size), np.float32)
-        if self._column is None:
-            # each pixel's column and row as float32, computed once: integer division is slow
+        grid = self._grid
+        if grid is None:
+            # each pixel's column and row as float32, computed once (integer division is slow);
+            # published as one tuple, so a thread never sees half of it
             flat = np.arange(self.width * self.height)
-            self._column = (flat % self.width).astype(np.float32)
-            self._row = (flat // self.width).astype(np.float32)
-        film[0] = (np.take(self._column, pixels) + u[0]) * np.float32(1 / self.width)
-        film[1] = (np.take(self._row, pixels) + u[1]) * np.float32(1 / self.height)
+            grid = self._grid = ((flat % self.width).astype(np.float32),
+                                 (flat // self.width).astype(np.float32))
+        film[0] = (np.take(grid[0], pixels) + u[0]) * np.float32(1 / self.width)
+        film[1] = (np.take(grid[1], pixels) + u[1]) * np.float32(1 / self.height)
         o, d = self.generate_rays(film)
         return pixels, o, d

@@ -17,11 +17,11 @@ from __future__ import annotations
 import argparse
 import functools
 import sys
-from collections import defaultdict
+from collections import Counter, defaultdict
 from pathlib import Path
 
 from .checklist import ChecklistError, load_checklists
-from .export import ExportError, export, restore
+from .export import ExportError, export, read_manifest, restore
 from .regions import RegionError, find_regions
 from .repo import find_root
 
@@ -61,6 +61,22 @@ def cmd_export(args) -> int:
     return 0
 
 
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}{'s' * (n != 1)}"
+
+
+def _mutant_counts(root: Path) -> tuple[Counter | None, str]:
+    """Mutants per item (None in a student copy, which has none), and a problem if any."""
+    from .mutants import MutantError, load_mutants
+
+    if read_manifest(root) is not None:
+        return None, ""
+    try:
+        return Counter(m.item for m in load_mutants(root, check=False)), ""
+    except MutantError as exc:
+        return None, str(exc)
+
+
 @_handled
 def cmd_list(args) -> int:
     root = _root(args)
@@ -68,6 +84,8 @@ def cmd_list(args) -> int:
     regions = defaultdict(list)
     for region in find_regions(root):
         regions[region.chapter].append(region)
+    per_item = Counter(r.item for rs in regions.values() for r in rs)
+    mutants, mutant_problem = _mutant_counts(root)
     titled = {c.number: c for c in chapters}
     for number in sorted(set(titled) | set(regions)):
         chapter = titled.get(number)
@@ -82,17 +100,61 @@ def cmd_list(args) -> int:
         if chapter is not None and chapter.items:
             print("  checklist:")
             for item in chapter.items:
-                print(f"    [{item.level}] {item.id}: {item.text} (weight {item.weight:g})")
+                notes = [_plural(per_item[item.id], "exercise region") if per_item[item.id]
+                         else "no exercise region"]
+                if mutants is not None:
+                    notes.append(_plural(mutants[item.id], "mutant") if mutants[item.id]
+                                 else "no mutants")
+                print(f"    [{item.level}] {item.id}: {item.text} (weight {item.weight:g}) "
+                      f"— {', '.join(notes)}")
         if chapter is not None and chapter.seed_items:
             print("  the lesson's skills, and the items that show them:")
             for seed in chapter.seed_items:
                 print(f"    [{seed.level}] {seed.text}: {', '.join(seed.items)}")
+    items = [i for c in chapters for i in c.items]
+    total = (f"{_plural(len(titled), 'chapter')}, {_plural(len(items), 'checklist item')}, "
+             f"{_plural(sum(per_item.values()), 'exercise region')}")
+    if mutants is not None:
+        total += f", {_plural(sum(mutants.values()), 'mutant')}"
+    print(f"Total: {total}")
+    if mutant_problem:
+        print(f"mutants not counted: {mutant_problem}")
     return 0
+
+
+_INSTALLED = Path(__file__).resolve().parents[2]  # the checkout this package is imported from
+
+
+def _solution_source(dest: Path) -> Path:
+    """The default `--from` of restore: a solution repository that is not `dest`.
+
+    The repository around the working directory, unless that is `dest` itself or another
+    student copy (restoring from it would copy stubs, or nothing): then the checkout this
+    package was imported from, if it is a solution repository.
+    """
+    dest = dest.resolve()
+    candidates = []
+    try:
+        candidates.append(find_root())
+    except FileNotFoundError:
+        pass
+    here = _INSTALLED
+    if (here / "chapters").is_dir() and (here / "pyproject.toml").is_file():
+        candidates.append(here)
+    for candidate in candidates:
+        if candidate.resolve() != dest and read_manifest(candidate) is None:
+            return candidate
+    raise ExportError(f"no solution repository to restore {dest} from (the working directory "
+                      f"and this installation are student copies): name it with --from")
 
 
 @_handled
 def cmd_restore(args) -> int:
-    source = Path(args.source) if args.source else _root(args)
+    dest = Path(args.dest)
+    source = Path(args.source) if args.source else _solution_source(dest)
+    if source.resolve() == dest.resolve():
+        raise ExportError(f"--from {source} is the student copy itself: name the solution "
+                          f"repository (or an earlier export with the finished exercises)")
     changed = restore(args.dest, source, chapters=args.chapter or None)
     print(f"restored {len(changed)} region(s) in {args.dest} from {source}")
     for region in changed:
@@ -102,7 +164,7 @@ def cmd_restore(args) -> int:
 
 @_handled
 def cmd_mutants(args) -> int:
-    from .mutants import MutantError, format_table, run_mutants
+    from .mutants import MutantError, format_summary, format_table, run_mutants
 
     def progress(result):
         print(f"  {result.mutant.id}: {result.outcome}", file=sys.stderr, flush=True)
@@ -116,7 +178,7 @@ def cmd_mutants(args) -> int:
     if not results:
         print("no mutants" + (f" for chapter {args.chapter}" if args.chapter is not None else ""))
         return 0
-    for line in format_table(results):
+    for line in format_table(results) + format_summary(results):
         print(line)
     unexpected = [r for r in results if not r.as_expected]
     if unexpected:
@@ -183,7 +245,9 @@ def add_subparsers(subparsers) -> None:
 
     p = commands.add_parser("restore", help="copy solution regions back into a student copy")
     p.add_argument("--from", dest="source", default=None, metavar="SOURCE",
-                   help="where the solutions come from (default: this repository)")
+                   help="where the solutions come from (default: the solution repository "
+                        "around the working directory, or the one this command is "
+                        "installed from; never DEST itself)")
     p.add_argument("--chapter", type=int, action="append", default=[], metavar="N",
                    help="only the regions of chapter N (repeatable)")
     p.add_argument("dest", metavar="DEST", help="the student copy to fill in")

@@ -38,7 +38,7 @@ from .regions import parse_regions, read_source
 from .repo import copy_project, find_root, tomllib
 
 __all__ = ["Mutant", "MutantError", "MutantResult", "load_mutants", "apply_mutant",
-           "run_mutants", "format_table"]
+           "run_mutants", "format_table", "format_summary"]
 
 _KEYS = {"id", "item", "description", "file", "find", "replace", "expect"}
 _REQUIRED = ("id", "item", "description", "file", "find", "replace")
@@ -272,13 +272,41 @@ def _run_mutant(copy: Path, mutant: Mutant, slow: bool, scratch: Path,
     return MutantResult(mutant, "survived")
 
 
+_NAMES_SHOWN = 3
+
+
+def format_summary(results: list[MutantResult]) -> list[str]:
+    """One line per chapter with its mutants' outcomes, then the total."""
+    def counts(rs: list[MutantResult]) -> str:
+        parts = []
+        for outcome in ("caught", "survived", "no-tests", "error"):
+            n = sum(r.outcome == outcome for r in rs)
+            if n:
+                expected = sum(r.outcome == outcome and r.as_expected for r in rs)
+                note = ""
+                if outcome == "survived" and expected:
+                    note = " (expected)" if expected == n else f" ({expected} expected)"
+                parts.append(f"{n} {outcome.upper() if outcome != 'caught' else outcome}{note}")
+        return f"{len(rs)} mutant{'s' * (len(rs) != 1)}: " + ", ".join(parts)
+
+    chapters = sorted({r.mutant.chapter for r in results})
+    lines = [f"chapter {c}: " + counts([r for r in results if r.mutant.chapter == c])
+             for c in chapters]
+    lines.append("total: " + counts(results))
+    return lines
+
+
 def format_table(results: list[MutantResult]) -> list[str]:
     """The mutant report as aligned text lines."""
     rows = [("mutant", "item", "result")]
     for r in results:
         if r.outcome == "caught":
             names = [n.rsplit("::", 1)[-1] for n in r.failed]
-            text = "caught by " + ", ".join(names) if names else f"caught ({r.detail})"
+            if len(names) > _NAMES_SHOWN:  # keep a row readable: the first few, and how many
+                text = (f"caught by {len(names)} tests: "
+                        + ", ".join(names[:_NAMES_SHOWN]) + ", …")
+            else:
+                text = "caught by " + ", ".join(names) if names else f"caught ({r.detail})"
         elif r.outcome == "survived":
             text = "SURVIVED" + (" (expected: harmless)" if r.as_expected else "")
         elif r.outcome == "no-tests":

@@ -174,16 +174,19 @@ class ChecklistPlugin:
     def pytest_runtest_makereport(self, item, call):
         outcome = yield
         report = outcome.get_result()
-        if call.excinfo is None or item.nodeid not in self.records or not report.failed:
+        if call.excinfo is None or not report.failed:
             return
         # what the report alone cannot tell: was it a stub, and the message's first line
         stub = find_exercise_not_implemented(call.excinfo.value)
         if stub is not None:
             stub_item, hint = getattr(stub, "item", ""), getattr(stub, "hint", "")
-            report.checklist_outcome = ("todo", stub_item, hint)
-            # a stub's traceback says nothing the student needs: one line instead
+            # a stub's traceback says nothing the student needs: one line instead. This holds
+            # for every test, also those without course markers (the machinery's own tests
+            # reach the stubs of a student copy too)
             report.longrepr = f"TODO: exercise {stub_item} is not implemented yet (hint: {hint})"
-        else:
+            if item.nodeid in self.records:
+                report.checklist_outcome = ("todo", stub_item, hint)
+        elif item.nodeid in self.records:
             report.checklist_outcome = ("failed", _failure_reason(call.excinfo, call.when), "")
 
     def pytest_runtest_logreport(self, report):

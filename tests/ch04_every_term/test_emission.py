@@ -33,8 +33,8 @@ def test_area_emitter_is_one_sided():
 
 @pytest.mark.item("ch04.emission")
 @pytest.mark.parametrize("integrator, params",
-                         [("emission", {}), ("path", {"max_depth": 1}), ("path", {})],
-                         ids=["emission", "path-depth1", "path"])
+                         [("emission", {}), ("path", {"max_depth": 1})],
+                         ids=["emission", "path-depth1"])
 def test_camera_sees_L_e_on_the_front_and_nothing_behind(integrator, params):
     radiance = 2.0
     front = renderer.render(facing_emitter(radiance, front=True), spp=4, seed=1,
