@@ -71,13 +71,15 @@ class PerspectiveCamera:
         """
         f32 = np.float32
         film_xy = np.asarray(film_xy, f32)
+        R = self._rotation
+        # BEGIN EXERCISE ch01.camera-rays
         # the point on the plane z = 1 in camera space; +x is left, so film x grows to the right
         x = (f32(1) - f32(2) * film_xy[0]) * f32(self.tan_half_x)
         y = (f32(1) - f32(2) * film_xy[1]) * f32(self.tan_half_x / self.aspect)
         inv_len = f32(1) / np.sqrt(x * x + y * y + f32(1))
-        R = self._rotation
         # rotate the unit direction (x, y, 1)/|…| into the world (R is orthonormal: stays unit)
         d = (R[:, 0:1] * x + R[:, 1:2] * y + R[:, 2:3]) * inv_len
+        # END EXERCISE
         # mint = near_clip / cos(angle to the view axis): start on the near-clip plane
         o = self.to_world[:3, 3:4].astype(f32) + d * (f32(self.near_clip) / inv_len)
         return o, d

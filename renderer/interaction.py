@@ -33,9 +33,12 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
                         distance: np.ndarray) -> SurfaceInteraction:
     """Reconstruct hit points from triangle ids and barycentrics (more precise than o + t·d)."""
     take = lambda a: np.take(a, prim, axis=1)
+    # BEGIN EXERCISE ch01.first-hit
+    # p = p0 + u·(p1 − p0) + v·(p2 − p0): Embree's barycentrics weight the triangle's two edges
     p = take(scene.tri_p0)
     p += take(scene.tri_e1) * u
     p += take(scene.tri_e2) * v
+    # END EXERCISE
     # flat triangles: the shading frame is the geometric one, computed once per triangle
     ng, s, t = take(scene.tri_ng), take(scene.tri_s), take(scene.tri_t)
     n = ng

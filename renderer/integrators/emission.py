@@ -24,14 +24,18 @@ class EmissionIntegrator(Integrator):
             return L
         hit = scene.accel.intersect(origins, directions)
         miss = ~hit.valid
+        # BEGIN EXERCISE ch01.emission-only
         # L_i from the sky for rays that hit nothing
         if scene.environment is not None and miss.any():
             L[:, miss] = scene.environment.eval(directions[:, miss])
+        # END EXERCISE
         # only hits on emitting triangles can contribute: shade just those
         on_emitter = hit.valid & (np.take(scene.tri_emitter, hit.prim) >= 0)
         idx = np.flatnonzero(on_emitter)
         if idx.size:
             si = surface_interaction(scene, hit.prim[idx], hit.u[idx], hit.v[idx], hit.t[idx])
-            # L_e: what the surface emits back along the camera ray
+            # BEGIN EXERCISE ch01.emission-only
+            # L_e: what the surface emits back along the camera ray, toward ω_o = −d
             L[:, idx] = emitted_radiance(scene, si, -np.take(directions, idx, axis=1))
+            # END EXERCISE
         return L

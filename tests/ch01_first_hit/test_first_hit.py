@@ -94,3 +94,21 @@ def test_environment_on_a_miss_and_hide_emitters():
     np.testing.assert_array_equal(corner, sky.radiance)
     hidden = renderer.render(scene, spp=1, integrator="emission", hide_emitters=True).image
     assert (hidden == 0).all()
+
+
+@pytest.mark.item("ch01.first-hit")
+def test_hit_points_lie_on_the_rays_and_on_the_triangles():
+    """p from the barycentrics equals o + t·d (to float32 rounding) and lies in the plane z = -3."""
+    from renderer.interaction import surface_interaction
+
+    slanted = Mesh("slanted", np.array([[-5, -5, -2], [5, -5, -4], [5, 5, -4], [-5, 5, -2]], float),
+                   np.array([[0, 1, 2], [0, 2, 3]]), Diffuse([0.5] * 3))
+    scene = Scene([slanted], _camera(res=16)).build()
+    rng = np.random.default_rng(5)
+    _, o, d = scene.camera.pixel_rays(rng)
+    hit = scene.accel.intersect(o, d)
+    assert hit.valid.all()
+    si = surface_interaction(scene, hit.prim, hit.u, hit.v, hit.t)
+    np.testing.assert_allclose(si.p, o + d * hit.t, atol=2e-5)
+    # on the plane through the slanted square: z = -3 - x/5
+    np.testing.assert_allclose(si.p[2], -3 - si.p[0] / 5, atol=2e-5)
