@@ -73,7 +73,7 @@ def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:
 
 
 def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
-    """Sample each hit's BSDF, one material at a time.
+    """Sample each hit's BSDF, one group of same-kind materials at a time (`Scene.bsdf_groups`).
 
     Returns (wi_world (3, m), weight (3, m) = f·|cos|/pdf, pdf (m,) per steradian, is_delta (m,)).
     """

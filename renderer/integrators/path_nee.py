@@ -25,7 +25,7 @@ HEURISTICS = {"balance": balance_heuristic, "power": power_heuristic}
 
 
 def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray):
-    """f (3, m) and the BSDF's sampling pdf (m,) per steradian, one material at a time."""
+    """f (3, m) and the BSDF's sampling pdf (m,) per steradian, one BSDF group at a time."""
     m = si.prim.size
     f = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32)
