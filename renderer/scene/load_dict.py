@@ -218,11 +218,11 @@ SUPPORTED = {
 NOT_SUPPORTED = {
     "shape": ("serialized", "shapegroup", "instance", "cylinder", "sdfgrid", "bsplinecurve",
               "linearcurve", "ellipsoids", "ellipsoidsmesh", "merge"),
-    "bsdf": ("roughconductor", "dielectric", "roughdielectric", "thindielectric", "plastic",
+    "bsdf": ("roughdielectric", "thindielectric", "plastic",
              "roughplastic", "principled", "principledthin", "measured", "blendbsdf", "mask",
              "bumpmap", "normalmap", "null", "polarizer", "retarder", "hair", "pplastic",
              "circular", "measured_polarized"),
-    "emitter": ("spot", "directional", "envmap", "projector", "directionalarea", "sunsky"),
+    "emitter": ("directional", "envmap", "projector", "directionalarea", "sunsky"),
     "sensor": ("thinlens", "orthographic", "radiancemeter", "irradiancemeter", "distant",
                "batch"),
     "film": ("specfilm",),
