@@ -10,9 +10,10 @@ quantile for α = 0.01 Šidák-corrected over every Monte Carlo comparison in th
 import numpy as np
 import pytest
 from scipy import integrate
-from scipy.stats import norm
 
 from renderer import radiometry as rad
+
+from .mc_check import assert_mc_agrees as check_mc, critical_z
 
 pytestmark = pytest.mark.chapter(2)
 
@@ -52,19 +53,13 @@ POLYGON_MC = ["square", "triangle", "l-shape"]
 
 M_TESTS = len(SKY_MC) + len(SPHERE_MC) + len(DISK_MC) + len(POINT_MC) + len(POLYGON_MC)
 ALPHA = 0.01
-Z = norm.isf(0.5 * (1.0 - (1.0 - ALPHA) ** (1.0 / M_TESTS)))
+Z = critical_z(M_TESTS, ALPHA)
 N = 1_000_000
 
 
 def assert_mc_agrees(samples, expected):
-    """The sample mean lies within Z·σ/√N of `expected` (plus float64 rounding slack)."""
-    mean = samples.mean()
-    sigma = samples.std(ddof=1)
-    tolerance = Z * sigma / np.sqrt(samples.size) + 1e-12 * abs(expected)
-    assert abs(mean - expected) <= tolerance, (
-        f"Monte Carlo {mean:.6g} ± {sigma / np.sqrt(samples.size):.3g} vs closed form "
-        f"{expected:.6g}: {abs(mean - expected) / (sigma / np.sqrt(samples.size)):.1f} σ, "
-        f"allowed {Z:.2f} σ")
+    """The sample mean lies within Z·σ/√N of `expected`, Z Šidák-corrected over this file."""
+    check_mc(samples, expected, Z)
 
 
 def tilted_normal(cos_theta):

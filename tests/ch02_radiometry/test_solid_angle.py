@@ -11,9 +11,10 @@ Each closed form in `renderer.radiometry` is checked twice:
 import numpy as np
 import pytest
 from scipy import integrate
-from scipy.stats import norm
 
 from renderer import radiometry as rad
+
+from .mc_check import assert_mc_agrees as check_mc, critical_z
 
 pytestmark = pytest.mark.chapter(2)
 
@@ -33,19 +34,13 @@ RECTANGLE_MC = [(2.0, 1.0, 0.5, "centre"), (1.0, 3.0, 2.0, "corner"), (0.3, 0.3,
 
 M_TESTS = len(CAP_MC) + len(SPHERE_MC) + len(TRIANGLES) + len(RECTANGLE_MC)
 ALPHA = 0.01
-Z = norm.isf(0.5 * (1.0 - (1.0 - ALPHA) ** (1.0 / M_TESTS)))
+Z = critical_z(M_TESTS, ALPHA)
 N = 1_000_000
 
 
 def assert_mc_agrees(samples, expected):
-    """The sample mean lies within Z·σ/√N of `expected` (plus float64 rounding slack)."""
-    mean = samples.mean()
-    sigma = samples.std(ddof=1)
-    tolerance = Z * sigma / np.sqrt(samples.size) + 1e-12 * abs(expected)
-    assert abs(mean - expected) <= tolerance, (
-        f"Monte Carlo {mean:.6g} ± {sigma / np.sqrt(samples.size):.3g} vs closed form "
-        f"{expected:.6g}: {abs(mean - expected) / (sigma / np.sqrt(samples.size)):.1f} σ, "
-        f"allowed {Z:.2f} σ")
+    """The sample mean lies within Z·σ/√N of `expected`, Z Šidák-corrected over this file."""
+    check_mc(samples, expected, Z)
 
 
 def uniform_sphere_directions(rng, n):
