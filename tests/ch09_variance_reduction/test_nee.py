@@ -115,8 +115,8 @@ def spot_falloff(axis, cutoff_deg, beam_deg):
     return s
 
 
-def footprint_points(scene, order):
-    """Plane points (3, H·W·order²) seen through an order × order Gauss–Legendre rule inside
+def footprint_rays(scene, order):
+    """Camera rays (o, d) (3, H·W·order²) through an order × order Gauss–Legendre rule inside
     each pixel (film coordinates, the box filter), with the rule's weights (order²,)."""
     cam = scene.camera
     g, w = np.polynomial.legendre.leggauss(order)
@@ -126,9 +126,15 @@ def footprint_points(scene, order):
     sx = (cols[..., None] + gx.ravel()) / cam.width
     sy = (rows[..., None] + gy.ravel()) / cam.height
     o, d = cam.generate_rays(np.stack([sx.ravel(), sy.ravel()]).astype(np.float64))
-    o, d = o.astype(float), d.astype(float)
+    return o.astype(float), d.astype(float), np.outer(w, w).ravel()
+
+
+def footprint_points(scene, order):
+    """Plane points (3, H·W·order²) seen through an order × order Gauss–Legendre rule inside
+    each pixel (film coordinates, the box filter), with the rule's weights (order²,)."""
+    o, d, weights = footprint_rays(scene, order)
     t = -o[2] / d[2]
-    return o + t * d, np.outer(w, w).ravel()
+    return o + t * d, weights
 
 
 def plane_image(scene, irradiance, albedo=ALBEDO, order=8):
@@ -402,14 +408,7 @@ def mirrored_plane_image(scene, order=8):
     """Red channel (H, W) of `mirror_over_lit_plane`: camera ray → mirror (reflect about its
     normal) → plane point x, L = R · ρ/π · I cos θ / r², averaged over each pixel."""
     cam = scene.camera
-    g, w = np.polynomial.legendre.leggauss(order)
-    g, w = 0.5 * (g + 1), 0.5 * w
-    cols, rows = np.meshgrid(np.arange(cam.width), np.arange(cam.height))
-    gx, gy = np.meshgrid(g, g)
-    sx = (cols[..., None] + gx.ravel()) / cam.width
-    sy = (rows[..., None] + gy.ravel()) / cam.height
-    o, d = cam.generate_rays(np.stack([sx.ravel(), sy.ravel()]).astype(np.float64))
-    o, d = o.astype(float), d.astype(float)
+    o, d, weights = footprint_rays(scene, order)
     n = MIRROR_NORMAL[:, None]
     t = ((MIRROR_CENTRE[:, None] - o) * n).sum(0) / (d * n).sum(0)
     m = o + t * d
@@ -417,7 +416,7 @@ def mirrored_plane_image(scene, order=8):
     r = d - 2 * (d * n).sum(0) * n
     x = m - m[2] / r[2] * r
     L = TINT[0] * ALBEDO / np.pi * point_irradiance([1.5, 0.0, 0.5], 2.0)(x)
-    return (L.reshape(cam.height, cam.width, -1) * np.outer(w, w).ravel()).sum(-1)
+    return (L.reshape(cam.height, cam.width, -1) * weights).sum(-1)
 
 
 @pytest.mark.item("ch09.nee")
