@@ -121,6 +121,18 @@ def _ratio(diff: float, se: float) -> float:
 # tests of a mean
 # ---------------------------------------------------------------------------------------------
 
+def _checked_samples(test: str, samples, alpha: float):
+    """The samples as a 1-D float array, and the failed result to return if any is not finite."""
+    x = _samples_1d(samples, "samples")
+    return x, _nonfinite_result(test, x, "samples", alpha)
+
+
+def _mean_and_error(x: np.ndarray):
+    """(n, sample mean, standard error s/√n) of 1-D samples."""
+    n = x.size
+    return n, float(x.mean()), float(x.std(ddof=1) / math.sqrt(n))
+
+
 def z_test_mean(samples, expected: float, alpha: float = 0.01, m: int = 1) -> StatResult:
     """Is the mean of an estimator's samples consistent with the known value `expected`?
 
@@ -130,13 +142,10 @@ def z_test_mean(samples, expected: float, alpha: float = 0.01, m: int = 1) -> St
     Good for large n; use `t_test_mean` when n is small (tens of samples).
     """
     a = sidak(alpha, m)
-    x = _samples_1d(samples, "samples")
-    bad = _nonfinite_result("z-test", x, "samples", a)
+    x, bad = _checked_samples("z-test", samples, a)
     if bad is not None:
         return bad
-    n = x.size
-    mean = float(x.mean())
-    se = float(x.std(ddof=1) / math.sqrt(n))
+    n, mean, se = _mean_and_error(x)
     z = _ratio(mean - float(expected), se)
     p = _two_sided_normal(z)
     message = (f"mean {mean:.4g} vs {float(expected):.4g} ± {se:.2g}, z = {z:.3g} "
@@ -152,13 +161,10 @@ def t_test_mean(samples, expected: float, alpha: float = 0.01, m: int = 1) -> St
     normal samples, and the safer choice when n is small).
     """
     a = sidak(alpha, m)
-    x = _samples_1d(samples, "samples")
-    bad = _nonfinite_result("t-test", x, "samples", a)
+    x, bad = _checked_samples("t-test", samples, a)
     if bad is not None:
         return bad
-    n = x.size
-    mean = float(x.mean())
-    se = float(x.std(ddof=1) / math.sqrt(n))
+    n, mean, se = _mean_and_error(x)
     t = _ratio(mean - float(expected), se)
     p = float(2.0 * _sps.t.sf(abs(t), n - 1))
     message = (f"mean {mean:.4g} vs {float(expected):.4g} ± {se:.2g}, t = {t:.3g} "
