@@ -110,3 +110,30 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray, epsilon: 
     side = np.sign((ng * direction).sum(0))
     side[side == 0] = 1
     return (p + ng * (np.float32(epsilon) * side)).astype(np.float32)
+
+
+#: how far a shadow ray toward the environment may go
+_FAR = np.float32(3.0e38)
+
+
+def shadow_rays(p: np.ndarray, ng: np.ndarray, wi: np.ndarray, distance: np.ndarray,
+                epsilon: float):
+    """Shadow rays from surface points p (3, m) (geometric normals ng) toward light samples in
+    directions wi (3, m) at `distance` (m,) (inf for the environment).
+
+    Returns (origins, directions, t_max) for `Accel.occluded`. The origin is offset off the
+    surface, then the ray is aimed from that offset origin at the sampled point itself: along
+    the original wi, the offset would reach a light seen at a grazing angle up to ε/cos θ_light
+    early, and the light would shadow itself. t_max stops short of the light point.
+    """
+    origin = spawn_origin(p, ng, wi, epsilon)
+    direction = wi.copy()
+    distance = np.array(distance, np.float32)
+    finite = np.flatnonzero(np.isfinite(distance))
+    if finite.size:
+        to_y = p[:, finite] + wi[:, finite] * distance[finite] - origin[:, finite]
+        distance[finite] = np.sqrt((to_y * to_y).sum(0))
+        direction[:, finite] = to_y / distance[finite]
+    t_max = np.maximum(distance * np.float32(1 - 1e-4) - np.float32(epsilon), 0)
+    return origin, direction, np.where(np.isfinite(distance), t_max, _FAR).astype(np.float32)
+

@@ -16,7 +16,6 @@ from .emitters import SpotLight
 from .sampling import uniform_sphere, uniform_triangle_barycentric
 
 SELECTION = ("uniform", "power")
-_FAR = np.float32(3.0e38)
 
 
 @dataclass
@@ -185,11 +184,3 @@ class LightSampler:
     def pdf_environment(self, n: int) -> np.ndarray:
         """Solid-angle density of choosing any escaping direction by sampling the environment."""
         return np.full(n, self.p_env / (4 * np.pi), np.float32)
-
-
-def shadow_distance(distance: np.ndarray, epsilon: float) -> np.ndarray:
-    """How far shadow rays to lights at `distance` (m,) may go: stop short of the light point so
-    that it does not hit the light itself; unbounded toward the environment (distance inf)."""
-    far = ~np.isfinite(distance)
-    t = np.maximum(distance * np.float32(1 - 1e-4) - np.float32(epsilon), 0)
-    return np.where(far, _FAR, t).astype(np.float32)

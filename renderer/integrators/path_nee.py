@@ -13,10 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..accel import spawn_origin
+from ..accel import shadow_rays
 from ..frame import to_local
 from ..interaction import surface_interaction
-from ..lights import shadow_distance
 from ..sampling import balance_heuristic, power_heuristic
 from .base import Integrator, continue_rays, depth_limit, emitter_hits, sample_bsdfs
 from .russian_roulette import russian_roulette
@@ -139,20 +138,11 @@ class NEEPathIntegrator(Integrator):
         useful = np.flatnonzero(contrib.max(0) > 0)
         if useful.size == 0:
             return
-        wi = np.take(ls.wi, useful, axis=1)
-        p = np.take(si.p, useful, axis=1)
-        origin = spawn_origin(p, np.take(si.ng, useful, axis=1), wi, scene.accel.epsilon)
-        # aim the shadow ray from its offset origin at the sampled point itself (Mitsuba's
-        # spawn_ray_to): along wi, the offset would reach a light seen at a grazing angle up to
-        # ε/cos θ_light early, and the light would shadow itself
-        distance = ls.distance[useful]
-        finite = np.flatnonzero(np.isfinite(distance))
-        if finite.size:
-            to_y = p[:, finite] + wi[:, finite] * distance[finite] - origin[:, finite]
-            distance[finite] = np.sqrt((to_y * to_y).sum(0))
-            wi[:, finite] = to_y / distance[finite]
-        t_max = shadow_distance(distance, scene.accel.epsilon)
-        blocked = scene.accel.occluded(origin, wi, t_max)
+        # shadow rays from the offset hit points, aimed at the sampled light points
+        origin, direction, t_max = shadow_rays(
+            np.take(si.p, useful, axis=1), np.take(si.ng, useful, axis=1),
+            np.take(ls.wi, useful, axis=1), ls.distance[useful], scene.accel.epsilon)
+        blocked = scene.accel.occluded(origin, direction, t_max)
         visible = useful[~blocked]
         L[:, alive[visible]] += contrib[:, visible]
 
