@@ -37,7 +37,8 @@ def load_builtin(name, **params):
 
 
 def render(scene, spp: int | None = None, seed: int = 0, integrator=None, threads: int = 2,
-           progress: bool = False, **params) -> RenderResult:
+           progress: bool = False, backend=None, time_limit: float | None = None, resume=None,
+           **params) -> RenderResult:
     """Render `scene` and return a `RenderResult` (unpacks as `image, variance`).
 
     spp: samples per pixel (default: the scene's sampler `sample_count`).
@@ -45,6 +46,10 @@ def render(scene, spp: int | None = None, seed: int = 0, integrator=None, thread
     or None for the one the scene file asks for. params: integrator settings with Mitsuba's names
     (max_depth, rr_depth, hide_emitters) overriding the scene's.
     image and variance are (height, width, 3) float32 arrays; variance is that of the pixel mean.
+    backend: where the chunks run (`renderer.engine.ThreadBackend` with `threads` threads by
+    default, `ProcessBackend`, `DaskBackend`); the image is the same on all of them, bit for bit.
+    time_limit: stop after this many seconds, keeping the chunks done. resume: an earlier
+    partial render (`renderer.engine.history.load_partial(path)`) to continue up to `spp`.
     """
     from .integrators import Integrator, from_scene
     from .engine import render_samples
@@ -52,4 +57,5 @@ def render(scene, spp: int | None = None, seed: int = 0, integrator=None, thread
     if not isinstance(integrator, Integrator):
         integrator = from_scene(scene.integrator, integrator, **params)
     return render_samples(scene, integrator, spp or scene.spp, seed=seed, threads=threads,
-                          progress=progress)
+                          progress=progress, backend=backend, time_limit=time_limit,
+                          resume=resume)

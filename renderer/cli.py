@@ -37,38 +37,49 @@ def load_scene(name_or_path: str, params: dict):
 
 
 def cmd_render(args) -> int:
-    import numpy as np
+    import signal
+
     import renderer
+    from renderer.engine import RenderInterrupted, RenderLost, make_backend
+    from renderer.engine.history import load_partial
+    from renderer.engine.save import check_destination, save_render
     from renderer.integrators import from_scene
 
     scene = load_scene(args.scene, _parse_defines(args.define))
     integrator = from_scene(scene.integrator, args.integrator, max_depth=args.max_depth,
                             rr_depth=args.rr_depth)
-    spp = args.spp or scene.spp
-    result = renderer.render(scene, spp=spp, seed=args.seed, integrator=integrator,
-                             threads=args.threads, progress=not args.quiet)
-    stem = args.out or (Path(args.scene).stem + ".exr")
+    partial = load_partial(args.resume) if args.resume else None
+    spp = args.spp or (partial.history["target_spp"] if partial else scene.spp)
+    stem = args.out or args.resume or (Path(args.scene).stem + ".exr")
     exr = Path(stem if stem.endswith(".exr") else stem + ".exr")
-    exr.parent.mkdir(parents=True, exist_ok=True)
-    if result.channels[:3] == ("R", "G", "B"):
-        image, variance, layers = result.image, result.variance, {}
-    else:
-        # AOVs: the first three channels become R, G, B, all of them are kept as named layers
-        names = dict.fromkeys(c.split(".")[0] for c in result.channels)
-        layers = {name: np.squeeze(result.layer(name)) for name in names}
-        image, variance = result.image[..., :3], None
-    if not np.isfinite(image).all():
-        print(f"error: the render of {args.scene} produced NaN/Inf pixels; not writing {exr}",
-              file=sys.stderr)
-        return 1
-    renderer.write_exr(exr, image, variance, layers=layers)
-    png = exr.with_suffix(".png")
-    renderer.write_png(png, image)
+    check_destination(exr)
+    backend = make_backend(args.threads, args.processes, args.cluster)
+    status, note = 0, ""
+    try:
+        result = renderer.render(scene, spp=spp, seed=args.seed, integrator=integrator,
+                                 progress=not args.quiet, backend=backend,
+                                 time_limit=args.time_limit, resume=partial)
+    except RenderInterrupted as stop:
+        # a second Ctrl-C must not cut the write short
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        result, status, note = stop.result, 130, "interrupted"
+    except RenderLost as lost:
+        result, status, note = lost.result, 1, str(lost)
+    finally:
+        backend.close()
+    h = result.history
+    if result.stats["stopped"] == "time limit":
+        note = f"stopped at the time limit of {args.time_limit:g} s"
+    exr, png = save_render(result, exr)
     s = result.stats
-    print(f"{exr} and {png}: {scene.camera.width}x{scene.camera.height}, {spp} spp, "
+    print(f"{exr} and {png}: {scene.camera.width}x{scene.camera.height}, {h['spp']:.4g} spp, "
           f"{integrator.name}, {s['time_s']:.2f} s, {s['samples_per_s'] / 1e6:.2f} M samples/s, "
-          f"{s['rays_per_s'] / 1e6:.2f} M rays/s ({s['threads']} thread{'s' * (s['threads'] != 1)})")
-    return 0
+          f"{s['rays_per_s'] / 1e6:.2f} M rays/s ({s['backend']})")
+    if not result.complete:
+        print(f"{note}: {h['samples']} of {h['target_samples']} samples are in {exr} "
+              f"({h['spp']:.4g} of {h['target_spp']} spp); continue with "
+              f"`renderer render {args.scene} --resume {exr}`", file=sys.stderr)
+    return status
 
 
 def cmd_scenes(args) -> int:
@@ -95,6 +106,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-depth", type=int, help="Mitsuba's max_depth (-1: unlimited)")
     p.add_argument("--rr-depth", type=int, help="depth at which Russian roulette starts")
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--processes", type=int, metavar="N",
+                   help="render on N worker processes instead of threads")
+    p.add_argument("--cluster", metavar="ADDRESS",
+                   help="render on a Dask cluster: tcp://HOST:8786 (a running scheduler) or "
+                        "local:N (N local worker processes); needs the `cluster` extra")
+    p.add_argument("--time-limit", type=float, metavar="SECONDS",
+                   help="stop after SECONDS and write the samples done (resumable)")
+    p.add_argument("--resume", metavar="PARTIAL.exr",
+                   help="continue an interrupted render (to --spp, default its target) with "
+                        "fresh samples; writes back to it unless --out is given")
     p.add_argument("--out", help="output NAME.exr (NAME.png is written beside it)")
     p.add_argument("-D", dest="define", action="append", metavar="NAME=VALUE",
                    help="override a <default> parameter of the scene file")
@@ -116,6 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from renderer.engine import ClusterUnavailable
     from renderer.imageio import ImageError
     from renderer.scene.errors import SceneError
 
@@ -124,7 +146,7 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (SceneError, ImageError, ValueError, FileNotFoundError) as exc:
+    except (SceneError, ImageError, ValueError, FileNotFoundError, ClusterUnavailable) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

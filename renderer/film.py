@@ -49,6 +49,37 @@ class Film:
             self.sum[c] += np.bincount(pixels, weights=v64[c], minlength=n)
             self.sum_sq[c] += np.bincount(pixels, weights=v64[c] * v64[c], minlength=n)
 
+    def add_sums(self, first_pixel: int, sum_: np.ndarray, sum_sq: np.ndarray, count: np.ndarray,
+                 non_finite: int = 0) -> None:
+        """Add the sums of m consecutive pixels first_pixel, first_pixel + 1, … (wrapping at the
+        end of the image): sum_, sum_sq (channels, m), count (m,) — a chunk's `ChunkSums`."""
+        n = self.width * self.height
+        m = count.size
+        # at most two runs: up to the end of the image, then from its start
+        head = min(m, n - first_pixel)
+        for dst, src in ((slice(first_pixel, first_pixel + head), slice(0, head)),
+                         (slice(0, m - head), slice(head, m))):
+            self.sum[:, dst] += sum_[:, src]
+            self.sum_sq[:, dst] += sum_sq[:, src]
+            self.count[dst] += count[src]
+        self.non_finite += int(non_finite)
+
+    @classmethod
+    def from_mean(cls, width: int, height: int, mean: np.ndarray, variance_of_mean: np.ndarray,
+                  count: np.ndarray) -> "Film":
+        """The sums behind a stored image: mean and variance_of_mean (height, width, channels),
+        count (height·width,) samples per pixel (the inverse of `mean` and `variance_of_mean`,
+        to the float32 precision of the stored image)."""
+        film = cls(width, height, mean.shape[2])
+        n = count.astype(np.float64)
+        m = mean.reshape(-1, film.channels).T.astype(np.float64)
+        s2 = variance_of_mean.reshape(-1, film.channels).T.astype(np.float64) * n
+        film.count = n.copy()
+        film.sum = m * n
+        # sum_sq / n − mean² = s²·(n − 1)/n
+        film.sum_sq = n * m * m + s2 * np.maximum(n - 1, 0)
+        return film
+
     def merge(self, other: "Film") -> None:
         self.sum += other.sum
         self.sum_sq += other.sum_sq

@@ -4,7 +4,9 @@ Images are numpy arrays of shape (height, width, 3), row 0 at the top, linear RG
 """
 from __future__ import annotations
 
+import contextlib
 import os
+import uuid
 
 import numpy as np
 
@@ -13,10 +15,33 @@ class ImageError(ValueError):
     """An image file that cannot be read or written; the message names the file."""
 
 
-def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layers=None) -> None:
+@contextlib.contextmanager
+def atomic_path(path):
+    """A temporary name beside `path`, renamed to `path` when the block succeeds: a reader never
+    sees a half-written file. A failure is an ImageError naming the file; `path` is untouched."""
+    path = os.fspath(path)
+    folder, name = os.path.split(os.path.abspath(path))
+    # a hidden name in the same folder (so the rename stays on one file system), with the same
+    # extension for writers that choose the format by it
+    tmp = os.path.join(folder, f".{name}.{os.getpid()}-{uuid.uuid4().hex[:8]}.tmp"
+                               f"{os.path.splitext(name)[1]}")
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise ImageError(f"{path}: cannot write ({exc.strerror or exc})") from None
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layers=None,
+              header=None) -> None:
     """Write `image` (H, W, 3) as channels R, G, B and `variance` (H, W, 3) as variance.R/G/B.
 
     layers: optional {name: (H, W, 3) or (H, W)} extra layers (AOVs), written as name.R/G/B or name.Y.
+    header: optional {name: str} attributes for the EXR header (the render history).
+    The file appears whole or not at all (written under a temporary name, then renamed).
     """
     import OpenEXR
 
@@ -36,9 +61,27 @@ def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layer
         else:
             for i, c in enumerate("RGB"):
                 channels[f"{name}.{c}"] = np.ascontiguousarray(layer[..., i])
-    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
-    with OpenEXR.File(header, channels) as f:
-        f.write(str(path))
+    attributes = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage,
+                  **{str(k): str(v) for k, v in (header or {}).items()}}
+    with atomic_path(path) as tmp, OpenEXR.File(attributes, channels) as f:
+        try:
+            f.write(tmp)
+        except RuntimeError as exc:  # 'Cannot open image file "<tmp>". <reason>.'
+            reason = str(exc).rsplit('". ', 1)[-1].rstrip(".")
+            raise ImageError(f"{path}: cannot write ({reason})") from None
+
+
+def read_exr_header(path) -> dict:
+    """The header attributes of an EXR file (ImageError if it cannot be read)."""
+    import OpenEXR
+
+    if not os.path.exists(path):
+        raise ImageError(f"{path}: no such file")
+    try:
+        with OpenEXR.File(str(path), header_only=True) as f:
+            return dict(f.header())
+    except Exception as exc:  # OpenEXR raises plain exceptions with terse messages
+        raise ImageError(f"{path}: not a readable OpenEXR file ({exc})") from None
 
 
 def read_exr(path, with_layers: bool = False):
@@ -101,4 +144,5 @@ def write_png(path, image: np.ndarray, exposure: float = 0.0, srgb: bool = True)
         img = np.repeat(img[..., None], 3, -1)
     from skimage.io import imsave
 
-    imsave(str(path), img, check_contrast=False)
+    with atomic_path(path) as tmp:
+        imsave(tmp, img, check_contrast=False)

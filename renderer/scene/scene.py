@@ -105,6 +105,15 @@ class Scene:
         return (f"Scene({self.source}: {len(self.meshes)} shapes, "
                 f"{sum(len(m.faces) for m in self.meshes)} triangles, {self.camera!r})")
 
+    def __getstate__(self):
+        # a scene travels to worker processes unbuilt: the Embree BVH cannot be pickled and is
+        # rebuilt there, and the per-triangle arrays are rebuilt with it
+        state = {k: v for k, v in self.__dict__.items()
+                 if not k.startswith("tri_") and k not in ("all_vertices", "all_faces")}
+        state["_accel"] = None
+        state["_light_samplers"] = {}
+        return state
+
     # -- flattening ---------------------------------------------------------------------------
     def build(self) -> "Scene":
         """Flatten meshes into per-triangle arrays and build the ray-query structure (once)."""

@@ -35,15 +35,20 @@ def test_same_seed_same_image_and_seeds_differ():
     assert not np.array_equal(a.image, c.image)
 
 
-def test_thread_count_does_not_change_the_samples(monkeypatch):
-    """Chunks are seeded by index, not by thread: 1 and 2 threads draw the same samples."""
-    monkeypatch.setattr("renderer.engine.CHUNK", 1024)  # several chunks even for a small film
+def test_thread_count_does_not_change_the_image():
+    """Chunks are seeded by where they start and merged in chunk order: 1, 2 and 3 threads give
+    the same image bit for bit."""
+    from renderer.engine import ThreadBackend
+
     scene = _scene(32)
-    one = renderer.render(scene, spp=4, seed=2, integrator="path", threads=1)
-    two = renderer.render(scene, spp=4, seed=2, integrator="path", threads=2)
-    assert two.stats["threads"] == 2
-    # only the order of the float64 sums differs
-    np.testing.assert_allclose(one.image, two.image, rtol=1e-6, atol=1e-7)
+    integrator = renderer.integrators.make_integrator("path")
+    # chunks of 1000 samples: several per pass over the 1024 pixels, some wrapping the image
+    one, two, three = (render_samples(scene, integrator, spp=4, seed=2, chunk=1000,
+                                      backend=ThreadBackend(n)) for n in (1, 2, 3))
+    assert (one.stats["threads"], two.stats["threads"], one.stats["chunks"]) == (1, 2, 5)
+    for other in (two, three):
+        np.testing.assert_array_equal(one.image, other.image)
+        np.testing.assert_array_equal(one.variance, other.variance)
 
 
 def test_film_mean_and_variance_of_the_mean():

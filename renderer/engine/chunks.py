@@ -1,0 +1,140 @@
+"""The pure step of the engine: one chunk of camera samples in, its film sums out.
+
+A render of `spp` samples per pixel over P pixels draws the camera samples s = 0, 1, …, spp·P − 1;
+sample s belongs to pixel s mod P, so any run of consecutive samples covers the image evenly.
+A chunk is a half-open range [start, stop) of sample indices. Its random numbers come from its
+own generator, `default_rng(SeedSequence([seed, start]))`: a chunk's samples depend only on the
+seed and where the chunk starts, never on which thread, process or machine renders it, and two
+chunks of one image never share random numbers because no two start at the same sample.
+
+`render_chunk` reads nothing but its arguments and returns plain arrays, so that the same
+function runs in a thread, in a worker process or on a Dask worker.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..film import Film
+
+#: camera samples per chunk: large enough that numpy's per-call overhead is small
+CHUNK = 1 << 16
+
+
+@dataclass
+class RenderJob:
+    """What every worker needs, sent to it once: the scene (unbuilt: the BVH is rebuilt on the
+    worker, never pickled), the integrator and the seed."""
+
+    scene: object
+    integrator: object
+    seed: int
+
+
+@dataclass
+class ChunkSums:
+    """The film sums of the samples [start, stop).
+
+    The chunk touches the m = min(stop − start, P) pixels first_pixel, first_pixel + 1, … (mod P);
+    sum, sum_sq: (channels, m) float64 sums of the values and of their squares; count: (m,)
+    samples per pixel. rays / embree_s: rays traced and seconds inside Embree while rendering
+    the chunk (exact when a process renders one chunk at a time); seconds: wall time of the chunk.
+    """
+
+    start: int
+    stop: int
+    first_pixel: int
+    sum: np.ndarray
+    sum_sq: np.ndarray
+    count: np.ndarray
+    non_finite: int = 0
+    rays: int = 0
+    embree_s: float = 0.0
+    seconds: float = 0.0
+
+    @property
+    def samples(self) -> int:
+        return self.stop - self.start
+
+
+def chunk_rng(seed: int, start: int) -> np.random.Generator:
+    """The generator of the chunk that starts at sample `start`."""
+    return np.random.default_rng(np.random.SeedSequence([int(seed), int(start)]))
+
+
+_build_lock = threading.Lock()
+
+
+def render_chunk(job: RenderJob, start: int, stop: int) -> ChunkSums:
+    """Render the camera samples [start, stop) of `job` and return their film sums."""
+    t0 = time.perf_counter()
+    scene, integrator = job.scene, job.integrator
+    with _build_lock:
+        # a worker builds its BVH on the first chunk it renders, once
+        scene.build()
+    cam = scene.camera
+    n_pixels = cam.width * cam.height
+    m = min(stop - start, n_pixels)
+    first = start % n_pixels
+    rays0, embree0 = scene.accel.rays_traced, scene.accel.seconds
+    rng = chunk_rng(job.seed, start)
+    pixels, o, d = cam.pixel_rays(rng, np.arange(start, stop) % n_pixels)
+    values = integrator.radiance(scene, o, d, rng)
+    # the chunk's own film over its m pixels, indexed from first_pixel
+    film = Film(m, 1, len(integrator.channels))
+    film.add((pixels - first) % n_pixels, values)
+    return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
+                     scene.accel.rays_traced - rays0, scene.accel.seconds - embree0,
+                     time.perf_counter() - t0)
+
+
+def split_ranges(total: int, done=(), chunk: int = CHUNK) -> list[tuple[int, int]]:
+    """The sample ranges of [0, total) not in `done` (sorted disjoint [a, b) ranges), cut into
+    chunks at multiples of `chunk`, in order."""
+    if chunk < 1:
+        raise ValueError(f"chunk must be at least 1 sample, got {chunk}")
+    gaps, at = [], 0
+    for a, b in sorted(done):
+        if a > at:
+            gaps.append((at, min(a, total)))
+        at = max(at, b)
+        if at >= total:
+            break
+    if at < total:
+        gaps.append((at, total))
+    out = []
+    for a, b in gaps:
+        cut = a
+        while cut < b:
+            nxt = min((cut // chunk + 1) * chunk, b)
+            out.append((cut, nxt))
+            cut = nxt
+    return out
+
+
+def merge_ranges(ranges) -> list[list[int]]:
+    """Sorted, disjoint [a, b) ranges, adjacent ones joined (the compact form of what is done)."""
+    out = []
+    for a, b in sorted(ranges):
+        if out and a <= out[-1][1]:
+            out[-1][1] = max(out[-1][1], b)
+        else:
+            out.append([int(a), int(b)])
+    return out
+
+
+def samples_per_pixel(ranges, n_pixels: int) -> np.ndarray:
+    """(P,) how many samples of the ranges fall on each pixel (sample s is pixel s mod P)."""
+    count = np.zeros(n_pixels, np.int64)
+    for a, b in ranges:
+        full, rest = divmod(b - a, n_pixels)
+        count += full
+        first = a % n_pixels
+        end = first + rest
+        count[first:min(end, n_pixels)] += 1
+        if end > n_pixels:
+            count[:end - n_pixels] += 1
+    return count

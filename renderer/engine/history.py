@@ -1,0 +1,67 @@
+"""What a stored image holds, so that a render can stop and later resume.
+
+The history is a JSON object in the EXR header (attribute `renderer.history`): the seed, the
+sample ranges [a, b) that are done (sample s is pixel s mod P; chunks are seeded by the seed and
+their first sample), the target, and one entry per run (samples, seconds, backend, how it ended).
+From the mean, the variance of the mean and the per-pixel counts the film sums are rebuilt, and a
+resumed render adds only ranges that were never drawn: fresh random numbers, and a result with
+the same distribution as one uninterrupted render.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ..film import Film
+from .chunks import samples_per_pixel
+from .render import Partial
+
+HEADER_KEY = "renderer.history"
+
+
+def header_for(history: dict) -> dict:
+    """EXR header attributes recording `history` (and its sample count in plain view)."""
+    return {HEADER_KEY: json.dumps(history, separators=(",", ":")),
+            "renderer.samples": str(history["samples"]),
+            "renderer.spp": f"{history['spp']:.6g}"}
+
+
+def load_partial(path) -> Partial:
+    """The film sums and history of an image we wrote (ImageError if it has no history)."""
+    from ..imageio import ImageError, read_exr, read_exr_header
+
+    header = read_exr_header(path)
+    if HEADER_KEY not in header:
+        raise ImageError(f"{path}: has no render history (only images written by `renderer "
+                         "render` can be resumed)")
+    try:
+        history = json.loads(header[HEADER_KEY])
+        w, h = history["resolution"]
+        done = history["done"]
+        int(history["seed"])
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ImageError(f"{path}: its render history is unreadable ({exc})") from None
+    image, variance = read_exr(path)
+    if variance is None:
+        raise ImageError(f"{path}: has no variance layer, so its samples cannot be continued "
+                         "(AOV images cannot be resumed)")
+    if image.shape[:2] != (h, w):
+        raise ImageError(f"{path}: image is {image.shape[1]}x{image.shape[0]} but its history "
+                         f"says {w}x{h}")
+    count = samples_per_pixel(done, w * h)
+    return Partial(Film.from_mean(w, h, image, variance, count), history)
+
+
+def check_resumable(history: dict, scene, integrator) -> None:
+    """ValueError naming the difference when `history` is not a render of this scene and
+    integrator at this resolution."""
+    cam = scene.camera
+    wanted = {"resolution": [cam.width, cam.height], "integrator": repr(integrator),
+              "scene": Path(str(scene.source)).name}
+    for key, value in wanted.items():
+        found = history.get(key)
+        if key == "scene" and found is not None:
+            found = Path(found).name
+        if found != value:
+            raise ValueError(f"cannot resume: the image was rendered with {key} "
+                             f"{found}, this render has {value}")

@@ -1,0 +1,62 @@
+"""Backend: chunks rendered by worker processes of this machine.
+
+For machines with more cores than two threads can use (numpy holds the GIL between Embree
+calls). Processes are spawned, not forked (Embree's threads do not survive a fork); each one
+receives the job once, through the pool initializer, and builds its own BVH on its first chunk.
+Workers ignore SIGINT: Ctrl-C reaches the parent, which cancels the chunks not yet started.
+"""
+from __future__ import annotations
+
+import multiprocessing
+import pickle
+import signal
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+from .chunks import render_chunk
+
+_job = None
+
+
+def _init_worker(job_bytes: bytes) -> None:
+    global _job
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _job = pickle.loads(job_bytes)
+
+
+def _render(start: int, stop: int):
+    return render_chunk(_job, start, stop)
+
+
+class ProcessBackend:
+    """`processes` spawned worker processes, one chunk at a time each."""
+
+    name = "processes"
+    shares_scene = False
+
+    def __init__(self, processes: int = 2):
+        if processes < 1:
+            raise ValueError(f"processes must be at least 1, got {processes}")
+        self.workers = processes
+
+    def describe(self) -> str:
+        return f"{self.workers} process{'es' * (self.workers != 1)}"
+
+    def run(self, job, ranges, tick: float = 0.25):
+        """Yield (index into ranges, ChunkSums) as chunks finish, or None every `tick` seconds."""
+        pool = ProcessPoolExecutor(min(self.workers, len(ranges)) or 1,
+                                   mp_context=multiprocessing.get_context("spawn"),
+                                   initializer=_init_worker, initargs=(pickle.dumps(job),))
+        futures = {pool.submit(_render, a, b): i for i, (a, b) in enumerate(ranges)}
+        pending = set(futures)
+        try:
+            while pending:
+                done, pending = wait(pending, timeout=tick, return_when=FIRST_COMPLETED)
+                if not done:
+                    yield None
+                for f in sorted(done, key=futures.get):
+                    yield futures[f], f.result()
+        finally:
+            pool.shutdown(wait=False, cancel_futures=True)
+
+    def close(self) -> None:
+        pass

@@ -1,0 +1,190 @@
+"""The render loop: the chunks of an image handed to a backend, their sums merged in chunk order.
+
+The samples of a render are cut into chunks of `CHUNK` samples (see `chunks.py`); a backend —
+threads (the default), worker processes or a Dask cluster — renders them in any order, and the
+loop folds each chunk's sums into the film strictly in chunk order (holding early arrivals back).
+The float64 sums are therefore added in the same order whatever renders them: the same seed
+gives the same image bit for bit on every backend and for every number of workers.
+
+A render stops early, keeping every chunk that came back, on Ctrl-C (`RenderInterrupted`, a
+KeyboardInterrupt carrying the partial result), at `time_limit` seconds (a normal result whose
+history says so) or when a Dask scheduler is lost (`RenderLost`). The history (`history.py`)
+records which sample ranges are done, so that `resume` renders only the missing ones.
+"""
+from __future__ import annotations
+
+import datetime
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..film import Film
+from .chunks import CHUNK, RenderJob, merge_ranges, split_ranges
+from .cluster import SchedulerLost
+from .threads import ThreadBackend
+
+
+@dataclass
+class RenderResult:
+    """image: (H, W, C) float32 per-pixel mean; variance: (H, W, C) float32 variance of that mean;
+    channels: the names of the C channels; stats: timing and throughput figures; history: what
+    the image holds (seed, sample ranges done, one entry per run), stored in its EXR header.
+    """
+
+    image: np.ndarray
+    variance: np.ndarray
+    channels: tuple
+    stats: dict = field(default_factory=dict)
+    history: dict = field(default_factory=dict)
+
+    def __iter__(self):
+        # so that `image, variance = render(...)` works
+        return iter((self.image, self.variance))
+
+    def layer(self, prefix: str) -> np.ndarray:
+        """The channels whose names start with `prefix.` (AOVs), as (H, W, k)."""
+        idx = [i for i, c in enumerate(self.channels) if c.split(".")[0] == prefix]
+        if not idx:
+            raise KeyError(f"no layer '{prefix}' in {self.channels}")
+        return self.image[..., idx]
+
+    @property
+    def complete(self) -> bool:
+        return self.history.get("samples") == self.history.get("target_samples")
+
+
+class RenderInterrupted(KeyboardInterrupt):
+    """Ctrl-C during a render; `result` holds the chunks that were done."""
+
+    def __init__(self, result: RenderResult):
+        super().__init__("render interrupted")
+        self.result = result
+
+
+class RenderLost(RuntimeError):
+    """The backend broke (a lost Dask scheduler); `result` holds the chunks that were done."""
+
+    def __init__(self, message: str, result: RenderResult):
+        super().__init__(message)
+        self.result = result
+
+
+@dataclass
+class Partial:
+    """An earlier render to continue: its film sums and its history (see `history.py`)."""
+
+    film: Film
+    history: dict
+
+
+def _now() -> str:
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
+                   progress: bool = False, backend=None, time_limit: float | None = None,
+                   resume: Partial | None = None, chunk: int = CHUNK) -> RenderResult:
+    """Render `spp` samples per pixel of `scene` with `integrator` (see `renderer.render`).
+
+    backend: a `ThreadBackend` (default, `threads` threads), `ProcessBackend` or `DaskBackend`.
+    time_limit: seconds after which no further chunk is waited for. resume: a `Partial` whose
+    samples are kept (its seed is used); spp is then the total to reach. chunk: samples per chunk.
+    """
+    if spp < 1:
+        raise ValueError(f"spp must be at least 1, got {spp}")
+    if time_limit is not None and time_limit <= 0:
+        raise ValueError(f"the time limit must be positive, got {time_limit}")
+    backend = backend or ThreadBackend(threads)
+    scene.build()
+    cam = scene.camera
+    n_pixels = cam.width * cam.height
+    total = n_pixels * spp
+    channels = len(integrator.channels)
+    if resume is not None:
+        from .history import check_resumable
+
+        check_resumable(resume.history, scene, integrator)
+        seed, film = int(resume.history["seed"]), resume.film
+        done = [tuple(r) for r in resume.history["done"]]
+        runs = list(resume.history.get("runs", []))
+    else:
+        film, done, runs = Film(cam.width, cam.height, channels), [], []
+    before = sum(b - a for a, b in done)
+    ranges = split_ranges(total, done, chunk)
+    job = RenderJob(scene, integrator, int(seed))
+    bar = None
+    if progress and ranges:
+        from tqdm import tqdm
+        bar = tqdm(total=sum(b - a for a, b in ranges), unit="spl", unit_scale=True,
+                   desc=f"{integrator.name}", leave=False)
+    rays0, embree0 = scene.accel.rays_traced, scene.accel.seconds
+    arrived, merged, stopped, lost = {}, 0, "complete", None
+    rays = embree_s = 0.0
+    t0 = time.perf_counter()
+    deadline = None if time_limit is None else t0 + time_limit
+
+    def fold(i):
+        s = arrived.pop(i)
+        film.add_sums(s.first_pixel, s.sum, s.sum_sq, s.count, s.non_finite)
+        done.append((s.start, s.stop))
+
+    stream = backend.run(job, ranges) if ranges else iter(())
+    try:
+        for item in stream:
+            if item is not None:
+                i, sums = item
+                arrived[i] = sums
+                rays += sums.rays
+                embree_s += sums.embree_s
+                if bar is not None:
+                    bar.update(sums.samples)
+                # merge in chunk order: the sums are added in the same order on every backend
+                while merged in arrived:
+                    fold(merged)
+                    merged += 1
+            if deadline is not None and time.perf_counter() >= deadline and merged < len(ranges):
+                stopped = "time limit"
+                break
+    except KeyboardInterrupt:
+        stopped = "interrupted"
+    except SchedulerLost as exc:
+        stopped, lost = "scheduler lost", str(exc)
+    finally:
+        if hasattr(stream, "close"):
+            stream.close()
+        if bar is not None:
+            bar.close()
+    # chunks that came back out of order before a stop are done too
+    for i in sorted(arrived):
+        fold(i)
+    elapsed = time.perf_counter() - t0
+    if backend.shares_scene:
+        rays, embree_s = scene.accel.rays_traced - rays0, scene.accel.seconds - embree0
+    film.warn_non_finite(f"render of {scene.source} with {integrator.name}")
+    done = merge_ranges(done)
+    samples = sum(b - a for a, b in done)
+    new = samples - before
+    runs.append({"samples": int(new), "time_s": round(elapsed, 3), "backend": backend.describe(),
+                 "stopped": stopped, "finished": _now()})
+    history = {"seed": int(seed), "chunk_seed": "SeedSequence([seed, first sample of the chunk])",
+               "target_samples": int(total), "target_spp": int(spp), "samples": int(samples),
+               "spp": samples / n_pixels, "done": done, "scene": str(scene.source),
+               "integrator": repr(integrator), "resolution": [cam.width, cam.height],
+               "runs": runs}
+    workers = backend.workers
+    stats = {"time_s": elapsed, "spp": samples / n_pixels, "samples": int(new), "rays": int(rays),
+             "threads": workers, "workers": workers, "backend": backend.describe(),
+             "samples_per_s": new / elapsed if elapsed > 0 else 0.0,
+             "rays_per_s": rays / elapsed if elapsed > 0 else 0.0,
+             # share of the workers' wall time spent inside Embree
+             "embree_share": embree_s / (workers * elapsed) if elapsed > 0 else 0.0,
+             "non_finite_samples": film.non_finite, "integrator": repr(integrator),
+             "stopped": stopped, "chunks": len(ranges)}
+    result = RenderResult(film.mean(), film.variance_of_mean(), tuple(integrator.channels), stats,
+                          history)
+    if stopped == "interrupted":
+        raise RenderInterrupted(result)
+    if lost is not None:
+        raise RenderLost(lost, result)
+    return result

@@ -1,0 +1,98 @@
+"""The engine's pieces: the chunk split, the chunk step, the ordered merge and the backends.
+
+The same seed must give the same image bit for bit on threads, worker processes and (see
+test_cluster.py) Dask, for any number of workers: chunks are seeded by their first sample and
+their sums are folded into the film in chunk order.
+"""
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer.engine import ProcessBackend, RenderJob, ThreadBackend, render_chunk, render_samples
+from renderer.engine.chunks import merge_ranges, samples_per_pixel, split_ranges
+from renderer.film import Film
+from renderer.integrators import make_integrator
+
+
+def _box(res=32):
+    return renderer.load_builtin("cornell-box", res=res)
+
+
+def test_split_ranges_cuts_the_gaps_at_chunk_multiples():
+    assert split_ranges(10, chunk=4) == [(0, 4), (4, 8), (8, 10)]
+    # what is done is skipped; a gap starting inside a chunk ends at the next multiple
+    assert split_ranges(12, done=[(0, 3), (5, 9)], chunk=4) == [(3, 4), (4, 5), (9, 12)]
+    assert split_ranges(8, done=[(0, 8)], chunk=4) == []
+    # a longer target after a complete render: only new samples
+    assert split_ranges(20, done=[(0, 10)], chunk=8) == [(10, 16), (16, 20)]
+    assert merge_ranges([(4, 8), (0, 4), (10, 12)]) == [[0, 8], [10, 12]]
+
+
+def test_samples_per_pixel_of_ranges():
+    # 5 pixels; samples 3..13 cover pixels 3,4,0,1,2,3,4,0,1,2 and 13 % 5 = 3 is excluded
+    np.testing.assert_array_equal(samples_per_pixel([(3, 13)], 5), [2, 2, 2, 2, 2])
+    np.testing.assert_array_equal(samples_per_pixel([(0, 2), (4, 6)], 5), [2, 1, 0, 0, 1])
+
+
+def test_chunk_sums_wrap_around_the_image_and_add_up():
+    """A chunk that starts near the end of the image wraps to its start; its sums land on the
+    right pixels (a direct accumulation of the same samples is the judge)."""
+    scene = _box(8)
+    integrator = make_integrator("path")
+    job = RenderJob(scene, integrator, seed=4)
+    n = 64
+    sums = render_chunk(job, 60, 60 + 100)  # pixels 60..63, then 0..63, then 0..31
+    assert (sums.first_pixel, sums.count.size, sums.count.sum()) == (60, 64, 100)
+    film = Film(8, 8)
+    film.add_sums(sums.first_pixel, sums.sum, sums.sum_sq, sums.count)
+    rng = np.random.default_rng(np.random.SeedSequence([4, 60]))
+    pixels, o, d = scene.camera.pixel_rays(rng, np.arange(60, 160) % n)
+    direct = Film(8, 8)
+    direct.add(pixels, integrator.radiance(scene, o, d, rng))
+    np.testing.assert_allclose(film.sum, direct.sum, rtol=1e-12)
+    np.testing.assert_array_equal(film.count, direct.count)
+
+
+def test_film_from_mean_inverts_mean_and_variance():
+    rng = np.random.default_rng(1)
+    film = Film(3, 2)
+    pixels = rng.integers(0, 6, 500)
+    film.add(pixels, rng.exponential(1.0, (3, 500)).astype(np.float32))
+    back = Film.from_mean(3, 2, film.mean(), film.variance_of_mean(), film.count)
+    np.testing.assert_allclose(back.sum, film.sum, rtol=1e-6)
+    np.testing.assert_allclose(back.sum_sq, film.sum_sq, rtol=1e-5)
+
+
+def test_a_scene_pickles_without_its_bvh_and_rebuilds():
+    scene = _box(8).build()
+    copy = pickle.loads(pickle.dumps(scene))
+    assert copy._accel is None and not hasattr(copy, "tri_p0")
+    copy.build()
+    np.testing.assert_array_equal(copy.tri_p0, scene.tri_p0)
+
+
+def test_processes_give_the_image_of_threads_bit_for_bit():
+    scene = _box(32)
+    integrator = make_integrator("path_mis")
+    threads = render_samples(scene, integrator, spp=4, seed=9, chunk=1500,
+                             backend=ThreadBackend(2))
+    procs = render_samples(scene, integrator, spp=4, seed=9, chunk=1500,
+                           backend=ProcessBackend(2))
+    assert procs.stats["backend"] == "2 processes" and procs.stats["chunks"] == 3
+    np.testing.assert_array_equal(threads.image, procs.image)
+    np.testing.assert_array_equal(threads.variance, procs.variance)
+    # the workers count their own rays: the same number as the threads sharing one scene
+    assert procs.stats["rays"] == threads.stats["rays"]
+
+
+def test_backend_arguments():
+    with pytest.raises(ValueError, match="threads"):
+        ThreadBackend(0)
+    with pytest.raises(ValueError, match="processes"):
+        ProcessBackend(0)
+    with pytest.raises(ValueError, match="chunk"):
+        split_ranges(10, chunk=0)
