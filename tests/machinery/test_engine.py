@@ -7,6 +7,7 @@ their sums are folded into the film in chunk order.
 from __future__ import annotations
 
 import pickle
+import time
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from renderer.engine import ProcessBackend, RenderJob, ThreadBackend, render_chu
 from renderer.engine.chunks import merge_ranges, samples_per_pixel, split_ranges
 from renderer.film import Film
 from renderer.integrators import make_integrator
+from renderer.integrators.base import Integrator
 
 
 def _box(res=32):
@@ -73,6 +75,30 @@ def test_a_scene_pickles_without_its_bvh_and_rebuilds():
     assert copy._accel is None and not hasattr(copy, "tri_p0")
     copy.build()
     np.testing.assert_array_equal(copy.tri_p0, scene.tri_p0)
+
+
+class _WideRangeSlowly(Integrator):
+    """Values ±1e17 beside 1 and 3, so that float64 sums depend on the order of the terms even
+    after the mean is rounded to float32, and chunks that take a random time, so that they come
+    back out of order."""
+
+    name = "wide-range-test"
+    defaults = {}
+
+    def radiance(self, scene, origins, directions, rng):
+        time.sleep(float(rng.random()) * 0.03)
+        values = np.array([1e17, -1e17, 1.0, 3.0], np.float32)
+        return values[rng.integers(0, 4, (3, origins.shape[1]))]
+
+
+def test_chunks_that_come_back_out_of_order_are_merged_in_order():
+    """With order-sensitive sums and shuffled completion, 1 and 4 threads still agree bit for
+    bit (merging in the order chunks come back does not)."""
+    scene = _box(8)
+    one, four = (render_samples(scene, _WideRangeSlowly(), spp=64, seed=2, chunk=97,
+                                backend=ThreadBackend(n)) for n in (1, 4))
+    np.testing.assert_array_equal(one.image, four.image)
+    np.testing.assert_array_equal(one.variance, four.variance)
 
 
 def test_processes_give_the_image_of_threads_bit_for_bit():
