@@ -38,7 +38,7 @@ def load_builtin(name, **params):
 
 def render(scene, spp: int | None = None, seed: int = 0, integrator=None, threads: int = 2,
            progress: bool = False, backend=None, time_limit: float | None = None, resume=None,
-           **params) -> RenderResult:
+           chunk: int | None = None, **params) -> RenderResult:
     """Render `scene` and return a `RenderResult` (unpacks as `image, variance`).
 
     spp: samples per pixel (default: the scene's sampler `sample_count`).
@@ -50,12 +50,13 @@ def render(scene, spp: int | None = None, seed: int = 0, integrator=None, thread
     default, `ProcessBackend`, `DaskBackend`); the image is the same on all of them, bit for bit.
     time_limit: stop after this many seconds, keeping the chunks done. resume: an earlier
     partial render (`renderer.engine.history.load_partial(path)`) to continue up to `spp`.
+    chunk: camera samples per task (default `renderer.engine.CHUNK`).
     """
     from .integrators import Integrator, from_scene
-    from .engine import render_samples
+    from .engine import CHUNK, render_samples
 
     if not isinstance(integrator, Integrator):
         integrator = from_scene(scene.integrator, integrator, **params)
     return render_samples(scene, integrator, spp or scene.spp, seed=seed, threads=threads,
                           progress=progress, backend=backend, time_limit=time_limit,
-                          resume=resume)
+                          resume=resume, chunk=chunk or CHUNK)

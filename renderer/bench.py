@@ -47,8 +47,9 @@ def _errors(image, reference, mask) -> dict:
 
 
 class _Ours:
-    def __init__(self, scene, integrator: str, threads: int, seed: int):
+    def __init__(self, scene, integrator: str, threads: int, seed: int, backend=None):
         self.scene, self.integrator, self.threads, self.seed = scene, integrator, threads, seed
+        self.backend = backend
         self.curve = f"ours {integrator}"
 
     def run(self, spp: int):
@@ -56,7 +57,8 @@ class _Ours:
 
         t0 = time.perf_counter()
         result = renderer.render(self.scene, spp=spp, seed=self.seed + spp,
-                                 integrator=self.integrator, threads=self.threads)
+                                 integrator=self.integrator, threads=self.threads,
+                                 backend=self.backend)
         wall = time.perf_counter() - t0
         return result.image, wall, result.stats.get("rays", float("nan"))
 
@@ -88,10 +90,12 @@ class _Mitsuba:
 
 
 def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAULT_LADDER,
-              mitsuba_variants=(), threads: int = 2, seed: int = 0, log=None) -> list[dict]:
+              mitsuba_variants=(), threads: int = 2, seed: int = 0, log=None,
+              backend=None) -> list[dict]:
     """Render `scene` at every spp of `ladder` with each runner and measure it against `reference`.
 
     integrators: our integrator names; mitsuba_variants: Mitsuba variants to run as well.
+    backend: where our renders run (`renderer.engine`; default `threads` threads).
     Runners alternate at every rung (ours, then each Mitsuba variant). Returns one dict per
     render with the keys of `COLUMNS`.
     """
@@ -106,7 +110,7 @@ def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAUL
     mask = metrics.edge_mask(reference)
     rows = []
     with tempfile.TemporaryDirectory(prefix="renderer-bench-") as tmp:
-        runners = [_Ours(scene, name, threads, seed) for name in integrators]
+        runners = [_Ours(scene, name, threads, seed, backend) for name in integrators]
         runners += [_Mitsuba(scene, v, threads, seed, f"{tmp}/{v}") for v in mitsuba_variants]
         for runner in runners:
             runner.run(1)                     # warm-up: BVH build, JIT compilation
@@ -351,13 +355,19 @@ def cmd_bench(args) -> int:
             return 2
         variants = ["scalar_rgb"] + (["llvm_ad_rgb"] if best == "llvm_ad_rgb" else [])
         print(f"Mitsuba {mt.mitsuba_version()}: {', '.join(variants)} ({note})")
+    from .engine import make_backend
+
     cam = scene.camera
     sigma = float(np.sqrt(np.mean(ref.variance)))
-    print(f"bench {args.scene}: {cam.width}x{cam.height}, ladder {ladder} spp, {args.threads} "
-          f"threads; reference {ref.entry['spp']} spp {ref.entry['mitsuba']['variant']}, "
-          f"rms σ {sigma:.3g}")
-    rows = run_bench(scene, ref.image, integrators, ladder, variants, threads=args.threads,
-                     seed=args.seed, log=None if args.quiet else print)
+    backend = make_backend(args.threads, args.processes, args.cluster)
+    print(f"bench {args.scene}: {cam.width}x{cam.height}, ladder {ladder} spp, "
+          f"{backend.describe()}; reference {ref.entry['spp']} spp "
+          f"{ref.entry['mitsuba']['variant']}, rms σ {sigma:.3g}")
+    try:
+        rows = run_bench(scene, ref.image, integrators, ladder, variants, threads=args.threads,
+                         seed=args.seed, log=None if args.quiet else print, backend=backend)
+    finally:
+        backend.close()
     print(format_table(rows))
     for line in crossing_report(rows):
         print(line)
@@ -401,6 +411,10 @@ def add_subparsers(sub) -> None:
     p.add_argument("--mitsuba", action="store_true",
                    help="also render with Mitsuba scalar_rgb and llvm_ad_rgb, alternating")
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--processes", type=int, metavar="N",
+                   help="run our renders on N worker processes instead of threads")
+    p.add_argument("--cluster", metavar="ADDRESS",
+                   help="run our renders on a Dask cluster (tcp://HOST:8786 or local:N)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--csv", help="write the table as CSV")
     p.add_argument("--plot", help="write the log-log plot (PNG)")

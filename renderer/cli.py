@@ -58,7 +58,8 @@ def cmd_render(args) -> int:
     try:
         result = renderer.render(scene, spp=spp, seed=args.seed, integrator=integrator,
                                  progress=not args.quiet, backend=backend,
-                                 time_limit=args.time_limit, resume=partial)
+                                 time_limit=args.time_limit, resume=partial,
+                                 chunk=args.chunk)
     except RenderInterrupted as stop:
         # a second Ctrl-C must not cut the write short
         signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -91,6 +92,7 @@ def cmd_scenes(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from renderer.engine import CHUNK
     from renderer.integrators import integrator_names
 
     parser = argparse.ArgumentParser(prog="renderer", description=__doc__.splitlines()[0])
@@ -111,11 +113,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cluster", metavar="ADDRESS",
                    help="render on a Dask cluster: tcp://HOST:8786 (a running scheduler) or "
                         "local:N (N local worker processes); needs the `cluster` extra")
+    p.add_argument("--chunk", type=int, default=CHUNK, metavar="SAMPLES",
+                   help=f"camera samples per task (default {CHUNK}; larger tasks cost a cluster "
+                        "less scheduling); the same seed and chunk give the same image anywhere")
     p.add_argument("--time-limit", type=float, metavar="SECONDS",
                    help="stop after SECONDS and write the samples done (resumable)")
     p.add_argument("--resume", metavar="PARTIAL.exr",
                    help="continue an interrupted render (to --spp, default its target) with "
-                        "fresh samples; writes back to it unless --out is given")
+                        "fresh samples and its own seed; writes back to it unless --out is given")
     p.add_argument("--out", help="output NAME.exr (NAME.png is written beside it)")
     p.add_argument("-D", dest="define", action="append", metavar="NAME=VALUE",
                    help="override a <default> parameter of the scene file")

@@ -2,10 +2,12 @@
 
 A render of `spp` samples per pixel over P pixels draws the camera samples s = 0, 1, …, spp·P − 1;
 sample s belongs to pixel s mod P, so any run of consecutive samples covers the image evenly.
-A chunk is a half-open range [start, stop) of sample indices. Its random numbers come from its
-own generator, `default_rng(SeedSequence([seed, start]))`: a chunk's samples depend only on the
-seed and where the chunk starts, never on which thread, process or machine renders it, and two
-chunks of one image never share random numbers because no two start at the same sample.
+A chunk is a half-open range [start, stop) of sample indices, one task for a backend. It is
+traced in wavefronts of at most `CHUNK` samples, cut at multiples of `CHUNK`; a wavefront's random
+numbers come from its own generator, `default_rng(SeedSequence([seed, first sample]))`. The
+samples depend only on the seed and where the wavefronts start, never on which thread, process
+or machine renders them, and no two wavefronts of one image share random numbers because no two
+start at the same sample.
 
 `render_chunk` reads nothing but its arguments and returns plain arrays, so that the same
 function runs in a thread, in a worker process or on a Dask worker.
@@ -20,7 +22,8 @@ import numpy as np
 
 from ..film import Film
 
-#: camera samples per chunk: large enough that numpy's per-call overhead is small
+#: camera samples per chunk (and per wavefront, the batch one numpy call shades): large enough
+#: that numpy's per-call overhead is small, small enough that a wavefront's arrays stay in memory
 CHUNK = 1 << 16
 
 
@@ -68,8 +71,13 @@ def chunk_rng(seed: int, start: int) -> np.random.Generator:
 _build_lock = threading.Lock()
 
 
-def render_chunk(job: RenderJob, start: int, stop: int) -> ChunkSums:
-    """Render the camera samples [start, stop) of `job` and return their film sums."""
+def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) -> ChunkSums:
+    """Render the camera samples [start, stop) of `job` and return their film sums.
+
+    A chunk longer than `wavefront` is traced as consecutive wavefronts cut at multiples of
+    `wavefront`, each seeded by its own first sample and added to the chunk's film in order: the
+    samples drawn do not depend on the chunk size, only the grouping of the float64 sums does.
+    """
     t0 = time.perf_counter()
     scene, integrator = job.scene, job.integrator
     with _build_lock:
@@ -80,12 +88,12 @@ def render_chunk(job: RenderJob, start: int, stop: int) -> ChunkSums:
     m = min(stop - start, n_pixels)
     first = start % n_pixels
     rays0, embree0 = scene.accel.rays_traced, scene.accel.seconds
-    rng = chunk_rng(job.seed, start)
-    pixels, o, d = cam.pixel_rays(rng, np.arange(start, stop) % n_pixels)
-    values = integrator.radiance(scene, o, d, rng)
     # the chunk's own film over its m pixels, indexed from first_pixel
     film = Film(m, 1, len(integrator.channels))
-    film.add((pixels - first) % n_pixels, values)
+    for a, b in split_ranges(stop, [(0, start)], wavefront):
+        rng = chunk_rng(job.seed, a)
+        pixels, o, d = cam.pixel_rays(rng, np.arange(a, b) % n_pixels)
+        film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, rng))
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
                      scene.accel.rays_traced - rays0, scene.accel.seconds - embree0,
                      time.perf_counter() - t0)

@@ -89,7 +89,9 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
 
     backend: a `ThreadBackend` (default, `threads` threads), `ProcessBackend` or `DaskBackend`.
     time_limit: seconds after which no further chunk is waited for. resume: a `Partial` whose
-    samples are kept (its seed is used); spp is then the total to reach. chunk: samples per chunk.
+    samples are kept (its seed is used); spp is then the total to reach. chunk: samples per chunk
+    (one task of a backend; traced in wavefronts of at most `CHUNK`): the same seed and chunk
+    give the same image on every backend.
     """
     if spp < 1:
         raise ValueError(f"spp must be at least 1, got {spp}")
@@ -167,7 +169,9 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
     new = samples - before
     runs.append({"samples": int(new), "time_s": round(elapsed, 3), "backend": backend.describe(),
                  "stopped": stopped, "finished": _now()})
-    history = {"seed": int(seed), "chunk_seed": "SeedSequence([seed, first sample of the chunk])",
+    history = {"seed": int(seed),
+               "wavefront_seed": f"SeedSequence([seed, first sample]), wavefronts cut at "
+                                 f"multiples of {CHUNK} samples",
                "target_samples": int(total), "target_spp": int(spp), "samples": int(samples),
                "spp": samples / n_pixels, "done": done, "scene": str(scene.source),
                "integrator": repr(integrator), "resolution": [cam.width, cam.height],

@@ -28,6 +28,7 @@ import numpy as np
 
 from . import manifest as mf
 from .mitsuba import MitsubaUnavailable
+from .partial import ChunkStore
 
 __all__ = ["Reference", "load_reference", "reference_names", "build_reference", "check_references",
            "add_subparsers", "MitsubaUnavailable"]
@@ -111,11 +112,22 @@ def build_reference(definition: mf.Definition, folder=None, spp: int | None = No
     mi = mt.import_mitsuba(chosen)
     per_chunk = max(1, -(-spp // chunks))
     base_seed = _seed_for(definition.name) if seed is None else int(seed)
+    # finished chunks are kept on disk until the reference is written: an interrupted build
+    # started again with the same plan renders only the chunks that are missing
+    plan = {"definition": definition.as_dict(),
+            "files": mf.scene_hashes(scene_file, folder, definition.params),
+            "spp_per_chunk": per_chunk, "chunks": chunks, "seed": base_seed, "variant": chosen,
+            "mitsuba": mt.mitsuba_version()}
+    store = ChunkStore(folder, definition.name, plan)
+    kept = len(store.done())
+    if kept:
+        log(f"{definition.name}: resuming, {kept} of {chunks} chunks already done "
+            f"(in {store.path})")
     with tempfile.TemporaryDirectory(prefix="renderer-ref-") as tmp:
         scene_dict = mt.scene_to_mitsuba(scene, tmp, spp=per_chunk)
         mi_scene = mi.load_dict(scene_dict)
         result = mt.render_chunks(mi, mi_scene, per_chunk * chunks, chunks, base_seed,
-                                  progress=progress, desc=definition.name)
+                                  progress=progress, desc=definition.name, store=store)
     halves = image_z_test(result.half_mean[0], result.half_variance[0], result.half_mean[1],
                           result.half_variance[1])
     noise = {
@@ -131,6 +143,7 @@ def build_reference(definition: mf.Definition, folder=None, spp: int | None = No
     image_path = folder / f"{definition.name}.exr"
     write_exr(image_path, result.mean, result.variance)
     write_png(folder / f"{definition.name}.png", result.mean)
+    store.remove()
     cam = scene.camera
     entry = {
         **definition.as_dict(),
@@ -230,6 +243,10 @@ def cmd_build(args) -> int:
     except MitsubaUnavailable as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("interrupted: the chunks finished so far are kept; run the same command again "
+              "to continue from them", file=sys.stderr)
+        return 130
     total = sum(f.stat().st_size for f in folder.glob("*") if f.is_file())
     print(f"{folder}: {total / 1e6:.1f} MB in all")
     return 0

@@ -353,11 +353,13 @@ def _mean_and_variance(stack: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def render_chunks(mi, mi_scene, spp: int, chunks: int = 32, seed: int = 0,
-                  progress: bool = True, desc: str = "mitsuba") -> ChunkedRender:
+                  progress: bool = True, desc: str = "mitsuba", store=None) -> ChunkedRender:
     """Render `spp` samples per pixel as `chunks` renders of spp / chunks, seeds seed, seed+1, ...
 
     `chunks` must be even and at least 16 (the variance of the mean comes from the spread of
     the chunk means, with chunks − 1 degrees of freedom); spp is rounded up to a multiple.
+    store: a `partial.ChunkStore`; chunks it holds are not rendered again, each new one is saved
+    to it as soon as it is done (time_s counts only the renders of this call).
     """
     if chunks < 16 or chunks % 2:
         raise ValueError(f"chunks must be an even number ≥ 16, got {chunks}")
@@ -370,8 +372,12 @@ def render_chunks(mi, mi_scene, spp: int, chunks: int = 32, seed: int = 0,
         bar = tqdm(total=chunks, unit="chunk", desc=desc, leave=False)
     t0 = time.perf_counter()
     for s in seeds:
-        img = np.array(mi.render(mi_scene, spp=per, seed=s), dtype=np.float32)
-        images.append(img[..., :3])
+        img = store.load(s) if store is not None else None
+        if img is None:
+            img = np.array(mi.render(mi_scene, spp=per, seed=s), dtype=np.float32)[..., :3]
+            if store is not None:
+                store.save(s, img)
+        images.append(img)
         if bar is not None:
             bar.update(1)
     elapsed = time.perf_counter() - t0

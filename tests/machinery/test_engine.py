@@ -59,6 +59,20 @@ def test_chunk_sums_wrap_around_the_image_and_add_up():
     np.testing.assert_array_equal(film.count, direct.count)
 
 
+def test_a_long_chunk_draws_the_samples_of_its_wavefronts():
+    """A chunk of three wavefronts draws exactly what three one-wavefront chunks draw."""
+    job = RenderJob(_box(8), make_integrator("path"), seed=6)
+    long = render_chunk(job, 50, 350, wavefront=100)   # wavefronts 50-100, 100-200, 200-300, 300-350
+    film = Film(8, 8)
+    for a, b in ((50, 100), (100, 200), (200, 300), (300, 350)):
+        s = render_chunk(job, a, b, wavefront=100)
+        film.add_sums(s.first_pixel, s.sum, s.sum_sq, s.count)
+    whole = Film(8, 8)
+    whole.add_sums(long.first_pixel, long.sum, long.sum_sq, long.count)
+    np.testing.assert_allclose(whole.sum, film.sum, rtol=1e-12)
+    np.testing.assert_array_equal(whole.count, film.count)
+
+
 def test_film_from_mean_inverts_mean_and_variance():
     rng = np.random.default_rng(1)
     film = Film(3, 2)
