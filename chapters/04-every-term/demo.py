@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import renderer  # noqa: E402
-from renderer.bsdf import Diffuse  # noqa: E402
+from renderer.bsdfs import Diffuse  # noqa: E402
 from renderer.imageio import to_srgb8  # noqa: E402
 from renderer.scene import transform as tf  # noqa: E402
 

@@ -179,82 +179,6 @@ def write_ply(path, vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray
         fh.write(face.tobytes())
 
 
-def _rgb(value) -> dict:
-    return {"type": "rgb", "value": [float(x) for x in np.asarray(value, np.float64).reshape(3)]}
-
-
-def bsdf_to_mitsuba(bsdf) -> dict:
-    """A Mitsuba BSDF dict for one of our BSDF objects.
-
-    A BSDF class can describe itself with a `to_mitsuba()` method returning the dict; the ones
-    below are known here. (Our `roughconductor` can use the exact Beckmann G1 where Mitsuba uses
-    a rational fit; the export cannot carry that choice.)
-    """
-    if hasattr(bsdf, "to_mitsuba"):
-        return bsdf.to_mitsuba()
-    from ..bsdf.conductor import Conductor
-    from ..bsdf.dielectric import Dielectric
-    from ..bsdf.diffuse import Diffuse
-    from ..bsdf.roughconductor import RoughConductor
-    from ..bsdf.twosided import TwoSided
-
-    if isinstance(bsdf, TwoSided):
-        return {"type": "twosided", "bsdf": bsdf_to_mitsuba(bsdf.inner)}
-    if isinstance(bsdf, Diffuse):
-        return {"type": "diffuse", "reflectance": _rgb(bsdf.reflectance)}
-    if isinstance(bsdf, Conductor):
-        d = {"type": "conductor", "specular_reflectance": _rgb(bsdf.specular_reflectance)}
-        if bsdf.eta is None:
-            d["material"] = "none"
-        else:
-            d.update(eta=_rgb(bsdf.eta), k=_rgb(bsdf.k))
-        return d
-    if isinstance(bsdf, RoughConductor):
-        dist = bsdf.distribution
-        d = {"type": "roughconductor", "distribution": dist.kind, "alpha_u": float(dist.alpha_u),
-             "alpha_v": float(dist.alpha_v), "sample_visible": bool(bsdf.sample_visible),
-             "specular_reflectance": _rgb(bsdf.specular_reflectance)}
-        if bsdf.perfect_mirror:
-            d["material"] = "none"
-        else:
-            d.update(eta=_rgb(bsdf.eta), k=_rgb(bsdf.k))
-        return d
-    if isinstance(bsdf, Dielectric):
-        return {"type": "dielectric", "int_ior": float(bsdf.int_ior),
-                "ext_ior": float(bsdf.ext_ior),
-                "specular_reflectance": _rgb(bsdf.specular_reflectance),
-                "specular_transmittance": _rgb(bsdf.specular_transmittance)}
-    raise ValueError(f"cannot export BSDF {bsdf!r} to Mitsuba: give {type(bsdf).__name__} a "
-                     "to_mitsuba() method returning its Mitsuba dict")
-
-
-def light_to_mitsuba(light) -> dict:
-    """A Mitsuba emitter dict for one of our non-area lights."""
-    if hasattr(light, "to_mitsuba"):
-        return light.to_mitsuba()
-    from ..emitters import ConstantEmitter, PointLight, SpotLight
-
-    if isinstance(light, ConstantEmitter):
-        return {"type": "constant", "radiance": _rgb(light.radiance)}
-    if isinstance(light, PointLight):
-        return {"type": "point", "position": [float(x) for x in light.position],
-                "intensity": _rgb(light.intensity)}
-    if isinstance(light, SpotLight):
-        import mitsuba as mi
-
-        # the spot is symmetric about its axis, so any frame with +z along the axis will do
-        axis = np.asarray(light.axis, np.float64)
-        up = [0.0, 0.0, 1.0] if abs(axis[2]) < 0.9 else [1.0, 0.0, 0.0]
-        return {"type": "spot", "intensity": _rgb(light.intensity),
-                "cutoff_angle": float(np.degrees(light.cutoff)),
-                "beam_width": float(np.degrees(light.beam)),
-                "to_world": mi.ScalarTransform4f().look_at(
-                    origin=light.position.tolist(), target=(light.position + axis).tolist(),
-                    up=up)}
-    raise ValueError(f"cannot export light {light!r} to Mitsuba: give {type(light).__name__} a "
-                     "to_mitsuba() method returning its Mitsuba dict")
-
-
 def integrator_to_mitsuba(spec, overrides: dict | None = None) -> dict:
     """The scene's <integrator> as a Mitsuba dict: type, max_depth, rr_depth, hide_emitters."""
     params = {k: v for k, v in dict(spec.params).items()
@@ -269,49 +193,31 @@ def integrator_to_mitsuba(spec, overrides: dict | None = None) -> dict:
 def scene_to_mitsuba(scene, workdir, spp: int = 16, integrator: dict | None = None) -> dict:
     """Our loaded `Scene` as a Mitsuba scene dict; each mesh is written as a PLY into `workdir`.
 
-    Camera: our to_world, the horizontal field of view (fov_axis x), film size, near/far clip,
-    a box pixel filter, an independent sampler with `spp`. Meshes are in world space, flat ones
-    with face_normals (Mitsuba would otherwise smooth them). integrator: a Mitsuba integrator
-    dict (default: the scene's own).
+    Every plugin exports itself (`to_mitsuba()`, see `renderer.registry`): the sensor with its
+    film (float32, box filter) and an independent sampler with `spp`; bsdfs, area emitters and
+    the other lights. Meshes are our world-space triangles, flat ones with face_normals (Mitsuba
+    would otherwise smooth them). integrator: a Mitsuba integrator dict (default: the scene's own).
     """
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    cam = scene.camera
-    d = {
-        "type": "scene",
-        "integrator": integrator or integrator_to_mitsuba(scene.integrator),
-        "sensor": {
-            "type": "perspective",
-            "to_world": _transform(cam.to_world),
-            "fov": float(cam.fov_x),
-            "fov_axis": "x",
-            "near_clip": float(cam.near_clip),
-            "far_clip": float(cam.far_clip),
-            "film": {"type": "hdrfilm", "width": int(cam.width), "height": int(cam.height),
-                     "rfilter": {"type": "box"}, "pixel_format": "rgb",
-                     "component_format": "float32"},
-            "sampler": {"type": "independent", "sample_count": int(spp)},
-        },
-    }
+    sensor = scene.camera.to_mitsuba()
+    sensor["sampler"] = {"type": "independent", "sample_count": int(spp)}
+    d = {"type": "scene",
+         "integrator": integrator or integrator_to_mitsuba(scene.integrator),
+         "sensor": sensor}
     for i, mesh in enumerate(scene.meshes):
         path = workdir / f"mesh_{i:03d}.ply"
         write_ply(path, mesh.vertices, mesh.faces, mesh.normals)
         shape = {"type": "ply", "filename": str(path), "face_normals": mesh.normals is None,
-                 "bsdf": bsdf_to_mitsuba(mesh.bsdf)}
+                 "bsdf": mesh.bsdf.to_mitsuba()}
         if mesh.emitter is not None:
-            shape["emitter"] = {"type": "area", "radiance": _rgb(mesh.emitter.radiance)}
+            shape["emitter"] = mesh.emitter.to_mitsuba()
         d[f"shape_{i:03d}"] = shape
     if scene.environment is not None:
-        d["environment"] = light_to_mitsuba(scene.environment)
+        d["environment"] = scene.environment.to_mitsuba()
     for i, light in enumerate(scene.lights):
-        d[f"light_{i:03d}"] = light_to_mitsuba(light)
+        d[f"light_{i:03d}"] = light.to_mitsuba()
     return d
-
-
-def _transform(matrix) -> "object":
-    import mitsuba as mi
-
-    return mi.ScalarTransform4f(np.asarray(matrix, np.float64).tolist())
 
 
 # ---------------------------------------------------------------------------------------------

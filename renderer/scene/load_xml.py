@@ -24,7 +24,8 @@ import numpy as np
 
 from . import transform as tf
 from .errors import SceneError
-from .load_dict import Located, Where, build_scene
+from .load_dict import build_scene
+from .properties import Located, Where
 
 __all__ = ["load_file", "load_string"]
 

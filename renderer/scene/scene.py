@@ -9,9 +9,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..bsdf import BSDF, BSDFFlags
-from ..bsdf.base import group_bsdfs
-from ..camera import PerspectiveCamera
+from ..bsdfs import BSDF, BSDFFlags
+from ..bsdfs.base import group_bsdfs
+from ..sensors.perspective import PerspectiveCamera
 from ..emitters import AreaEmitter, ConstantEmitter
 from ..frame import coordinate_system
 from .errors import SceneError

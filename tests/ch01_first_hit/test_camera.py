@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from renderer.camera import PerspectiveCamera, horizontal_fov
+from renderer.sensors.perspective import PerspectiveCamera, horizontal_fov
 from renderer.scene.transform import look_at
 
 pytestmark = pytest.mark.chapter(1)

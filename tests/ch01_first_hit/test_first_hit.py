@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.bsdf import Diffuse
-from renderer.camera import PerspectiveCamera
+from renderer.bsdfs import Diffuse
+from renderer.sensors.perspective import PerspectiveCamera
 from renderer.emitters import AreaEmitter
 from renderer.integrators.aov import AOVIntegrator
 from renderer.scene import Mesh, Scene

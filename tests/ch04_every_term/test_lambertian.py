@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from renderer.bsdf import Diffuse, TwoSided
+from renderer.bsdfs import Diffuse, TwoSided
 
 pytestmark = pytest.mark.chapter(4)
 

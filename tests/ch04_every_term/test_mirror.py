@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.bsdf import Conductor
-from renderer.bsdf.fresnel import fresnel_conductor
+from renderer.bsdfs import Conductor
+from renderer.bsdfs.fresnel import fresnel_conductor
 
 from scenes_for_tests import mirror_to_emitter
 

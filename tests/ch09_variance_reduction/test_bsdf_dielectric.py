@@ -14,8 +14,8 @@ Checked here, from outside (wo.z > 0) and from inside (wo.z < 0):
 import numpy as np
 import pytest
 
-from renderer.bsdf import BSDFFlags
-from renderer.bsdf.dielectric import IOR_PRESETS, Dielectric, lookup_ior
+from renderer.bsdfs import BSDFFlags
+from renderer.bsdfs.dielectric import IOR_PRESETS, Dielectric, lookup_ior
 from renderer.stats import chi2_from_counts
 
 pytestmark = [pytest.mark.chapter(9), pytest.mark.item("ch09.bsdf-sampling")]

@@ -15,7 +15,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from renderer.bsdf.microfacet import MicrofacetDistribution
+from renderer.bsdfs.microfacet import MicrofacetDistribution
 from renderer.stats import chi2_planar
 
 pytestmark = pytest.mark.chapter(9)

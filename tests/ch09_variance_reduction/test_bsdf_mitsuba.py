@@ -11,8 +11,8 @@ Also here: the white furnace from Mitsuba's own sampler, against ours (two-sampl
 import numpy as np
 import pytest
 
-from renderer.bsdf.dielectric import IOR_PRESETS, Dielectric
-from renderer.bsdf.roughconductor import CONDUCTOR_PRESETS, RoughConductor
+from renderer.bsdfs.dielectric import IOR_PRESETS, Dielectric
+from renderer.bsdfs.roughconductor import CONDUCTOR_PRESETS, RoughConductor
 from renderer.stats import two_estimate_test, z_test_estimate
 
 mi = pytest.importorskip("mitsuba")

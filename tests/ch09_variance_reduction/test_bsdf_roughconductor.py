@@ -22,8 +22,8 @@ import pytest
 from scipy import integrate
 from scipy import stats as sps
 
-from renderer.bsdf import BSDFFlags
-from renderer.bsdf.roughconductor import RoughConductor, conductor_ior
+from renderer.bsdfs import BSDFFlags
+from renderer.bsdfs.roughconductor import RoughConductor, conductor_ior
 from renderer.sampling import cosine_hemisphere
 from renderer.stats import chi2_planar, sidak, two_sample_test, z_test_estimate
 

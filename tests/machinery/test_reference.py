@@ -299,11 +299,11 @@ def test_build_check_and_list_a_small_reference(tmp_path, capsys):
 @pytest.mark.mitsuba
 @needs_mitsuba
 def test_every_bsdf_and_light_we_have_exports_to_a_dict_mitsuba_loads():
-    from renderer.bsdf.conductor import Conductor
-    from renderer.bsdf.dielectric import Dielectric
-    from renderer.bsdf.diffuse import Diffuse
-    from renderer.bsdf.roughconductor import RoughConductor
-    from renderer.bsdf.twosided import TwoSided
+    from renderer.bsdfs.conductor import Conductor
+    from renderer.bsdfs.dielectric import Dielectric
+    from renderer.bsdfs.diffuse import Diffuse
+    from renderer.bsdfs.roughconductor import RoughConductor
+    from renderer.bsdfs.twosided import TwoSided
     from renderer.emitters import ConstantEmitter, PointLight, SpotLight
     from renderer.scene.transform import look_at
 
@@ -312,14 +312,14 @@ def test_every_bsdf_and_light_we_have_exports_to_a_dict_mitsuba_loads():
              Conductor(eta=[0.2, 0.9, 1.1], k=[3.9, 2.4, 2.2]), Dielectric(1.33, 1.0),
              RoughConductor(alpha=0.3), RoughConductor("ggx", alpha_u=0.1, alpha_v=0.3)]
     for bsdf in bsdfs:
-        d = mt.bsdf_to_mitsuba(bsdf)
+        d = bsdf.to_mitsuba()
         mi.load_dict({"type": "scene", "shape": {"type": "sphere", "bsdf": d}})
-    assert mt.bsdf_to_mitsuba(Dielectric(1.33, 1.0))["int_ior"] == pytest.approx(1.33)
+    assert Dielectric(1.33, 1.0).to_mitsuba()["int_ior"] == pytest.approx(1.33)
     lights = [ConstantEmitter(0.5), PointLight([0, 1, 0], [3, 3, 3]),
               SpotLight(look_at([0, 2, 0], [0, 0, 0], [0, 0, 1]), [5, 5, 5], 30)]
     for light in lights:
-        mi.load_dict({"type": "scene", "light": mt.light_to_mitsuba(light)})
-    spot = mt.light_to_mitsuba(lights[2])
+        mi.load_dict({"type": "scene", "light": light.to_mitsuba()})
+    spot = lights[2].to_mitsuba()
     axis = np.array(spot["to_world"].matrix)[:3, 2]
     np.testing.assert_allclose(axis, [0, -1, 0], atol=1e-6)
     assert spot["cutoff_angle"] == pytest.approx(30)

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.bsdf import Diffuse
-from renderer.camera import PerspectiveCamera
+from renderer.bsdfs import Diffuse
+from renderer.sensors.perspective import PerspectiveCamera
 from renderer.emitters import AreaEmitter, ConstantEmitter
 from renderer.film import Film
 from renderer.integrators.base import Integrator

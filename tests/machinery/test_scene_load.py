@@ -8,12 +8,13 @@ import textwrap
 import numpy as np
 import pytest
 
-from renderer.bsdf import Conductor, Diffuse, TwoSided
-from renderer.camera import horizontal_fov
+from renderer.bsdfs import Conductor, Diffuse, TwoSided
+from renderer.sensors.perspective import horizontal_fov
 from renderer.scene import transform as tf
 from renderer.scene.builtin import BUILTIN_SCENES, builtin_path, list_builtins, load_builtin
 from renderer.scene.errors import SceneError
-from renderer.scene.load_dict import load_dict, rounded_sample_count
+from renderer.samplers import rounded_sample_count
+from renderer.scene.load_dict import load_dict
 from renderer.scene.load_xml import load_file, load_string
 
 CORNELL = builtin_path("cornell-box")

@@ -9,7 +9,8 @@ import pytest
 
 from renderer.scene.builtin import BUILTIN_SCENES, builtin_path
 from renderer.scene.errors import SceneError
-from renderer.scene.load_dict import load_dict, rounded_sample_count
+from renderer.samplers import rounded_sample_count
+from renderer.scene.load_dict import load_dict
 from renderer.scene.load_xml import load_file, load_string
 
 mi = pytest.importorskip("mitsuba")

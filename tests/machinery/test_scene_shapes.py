@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from renderer.scene import shapes as sh
+from renderer.shapes import geometry as sh
 from renderer.scene import transform as tf
 from renderer.scene.errors import SceneError
 from renderer.scene.load_dict import load_dict
@@ -94,7 +94,7 @@ def _directions(n_segments):
     return np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], -1).reshape(-1, 3)
 
 
-# the table in renderer/scene/shapes.py: N -> (area, Ω far away, Ω from 2r, Ω from 1.2r)
+# the table in renderer/shapes/geometry.py: N -> (area, Ω far away, Ω from 2r, Ω from 1.2r)
 DOCUMENTED = {64: (2.0e-3, 2.9e-3, 2.6e-3, 3.4e-3), 128: (5.0e-4, 7.2e-4, 6.5e-4, 8.4e-4),
               256: (1.3e-4, 1.8e-4, 1.6e-4, 2.0e-4)}
 

@@ -4,14 +4,20 @@ from __future__ import annotations
 import numpy as np
 
 from .base import BSDF, BSDFFlags, BSDFSample
+from ..registry import register
 from ..sampling import cosine_hemisphere
+from ..scene.export import rgb
 
 
+@register("bsdf", "diffuse")
 class Diffuse(BSDF):
     """Lambertian reflection with albedo ρ (rgb, each channel in [0, 1]).
 
     One-sided, as in Mitsuba: it reflects only when both wo and wi are above the surface
     (wrap it in `TwoSided` to shade both faces).
+
+    Parameters:
+    - reflectance (color, 0.5): the albedo ρ; a constant (textures are not supported yet)
     """
 
     flags = BSDFFlags.DIFFUSE
@@ -28,6 +34,13 @@ class Diffuse(BSDF):
 
     def __repr__(self):
         return f"Diffuse(reflectance={self.rho[:, 0].tolist()})"
+
+    @classmethod
+    def from_props(cls, props):
+        return cls(props.color("reflectance", 0.5))
+
+    def to_mitsuba(self) -> dict:
+        return {"type": "diffuse", "reflectance": rgb(self.reflectance)}
 
     def albedo(self):
         return self.rho

@@ -5,6 +5,8 @@ import numpy as np
 
 from .base import BSDF, BSDFFlags, BSDFSample
 from .fresnel import fresnel_conductor
+from ..registry import register
+from ..scene.export import rgb
 
 
 def reflect(w: np.ndarray) -> np.ndarray:
@@ -12,12 +14,20 @@ def reflect(w: np.ndarray) -> np.ndarray:
     return np.stack([-w[0], -w[1], w[2]])
 
 
+@register("bsdf", "conductor")
 class Conductor(BSDF):
     """A perfect specular reflector: f is a delta lobe at the mirror direction.
 
     With Mitsuba's default `material = "none"` the Fresnel factor is 1 (an ideal mirror);
     with `eta`, `k` (rgb) it is the exact conductor Fresnel term. `specular_reflectance` scales it.
     Its `eval` and `pdf` are 0 for every pair of directions: a delta can only be sampled.
+
+    Parameters:
+    - material (string, "none"): only "none" (an ideal mirror); named metals need spectral data,
+      give eta and k instead
+    - eta (color): real part of the metal's index of refraction (with k)
+    - k (color): imaginary part (absorption), with eta
+    - specular_reflectance (color, 1.0): factor on top of the Fresnel term
     """
 
     flags = BSDFFlags.DELTA
@@ -31,6 +41,30 @@ class Conductor(BSDF):
     def __repr__(self):
         kind = "ideal mirror" if self.eta is None else f"eta={self.eta.tolist()}, k={self.k.tolist()}"
         return f"Conductor({kind})"
+
+    @classmethod
+    def from_props(cls, props):
+        material = props.string("material", "none")
+        has_eta, has_k = props.has("eta"), props.has("k")
+        if has_eta != has_k:
+            raise props.where.error("a conductor needs both 'eta' and 'k', or neither")
+        if has_eta:
+            eta, k = props.color("eta"), props.color("k")
+        elif material != "none":
+            raise props.at("material").error(
+                f"conductor material '{material}' is not supported (it needs spectral data); "
+                "give 'eta' and 'k' as rgb values, or use material 'none' (an ideal mirror)")
+        else:
+            eta = k = None
+        return cls(eta, k, props.color("specular_reflectance", 1.0))
+
+    def to_mitsuba(self) -> dict:
+        d = {"type": "conductor", "specular_reflectance": rgb(self.specular_reflectance)}
+        if self.eta is None:
+            d["material"] = "none"
+        else:
+            d.update(eta=rgb(self.eta), k=rgb(self.k))
+        return d
 
     def albedo(self):
         return self.specular_reflectance[:, None]

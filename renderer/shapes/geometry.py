@@ -46,8 +46,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import transform as tf
-from .errors import SceneError
+from ..scene import transform as tf
+from ..scene.errors import SceneError
 
 DISK_SEGMENTS = 256
 SPHERE_SEGMENTS = 128

@@ -16,6 +16,10 @@ import numpy as np
 
 from .base import BSDF, BSDFFlags, BSDFSample
 from .fresnel import fresnel_dielectric
+from ..registry import register
+from ..scene.errors import SceneError
+from ..scene.export import rgb
+from ..scene.properties import located
 
 __all__ = ["Dielectric", "IOR_PRESETS", "lookup_ior"]
 
@@ -50,6 +54,7 @@ def _rgb(value, name: str) -> np.ndarray:
     return np.broadcast_to(v.reshape(-1), (3,)).astype(np.float32)
 
 
+@register("bsdf", "dielectric")
 class Dielectric(BSDF):
     """A smooth dielectric interface: Fresnel-weighted mirror reflection and refraction.
 
@@ -58,9 +63,36 @@ class Dielectric(BSDF):
     number or a name of `IOR_PRESETS`. specular_reflectance, specular_transmittance: rgb tints
     of the two lobes (default 1). Two-sided by nature: wo.z < 0 means the viewer is inside.
     Both lobes are deltas: `eval` and `pdf` are 0, only `sample` produces directions.
+
+    Parameters:
+    - int_ior (float or string, "bk7"): interior index, a number or a name of IOR_PRESETS
+    - ext_ior (float or string, "air"): exterior index, likewise
+    - specular_reflectance (color, 1.0): tint of the reflected lobe
+    - specular_transmittance (color, 1.0): tint of the refracted lobe
     """
 
     flags = BSDFFlags.DELTA
+
+    @classmethod
+    def from_props(cls, props):
+        def ior(key, default):
+            if not props.has(key):
+                return default
+            try:
+                return props.float(key, positive=True)
+            except SceneError:
+                return props.string(key)
+
+        int_ior, ext_ior = ior("int_ior", "bk7"), ior("ext_ior", "air")
+        with located(props.where):
+            return cls(int_ior, ext_ior, props.color("specular_reflectance", 1.0),
+                       props.color("specular_transmittance", 1.0))
+
+    def to_mitsuba(self) -> dict:
+        return {"type": "dielectric", "int_ior": float(self.int_ior),
+                "ext_ior": float(self.ext_ior),
+                "specular_reflectance": rgb(self.specular_reflectance),
+                "specular_transmittance": rgb(self.specular_transmittance)}
 
     def __init__(self, int_ior="bk7", ext_ior="air", specular_reflectance=1.0,
                  specular_transmittance=1.0):

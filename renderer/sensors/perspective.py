@@ -7,8 +7,14 @@ the image is the top.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
+
+from ..registry import register
+from ..scene import transform as tf
+from ..scene.export import transform
+from ..scene.properties import MISSING, describe, is_number
 
 FOV_AXES = ("x", "y", "diagonal", "smaller", "larger")
 
@@ -32,16 +38,30 @@ def horizontal_fov(fov_deg: float, fov_axis: str, width: int, height: int) -> fl
     raise ValueError(f"fov_axis {fov_axis!r} is not one of {', '.join(FOV_AXES)}")
 
 
+@register("sensor", "perspective")
 class PerspectiveCamera:
     """A pinhole camera.
 
     to_world: (4, 4) camera-to-world matrix (columns: left, up, forward, position).
     fov: field of view in degrees along `fov_axis`; width, height: film size in pixels.
     near_clip: rays start this far along the view axis, as Mitsuba's `near_clip` (its `mint`).
+    `film` (an hdrfilm) and `sampler` (its sample count) are the nested plugins it was loaded
+    with. Difference from Mitsuba: no principal point offset, no crop window.
+
+    Parameters:
+    - to_world (transform, identity): camera to world, without scale (as in Mitsuba)
+    - fov (float): field of view in degrees along fov_axis (0 < fov < 180)
+    - fov_axis (string, "x"): x, y, diagonal, smaller or larger
+    - focal_length (string, "50mm"): 35 mm equivalent, instead of fov (the default when neither)
+    - near_clip (float, 0.01): rays start on this plane
+    - far_clip (float, 10000): must exceed near_clip
+    - focus_distance (float, far_clip): accepted (a pinhole is in focus everywhere)
+    - film (nested film): required (an hdrfilm with an rfilter)
+    - sampler (nested sampler, independent 4 spp): the samples per pixel
     """
 
     def __init__(self, to_world, fov=39.3077, fov_axis="x", width=256, height=256,
-                 near_clip=0.01, far_clip=10000.0):
+                 near_clip=0.01, far_clip=10000.0, film=None, sampler=None):
         self.to_world = np.asarray(to_world, np.float64).reshape(4, 4)
         self.fov = float(fov)
         self.fov_axis = fov_axis
@@ -54,6 +74,60 @@ class PerspectiveCamera:
         R = self.to_world[:3, :3]
         self._rotation = (R / np.linalg.norm(R, axis=0)).astype(np.float32)
         self._grid = None
+        if film is None:
+            from ..films import HDRFilm
+            film = HDRFilm(self.width, self.height)
+        self.film, self.sampler = film, sampler
+
+    @classmethod
+    def from_props(cls, props):
+        to_world = props.matrix("to_world")
+        if tf.has_scale(to_world):
+            raise props.at("to_world").error("scale factors in the camera-to-world transform "
+                                             "are not allowed (as in Mitsuba)")
+        if props.has("fov") and props.has("focal_length"):
+            raise props.where.error("give either a field of view ('fov') or a focal length "
+                                    "('focal_length'), not both")
+        if props.has("focal_length") or not props.has("fov"):
+            fov, fov_axis = focal_length_fov(props), "diagonal"
+        else:
+            fov = props.float("fov")
+            if not 0 < fov < 180:
+                raise props.at("fov").error(f"'fov' must be between 0 and 180 degrees, got "
+                                            f"{fov:g}")
+            fov_axis = props.string("fov_axis", "x", FOV_AXES)
+        near = props.float("near_clip", 0.01, positive=True)
+        far = props.float("far_clip", 10000.0, positive=True)
+        if far <= near:
+            raise props.at("far_clip").error(f"far_clip ({far:g}) must exceed near_clip "
+                                             f"({near:g})")
+        props.float("focus_distance", far)          # a pinhole is in focus everywhere
+        film = sampler = None
+        for kind, obj, via in props.plugins(("film", "sampler")):
+            if kind == "film":
+                if film is not None:
+                    raise via.error("the sensor has a second film")
+                film = obj
+            else:
+                if sampler is not None:
+                    raise via.error("the sensor has a second sampler")
+                sampler = obj
+        if film is None:
+            raise props.where.error("the sensor has no film: Mitsuba's default film uses a "
+                                    "gaussian rfilter, which this renderer does not have; add "
+                                    "an hdrfilm with a box rfilter")
+        if sampler is None:
+            from ..samplers import IndependentSampler
+            sampler = IndependentSampler(4)
+        return cls(to_world, fov, fov_axis, film.width, film.height, near, far, film, sampler)
+
+    def to_mitsuba(self) -> dict:
+        d = {"type": "perspective", "to_world": transform(self.to_world),
+             "fov": float(self.fov_x), "fov_axis": "x", "near_clip": float(self.near_clip),
+             "far_clip": float(self.far_clip), "film": self.film.to_mitsuba()}
+        if self.sampler is not None:
+            d["sampler"] = self.sampler.to_mitsuba()
+        return d
 
     def __repr__(self):
         return (f"PerspectiveCamera({self.width}x{self.height}, fov={self.fov} ({self.fov_axis}), "
@@ -105,3 +179,18 @@ class PerspectiveCamera:
         film[1] = (np.take(grid[1], pixels) + u[1]) * np.float32(1 / self.height)
         o, d = self.generate_rays(film)
         return pixels, o, d
+
+
+def focal_length_fov(props) -> float:
+    """Mitsuba's focal_length (35 mm equivalent, default 50mm) as a diagonal fov in degrees."""
+    value = props.raw("focal_length")
+    if value is MISSING:
+        value = "50mm"
+    text = str(value) if is_number(value) else value
+    match = re.fullmatch(r"\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*(mm)?\s*", text) \
+        if isinstance(text, str) else None
+    if match is None or float(match.group(1)) <= 0:
+        raise props.at("focal_length").error(f"'focal_length' must be a length such as '50mm', "
+                                             f"got {describe(value)}")
+    diagonal = math.hypot(36.0, 24.0)
+    return math.degrees(2 * math.atan(diagonal / (2 * float(match.group(1)))))

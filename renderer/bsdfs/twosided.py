@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from .base import BSDF, BSDFSample
+from ..registry import register
 
 
 def _to_upper(w, flip):
@@ -13,11 +14,15 @@ def _to_upper(w, flip):
     return out
 
 
+@register("bsdf", "twosided")
 class TwoSided(BSDF):
     """Wraps a one-sided BSDF so that both faces reflect.
 
     Seen from below (wo.z < 0), both directions are mirrored to the upper side, the inner BSDF is
     used there, and a sampled direction is mirrored back.
+
+    Parameters:
+    - bsdf (nested bsdf): exactly one; Mitsuba's two different bsdfs per side are not supported
     """
 
     def __init__(self, inner: BSDF):
@@ -26,6 +31,17 @@ class TwoSided(BSDF):
 
     def __repr__(self):
         return f"TwoSided({self.inner!r})"
+
+    @classmethod
+    def from_props(cls, props):
+        inner = props.plugins(("bsdf",))
+        if len(inner) != 1:
+            raise props.where.error(f"a twosided bsdf takes exactly one nested bsdf (found "
+                                    f"{len(inner)}); a different bsdf per side is not supported")
+        return cls(inner[0][1])
+
+    def to_mitsuba(self) -> dict:
+        return {"type": "twosided", "bsdf": self.inner.to_mitsuba()}
 
     def albedo(self):
         return self.inner.albedo()

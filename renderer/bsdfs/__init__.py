@@ -1,4 +1,9 @@
-"""BSDFs: one file per material model, all sharing the interface in `base.py`."""
+"""BSDFs: one file per Mitsuba bsdf type, all sharing the interface in `base.py`.
+
+The registered plugins (kind "bsdf"), imported here so the registry reads in one place:
+diffuse, twosided, conductor, roughconductor, dielectric. Helpers: base (interface, groups),
+fresnel, microfacet.
+"""
 from .base import BSDF, BSDFSample, BSDFFlags
 from .conductor import Conductor
 from .dielectric import Dielectric

@@ -18,6 +18,9 @@ import numpy as np
 from .base import BSDF, BSDFFlags, BSDFSample
 from .fresnel import fresnel_conductor
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
+from ..registry import register
+from ..scene.export import rgb
+from ..scene.properties import located
 
 __all__ = ["RoughConductor", "CONDUCTOR_PRESETS", "conductor_ior"]
 
@@ -77,6 +80,7 @@ def conductor_ior(material: str = "none", eta=None, k=None):
     return _rgb(e, "eta"), _rgb(kk, "k")
 
 
+@register("bsdf", "roughconductor")
 class RoughConductor(BSDF):
     """Mitsuba's `roughconductor`: microfacet reflection from a metal, one-sided (0 below).
 
@@ -86,6 +90,19 @@ class RoughConductor(BSDF):
     specular_reflectance: rgb factor on top of Fresnel (default 1). sample_visible: sample the
     visible normals (default, as in Mitsuba) or normals ∝ D(m) cos θ_m. beckmann_g1: "exact"
     (default) or "mitsuba" (Mitsuba's rational fit of the Beckmann G1, see `microfacet.py`).
+    Difference from Mitsuba: the Beckmann G1 is the exact one (the scene file cannot choose);
+    roughness textures are not supported.
+
+    Parameters:
+    - distribution (string, "beckmann"): "beckmann" or "ggx"
+    - alpha (float, 0.1): isotropic roughness
+    - alpha_u (float): roughness along the local x (with alpha_v)
+    - alpha_v (float): roughness along the local y (with alpha_u)
+    - material (string, "none"): a named metal of CONDUCTOR_PRESETS, or give eta and k
+    - eta (color): real part of the index of refraction
+    - k (color): imaginary part
+    - specular_reflectance (color, 1.0): factor on top of the Fresnel term
+    - sample_visible (boolean, true): sample the visible normals
     """
 
     flags = BSDFFlags.GLOSSY
@@ -111,6 +128,33 @@ class RoughConductor(BSDF):
         return (f"RoughConductor({d.kind}, alpha_u={d.alpha_u:g}, alpha_v={d.alpha_v:g}, "
                 f"eta={self.eta.tolist()}, k={self.k.tolist()}, "
                 f"sample_visible={self.sample_visible})")
+
+    @classmethod
+    def from_props(cls, props):
+        kwargs = {"distribution": props.string("distribution", "beckmann",
+                                               choices=("beckmann", "ggx")),
+                  "material": props.string("material", "none"),
+                  "specular_reflectance": props.color("specular_reflectance", 1.0),
+                  "sample_visible": props.bool("sample_visible", True)}
+        for key in ("alpha", "alpha_u", "alpha_v"):
+            if props.has(key):
+                kwargs[key] = props.float(key, nonnegative=True)
+        for key in ("eta", "k"):
+            if props.has(key):
+                kwargs[key] = props.color(key)
+        with located(props.where):
+            return cls(**kwargs)
+
+    def to_mitsuba(self) -> dict:
+        dist = self.distribution
+        d = {"type": "roughconductor", "distribution": dist.kind, "alpha_u": float(dist.alpha_u),
+             "alpha_v": float(dist.alpha_v), "sample_visible": bool(self.sample_visible),
+             "specular_reflectance": rgb(self.specular_reflectance)}
+        if self.perfect_mirror:
+            d["material"] = "none"
+        else:
+            d.update(eta=rgb(self.eta), k=rgb(self.k))
+        return d
 
     def albedo(self):
         return (self.fresnel(np.ones(1))[:, 0] * self.specular_reflectance).astype(np.float32)

@@ -1,0 +1,304 @@
+"""Where values come from, and typed access to one plugin's properties.
+
+`Where` names a value's place for error messages (`file.xml:12 <float name="fov">` for XML,
+`<dict> scene['floor']['bsdf']` for dicts); `Located` is a plugin dict parsed from XML that
+remembers its element and the place of each entry. `Properties` is what a plugin's
+`from_props(props)` reads its parameters from: `props.float("fov", 39.3)`,
+`props.color("reflectance", 0.5)`, `props.plugins(("bsdf",))` ... Each getter checks the type
+and range and raises a located `SceneError`; properties nobody read are an error at `finish()`.
+"""
+from __future__ import annotations
+
+import math
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import transform as tf
+from .catalogue import kind_of_type, type_problem
+from .errors import SceneError
+
+__all__ = ["Where", "Located", "Properties", "entry_where", "object_where", "located",
+           "VALUE_TYPES", "MISSING", "describe", "is_number"]
+
+_MISSING = MISSING = object()
+
+#: dict types that are values (colours), not plugins
+VALUE_TYPES = ("rgb", "spectrum", "uniform")
+
+
+# -- where things are, for error messages ------------------------------------------------------
+@dataclass(frozen=True)
+class Where:
+    """The place a value came from: a file and line with an element, or a dict key path."""
+
+    source: str
+    path: str
+    line: int | None = None
+    base_dir: Path | None = None
+
+    def __str__(self):
+        place = f"{self.source}:{self.line}" if self.line else self.source
+        return f"{place} {self.path}"
+
+    def error(self, message: str) -> SceneError:
+        return SceneError(message, self.source, path=self.path, line=self.line)
+
+    def child(self, key) -> "Where":
+        return Where(self.source, f"{self.path}[{key!r}]", self.line, self.base_dir)
+
+
+class Located(dict):
+    """A plugin dict parsed from XML: it knows its element (`where`, `tag`) and each entry's.
+
+    `generated` holds the keys the parser invented for unnamed objects (they are not ids).
+    """
+
+    def __init__(self, where: Where, tag: str | None = None):
+        super().__init__()
+        self.where = where
+        self.tag = tag
+        self.entry_where: dict[str, Where] = {}
+        self.generated: set[str] = set()
+
+
+def entry_where(d: dict, where: Where, key) -> Where:
+    """Where the entry `key` of the dict `d` (itself at `where`) came from."""
+    if isinstance(d, Located) and key in d.entry_where:
+        return d.entry_where[key]
+    return where.child(key)
+
+
+def object_where(d, parent: dict, parent_where: Where, key) -> Where:
+    """Where the nested object `d` stored under `parent[key]` came from."""
+    if isinstance(d, Located):
+        return d.where
+    return entry_where(parent, parent_where, key)
+
+
+@contextmanager
+def located(where: Where):
+    """Give a location to the SceneErrors (and helper ValueErrors) raised without one."""
+    try:
+        yield
+    except SceneError as e:
+        if e.source is None and e.path is None and e.line is None:
+            raise where.error(e.detail) from None
+        raise
+    except ValueError as e:
+        raise where.error(str(e)) from None
+
+
+def describe(value) -> str:
+    text = repr(value)
+    if len(text) > 40:
+        text = text[:37] + "..."
+    return f"{type(value).__name__} {text}"
+
+
+def is_number(value) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
+        value, (bool, np.bool_))
+
+
+# -- typed access to one plugin's properties ---------------------------------------------------
+class Properties:
+    """The properties of one plugin dict, read by the plugin's `from_props`.
+
+    The getters convert and check one property each and remember that it was read; the loader
+    calls `finish()` after `from_props`, which rejects the properties nobody read, as Mitsuba
+    does. `ident` is the plugin's id or key in its parent (shapes name their mesh with it).
+    A getter's `default` is returned as given when the property is absent; without a default
+    the property is required.
+    """
+
+    def __init__(self, builder, d: dict, where: Where, kind: str, ident: str | None = None):
+        self.builder = builder
+        self.d, self.where, self.kind = d, where, kind
+        self.type = d["type"]
+        self.ident = ident if ident is not None else d.get("id")
+        self.used = {"type", "id"}
+        self.known: list[str] = []
+
+    @property
+    def name(self) -> str:
+        return f"{self.kind} '{self.type}'"
+
+    def at(self, key) -> Where:
+        return entry_where(self.d, self.where, key)
+
+    def has(self, key) -> bool:
+        """Whether the property is given (the key counts as one this plugin takes)."""
+        if key not in self.known:
+            self.known.append(key)
+        return key in self.d
+
+    def _take(self, key):
+        if key not in self.known:
+            self.known.append(key)
+        self.used.add(key)
+        return self.d.get(key, _MISSING)
+
+    def raw(self, key):
+        """The value as given (marked as read), or `MISSING`: for plugins that parse it themselves."""
+        return self._take(key)
+
+    def _missing(self, key, default):
+        if default is _MISSING:
+            raise self.where.error(f"the {self.name} needs the property '{key}'")
+        return default
+
+    def float(self, key, default=_MISSING, *, positive=False, nonnegative=False):
+        value = self._take(key)
+        if value is _MISSING:
+            return self._missing(key, default)
+        if not is_number(value):
+            raise self.at(key).error(f"'{key}' must be a number, got {describe(value)}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise self.at(key).error(f"'{key}' must be finite, got {value}")
+        if positive and value <= 0:
+            raise self.at(key).error(f"'{key}' must be positive, got {value:g}")
+        if nonnegative and value < 0:
+            raise self.at(key).error(f"'{key}' must not be negative, got {value:g}")
+        return value
+
+    def int(self, key, default=_MISSING, *, minimum=None):
+        value = self._take(key)
+        if value is _MISSING:
+            return self._missing(key, default)
+        if not isinstance(value, (int, np.integer)) or isinstance(value, (bool, np.bool_)):
+            raise self.at(key).error(f"'{key}' must be an integer, got {describe(value)}")
+        value = int(value)
+        if minimum is not None and value < minimum:
+            raise self.at(key).error(f"'{key}' must be at least {minimum}, got {value}")
+        return value
+
+    def bool(self, key, default=_MISSING):
+        value = self._take(key)
+        if value is _MISSING:
+            return self._missing(key, default)
+        if not isinstance(value, (bool, np.bool_)):
+            raise self.at(key).error(f"'{key}' must be a boolean (true/false), got "
+                                     f"{describe(value)}")
+        return bool(value)
+
+    def string(self, key, default=_MISSING, choices=None):
+        value = self._take(key)
+        if value is _MISSING:
+            return self._missing(key, default)
+        if not isinstance(value, str):
+            raise self.at(key).error(f"'{key}' must be a string, got {describe(value)}")
+        if choices is not None and value not in choices:
+            raise self.at(key).error(f"'{value}' is not a valid {key} for the {self.name}; "
+                                     f"choose one of {', '.join(choices)}")
+        return value
+
+    def point(self, key, default=_MISSING):
+        value = self._take(key)
+        if value is _MISSING:
+            return self._missing(key, default)
+        try:
+            a = np.array(value, np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            a = np.zeros(0)
+        if a.size != 3 or isinstance(value, (str, dict)):
+            raise self.at(key).error(f"'{key}' must be a point or vector of 3 numbers, got "
+                                     f"{describe(value)}")
+        if not np.all(np.isfinite(a)):
+            raise self.at(key).error(f"'{key}' must be finite, got {a.tolist()}")
+        return a
+
+    def matrix(self, key):
+        """A checked affine 4×4 transform (identity when absent)."""
+        value = self._take(key)
+        if value is _MISSING:
+            return np.eye(4)
+        with located(self.at(key)):
+            m = tf.as_matrix(value)
+            try:
+                tf.check_affine(m)
+            except ValueError as e:
+                raise SceneError(f"'{key}' of the {self.name}: {e}") from None
+        return m
+
+    def color(self, key, default=_MISSING, *, nonnegative=True) -> np.ndarray:
+        """An rgb triple from a float, 3 numbers, {'type': 'rgb'} or a constant spectrum."""
+        value = self._take(key)
+        if value is _MISSING:
+            value = self._missing(key, default)
+        where = self.at(key)
+        if isinstance(value, dict):
+            via = object_where(value, self.d, self.where, key)
+            target, target_where = self.builder.resolve(value, via)
+            where = target_where if target.get("type") in VALUE_TYPES else via
+            value = self._color_dict(key, target, where)
+        try:
+            rgb = np.array(value, np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            rgb = np.zeros(0)
+        if isinstance(value, (str, bool)) or rgb.size not in (1, 3):
+            raise where.error(f"'{key}' must be a colour (a float, 3 numbers, an rgb or a "
+                              f"constant spectrum), got {describe(value)}")
+        rgb = np.broadcast_to(rgb, (3,)).copy()
+        if not np.all(np.isfinite(rgb)):
+            raise where.error(f"'{key}' must be finite, got {rgb.tolist()}")
+        if nonnegative and np.any(rgb < 0):
+            raise where.error(f"'{key}' must not be negative, got {rgb.tolist()}")
+        return rgb
+
+    def _color_dict(self, key, d, where):
+        t = d.get("type")
+        if t not in VALUE_TYPES:
+            problem = type_problem(t, ("texture",)) if kind_of_type(t) in ("texture", "volume") \
+                else f"'{key}' must be an rgb, a float or a constant spectrum, got type '{t}'"
+            raise where.error(problem)
+        extra = set(d) - {"type", "value"}
+        if t == "spectrum" and "filename" in d:
+            raise where.error(f"'{key}': spectra from files are not supported; give a constant "
+                              "spectrum value or an rgb")
+        if extra:
+            raise where.error(f"'{key}': unexpected entries {sorted(extra)} in the {t} value")
+        if "value" not in d:
+            raise where.error(f"'{key}': the {t} value needs a 'value'")
+        value = d["value"]
+        if t in ("spectrum", "uniform"):
+            if not is_number(value):
+                raise where.error(f"'{key}': only constant spectra are supported (a single "
+                                  f"value), got {describe(value)}")
+            return float(value)
+        return value
+
+    def objects(self, kinds):
+        """The nested plugins of this plugin, refs resolved, as (dict, where, via, kind).
+
+        Each must be one of `kinds`; `via` is where it was named (the ref, or the object itself).
+        """
+        self.known.append(f"nested {' or '.join(kinds)}")
+        found = []
+        for key, value in self.d.items():
+            if key in self.used or not isinstance(value, dict) or value.get("type") in VALUE_TYPES:
+                continue
+            self.used.add(key)
+            via = object_where(value, self.d, self.where, key)
+            obj, where = self.builder.resolve(value, via)
+            kind = self.builder.kind_of(obj, where, kinds, via, f"inside the {self.name}")
+            found.append((obj, where, via, kind))
+        return found
+
+    def plugins(self, kinds) -> list[tuple[str, object, Where]]:
+        """The nested plugins of `kinds`, built (through the registry): (kind, object, via).
+
+        A plugin referenced twice (`<ref>`) is built once and shared.
+        """
+        return [(kind, self.builder.build_object(obj, where, kind), via)
+                for obj, where, via, kind in self.objects(kinds)]
+
+    def finish(self):
+        for key in self.d:
+            if key not in self.used:
+                raise self.at(key).error(
+                    f"unknown property '{key}' for the {self.name}; it takes: "
+                    f"{', '.join(self.known) or 'nothing'}")

@@ -1,0 +1,58 @@
+"""What every shape plugin shares: to_world, flip_normals, its bsdf and area emitter.
+
+A shape plugin's `from_props(props)` returns a `Mesh` (world-space triangles, see
+`renderer.scene.scene.Mesh`): subclasses of `Shape` implement `read(props)` (their own
+properties, returning the instance) and `triangles(props, to_world)` (object-space triangles
+placed in the world). Shapes export themselves to Mitsuba as the triangles we built
+(`reference.mitsuba.scene_to_mitsuba` writes PLY files), so a reference tests our tessellation
+and file reading too.
+"""
+from __future__ import annotations
+
+from ..scene.properties import located
+from ..scene.scene import Mesh
+from . import geometry as geo
+
+
+class Shape:
+    """Base of the shape plugins (see the module docstring)."""
+
+    @classmethod
+    def from_props(cls, props) -> Mesh:
+        name = props.ident
+        to_world = props.matrix("to_world")
+        flip = props.bool("flip_normals", False)
+        shape = cls.read(props)
+        bsdf = emitter = None
+        for kind, obj, via in props.plugins(("bsdf", "emitter")):
+            if kind == "bsdf":
+                if bsdf is not None:
+                    raise via.error(f"shape '{name}' has a second bsdf; a shape takes one")
+                bsdf = obj
+            else:
+                if emitter is not None:
+                    raise via.error(f"shape '{name}' has a second emitter; a shape takes one")
+                if not getattr(obj, "attached_to_shape", False):
+                    raise via.error(f"only an area emitter can be attached to a shape, got "
+                                    f"'{obj.plugin_names[0]}' "
+                                    "(put it at the top level of the scene)")
+                emitter = obj
+        props.finish()                      # refuse unknown properties before any heavy work
+        what = f"shape '{name}' ({props.type})"
+        with located(props.where):
+            v, f, n = shape.triangles(props, to_world, flip, what)
+            geo.check_mesh(v, f, what)
+        if bsdf is None:
+            bsdf = props.builder.default_bsdf()
+        return Mesh(name, v, f, bsdf, n, emitter)
+
+    @classmethod
+    def read(cls, props) -> "Shape":
+        return cls()
+
+    #: for shapes with fixed object-space triangles: a function returning (v, f, n)
+    object_triangles = None
+
+    def triangles(self, props, to_world, flip: bool, what: str):
+        """World-space (vertices (V, 3), faces (F, 3), normals (V, 3) or None)."""
+        return geo.place(*type(self).object_triangles(), to_world, flip)

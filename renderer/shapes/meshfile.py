@@ -1,0 +1,78 @@
+"""Mitsuba's `obj` and `ply` meshes, read from files (by trimesh)."""
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+from ..registry import register
+from ..scene.properties import located
+from . import geometry as geo
+from .base import Shape
+
+
+class MeshFile(Shape):
+    """A triangle mesh from a file; shared by `obj` and `ply`.
+
+    The file name is resolved against the scene file's folder (a dict: the loader's base_dir).
+    With face_normals the mesh is flat shaded; otherwise the file's vertex normals are used, or,
+    when it has none, smooth normals computed as Mitsuba does on the world-space mesh.
+    Zero-area triangles are dropped with a warning.
+    """
+
+    def __init__(self, filename: str, face_normals: bool = False):
+        self.filename, self.face_normals = filename, face_normals
+
+    @classmethod
+    def read(cls, props):
+        return cls(props.string("filename"), props.bool("face_normals", False))
+
+    def triangles(self, props, to_world, flip, what):
+        path = Path(self.filename).expanduser()
+        if not path.is_absolute():
+            path = (props.where.base_dir or Path.cwd()) / path
+        with located(props.at("filename")):
+            v, f, n = geo.read_mesh_file(path, props.type, self.filename, self.face_normals)
+        v, f, n = geo.place(v, f, n, to_world, flip, normals_define_front=n is not None)
+        f, dropped = geo.drop_degenerate(v, f)
+        if dropped and len(f):
+            warnings.warn(f"{props.where}: {what}: dropped {dropped} zero-area triangle(s)",
+                          stacklevel=2)
+        if n is None and not self.face_normals and len(f):
+            # like Mitsuba: smooth normals from the world-space mesh the file lacked
+            n = geo.angle_weighted_normals(v, f)
+        return v, f, n
+
+
+@register("shape", "obj")
+class ObjMesh(MeshFile):
+    """A Wavefront OBJ mesh (see `MeshFile`). Texture coordinates are not read yet.
+
+    Parameters:
+    - filename (string): the .obj file
+    - face_normals (boolean, false): flat shading
+    - flip_tex_coords (boolean, true): accepted (no texture coordinates are read yet)
+    - to_world (transform, identity): object to world
+    - flip_normals (boolean, false): the back becomes the front
+    - bsdf (nested bsdf, diffuse 0.5): its material
+    - emitter (nested emitter): an area emitter
+    """
+
+    @classmethod
+    def read(cls, props):
+        shape = super().read(props)
+        props.bool("flip_tex_coords", True)
+        return shape
+
+
+@register("shape", "ply")
+class PlyMesh(MeshFile):
+    """A PLY mesh, ASCII or binary (see `MeshFile`).
+
+    Parameters:
+    - filename (string): the .ply file
+    - face_normals (boolean, false): flat shading
+    - to_world (transform, identity): object to world
+    - flip_normals (boolean, false): the back becomes the front
+    - bsdf (nested bsdf, diffuse 0.5): its material
+    - emitter (nested emitter): an area emitter
+    """

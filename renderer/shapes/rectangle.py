@@ -1,0 +1,20 @@
+"""Mitsuba's `rectangle`."""
+from __future__ import annotations
+
+from ..registry import register
+from . import geometry as geo
+from .base import Shape
+
+
+@register("shape", "rectangle")
+class Rectangle(Shape):
+    """The square [-1, 1]² in the plane z = 0, front normal +z (area 4), placed by to_world.
+
+    Parameters:
+    - to_world (transform, identity): object to world
+    - flip_normals (boolean, false): the back becomes the front
+    - bsdf (nested bsdf, diffuse 0.5): its material
+    - emitter (nested emitter): an area emitter
+    """
+
+    object_triangles = staticmethod(geo.rectangle)
