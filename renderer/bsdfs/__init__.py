@@ -1,8 +1,9 @@
 """BSDFs: one file per Mitsuba bsdf type, all sharing the interface in `base.py`.
 
 The registered plugins (kind "bsdf"), imported here so the registry reads in one place:
-diffuse, twosided, conductor, roughconductor, dielectric. Helpers: base (interface, groups),
-fresnel, microfacet.
+diffuse, twosided, conductor, roughconductor, dielectric, plastic, roughplastic,
+roughdielectric, blendbsdf (blend.py), mask. Helpers: base (interface, groups), fresnel,
+microfacet.
 """
 from .base import BSDF, BSDFSample, BSDFFlags
 from .conductor import Conductor
@@ -11,6 +12,12 @@ from .diffuse import Diffuse
 from .microfacet import MicrofacetDistribution
 from .roughconductor import RoughConductor
 from .twosided import TwoSided
+from .plastic import Plastic
+from .roughplastic import RoughPlastic
+from .roughdielectric import RoughDielectric
+from .blend import BlendBSDF
+from .mask import Mask
 
 __all__ = ["BSDF", "BSDFSample", "BSDFFlags", "Conductor", "Diffuse", "TwoSided"]
-__all__ += ["Dielectric", "MicrofacetDistribution", "RoughConductor"]
+__all__ += ["Dielectric", "MicrofacetDistribution", "RoughConductor", "Plastic", "RoughPlastic",
+            "RoughDielectric", "BlendBSDF", "Mask"]

@@ -13,12 +13,61 @@ import numpy as np
 
 
 class BSDFFlags(enum.Flag):
-    """Which kinds of lobe a BSDF has; the scene uses them to decide which stages it needs."""
+    """Which kinds of lobe a BSDF has; the scene uses them to decide which stages it needs.
+
+    DIFFUSE, GLOSSY, DELTA: the lobes' shapes. TRANSMISSION: some lobe crosses the surface
+    (wi and wo on opposite sides). NULL: a lobe that lets light pass straight through, wi = −wo,
+    as if the surface were not there (`mask`, `null`). SPATIALLY_VARYING: a parameter is a
+    texture, so the BSDF needs the hit's UVs (`HitAttributes`).
+    """
 
     NONE = 0
     DIFFUSE = enum.auto()
     GLOSSY = enum.auto()
     DELTA = enum.auto()
+    TRANSMISSION = enum.auto()
+    NULL = enum.auto()
+    SPATIALLY_VARYING = enum.auto()
+
+
+#: the flags of lobes that `eval` and `pdf` can see (the others are deltas or null passes)
+SMOOTH_LOBES = BSDFFlags.DIFFUSE | BSDFFlags.GLOSSY
+
+
+@dataclass
+class HitAttributes:
+    """What a BSDF may read about the n hit points it shades (the same n as its directions).
+
+    uv: (2, n) float32 texture coordinates; dp_du, dp_dv: (3, n) float32 surface tangents in
+    the local shading frame (for bump and normal maps), or None when not computed.
+    """
+
+    uv: np.ndarray
+    dp_du: np.ndarray | None = None
+    dp_dv: np.ndarray | None = None
+
+    def take(self, which: np.ndarray) -> "HitAttributes":
+        """The attributes of the rays `which` (a boolean mask or indices)."""
+        pick = lambda a: None if a is None else (a[:, which] if np.asarray(which).dtype == bool
+                                                  else np.take(a, which, axis=1))
+        return HitAttributes(pick(self.uv), pick(self.dp_du), pick(self.dp_dv))
+
+
+def nested_bsdfs(props) -> list:
+    """The nested BSDFs of a plugin's properties, built, in the alphanumeric order of their
+    names (ids), the order Mitsuba gives a `blendbsdf`'s or `twosided`'s children."""
+    from ..scene.properties import VALUE_TYPES
+
+    names = [k for k, v in props.d.items()
+             if k not in props.used and isinstance(v, dict) and v.get("type") not in VALUE_TYPES]
+    built = props.plugins(("bsdf",))
+    order = sorted(range(len(built)), key=lambda i: str(names[i]) if i < len(names) else "")
+    return [built[i][1] for i in order]
+
+
+def hit_uv(hit: HitAttributes | None):
+    """The uv (2, n) of `hit`, or None (textures that do not vary need none)."""
+    return None if hit is None else hit.uv
 
 
 @dataclass
@@ -29,29 +78,40 @@ class BSDFSample:
     weight: (3, n) float32, f·|cos θ_i| / pdf: the factor the path throughput is multiplied by.
     pdf: (n,) float32, the density of choosing wi, per steradian (0 where a delta lobe was chosen).
     is_delta: (n,) bool, true where wi came from a delta lobe (a mirror or a smooth interface).
+    eta: (n,) float32 or None, the relative index of refraction η_far/η_near of the crossing
+      (1 for reflections; None means 1 everywhere). Mitsuba's Russian roulette uses β·η²: the
+      1/η² that refraction puts into the weight is not a loss of energy.
     """
 
     wi: np.ndarray
     weight: np.ndarray
     pdf: np.ndarray
     is_delta: np.ndarray
+    eta: np.ndarray | None = None
 
 
 class BSDF:
-    """Base class. Subclasses implement `eval`, `pdf` and `sample` on `(3, n)` batches."""
+    """Base class. Subclasses implement `eval`, `pdf` and `sample` on `(3, n)` batches.
+
+    `hit` (a `HitAttributes` for the same n rays, or None) carries the UVs that textured
+    parameters are looked up at; a BSDF without textures ignores it.
+    """
 
     flags: BSDFFlags = BSDFFlags.NONE
 
-    def eval(self, wo: np.ndarray, wi: np.ndarray) -> np.ndarray:
+    def eval(self, wo: np.ndarray, wi: np.ndarray, hit: HitAttributes | None = None) -> np.ndarray:
         """f(wo, wi) in 1/sr, `(3, n)` float32, without the cosine factor."""
         raise NotImplementedError(f"{type(self).__name__}.eval")
 
-    def pdf(self, wo: np.ndarray, wi: np.ndarray) -> np.ndarray:
+    def pdf(self, wo: np.ndarray, wi: np.ndarray, hit: HitAttributes | None = None) -> np.ndarray:
         """Density of `sample` choosing wi given wo, per steradian, `(n,)` float32."""
         raise NotImplementedError(f"{type(self).__name__}.pdf")
 
-    def sample(self, wo: np.ndarray, u: np.ndarray) -> BSDFSample:
-        """Sample wi given wo and uniform numbers u `(2, n)` in [0, 1)."""
+    def sample(self, wo: np.ndarray, u: np.ndarray, u_lobe: np.ndarray | None = None,
+               hit: HitAttributes | None = None) -> BSDFSample:
+        """Sample wi given wo: u `(2, n)` uniform in [0, 1) places the direction, u_lobe `(n,)`
+        uniform in [0, 1) chooses the lobe (BSDFs with several lobes need it; the integrators
+        always pass it)."""
         raise NotImplementedError(f"{type(self).__name__}.sample")
 
     def albedo(self) -> np.ndarray:
@@ -73,8 +133,8 @@ class BSDF:
 
     @property
     def is_delta(self) -> bool:
-        """True when every lobe is a delta (no eval/pdf to speak of)."""
-        return self.flags == BSDFFlags.DELTA
+        """True when every lobe is a delta or a null pass (no eval/pdf to speak of)."""
+        return not (self.flags & SMOOTH_LOBES)
 
 
 class BSDFGroup:

@@ -5,8 +5,10 @@ import numpy as np
 
 from .base import BSDF, BSDFFlags, BSDFSample
 from .fresnel import fresnel_conductor
+from .roughconductor import conductor_ior
 from ..registry import register
 from ..scene.export import rgb
+from ..scene.properties import located
 
 
 def reflect(w: np.ndarray) -> np.ndarray:
@@ -19,12 +21,14 @@ class Conductor(BSDF):
     """A perfect specular reflector: f is a delta lobe at the mirror direction.
 
     With Mitsuba's default `material = "none"` the Fresnel factor is 1 (an ideal mirror);
-    with `eta`, `k` (rgb) it is the exact conductor Fresnel term. `specular_reflectance` scales it.
+    with `eta`, `k` (rgb), or a named `material` (the presets of `roughconductor`, e.g. "Au",
+    as Mitsuba's rgb variants convert them), it is the exact conductor Fresnel term.
+    `specular_reflectance` scales it.
     Its `eval` and `pdf` are 0 for every pair of directions: a delta can only be sampled.
 
     Parameters:
-    - material (string, "none"): only "none" (an ideal mirror); named metals need spectral data,
-      give eta and k instead
+    - material (string, "none"): a named metal of CONDUCTOR_PRESETS ("none": an ideal mirror),
+      or give eta and k
     - eta (color): real part of the metal's index of refraction (with k)
     - k (color): imaginary part (absorption), with eta
     - specular_reflectance (color, 1.0): factor on top of the Fresnel term
@@ -32,9 +36,12 @@ class Conductor(BSDF):
 
     flags = BSDFFlags.DELTA
 
-    def __init__(self, eta=None, k=None, specular_reflectance=1.0):
-        self.eta = None if eta is None else np.broadcast_to(np.asarray(eta, np.float32), (3,)).copy()
-        self.k = None if k is None else np.broadcast_to(np.asarray(k, np.float32), (3,)).copy()
+    def __init__(self, eta=None, k=None, specular_reflectance=1.0, material: str = "none"):
+        if eta is None and k is None and material == "none":
+            self.eta = self.k = None
+        else:
+            # the same rules (and errors) as roughconductor: eta/k, or a named material
+            self.eta, self.k = conductor_ior(material, eta, k)
         self.specular_reflectance = np.broadcast_to(
             np.asarray(specular_reflectance, np.float32), (3,)).copy()
 
@@ -48,15 +55,10 @@ class Conductor(BSDF):
         has_eta, has_k = props.has("eta"), props.has("k")
         if has_eta != has_k:
             raise props.where.error("a conductor needs both 'eta' and 'k', or neither")
-        if has_eta:
-            eta, k = props.color("eta"), props.color("k")
-        elif material != "none":
-            raise props.at("material").error(
-                f"conductor material '{material}' is not supported (it needs spectral data); "
-                "give 'eta' and 'k' as rgb values, or use material 'none' (an ideal mirror)")
-        else:
-            eta = k = None
-        return cls(eta, k, props.color("specular_reflectance", 1.0))
+        eta = props.color("eta") if has_eta else None
+        k = props.color("k") if has_k else None
+        with located(props.where):
+            return cls(eta, k, props.color("specular_reflectance", 1.0), material=material)
 
     def to_mitsuba(self) -> dict:
         d = {"type": "conductor", "specular_reflectance": rgb(self.specular_reflectance)}
@@ -74,13 +76,13 @@ class Conductor(BSDF):
             return np.ones((3, cos_i.size), np.float32)
         return fresnel_conductor(cos_i, self.eta, self.k)
 
-    def eval(self, wo, wi):
+    def eval(self, wo, wi, hit=None):
         return np.zeros((3, wo.shape[1]), np.float32)
 
-    def pdf(self, wo, wi):
+    def pdf(self, wo, wi, hit=None):
         return np.zeros(wo.shape[1], np.float32)
 
-    def sample(self, wo, u):
+    def sample(self, wo, u, u_lobe=None, hit=None):
         # BEGIN EXERCISE ch04.mirror
         wi = reflect(wo)
         upper = wo[2] > 0

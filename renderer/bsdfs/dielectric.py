@@ -21,7 +21,7 @@ from ..scene.errors import SceneError
 from ..scene.export import rgb
 from ..scene.properties import located
 
-__all__ = ["Dielectric", "IOR_PRESETS", "lookup_ior"]
+__all__ = ["Dielectric", "IOR_PRESETS", "lookup_ior", "ior_property"]
 
 #: the named indices of refraction Mitsuba accepts for `int_ior` / `ext_ior` (its own table)
 IOR_PRESETS = {
@@ -45,6 +45,16 @@ def lookup_ior(value, name: str = "ior") -> float:
     if not np.isfinite(v) or v <= 0:
         raise ValueError(f"{name} must be a positive finite number, got {value!r}")
     return v
+
+
+def ior_property(props, key: str, default):
+    """An IOR property: a positive number or a name of `IOR_PRESETS` (checked later)."""
+    if not props.has(key):
+        return default
+    try:
+        return props.float(key, positive=True)
+    except SceneError:
+        return props.string(key)
 
 
 def _rgb(value, name: str) -> np.ndarray:
@@ -71,19 +81,11 @@ class Dielectric(BSDF):
     - specular_transmittance (color, 1.0): tint of the refracted lobe
     """
 
-    flags = BSDFFlags.DELTA
+    flags = BSDFFlags.DELTA | BSDFFlags.TRANSMISSION
 
     @classmethod
     def from_props(cls, props):
-        def ior(key, default):
-            if not props.has(key):
-                return default
-            try:
-                return props.float(key, positive=True)
-            except SceneError:
-                return props.string(key)
-
-        int_ior, ext_ior = ior("int_ior", "bk7"), ior("ext_ior", "air")
+        int_ior, ext_ior = ior_property(props, "int_ior", "bk7"), ior_property(props, "ext_ior", "air")
         with located(props.where):
             return cls(int_ior, ext_ior, props.color("specular_reflectance", 1.0),
                        props.color("specular_transmittance", 1.0))
@@ -109,21 +111,22 @@ class Dielectric(BSDF):
     def albedo(self):
         return self.specular_reflectance
 
-    def eval(self, wo, wi):
+    def eval(self, wo, wi, hit=None):
         return np.zeros((3, np.asarray(wo).shape[1]), np.float32)
 
-    def pdf(self, wo, wi):
+    def pdf(self, wo, wi, hit=None):
         return np.zeros(np.asarray(wo).shape[1], np.float32)
 
-    def sample(self, wo, u):
+    def sample(self, wo, u, u_lobe=None, hit=None):
         wo = np.asarray(wo, dtype=np.float32)
         u = np.asarray(u)
         cos_o = wo[2]
         # F: the share of the light that is reflected; cos_t: the refracted direction's cosine
         # (on the other side); eta_it = η_far / η_near for this crossing
         F, cos_t, eta_it = fresnel_dielectric(cos_o, self.eta)
-        # reflect with probability F (always under total internal reflection, where F = 1)
-        reflected = u[0] <= F
+        # reflect with probability F (always under total internal reflection, where F = 1);
+        # a delta needs no numbers for the direction, so u[0] chooses when u_lobe is absent
+        reflected = (u[0] if u_lobe is None else np.asarray(u_lobe)) <= F
         # Snell's law: the tangential component scales by η_near/η_far and flips with wo
         inv_eta = (np.float32(1) / eta_it).astype(np.float32)
         refracted = np.stack([-inv_eta * wo[0], -inv_eta * wo[1], cos_t])
@@ -134,7 +137,8 @@ class Dielectric(BSDF):
         weight = np.where(reflected, self.specular_reflectance[:, None],
                           self.specular_transmittance[:, None] * (inv_eta * inv_eta))
         n = wo.shape[1]
-        return BSDFSample(wi, weight.astype(np.float32), np.zeros(n, np.float32), np.ones(n, bool))
+        eta = np.where(reflected, np.float32(1), eta_it).astype(np.float32)
+        return BSDFSample(wi, weight.astype(np.float32), np.zeros(n, np.float32), np.ones(n, bool), eta)
 
     def reflect_probability(self, wo) -> np.ndarray:
         """The probability (n,) float32 that `sample` picks the mirror lobe for wo (3, n): F."""

@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import BSDF, BSDFFlags, BSDFSample
+from .base import BSDF, BSDFFlags, BSDFSample, hit_uv
 from ..registry import register
+from ..textures import Texture, texture_to_mitsuba
 from ..sampling import cosine_hemisphere
 from ..scene.export import rgb
 
@@ -17,15 +18,27 @@ class Diffuse(BSDF):
     (wrap it in `TwoSided` to shade both faces).
 
     Parameters:
-    - reflectance (color, 0.5): the albedo ρ; a constant (textures are not supported yet)
+    - reflectance (texture, 0.5): the albedo ρ, a colour or a texture
     """
 
     flags = BSDFFlags.DIFFUSE
 
     def __init__(self, reflectance):
-        rho = np.asarray(reflectance, np.float32)
+        #: a texture of ρ when it varies over the surface (then `rho` holds its mean)
+        self.texture = reflectance if isinstance(reflectance, Texture) and not reflectance.is_constant else None
+        if self.texture is not None:
+            self.flags = BSDFFlags.DIFFUSE | BSDFFlags.SPATIALLY_VARYING
+            reflectance = self.texture.mean()
+        elif isinstance(reflectance, Texture):
+            reflectance = reflectance.eval(None)
+        rho = np.broadcast_to(np.asarray(reflectance, np.float32).reshape(-1, 1), (3, 1)) \
+            if np.size(reflectance) in (1, 3) else np.asarray(reflectance, np.float32)
         # ρ as a column (3, 1), or one column per ray (3, n) when several materials are gathered
-        self.rho = rho.reshape(3, 1) if rho.size == 3 else rho.reshape(3, -1)
+        self.rho = rho.reshape(3, 1).copy() if rho.size == 3 else rho.reshape(3, -1)
+
+    def _rho(self, hit):
+        """ρ (3, 1) or (3, n): the texture looked up at the hits, or the constant(s)."""
+        return self.rho if self.texture is None else self.texture.eval(hit_uv(hit))
 
     @property
     def reflectance(self) -> np.ndarray:
@@ -37,36 +50,37 @@ class Diffuse(BSDF):
 
     @classmethod
     def from_props(cls, props):
-        return cls(props.color("reflectance", 0.5))
+        return cls(props.texture("reflectance", 0.5))
 
     def to_mitsuba(self) -> dict:
-        return {"type": "diffuse", "reflectance": rgb(self.reflectance)}
+        value = rgb(self.reflectance) if self.texture is None else texture_to_mitsuba(self.texture)
+        return {"type": "diffuse", "reflectance": value}
 
     def albedo(self):
         return self.rho
 
     def batch_key(self):
-        return ("diffuse",)
+        return ("diffuse",) if self.texture is None else None
 
     @staticmethod
     def gather(bsdfs, which):
         return Diffuse(np.take(np.concatenate([b.rho for b in bsdfs], 1), which, axis=1))
 
-    def eval(self, wo, wi):
+    def eval(self, wo, wi, hit=None):
         # BEGIN EXERCISE ch04.lambertian-brdf
         upper = (wo[2] > 0) & (wi[2] > 0)
         # f_r = ρ/π: energy conserving, the same for every pair of directions
-        return np.where(upper, self.rho / np.float32(np.pi), np.float32(0))
+        return np.where(upper, self._rho(hit) / np.float32(np.pi), np.float32(0))
         # END EXERCISE
 
-    def pdf(self, wo, wi):
+    def pdf(self, wo, wi, hit=None):
         upper = (wo[2] > 0) & (wi[2] > 0)
         # cosine-weighted sampling: p(wi) = cos θ_i / π per steradian
         return np.where(upper, wi[2] / np.float32(np.pi), np.float32(0)).astype(np.float32)
 
-    def sample(self, wo, u):
+    def sample(self, wo, u, u_lobe=None, hit=None):
         wi, pdf = cosine_hemisphere(u)
         valid = (wo[2] > 0) & (pdf > 0)
         # weight = f·cos/pdf = (ρ/π)·cos θ / (cos θ/π) = ρ: the cosine and 1/π cancel
-        weight = np.where(valid, self.rho, np.float32(0)).astype(np.float32)
+        weight = np.where(valid, self._rho(hit), np.float32(0)).astype(np.float32)
         return BSDFSample(wi, weight, np.where(valid, pdf, np.float32(0)), np.zeros(wi.shape[1], bool))

@@ -51,3 +51,16 @@ def fresnel_dielectric(cos_i: np.ndarray, eta: float):
     F = np.where(tir, 1.0, 0.5 * (a_s * a_s + a_p * a_p))
     cos_t = np.where(outside, -ct, ct)
     return F.astype(np.float32), np.where(tir, 0.0, cos_t).astype(np.float32), eta_it.astype(np.float32)
+
+
+def fresnel_diffuse_reflectance(eta: float) -> float:
+    """The hemispherical average 2∫ F(μ; η) μ dμ of the dielectric Fresnel reflectance, for light
+    arriving uniformly (cosine-weighted) on an interface of relative IOR η, as the polynomial
+    fits Mitsuba uses: Egan & Hilgeman (1973) for η < 1, d'Eon & Irving (2011) otherwise.
+    `tests/materials` checks both against quadrature of `fresnel_dielectric`."""
+    eta = float(eta)
+    if eta < 1:
+        return -1.4399 * eta * eta + 0.7099 * eta + 0.6681 + 0.0636 / eta
+    r = 1.0 / eta
+    return (0.919317 - 3.4793 * r + 6.75335 * r ** 2 - 7.80989 * r ** 3
+            + 4.98554 * r ** 4 - 1.36881 * r ** 5)

@@ -38,6 +38,8 @@ Everything is computed in float64 and returned as float32: directions (3, n), sc
 """
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 from scipy import special
 
@@ -110,7 +112,17 @@ class MicrofacetDistribution:
 
     @property
     def isotropic(self) -> bool:
-        return self.alpha_u == self.alpha_v
+        return bool(np.all(self.alpha_u == self.alpha_v))
+
+    def with_alpha(self, alpha_u, alpha_v=None) -> "MicrofacetDistribution":
+        """The same distribution with other roughnesses: numbers, or per-ray arrays (n,) (a
+        roughness texture, or Mitsuba's α scaling for sampling without visible normals).
+        Raised to at least `ALPHA_MIN`, like the constructor's."""
+        d = copy.copy(self)
+        alpha_v = alpha_u if alpha_v is None else alpha_v
+        d.alpha_u = np.maximum(np.asarray(alpha_u, np.float64), ALPHA_MIN)
+        d.alpha_v = np.maximum(np.asarray(alpha_v, np.float64), ALPHA_MIN)
+        return d
 
     # -----------------------------------------------------------------------------------------
     # the distribution of normals

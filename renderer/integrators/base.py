@@ -72,9 +72,21 @@ def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:
     return Le
 
 
+def hit_attributes(si, rays=None):
+    """The `HitAttributes` (UVs) BSDFs may read, for the hits `rays` (indices or a mask; all
+    when None), or None when the scene has no textures (then the interaction carries no uv)."""
+    from ..bsdfs.base import HitAttributes
+
+    uv = getattr(si, "uv", None)
+    if uv is None:
+        return None
+    return HitAttributes(uv if rays is None else uv[:, rays])
+
+
 def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
     """Sample each hit's BSDF, one group of same-kind materials at a time (`Scene.bsdf_groups`).
 
+    u: (3, m) uniform numbers: u[0] chooses the lobe, u[1:3] the direction.
     Returns (wi_world (3, m), weight (3, m) = f·|cos|/pdf, pdf (m,) per steradian, is_delta (m,)).
     """
     m = si.prim.size
@@ -87,11 +99,11 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
         on, bsdf = group.select(si.material)
         if on.all():
             # every ray has this kind of material: no masking needed
-            s = bsdf.sample(wo, u)
+            s = bsdf.sample(wo, u[1:3], u[0], hit_attributes(si))
             return to_world(s.wi, si.s, si.t, si.n), s.weight, s.pdf, s.is_delta
         if not on.any():
             continue
-        s = bsdf.sample(wo[:, on], u[:, on])
+        s = bsdf.sample(wo[:, on], u[1:3, on], u[0, on], hit_attributes(si, on))
         wi[:, on], weight[:, on], pdf[on], is_delta[on] = s.wi, s.weight, s.pdf, s.is_delta
     return to_world(wi, si.s, si.t, si.n), weight, pdf, is_delta
 
@@ -131,7 +143,7 @@ def sample_hemisphere(scene, si, wo_world: np.ndarray, u: np.ndarray, strategy: 
     for group in scene.bsdf_groups:
         on, bsdf = group.select(si.material)
         if on.any():
-            f[:, on] = bsdf.eval(wo[:, on], wi[:, on])
+            f[:, on] = bsdf.eval(wo[:, on], wi[:, on], hit_attributes(si, on))
     # BEGIN EXERCISE ch05.hemisphere-estimator
     # one sample of ∫ f L_i cos dω: f·cos/p times the L_i the caller finds along wi
     weight = f * np.abs(wi[2]) / np.maximum(pdf, np.float32(1e-20))

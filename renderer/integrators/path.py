@@ -56,7 +56,7 @@ class PathIntegrator(Integrator):
             # END EXERCISE
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
             # BEGIN EXERCISE ch07.iterative-path
-            wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, rng.random((2, alive.size), np.float32))
+            wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, rng.random((3, alive.size), np.float32))
             beta = beta * weight
             # END EXERCISE
             # --- Russian roulette: survive with q, divide by q to stay unbiased ---

@@ -17,7 +17,7 @@ from ..accel import shadow_rays
 from ..frame import to_local
 from ..interaction import surface_interaction
 from ..sampling import balance_heuristic, power_heuristic
-from .base import Integrator, continue_rays, depth_limit, emitter_hits, sample_bsdfs
+from .base import Integrator, continue_rays, depth_limit, emitter_hits, hit_attributes, sample_bsdfs
 from .russian_roulette import russian_roulette
 
 HEURISTICS = {"balance": balance_heuristic, "power": power_heuristic}
@@ -33,10 +33,12 @@ def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray):
             continue
         on, bsdf = group.select(si.material)
         if on.all():
-            return bsdf.eval(wo_local, wi_local), bsdf.pdf(wo_local, wi_local)
+            hit = hit_attributes(si)
+            return bsdf.eval(wo_local, wi_local, hit), bsdf.pdf(wo_local, wi_local, hit)
         if on.any():
-            f[:, on] = bsdf.eval(wo_local[:, on], wi_local[:, on])
-            pdf[on] = bsdf.pdf(wo_local[:, on], wi_local[:, on])
+            hit = hit_attributes(si, on)
+            f[:, on] = bsdf.eval(wo_local[:, on], wi_local[:, on], hit)
+            pdf[on] = bsdf.pdf(wo_local[:, on], wi_local[:, on], hit)
     return f, pdf
 
 
@@ -99,7 +101,7 @@ class NEEPathIntegrator(Integrator):
             if not lights.empty:
                 self._next_event(scene, lights, si, wo_local, beta, alive, L, rng)
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
-            wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((2, alive.size), np.float32))
+            wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((3, alive.size), np.float32))
             beta = beta * weight
             survive, beta = russian_roulette(beta, depth, rng, self.rr, self.rr_depth)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))

@@ -60,11 +60,11 @@ class RecursivePathIntegrator(Integrator):
         if depth >= depth_limit(self.max_depth):
             return L
         # END EXERCISE
-        u = rng.random((2, idx.size), np.float32)
+        u = rng.random((3, idx.size), np.float32)
         if self.sampling == "bsdf":
             wi, weight, _, _ = sample_bsdfs(scene, si, wo, u)
         else:
-            wi, weight, _ = sample_hemisphere(scene, si, wo, u, self.sampling)
+            wi, weight, _ = sample_hemisphere(scene, si, wo, u[1:], self.sampling)
         # Russian roulette: q from the whole throughput, this level divides its own weight by q
         survive, weight = russian_roulette(weight, depth, rng, self.rr, self.rr_depth,
                                            throughput=beta[:, idx] * weight)

@@ -249,6 +249,24 @@ class Properties:
             raise where.error(f"'{key}' must not be negative, got {rgb.tolist()}")
         return rgb
 
+    def texture(self, key, default=_MISSING):
+        """A texture (`renderer.textures`): a nested texture plugin (`bitmap`, `checkerboard`),
+        built through the registry, or a constant colour or float as a `ConstantTexture`."""
+        from ..textures import ConstantTexture
+
+        value = self._take(key)
+        if isinstance(value, dict):
+            via = object_where(value, self.d, self.where, key)
+            target, target_where = self.builder.resolve(value, via)
+            if target.get("type") not in VALUE_TYPES:
+                self.builder.kind_of(target, target_where, ("texture",), via,
+                                     f"as '{key}' of the {self.name}")
+                return self.builder.build_object(target, target_where, "texture")
+        if value is _MISSING and default is not _MISSING and not is_number(default) \
+                and not isinstance(default, (list, tuple, np.ndarray)):
+            return default
+        return ConstantTexture(self.color(key, default))
+
     def _color_dict(self, key, d, where):
         t = d.get("type")
         if t not in VALUE_TYPES:

@@ -41,7 +41,7 @@ def test_dielectric_parameters_follow_mitsuba():
     b = Dielectric()
     assert (b.int_ior, b.ext_ior) == (1.5046, 1.000277)
     assert b.eta == pytest.approx(1.5046 / 1.000277)
-    assert b.flags == BSDFFlags.DELTA and b.is_delta
+    assert b.flags == BSDFFlags.DELTA | BSDFFlags.TRANSMISSION and b.is_delta
     assert Dielectric(int_ior="water", ext_ior="vacuum").eta == pytest.approx(1.333)
     assert lookup_ior("Diamond") == 2.419 and len(IOR_PRESETS) == 23
     with pytest.raises(ValueError, match="unknown int_ior"):

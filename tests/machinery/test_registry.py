@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pytest
 
 from renderer import registry
@@ -37,7 +38,10 @@ OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
 
 #: the properties a plugin needs to load at all
 REQUIRED = {("shape", "obj"): {"filename": "t.obj"}, ("shape", "ply"): {"filename": "t.ply"},
-            ("bsdf", "twosided"): {"bsdf": {"type": "diffuse"}}, ("sensor", "perspective"): {"fov": 30}}
+            ("bsdf", "twosided"): {"bsdf": {"type": "diffuse"}}, ("sensor", "perspective"): {"fov": 30},
+            ("bsdf", "mask"): {"bsdf": {"type": "diffuse"}},
+            ("bsdf", "blendbsdf"): {"weight": 0.5, "a": {"type": "diffuse"}, "b": {"type": "diffuse"}},
+            ("texture", "bitmap"): {"filename": "t.png"}}
 
 
 def _scene_with(kind: str, plugin: dict) -> dict:
@@ -59,6 +63,8 @@ def _scene_with(kind: str, plugin: dict) -> dict:
         scene["sensor"] = {"type": "perspective", "film": {**FILM, "rfilter": plugin}}
     elif kind == "sampler":
         scene["sensor"] = {**SENSOR, "sampler": plugin}
+    elif kind == "texture":
+        scene["s"] = {"type": "rectangle", "bsdf": {"type": "diffuse", "reflectance": plugin}}
     return scene
 
 
@@ -83,6 +89,8 @@ def test_plugin_keeps_the_contract(kind, name, tmp_path):
         assert callable(getattr(cls, "to_mitsuba", None))
     (tmp_path / "t.ply").write_text(PLY)
     (tmp_path / "t.obj").write_text(OBJ)
+    from skimage import io
+    io.imsave(tmp_path / "t.png", np.zeros((2, 2, 3), np.uint8), check_contrast=False)
     plugin = {"type": name, **REQUIRED.get((kind, name), {}), "not_a_parameter": 1}
     with pytest.warns() if name in ("stratified", "multijitter", "ldsampler", "orthogonal") \
             else _nothing():
@@ -117,6 +125,6 @@ def test_renderer_plugins_lists_every_mitsuba_type_with_what_we_read(capsys):
         assert f"\n{kind} (" in "\n" + out
         for name in names:
             assert re.search(rf"^  {name} +(yes|no)\b", out, re.M), (kind, name)
-    assert re.search(r"^  roughplastic +no$", out, re.M)
-    assert re.search(r"^      reflectance \(color, 0.5\): ", out, re.M)
+    assert re.search(r"^  principled +no$", out, re.M)
+    assert re.search(r"^      reflectance \(texture, 0.5\): ", out, re.M)
     assert main(["plugins", "nonsense"]) == 2

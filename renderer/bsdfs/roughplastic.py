@@ -1,0 +1,248 @@
+"""Mitsuba's `roughplastic`: a diffuse base under a rough dielectric coating.
+
+The coating is a microfacet interface (`microfacet.py`): light is reflected by it with the
+Cook–Torrance lobe F(wo·h) D(h) G / (4 cos θ_o cos θ_i), or enters the base. What enters is
+no longer described by one Fresnel factor: the share of light from direction w that the rough
+coating lets through is the transmittance
+
+    t(cos θ) = ∫ D_w(m) (1 − F(w·m)) G1(w_t, m) dω_m,
+
+the visible normals D_w(m) of w, each refracting into w_t and letting the part not masked on
+the way in through. Inside, diffuse light bounces between base and coating; the coating sends
+back the share R_int = 2∫ r_int(μ) μ dμ, r_int(μ) the part of the light from inside (IOR 1/η)
+that the rough underside reflects and does not mask. The diffuse lobe, as in `plastic`, is
+
+    f_d = ρ / (1 − R_int) · (1/η²) · t(cos θ_o) t(cos θ_i) / π   (nonlinear: ρ / (1 − ρ R_int)).
+
+Both integrals have no closed form. We tabulate t at 64 cosines μ = 0 … 1 (clamped ≥ 1e-6) by
+Gauss–Legendre quadrature over the square of uniform numbers that the visible-normal sampler
+maps to m (the same rule for r_int) — 32×32 nodes from outside, 128×128 from inside where total internal reflection
+makes the integrand kink — and look t up linearly, as Mitsuba does.
+
+Sampling picks the specular lobe with p_s ∝ (1 − t(cos θ_o)) w_s and the diffuse one with
+p_d ∝ t(cos θ_o)(1 − w_s) (w_s as in `plastic`), normalised; the pdf is the mixture
+p_s D_wo(h) / (4 wo·h) + p_d cos θ_i / π and the weight is f cos θ_i / pdf of the whole BSDF.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy import special
+
+from ..registry import register
+from ..sampling import _concentric_polar, cosine_hemisphere
+from ..scene.properties import located
+from .base import BSDF, BSDFFlags, BSDFSample, hit_uv
+from .fresnel import fresnel_dielectric
+from .microfacet import MicrofacetDistribution, _normalize, _uniforms
+from .plastic import CoatedBase
+
+#: cosines at which the transmittance is tabulated
+TABLE_SIZE = 64
+
+
+def _gauss_legendre_square(nodes: int):
+    """Nodes (2, nodes²) and weights (nodes²,) of the tensor Gauss–Legendre rule on [0, 1]²."""
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    x, w = 0.5 * x + 0.5, 0.5 * w
+    gx, gy = np.meshgrid(x, x, indexing="ij")
+    wx, wy = np.meshgrid(w, w, indexing="ij")
+    return np.stack([gx.ravel(), gy.ravel()]), (wx * wy).ravel()
+
+
+def _beckmann_visible_normals_in_xz_plane(d, mu: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """`d._visible_normals` for the directions (√(1 − μ²), 0, μ) and every node u (2, k):
+    (3, len(mu)·k). Beckmann's visible slope x depends only on (μ, u_0) and y only on u_1, and
+    the view lies in the xz-plane (no rotation), so the costly numerical inversion of x runs
+    on the distinct (μ, u_0) pairs only."""
+    # the view direction in the stretched (α = 1) configuration
+    v = _normalize(np.stack([d.alpha_u * np.sqrt(1 - mu * mu), np.zeros_like(mu), mu]))
+    u0, i0 = np.unique(u[0], return_inverse=True)
+    cos_t = np.repeat(v[2], u0.size)
+    sin_t = np.repeat(v[0], u0.size)
+    x = d._invert_visible_slope_cdf(cos_t, sin_t, np.tile(u0, mu.size)).reshape(mu.size, u0.size)
+    y = special.erfinv(2.0 * u[1] - 1.0)
+    return d._normal_from_slopes(x[:, i0].ravel(), np.tile(y, mu.size))
+
+
+def _coating_quadrature(kind: str, alpha: float, eta: float, beckmann_g1: str):
+    """The directions w (3, 64·k), facet normals m, their Fresnel terms and the quadrature
+    weights (k,) over the visible normals of w, for the 64 tabulated cosines."""
+    d = MicrofacetDistribution(kind, alpha, beckmann_g1=beckmann_g1)
+    mu = np.maximum(1e-6, np.linspace(0.0, 1.0, TABLE_SIZE))
+    u, weights = _gauss_legendre_square(32 if eta > 1 else 128)
+    k = u.shape[1]
+    # every cosine against every node: (3, TABLE_SIZE · k)
+    w = np.repeat(np.stack([np.sqrt(1 - mu * mu), np.zeros_like(mu), mu]), k, axis=1)
+    if d.kind == "beckmann":
+        m = _beckmann_visible_normals_in_xz_plane(d, mu, _uniforms(u))
+    else:
+        # Mitsuba's GGX sampler places the disk point with the concentric map; with the same
+        # nodes pushed through it (and back to our polar parameters r = √u_0, φ = 2πu_1) the
+        # quadrature sums the same values as Mitsuba's tables
+        r, phi = (a.astype(np.float64) for a in _concentric_polar(u))
+        # (r, φ) with r < 0 is the point (−r, φ + π)
+        phi = np.where(r < 0, phi + np.pi, phi)
+        polar = np.stack([r * r, np.mod(phi / (2 * np.pi), 1.0)])
+        m = d._visible_normals(w, _uniforms(np.tile(polar, TABLE_SIZE)))
+    cos_wm = (w * m).sum(0)
+    F, cos_t, eta_it = (a.astype(np.float64) for a in fresnel_dielectric(cos_wm, eta))
+    return d, w, m, cos_wm, F, cos_t, eta_it, weights
+
+
+@lru_cache(maxsize=64)
+def rough_transmittance(kind: str, alpha: float, eta: float, beckmann_g1: str = "exact") -> np.ndarray:
+    """t(μ_j) (TABLE_SIZE,) float64 for μ_j = linspace(0, 1) clamped ≥ 1e-6: the share of light
+    from direction μ that a rough dielectric interface (relative IOR η) lets through,
+    ∫ D_w(m) (1 − F(w·m)) G1(w_t, m) dω_m, w_t refracted about m."""
+    d, w, m, cos_wm, F, cos_t, eta_it, weights = _coating_quadrature(kind, alpha, eta, beckmann_g1)
+    inv = 1.0 / eta_it
+    wt = _normalize(m * (cos_wm * inv + cos_t) - w * inv)
+    transmitted = (1.0 - F) * d._G1(wt, m)
+    return transmitted.reshape(TABLE_SIZE, -1) @ weights
+
+
+@lru_cache(maxsize=64)
+def rough_reflectance(kind: str, alpha: float, eta: float, beckmann_g1: str = "exact") -> np.ndarray:
+    """r(μ_j) (TABLE_SIZE,) float64: the share reflected and not masked on the way out,
+    ∫ D_w(m) F(w·m) G1(w_r, m) dω_m, w_r mirrored about m (same nodes as the transmittance)."""
+    d, w, m, cos_wm, F, _, _, weights = _coating_quadrature(kind, alpha, eta, beckmann_g1)
+    wr = 2.0 * cos_wm * m - w
+    return (F * d._G1(wr, m)).reshape(TABLE_SIZE, -1) @ weights
+
+
+def lookup_table(table: np.ndarray, cos_theta: np.ndarray) -> np.ndarray:
+    """Linear interpolation of a TABLE_SIZE table over [0, 1] at cos θ (n,): float64."""
+    x = np.clip(np.asarray(cos_theta, np.float64), 0.0, 1.0) * (TABLE_SIZE - 1)
+    i = np.minimum(np.floor(x).astype(np.int64), TABLE_SIZE - 2)
+    f = x - i
+    return table[i] * (1 - f) + table[i + 1] * f
+
+
+@register("bsdf", "roughplastic")
+class RoughPlastic(CoatedBase, BSDF):
+    """Mitsuba's `roughplastic` (see the module docstring). Differences from Mitsuba: the
+    Beckmann G1 is the exact one (Mitsuba's is a rational fit, within 0.35 %); α is a constant.
+
+    Parameters:
+    - distribution (string, "beckmann"): "beckmann" or "ggx"
+    - alpha (float, 0.1): the coating's roughness (isotropic only, as in Mitsuba)
+    - int_ior (float or string, "polypropylene"): the coating's index, 1.49
+    - ext_ior (float or string, "air"): the outside's index, 1.000277
+    - diffuse_reflectance (texture, 0.5): the base's albedo ρ
+    - specular_reflectance (texture, 1.0): factor on the coating's reflection
+    - nonlinear (boolean, false): the per-colour series ρ/(1 − ρ R_int)
+    - sample_visible (boolean, true): sample the visible normals
+    """
+
+    flags = BSDFFlags.DIFFUSE | BSDFFlags.GLOSSY
+
+    def __init__(self, distribution="beckmann", alpha=0.1, int_ior="polypropylene", ext_ior="air",
+                 diffuse_reflectance=0.5, specular_reflectance=1.0, nonlinear=False,
+                 sample_visible=True, beckmann_g1="exact"):
+        self._init_coating(int_ior, ext_ior, diffuse_reflectance, specular_reflectance, nonlinear)
+        self.distribution = MicrofacetDistribution(distribution, float(alpha), beckmann_g1=beckmann_g1)
+        self.sample_visible = bool(sample_visible)
+        a = self.distribution.alpha_u
+        kind = self.distribution.kind
+        #: t(μ) of the coating from outside, and R_int from the inside's transmittance
+        self.external_transmittance = rough_transmittance(kind, a, self.eta, beckmann_g1)
+        r_int = rough_reflectance(kind, a, 1 / self.eta, beckmann_g1)
+        mu = np.maximum(1e-6, np.linspace(0.0, 1.0, TABLE_SIZE))
+        # cosine-weighted hemispherical average of what the underside reflects back
+        self.internal_reflectance = float(2 * np.mean(r_int * mu))
+
+    def __repr__(self):
+        d = self.distribution
+        return f"RoughPlastic({d.kind}, alpha={d.alpha_u:g}, int_ior={self.int_ior:g}, ext_ior={self.ext_ior:g})"
+
+    @classmethod
+    def from_props(cls, props):
+        kwargs = {"distribution": props.string("distribution", "beckmann", choices=("beckmann", "ggx")),
+                  "alpha": props.float("alpha", 0.1, nonnegative=True),
+                  "sample_visible": props.bool("sample_visible", True), **cls._coating_props(props)}
+        with located(props.where):
+            return cls(**kwargs)
+
+    def to_mitsuba(self) -> dict:
+        return {"type": "roughplastic", "distribution": self.distribution.kind,
+                "alpha": float(self.distribution.alpha_u), "sample_visible": self.sample_visible,
+                **self._coating_export()}
+
+    def _terms(self, wo, wi, uv):
+        """The specular value, diffuse value (3, n) float64, the half vector's D, G1(wo), wo·h,
+        h_z and t(cos θ_o), shared by eval, pdf and sample."""
+        wo = np.asarray(wo, np.float64)
+        wi = np.asarray(wi, np.float64)
+        d = self.distribution
+        h = _normalize(wo + wi)
+        D = d._D(h)
+        g1_o = d._G1(wo, h)
+        dot = (wo * h).sum(0)
+        F = fresnel_dielectric(dot, self.eta)[0].astype(np.float64)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            spec = F * D * g1_o * d._G1(wi, h) / (4 * wo[2] * wi[2])
+        t_o = lookup_table(self.external_transmittance, wo[2])
+        t_i = lookup_table(self.external_transmittance, wi[2])
+        diffuse = self._diffuse_albedo(uv, self.internal_reflectance) * (
+            t_o * t_i / (self.eta * self.eta * np.pi))
+        specular = self.specular_reflectance.eval(uv) * spec
+        return specular, diffuse, D, g1_o, dot, h[2], t_o
+
+    def _lobe_probabilities(self, t_o):
+        ws = self.specular_sampling_weight
+        p_s = (1 - t_o) * ws
+        p_d = t_o * (1 - ws)
+        total = p_s + p_d
+        return p_s / total, p_d / total
+
+    def _pdf(self, wo, wi, D, g1_o, dot, h_z, t_o):
+        p_s, p_d = self._lobe_probabilities(t_o)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.sample_visible:
+                # D_wo(h) / (4 wo·h) = G1(wo, h) D(h) / (4 cos θ_o)
+                p_spec = g1_o * D / (4 * wo[2])
+            else:
+                p_spec = D * h_z / (4 * dot)
+        p_spec = np.where(dot > 0, p_spec, 0)
+        upper = (wo[2] > 0) & (wi[2] > 0)
+        return np.where(upper, p_s * p_spec + p_d * wi[2] / np.pi, 0)
+
+    def eval(self, wo, wi, hit=None):
+        upper = (wo[2] > 0) & (wi[2] > 0)
+        specular, diffuse, D, *_ = self._terms(wo, wi, hit_uv(hit))
+        f = np.where(D > 0, specular, 0) + diffuse
+        return np.where(upper, f, 0).astype(np.float32)
+
+    def pdf(self, wo, wi, hit=None):
+        _, _, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, hit_uv(hit))
+        return self._pdf(np.asarray(wo, np.float64), np.asarray(wi, np.float64),
+                         D, g1_o, dot, h_z, t_o).astype(np.float32)
+
+    def sample(self, wo, u, u_lobe=None, hit=None):
+        if u_lobe is None:
+            raise ValueError("roughplastic chooses between two lobes: sample() needs u_lobe")
+        wo = np.asarray(wo, np.float32)
+        wo64 = wo.astype(np.float64)
+        uv = hit_uv(hit)
+        d = self.distribution
+        t_o = lookup_table(self.external_transmittance, wo64[2])
+        specular = np.asarray(u_lobe) < self._lobe_probabilities(t_o)[0]
+        uu = _uniforms(u)
+        # the specular lobe mirrors wo about a sampled facet normal; the diffuse one is cosine
+        m = d._visible_normals(wo64, uu) if self.sample_visible else d._normals(uu)
+        wi_s = 2 * (wo64 * m).sum(0) * m - wo64
+        wi_d = cosine_hemisphere(u)[0].astype(np.float64)
+        wi = np.where(specular, wi_s, wi_d).astype(np.float32)
+        # value and density of the whole BSDF at the direction returned (both lobes could
+        # have produced it)
+        spec, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, uv)
+        pdf = self._pdf(wo64, wi.astype(np.float64), D, g1_o, dot, h_z, t_o)
+        f = np.where(D > 0, spec, 0) + diffuse
+        valid = pdf > 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            weight = np.where(valid, f * wi[2] / pdf, 0)
+        n = wo.shape[1]
+        return BSDFSample(wi, weight.astype(np.float32), np.where(valid, pdf, 0).astype(np.float32),
+                          np.zeros(n, bool), np.ones(n, np.float32))

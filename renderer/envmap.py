@@ -1,0 +1,209 @@
+"""Mitsuba's `envmap`: an environment of radiance read from a latitude–longitude image, and a
+sampler that draws directions in proportion to it (chapter 9's NEE and MIS).
+
+Orientation (Mitsuba 3's, checked against it): a direction d in the emitter's local frame
+(world directions go through to_world⁻¹) has
+
+    u = atan2(d_x, −d_z) / 2π  (mod 1),     v = arccos(d_y) / π,
+
+so +Y is up (v = 0, the image's top row), u = 0 looks along −Z, ¼ along +X, ½ along +Z and
+¾ along −X. The radiance is the bilinear interpolation of the texels × `scale`: texel centres
+in u sit at (i + ½)/W and wrap around, while rows are corner-aligned in v, row y at v = y/(H − 1).
+
+Sampling: the interpolant is piecewise bilinear over the W × (H − 1) cells between texel
+centres, and a bilinear function's integral over a cell is the mean of its four corners. We
+sample a cell with probability ∝ (mean luminance of its corners) × (∫ sin θ over the cell's
+rows) — the sin θ is the solid angle the cell covers — and a point uniform in (u, v) inside it.
+With dω = sin θ dθ dφ = 2π² sin θ du dv, the density per steradian is
+
+    p(ω) = p_uv(u, v) / (2π² sin θ).
+
+A cell whose four corners are all black is never sampled, and no other cell has zero density,
+so the estimator stays unbiased wherever the map has light.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .textures import LUMINANCE
+from .textures.image_files import read_texture_image
+
+
+def direction_to_uv(d: np.ndarray):
+    """(u, v) (n,) float64 of local directions d (3, n)."""
+    d = np.asarray(d, np.float64)
+    u = np.mod(np.arctan2(d[0], -d[2]) / (2 * np.pi), 1.0)
+    v = np.arccos(np.clip(d[1], -1.0, 1.0)) / np.pi
+    return u, v
+
+
+def uv_to_direction(u: np.ndarray, v: np.ndarray):
+    """Local unit directions (3, n) float64 and sin θ (n,) for (u, v) (n,)."""
+    theta, phi = np.pi * np.asarray(v, np.float64), 2 * np.pi * np.asarray(u, np.float64)
+    sin_t = np.sin(theta)
+    return np.stack([np.sin(phi) * sin_t, np.cos(theta), -np.cos(phi) * sin_t]), sin_t
+
+
+class EnvironmentMap:
+    """filename (EXR, HDR, PFM, or an 8-bit image, sRGB-decoded) or data (H, W, 3) linear rgb;
+    scale (default 1); to_world (4×4, a rotation: default identity)."""
+
+    def __init__(self, filename=None, data=None, scale=1.0, to_world=None):
+        if (filename is None) == (data is None):
+            raise ValueError("an envmap needs exactly one of filename or data")
+        data = read_texture_image(filename) if filename is not None else np.asarray(data, np.float32)
+        if data.ndim == 2:
+            data = data[:, :, None]
+        if data.shape[2] == 1:
+            data = np.repeat(data, 3, axis=2)
+        if data.ndim != 3 or data.shape[2] != 3 or data.shape[0] < 2 or data.shape[1] < 1:
+            raise ValueError(f"an envmap needs an rgb image with at least 2 rows, got shape {data.shape}")
+        if not np.all(np.isfinite(data)) or data.min() < 0:
+            raise ValueError("envmap texels must be finite and non-negative")
+        self.filename = None if filename is None else str(filename)
+        self.scale = float(scale)
+        if not np.isfinite(self.scale) or self.scale < 0:
+            raise ValueError(f"envmap scale must be finite and ≥ 0, got {scale!r}")
+        self.data = np.ascontiguousarray(data, np.float32)
+        self.height, self.width = data.shape[:2]
+        m = np.eye(4) if to_world is None else np.asarray(to_world, np.float64).reshape(4, 4)
+        r = m[:3, :3]
+        if not np.allclose(r @ r.T, np.eye(3), atol=1e-5) or np.linalg.det(r) <= 0:
+            raise ValueError("envmap to_world must be a rotation (no scale, shear or mirror)")
+        #: local → world rotation
+        self.rotation = r.copy()
+        self._flat = self.data.reshape(-1, 3).T.copy()          # (3, H·W)
+        self._build_distribution()
+
+    def __repr__(self):
+        src = self.filename or f"array {self.width}×{self.height}"
+        return f"EnvironmentMap({src}, scale={self.scale:g})"
+
+    # -----------------------------------------------------------------------------------------
+    # radiance
+    # -----------------------------------------------------------------------------------------
+
+    def to_local(self, d: np.ndarray) -> np.ndarray:
+        return self.rotation.T @ np.asarray(d, np.float64)
+
+    def _lookup(self, u, v) -> np.ndarray:
+        """Bilinear radiance (3, n) float32 at (u, v), without `scale`."""
+        w, h = self.width, self.height
+        x = u * w - 0.5                         # texel-centred, periodic in u
+        y = np.clip(v, 0, 1) * (h - 1)          # corner-aligned in v
+        x0, y0 = np.floor(x), np.minimum(np.floor(y), h - 2)
+        fx, fy = (x - x0).astype(np.float32), (y - y0).astype(np.float32)
+        x0, y0 = x0.astype(np.int64), y0.astype(np.int64)
+        ix0, ix1 = np.mod(x0, w), np.mod(x0 + 1, w)
+        r0, r1 = y0 * w, (y0 + 1) * w
+        t = self._flat
+        top = np.take(t, r0 + ix0, axis=1) * (1 - fx) + np.take(t, r0 + ix1, axis=1) * fx
+        bottom = np.take(t, r1 + ix0, axis=1) * (1 - fx) + np.take(t, r1 + ix1, axis=1) * fx
+        return top * (1 - fy) + bottom * fy
+
+    def eval(self, directions: np.ndarray) -> np.ndarray:
+        """L_i arriving from world directions (3, n) (pointing away from the scene): (3, n)."""
+        u, v = direction_to_uv(self.to_local(directions))
+        return (self._lookup(u, v) * np.float32(self.scale)).astype(np.float32)
+
+    # -----------------------------------------------------------------------------------------
+    # sampling
+    # -----------------------------------------------------------------------------------------
+
+    def _build_distribution(self):
+        w, h = self.width, self.height
+        lum = self.data @ LUMINANCE                                   # (H, W)
+        # cell (j, i): rows j, j+1 and the texel centres i, i+1 (wrapping)
+        corners = 0.25 * (lum[:-1] + lum[1:] + np.roll(lum[:-1], -1, 1) + np.roll(lum[1:], -1, 1))
+        edges = np.linspace(0, np.pi, h)
+        # ∫ sin θ dθ over each row of cells, over its height in θ: the mean sin θ of the row
+        mean_sin = (np.cos(edges[:-1]) - np.cos(edges[1:])) / (np.pi / (h - 1))
+        mass = corners.astype(np.float64) * mean_sin[:, None]        # (H − 1, W)
+        total = mass.sum()
+        #: the probability of each cell (H − 1, W), and the power scale of the map
+        self.cell_probability = mass / total if total > 0 else np.zeros_like(mass)
+        self.black = not total > 0
+        self._cdf = np.cumsum(self.cell_probability.ravel())
+        if self._cdf.size:
+            self._cdf /= self._cdf[-1] if self._cdf[-1] > 0 else 1.0
+        #: ∫ L (luminance) dω / (4π): the mean luminance over the sphere, without scale
+        self.mean_luminance = float(total / (w * (h - 1)) * (2 * np.pi ** 2) / (4 * np.pi))
+
+    def pdf_uv(self, u, v) -> np.ndarray:
+        """The sampler's density (n,) float64 per unit area of (u, v) ∈ [0, 1)²: constant on
+        each cell between texel centres."""
+        w, h = self.width, self.height
+        if self.black:
+            return np.zeros(np.shape(u))
+        # the cell holding (u, v): columns start at texel centres, (i + ½)/W
+        i = np.mod(np.floor(np.asarray(u) * w - 0.5).astype(np.int64), w)
+        j = np.clip(np.floor(np.asarray(v) * (h - 1)).astype(np.int64), 0, h - 2)
+        return self.cell_probability[j, i] * (w * (h - 1))
+
+    def sample_uv(self, u2: np.ndarray):
+        """(u, v) (n,) float64 drawn with density `pdf_uv`, for uniform numbers u2 (2, n): a
+        cell by its probability, then a uniform point in it (the cell choice's leftover of
+        u2[0] places u, u2[1] places v)."""
+        u2 = np.asarray(u2, np.float64)
+        w, h = self.width, self.height
+        cell = np.minimum(np.searchsorted(self._cdf, u2[0], side="right"), self._cdf.size - 1)
+        j, i = np.divmod(cell, w)
+        lo = np.where(cell > 0, self._cdf[np.maximum(cell - 1, 0)], 0.0)
+        width = self._cdf[cell] - lo
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fu = np.clip(np.where(width > 0, (u2[0] - lo) / width, 0.5), 0.0, 1.0 - 1e-12)
+        return np.mod((i + 0.5 + fu) / w, 1.0), (j + u2[1]) / (h - 1)
+
+    def pdf(self, directions: np.ndarray) -> np.ndarray:
+        """Density (n,) float32 of `sample` choosing world directions (3, n), per steradian:
+        pdf_uv / (2π² sin θ)."""
+        d = self.to_local(directions)
+        u, v = direction_to_uv(d)
+        sin_t = np.sqrt(np.maximum(d[0] * d[0] + d[2] * d[2], 0.0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            p = self.pdf_uv(u, v) / (2 * np.pi ** 2 * sin_t)
+        return np.where(sin_t > 0, p, 0.0).astype(np.float32)
+
+    def sample(self, u2: np.ndarray):
+        """World directions (3, n) float32 toward the environment, their density (n,) per
+        steradian and L/p (3, n), for uniform numbers u2 (2, n)."""
+        n = np.shape(u2)[1]
+        if self.black:
+            return np.zeros((3, n), np.float32), np.zeros(n, np.float32), np.zeros((3, n), np.float32)
+        u, v = self.sample_uv(u2)
+        d_local, _ = uv_to_direction(u, v)
+        d = (self.rotation @ d_local).astype(np.float32)
+        # density and radiance of the float32 direction returned, so that they equal pdf(d)
+        # and eval(d) even where rounding moves d across a cell boundary
+        pdf = self.pdf(d).astype(np.float64)
+        L = self.eval(d)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(pdf > 0, L / pdf, 0)
+        return d, pdf.astype(np.float32), ratio.astype(np.float32)
+
+    # -----------------------------------------------------------------------------------------
+    # the emitter interface: what NEE and MIS ask of an infinite light
+    # -----------------------------------------------------------------------------------------
+
+    def sample_direction(self, x: np.ndarray, u: np.ndarray):
+        """(wi (3, m), distance (m,) = ∞, L/p (3, m), pdf (m,) per steradian, is_delta (m,))
+        from reference points x (3, m): the environment is at infinity, so x does not matter."""
+        wi, pdf, ratio = self.sample(u[:2])
+        m = wi.shape[1]
+        return wi, np.full(m, np.inf, np.float32), ratio, pdf, np.zeros(m, bool)
+
+    def pdf_direction(self, wi: np.ndarray, distance=None, n_y=None) -> np.ndarray:
+        """The density per steradian (m,) of choosing the escaping directions wi (3, m)."""
+        return self.pdf(wi)
+
+    def power(self, scene_radius: float) -> np.ndarray:
+        """Φ (3,) rgb through a disk of the scene's bounding radius r facing each direction:
+        π r² ∫ L dω, the measure light selection weighs environments by."""
+        w, h = self.width, self.height
+        # ∫ L dω of the bilinear interpolant: cell means × the cells' solid angles
+        t = self.data.astype(np.float64)
+        corners = 0.25 * (t[:-1] + t[1:] + np.roll(t[:-1], -1, 1) + np.roll(t[1:], -1, 1))
+        edges = np.linspace(0, np.pi, h)
+        solid = (np.cos(edges[:-1]) - np.cos(edges[1:])) * (2 * np.pi / w)
+        integral = (corners * solid[:, None, None]).sum((0, 1)) * self.scale
+        return (np.pi * scene_radius ** 2 * integral).astype(np.float32)

@@ -1,0 +1,147 @@
+"""The `envmap` emitter: Mitsuba's orientation and lookup, and its importance sampler.
+
+- closed forms: on a map coded by direction (a different colour per face of the cube of axes)
+  the probes ±X, ±Y, ±Z return the texels Mitsuba's convention puts there (u = 0 looks along
+  −Z, ¼ along +X, ½ along +Z, ¾ along −X, v = 0 is +Y); rows are corner-aligned in v, texel
+  centres in u wrap around; `scale` multiplies; to_world rotates;
+- Mitsuba: eval on random directions of a random map with a rotated to_world and a scale
+  equals Mitsuba's `envmap` eval to float32 rounding;
+- the sampler: χ² of its directions against its pdf on structured maps (a bright texel, a
+  bright pole row, a black half) in the map's (u, v), from a rotated frame, and on the sphere
+  for a smooth map, α = 0.01 Šidák over the four; the
+  returned L/p is eval/pdf of the direction returned; pdf integrates to 1 over the sphere;
+  the mean of L/p over its own samples is the map's integral ∫ L dω computed here (Welch).
+"""
+import numpy as np
+import pytest
+
+from renderer.envmap import EnvironmentMap, direction_to_uv, uv_to_direction
+from renderer.stats import chi2_planar, chi2_sphere, z_test_mean
+
+from .mitsuba_kit import mitsuba_scalar
+
+
+def rotation(axis, degrees):
+    a = np.asarray(axis, np.float64) / np.linalg.norm(axis)
+    t = np.radians(degrees)
+    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    m = np.eye(4)
+    m[:3, :3] = np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * K @ K
+    return m
+
+
+def test_orientation_follows_mitsuba():
+    # u = 0 → −Z, ¼ → +X, ½ → +Z, ¾ → −X; v = 0 → +Y, 1 → −Y
+    for (u, v), d in [((0.0, 0.5), (0, 0, -1)), ((0.25, 0.5), (1, 0, 0)), ((0.5, 0.5), (0, 0, 1)),
+                      ((0.75, 0.5), (-1, 0, 0))]:
+        w, _ = uv_to_direction(np.array([u]), np.array([v]))
+        np.testing.assert_allclose(w[:, 0], d, atol=1e-12)
+        uu, vv = direction_to_uv(np.array(d, np.float64).reshape(3, 1))
+        assert (uu[0], vv[0]) == pytest.approx((u, v))
+    assert direction_to_uv(np.array([[0.0], [1.0], [0.0]]))[1][0] == 0
+    # a 4 × 3 map: each column a colour; u texel-centred: column i at u = (i + ½)/4
+    data = np.zeros((3, 4, 3), np.float32)
+    data[:, :, 0] = np.arange(4)[None, :]
+    data[:, :, 1] = np.arange(3)[:, None]
+    env = EnvironmentMap(data=data, scale=2.0)
+    probe = lambda d: env.eval(np.array(d, np.float64).reshape(3, 1))[:, 0]
+    # the equator (v = ½ is row 1 exactly: corner-aligned rows at v = y/2)
+    # −Z is u = 0: halfway between columns 3 and 0 (they wrap), so red = 2·(3 + 0)/2
+    np.testing.assert_allclose(probe((0, 0, -1)), [3.0, 2.0, 0], atol=1e-5)
+    # +X is u = ¼: between columns 0 and 1
+    np.testing.assert_allclose(probe((1, 0, 0)), [1.0, 2.0, 0], atol=1e-5)
+    # +Y is the top row, −Y the bottom row
+    assert probe((0, 1, 0))[1] == pytest.approx(0) and probe((0, -1, 0))[1] == pytest.approx(4)
+    # to_world: rotating the map by 90° about +Y brings what was at −Z to +X... (x → z)
+    turned = EnvironmentMap(data=data, scale=2.0, to_world=rotation((0, 1, 0), 90))
+    np.testing.assert_allclose(turned.eval(np.array([[-1.0], [0], [0]]))[:, 0], probe((0, 0, -1)), atol=1e-5)
+    with pytest.raises(ValueError, match="rotation"):
+        EnvironmentMap(data=data, to_world=np.diag([2.0, 1, 1, 1]))
+
+
+@pytest.mark.mitsuba
+def test_eval_matches_mitsuba(tmp_path):
+    mi = mitsuba_scalar()
+    rng = np.random.default_rng(3)
+    img = rng.random((6, 10, 3)).astype(np.float32)
+    img[2, 3] = 40
+    mi.Bitmap(img).write(str(tmp_path / "env.exr"))
+    m = rotation((0.3, 1.0, 0.2), 40)
+    theirs = mi.load_dict({"type": "envmap", "filename": str(tmp_path / "env.exr"), "scale": 2.5,
+                           "to_world": mi.ScalarTransform4f(m.tolist())})
+    ours = EnvironmentMap(tmp_path / "env.exr", scale=2.5, to_world=m)
+    d = rng.normal(size=(3, 400))
+    d /= np.linalg.norm(d, axis=0)
+    values = []
+    for j in range(d.shape[1]):
+        si = mi.SurfaceInteraction3f()
+        si.wi = mi.Vector3f(*(-d[:, j]))
+        values.append(np.array(theirs.eval(si)))
+    np.testing.assert_allclose(ours.eval(d), np.array(values).T, rtol=2e-5, atol=2e-6)
+
+
+def structured_maps():
+    rng = np.random.default_rng(4)
+    spot = np.full((16, 32, 3), 0.05, np.float32)
+    spot[5, 20] = [200, 100, 50]
+    pole = np.full((12, 24, 3), 0.1, np.float32)
+    pole[0] = 30
+    half = rng.random((10, 20, 3)).astype(np.float32)
+    half[:, :10] = 0
+    return {"bright-texel": spot, "bright-pole": pole, "black-half": half}
+
+
+MAPS = structured_maps()
+
+
+CHI2_M = len(MAPS) + 1
+
+
+@pytest.mark.parametrize("name", list(MAPS))
+def test_sampler_chi2_and_weights(name):
+    """χ² of the (u, v) the sampler draws against `pdf_uv`, on histogram cells half a texel
+    wide that tile the sampler's cells exactly (its density is constant on them, so the
+    expected counts are exact); then the solid-angle density is pdf_uv / (2π² sin θ), and L/p
+    over its own samples integrates the map (which a wrong Jacobian would miss)."""
+    data = MAPS[name]
+    h, w = data.shape[:2]
+    env = EnvironmentMap(data=data, scale=1.5, to_world=rotation((1, 0.5, 0.2), 30))
+
+    def sample(u):
+        uu, vv = env.sample_uv(u)
+        return np.stack([uu, vv]), env.pdf_uv(uu, vv)
+
+    r = chi2_planar(sample, lambda x: env.pdf_uv(x[0].astype(np.float64), x[1].astype(np.float64)),
+                    n=300_000, res=(2 * w, 2 * (h - 1)), seed=5, alpha=0.01, m=CHI2_M, pdf_rtol=1e-6)
+    assert r.passed, f"{name}: {r.message}"
+    # the solid-angle density, away from the poles where sin θ of a float32 direction is exact
+    rng = np.random.default_rng(8)
+    uu, vv = rng.random(1000), 0.02 + 0.96 * rng.random(1000)
+    d, sin_t = uv_to_direction(uu, vv)
+    np.testing.assert_allclose(env.pdf(env.rotation @ d), env.pdf_uv(uu, vv) / (2 * np.pi ** 2 * sin_t),
+                               rtol=2e-5)
+    rng = np.random.default_rng(6)
+    d, p, ratio = env.sample(rng.random((2, 100_000)))
+    ok = p > 0
+    np.testing.assert_allclose(p[ok], env.pdf(d[:, ok]), rtol=1e-6)
+    np.testing.assert_allclose(ratio[:, ok], env.eval(d[:, ok]) / p[ok], rtol=1e-5)
+    # no light is missed: L/p averages to ∫ L dω (luminance channel mean via the red channel
+    # of a grey check: here the first channel), computed by quadrature over (u, v)
+    U, V = np.meshgrid((np.arange(1024) + 0.5) / 1024, (np.arange(512) + 0.5) / 512)
+    w, sin_t = uv_to_direction(U.ravel(), V.ravel())
+    world = env.rotation @ w
+    integral = float((env.eval(world)[0] * sin_t).mean() * 2 * np.pi ** 2)
+    res = z_test_mean(ratio[0].astype(np.float64), integral, alpha=0.01, m=len(MAPS))
+    assert res.passed, f"{name}: ∫ L dω by sampling vs quadrature: {res.message}"
+
+
+def test_sampler_chi2_on_the_sphere():
+    """The same sampler judged on the sphere (cos θ × φ cells of the world frame) for a smooth
+    map, whose density has no jumps for the cell quadrature to miss."""
+    v = np.linspace(0, 1, 16)[:, None, None]
+    u = np.linspace(0, 1, 32, endpoint=False)[None, :, None]
+    data = (1.2 + np.sin(2 * np.pi * u) * np.cos(np.pi * v) + 0 * np.ones(3)).astype(np.float32)
+    env = EnvironmentMap(data=data, to_world=rotation((0.2, 1, 0.4), 70))
+    r = chi2_sphere(lambda uu: env.sample(uu)[:2], env.pdf, n=300_000, res=(32, 64), seed=7,
+                    alpha=0.01, m=CHI2_M, quad=(6, 4), integral_tol=2e-3)
+    assert r.passed, r.message
