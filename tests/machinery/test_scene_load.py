@@ -157,7 +157,7 @@ def test_dict_errors_name_the_key_path():
     with pytest.raises(SceneError) as info:
         load_dict(d)
     assert "scene['floor']['bsdf']['reflectance']" in str(info.value)
-    assert "textures" in str(info.value)
+    assert "no such image file" in str(info.value)
     d = cornell_dict()
     d["floor"]["to_world"] = tf.scale(0)
     with pytest.raises(SceneError, match=r"scene\['floor'\]\['to_world'\].*singular"):

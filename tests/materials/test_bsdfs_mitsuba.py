@@ -93,7 +93,10 @@ ROUGHPLASTIC_CASES = [
 
 @pytest.mark.item("ch09.microfacet")
 @pytest.mark.parametrize("kind, alpha, visible", ROUGHPLASTIC_CASES)
-def test_roughplastic_matches_mitsuba(kind, alpha, visible):
+def test_roughplastic_matches_mitsuba(kind, alpha, visible, request):
+    slow = (kind, alpha, visible) not in (("beckmann", 0.3, True), ("ggx", 0.05, False))
+    if slow and "slow" not in (request.config.getoption("-m") or ""):
+        pytest.skip("a slow case: run with -m slow")
     extra = {"diffuse_reflectance": (0.8, 0.4, 0.1), "nonlinear": alpha > 0.5}
     ours = RoughPlastic(kind, alpha, beckmann_g1="mitsuba", sample_visible=visible, **extra)
     theirs = {"type": "roughplastic", "distribution": kind, "alpha": alpha, "sample_visible": visible,

@@ -118,8 +118,10 @@ def chi2_results(request):
 @pytest.mark.item("ch09.bsdf-sampling")
 @pytest.mark.parametrize("case", [pytest.param(c, marks=() if c[2] else pytest.mark.slow) for c in CHI2_CASES],
                          ids=_case_id)
-def test_sampler_chi2(case, chi2_results):
+def test_sampler_chi2(case, chi2_results, request):
     if case not in chi2_results:
+        if "slow" not in (request.config.getoption("-m") or ""):
+            pytest.skip("a slow case: run with -m slow")
         chi2_results[case] = _chi2(case)
     r = chi2_results[case]
     assert r.passed, r.message
