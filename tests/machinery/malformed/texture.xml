@@ -1,4 +1,4 @@
-<!-- expect: texture.xml:8 | <texture type="bitmap" name="reflectance"> | textures ('bitmap') are not supported -->
+<!-- expect: texture.xml:9 | <string name="filename"> | wood.png: no such image file -->
 <scene version="3.0.0">
   <sensor type="perspective">
     <film type="hdrfilm"><rfilter type="box"/></film>
