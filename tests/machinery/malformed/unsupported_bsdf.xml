@@ -1,10 +1,10 @@
-<!-- expect: unsupported_bsdf.xml:7 | <bsdf type="roughplastic"> | bsdf type 'roughplastic' is not supported yet | supported bsdf types: conductor, dielectric, diffuse, roughconductor, twosided -->
+<!-- expect: unsupported_bsdf.xml:7 | <bsdf type="principled"> | bsdf type 'principled' is not supported yet | supported bsdf types: blendbsdf, conductor, dielectric, diffuse, mask, plastic, roughconductor, roughdielectric, roughplastic, twosided -->
 <scene version="3.0.0">
   <sensor type="perspective">
     <film type="hdrfilm"><rfilter type="box"/></film>
   </sensor>
   <shape type="rectangle">
-    <bsdf type="roughplastic">
+    <bsdf type="principled">
       <float name="alpha" value="0.1"/>
     </bsdf>
   </shape>
