@@ -3,6 +3,12 @@
 Every query takes structure-of-arrays batches — origins and directions as `(3, n)` float32 — and
 checks their shapes before calling Embree, which does not check lengths itself.
 Embree always starts rays at t = 0, so callers offset origins with `spawn_origin`.
+
+Offsets follow the floating-point error of the point they leave (pbrt-v4's error bounds,
+Pharr, Jakob & Humphreys, 4th ed., §6.8): a reconstructed hit point carries a per-axis absolute
+error bound, and the origin moves along the geometric normal just past that bound, then one
+float further away. The offset therefore grows with the point's distance from the origin and
+with its triangle's size, and never depends on one epsilon for the whole scene.
 """
 from __future__ import annotations
 
@@ -14,8 +20,36 @@ import numpy as np
 from embreex import rtcore_scene
 from embreex.mesh_construction import TriangleMesh
 
-# relative origin offset, times the scene scale: enough to leave the surface at float32 precision
-RAY_EPSILON = 1e-5
+#: float32 unit roundoff (half an ulp of 1)
+_UNIT_ROUNDOFF = float(np.finfo(np.float32).eps) / 2
+#: shadow rays stop this fraction of their length short of the light point (pbrt's ShadowEpsilon)
+SHADOW_EPSILON = np.float32(1e-4)
+
+
+def gamma(n: int) -> float:
+    """γ_n = n·u / (1 − n·u): bounds the relative error of n chained float32 roundings."""
+    return n * _UNIT_ROUNDOFF / (1 - n * _UNIT_ROUNDOFF)
+
+
+#: roundings in p = p0 + u·e1 + v·e2: the stored edges e1, e2 (rounded from float64), the two
+#: products and the two sums make 4 in the worst case; pbrt-v4 uses γ_7 for its three-term
+#: barycentric sum, and we keep that margin because Embree's own plane test rounds as well
+_POINT_GAMMA = np.float32(gamma(7))
+
+
+def barycentric_error(p0: np.ndarray, e1: np.ndarray, e2: np.ndarray, u: np.ndarray,
+                      v: np.ndarray) -> np.ndarray:
+    """Per-axis absolute error bound (3, n) float32 of p = p0 + u·e1 + v·e2 computed in float32.
+
+    p0, e1, e2: (3, n) a triangle's first vertex and edges; u, v: (n,) barycentrics.
+    The bound is γ·(|p0| + |u·e1| + |v·e2|): it grows with the point's distance from the world
+    origin and with the size of its triangle.
+    """
+    err = np.abs(p0)
+    err += np.abs(e1 * u)
+    err += np.abs(e2 * v)
+    err *= _POINT_GAMMA
+    return err.astype(np.float32, copy=False)
 
 
 @dataclass
@@ -46,16 +80,14 @@ def _checked(name: str, a: np.ndarray, n: int | None = None) -> np.ndarray:
 class Accel:
     """An Embree BVH over a triangle soup, built once at construction.
 
-    vertices: (V, 3) float32 world positions; faces: (F, 3) int32; scale: a length typical of the
-    scene, used for the self-intersection offset.
+    vertices: (V, 3) float32 world positions; faces: (F, 3) int32.
     """
 
-    def __init__(self, vertices: np.ndarray, faces: np.ndarray, scale: float = 1.0):
+    def __init__(self, vertices: np.ndarray, faces: np.ndarray):
         self._scene = rtcore_scene.EmbreeScene()
         self._mesh = TriangleMesh(self._scene, np.ascontiguousarray(vertices, np.float32),
                                   np.ascontiguousarray(faces, np.int32))
         self.n_triangles = len(faces)
-        self.epsilon = RAY_EPSILON * max(scale, 1e-3)
         self._lock = threading.Lock()
         self.rays_traced = 0
         # seconds spent inside Embree, summed over threads: the engine reports its share
@@ -102,38 +134,57 @@ class Accel:
         return res == 0
 
 
-def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray, epsilon: float) -> np.ndarray:
-    """Offset surface points p (3, n) along the geometric normal ng, to the side `direction` leaves.
+def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
+                 p_error: np.ndarray) -> np.ndarray:
+    """Origins (3, n) float32 for rays leaving surface points p (3, n) along `direction` (3, n).
 
-    Embree's rays start at t = 0; without the offset most of them would hit their own triangle.
+    ng: (3, n) unit geometric normals; p_error: (3, n) per-axis absolute error bound of p (see
+    `barycentric_error`; 0 for points known exactly). The point moves along ±ng, to the side the
+    ray leaves, by d = max(|ng|·p_error, max_k p_error_k): the projection of its error box on the
+    normal clears the true surface (pbrt-v4), and the box's largest half-width covers Embree's
+    own plane test, which works in coordinates relative to the ray origin and so rounds along
+    every axis, not only along the normal (a floor at y = 0 has no error in y at all). Each
+    coordinate is then rounded one float further from the surface, so that the addition's own
+    rounding cannot pull the origin back onto it.
+    Embree's rays start at t = 0: without the offset many would hit their own triangle.
     """
+    d = np.maximum((np.abs(ng) * p_error).sum(0), p_error.max(0))
     side = np.sign((ng * direction).sum(0))
     side[side == 0] = 1
-    return (p + ng * (np.float32(epsilon) * side)).astype(np.float32)
+    toward = ng * side
+    origin = (p + toward * d).astype(np.float32)
+    # one float further from the surface on every axis the normal has a component along
+    away = np.where(toward > 0, np.float32(np.inf), np.float32(-np.inf))
+    return np.where(toward != 0, np.nextafter(origin, away), origin).astype(np.float32)
 
 
 #: how far a shadow ray toward the environment may go
 _FAR = np.float32(3.0e38)
 
 
-def shadow_rays(p: np.ndarray, ng: np.ndarray, wi: np.ndarray, distance: np.ndarray,
-                epsilon: float):
-    """Shadow rays from surface points p (3, m) (geometric normals ng) toward light samples in
-    directions wi (3, m) at `distance` (m,) (inf for the environment).
+def shadow_rays(p: np.ndarray, ng: np.ndarray, p_error: np.ndarray, wi: np.ndarray,
+                distance: np.ndarray, y: np.ndarray, ng_y: np.ndarray, y_error: np.ndarray):
+    """Shadow rays from surface points p (3, m) toward light samples.
 
-    Returns (origins, directions, t_max) for `Accel.occluded`. The origin is offset off the
-    surface, then the ray is aimed from that offset origin at the sampled point itself: along
-    the original wi, the offset would reach a light seen at a grazing angle up to ε/cos θ_light
-    early, and the light would shadow itself. t_max stops short of the light point.
+    ng, p_error: the points' geometric normals and error bounds (3, m); wi: (3, m) unit
+    directions toward the samples; distance: (m,) to the sampled point (inf for the environment);
+    y, ng_y, y_error: (3, m) the sampled light points, their geometric normals and error bounds
+    (zeros for point lights, whose position is exact, and for the environment).
+    Returns (origins, directions, t_max) for `Accel.occluded`. Both ends are offset off their
+    surfaces by their error bounds and the ray joins the two offset points, so neither the
+    shading point's triangle nor the light's (even seen at a grazing angle) can block it; t_max
+    stops SHADOW_EPSILON of the length short of the offset light point.
     """
-    origin = spawn_origin(p, ng, wi, epsilon)
+    origin = spawn_origin(p, ng, wi, p_error)
     direction = wi.copy()
     distance = np.array(distance, np.float32)
+    t_max = np.full(distance.shape, _FAR, np.float32)
     finite = np.flatnonzero(np.isfinite(distance))
     if finite.size:
-        to_y = p[:, finite] + wi[:, finite] * distance[finite] - origin[:, finite]
-        distance[finite] = np.sqrt((to_y * to_y).sum(0))
-        direction[:, finite] = to_y / distance[finite]
-    t_max = np.maximum(distance * np.float32(1 - 1e-4) - np.float32(epsilon), 0)
-    return origin, direction, np.where(np.isfinite(distance), t_max, _FAR).astype(np.float32)
-
+        take = lambda a: np.take(a, finite, axis=1)
+        target = spawn_origin(take(y), take(ng_y), -take(wi), take(y_error))
+        to_y = target - take(origin)
+        length = np.sqrt((to_y * to_y).sum(0))
+        direction[:, finite] = to_y / np.maximum(length, np.float32(1e-38))
+        t_max[finite] = length * (1 - SHADOW_EPSILON)
+    return origin, direction, t_max

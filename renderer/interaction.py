@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .accel import barycentric_error
 from .frame import coordinate_system
 
 
@@ -12,13 +13,15 @@ from .frame import coordinate_system
 class SurfaceInteraction:
     """Hit points of m rays (the ones that hit something).
 
-    p: (3, m) position; ng: (3, m) unit geometric normal (front side of the triangle);
+    p: (3, m) position; p_error: (3, m) per-axis absolute float32 error bound of p (what ray
+    offsets must clear); ng: (3, m) unit geometric normal (front side of the triangle);
     n, s, t: (3, m) the shading frame (n is the interpolated vertex normal on smooth meshes);
     prim: (m,) triangle index; material: (m,) BSDF index; emitter: (m,) area-emitter index or -1;
     distance: (m,) distance from the ray origin.
     """
 
     p: np.ndarray
+    p_error: np.ndarray
     ng: np.ndarray
     n: np.ndarray
     s: np.ndarray
@@ -39,6 +42,7 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
     p += take(scene.tri_e1) * u
     p += take(scene.tri_e2) * v
     # END EXERCISE
+    p_error = barycentric_error(take(scene.tri_p0), take(scene.tri_e1), take(scene.tri_e2), u, v)
     # flat triangles: the shading frame is the geometric one, computed once per triangle
     ng, s, t = take(scene.tri_ng), take(scene.tri_s), take(scene.tri_t)
     n = ng
@@ -52,6 +56,6 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
             n = ng.copy()
             n[:, smooth] = ns
             s[:, smooth], t[:, smooth] = coordinate_system(ns)
-    return SurfaceInteraction(p, ng, n, s, t, prim,
+    return SurfaceInteraction(p, p_error, ng, n, s, t, prim,
                               np.take(scene.tri_material, prim), np.take(scene.tri_emitter, prim),
                               distance)

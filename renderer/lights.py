@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .accel import barycentric_error
 from .emitters import SpotLight
 from .sampling import uniform_sphere, uniform_triangle_barycentric
 
@@ -25,7 +26,9 @@ class LightSample:
     wi: (3, m) unit direction toward the light; distance: (m,) to the sampled point (inf for the
     environment); radiance_over_pdf: (3, m) L_e toward the point divided by the solid-angle pdf
     (intensity / (r²·p_select) for point lights); pdf: (m,) per steradian (0 for delta lights,
-    which MIS must not weight); is_delta: (m,).
+    which MIS must not weight); is_delta: (m,). For the shadow ray: point (3, m) the sampled
+    position, ng (3, m) the light's geometric normal there and point_error (3, m) the float32
+    error bound of the position (all zero for point lights, exact, and for the environment).
     """
 
     wi: np.ndarray
@@ -33,6 +36,9 @@ class LightSample:
     radiance_over_pdf: np.ndarray
     pdf: np.ndarray
     is_delta: np.ndarray
+    point: np.ndarray
+    ng: np.ndarray
+    point_error: np.ndarray
 
 
 def _luminance(rgb):
@@ -97,6 +103,9 @@ class LightSampler:
         value = np.zeros((3, m), np.float32)
         pdf = np.zeros(m, np.float32)
         delta = np.zeros(m, bool)
+        point = np.zeros((3, m), np.float32)
+        point_ng = np.zeros((3, m), np.float32)
+        point_error = np.zeros((3, m), np.float32)
         entry = np.minimum(np.searchsorted(self.cdf, u[0], side="right"), self.cdf.size - 1)
         n_tri = self.emitter_tris.size
         n_point = len(scene.lights)
@@ -110,12 +119,15 @@ class LightSampler:
             b = uniform_triangle_barycentric(u[1:] if every else u[1:, sel])
             take = lambda a: np.take(a, tri, axis=1)
             p0 = take(scene.tri_p0)
-            y = p0 + take(scene.tri_e1) * b[1] + take(scene.tri_e2) * b[2]
+            e1, e2 = take(scene.tri_e1), take(scene.tri_e2)
+            y = p0 + e1 * b[1] + e2 * b[2]
+            y_error = barycentric_error(p0, e1, e2, b[1], b[2])
+            ng_y = take(scene.tri_ng)
             if scene.has_smooth:
                 n_y = take(scene.tri_n0) * b[0] + take(scene.tri_n1) * b[1] + take(scene.tri_n2) * b[2]
                 n_y /= np.sqrt((n_y * n_y).sum(0))
             else:
-                n_y = take(scene.tri_ng)
+                n_y = ng_y
             to_light = y - (x if every else np.take(x, sel, axis=1))
             d2 = (to_light * to_light).sum(0)
             d = np.sqrt(d2)
@@ -138,8 +150,10 @@ class LightSampler:
             radiance_over_pdf = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
             if every:
                 return LightSample(w.astype(np.float32), d.astype(np.float32),
-                                   radiance_over_pdf.astype(np.float32), p, delta)
+                                   radiance_over_pdf.astype(np.float32), p, delta,
+                                   y.astype(np.float32), ng_y, y_error)
             wi[:, sel], dist[sel], pdf[sel] = w, d, p
+            point[:, sel], point_ng[:, sel], point_error[:, sel] = y, ng_y, y_error
             value[:, sel] = radiance_over_pdf
 
         # --- point and spot lights: a delta in position, weight I / (r² p_select) ---
@@ -156,6 +170,7 @@ class LightSampler:
             if isinstance(light, SpotLight):
                 intensity = intensity * light.falloff(-w)
             wi[:, on], dist[on], delta[on] = w, d, True
+            point[:, on] = light.position[:, None]
             value[:, on] = intensity / (d2 * self.p_point[k])
 
         # --- the environment: a direction uniform on the sphere ---
@@ -166,7 +181,7 @@ class LightSampler:
                 p = p_dir * self.p_env
                 wi[:, on], dist[on], pdf[on] = w, np.inf, p
                 value[:, on] = scene.environment.eval(w) / p
-        return LightSample(wi, dist, value, pdf, delta)
+        return LightSample(wi, dist, value, pdf, delta, point, point_ng, point_error)
 
     # ------------------------------------------------------------------------------------------
     def pdf_area_hit(self, x_prev: np.ndarray, y: np.ndarray, n_y: np.ndarray,

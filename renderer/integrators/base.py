@@ -110,7 +110,7 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
 
 def continue_rays(scene, si, wi_world: np.ndarray):
     """Origins for rays leaving the hit points along wi, offset off the surface."""
-    return spawn_origin(si.p, si.ng, wi_world, scene.accel.epsilon)
+    return spawn_origin(si.p, si.ng, wi_world, si.p_error)
 
 
 #: directions an integrator can draw from the hemisphere, instead of asking the BSDF

@@ -141,9 +141,10 @@ class NEEPathIntegrator(Integrator):
         if useful.size == 0:
             return
         # shadow rays from the offset hit points, aimed at the sampled light points
+        take = lambda a: np.take(a, useful, axis=1)
         origin, direction, t_max = shadow_rays(
-            np.take(si.p, useful, axis=1), np.take(si.ng, useful, axis=1),
-            np.take(ls.wi, useful, axis=1), ls.distance[useful], scene.accel.epsilon)
+            take(si.p), take(si.ng), take(si.p_error), take(ls.wi), ls.distance[useful],
+            take(ls.point), take(ls.ng), take(ls.point_error))
         blocked = scene.accel.occluded(origin, direction, t_max)
         visible = useful[~blocked]
         L[:, alive[visible]] += contrib[:, visible]

@@ -7,8 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
-#: the survival rules we offer: Mitsuba's (to match its references) and the seed lesson's
-RR_MODES = ("mitsuba", "seed", "none")
+#: the survival rules we offer: Mitsuba's (to match its references), the seed lesson's, and one
+#: whose variance stays bounded (pbrt-v4's)
+RR_MODES = ("mitsuba", "seed", "bounded", "none")
 
 
 def survival_probability(beta: np.ndarray, mode: str) -> np.ndarray:
@@ -16,12 +17,21 @@ def survival_probability(beta: np.ndarray, mode: str) -> np.ndarray:
 
     mitsuba: q = min(max(β), 0.95) — a path whose throughput has dropped is likely to stop.
     seed:    q = clamp(max(β), 0.05, 0.95) — never below 5 %, so dark paths still have a chance.
+    bounded: q = min(max(β), 1) — roulette only while max β < 1, and then β/q has max 1 (pbrt-v4).
+
+    The first two cap q at 0.95 even when β ≥ 1, so every surviving step multiplies β by up to
+    1/0.95: in a bright closed scene (albedo 0.999) β grows like (a/0.95)^k along long paths
+    and the estimator's second moment like (a²/0.95)^k, which diverges with the depth. With
+    `bounded` a survivor's max β is at most max(1, its value before the roulette), so every
+    vertex's weight stays bounded and so does the variance.
     """
     peak = beta.max(0)
     if mode == "mitsuba":
         return np.minimum(peak, np.float32(0.95))
     if mode == "seed":
         return np.clip(peak, np.float32(0.05), np.float32(0.95))
+    if mode == "bounded":
+        return np.minimum(peak, np.float32(1))
     raise ValueError(f"unknown Russian roulette mode '{mode}'; choose one of {', '.join(RR_MODES)}")
 
 

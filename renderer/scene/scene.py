@@ -178,10 +178,9 @@ class Scene:
         self.all_faces = np.concatenate(faces).astype(np.int32)
         lo, hi = self.all_vertices.min(0), self.all_vertices.max(0)
         self.bbox = (lo, hi)
-        self.scale = float(max(np.abs(np.concatenate([lo, hi])).max(), np.linalg.norm(hi - lo), 1e-3))
         self.features = self._features()
         from ..accel import Accel
-        self._accel = Accel(self.all_vertices, self.all_faces, self.scale)
+        self._accel = Accel(self.all_vertices, self.all_faces)
         return self
 
     def _features(self) -> SceneFeatures:

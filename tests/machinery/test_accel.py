@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from renderer.accel import Accel, spawn_origin
+from renderer.accel import Accel, barycentric_error, spawn_origin
 
 
 @pytest.fixture(scope="module")
@@ -12,7 +12,7 @@ def quad():
     """The square [-1, 1]² in the plane z = 0, as two triangles."""
     v = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
     f = np.array([[0, 1, 2], [0, 2, 3]], np.int32)
-    return Accel(v, f, scale=2.0)
+    return Accel(v, f)
 
 
 def test_hits_and_misses(quad):
@@ -67,8 +67,13 @@ def test_spawn_offset_prevents_self_hits(quad):
     d = rng.normal(size=(3, n)).astype(np.float32)
     d[2] = np.abs(d[2]) + 1e-3
     d /= np.linalg.norm(d, axis=0)
-    offset = spawn_origin(p, ng, d, quad.epsilon)
+    # the points as p0 + u·e1 + v·e2 on the first triangle's plane carry its error bound
+    p0 = np.tile(np.array([[-1], [-1], [0]], np.float32), n)
+    e1 = np.tile(np.array([[2], [0], [0]], np.float32), n)
+    e2 = np.tile(np.array([[0], [2], [0]], np.float32), n)
+    err = barycentric_error(p0, e1, e2, (p[0] + 1) / 2, (p[1] + 1) / 2)
+    offset = spawn_origin(p, ng, d, err)
     assert not quad.intersect(offset, d).valid.any()
     # leaving toward the back side offsets to the back
-    below = spawn_origin(p, ng, -d, quad.epsilon)
+    below = spawn_origin(p, ng, -d, err)
     assert (below[2] < 0).all() and not quad.intersect(below, -d).valid.any()
