@@ -6,8 +6,8 @@ Embree always starts rays at t = 0, so callers offset origins with `spawn_origin
 
 Offsets follow the floating-point error of the point they leave (pbrt-v4's error bounds,
 Pharr, Jakob & Humphreys, 4th ed., §6.8): a reconstructed hit point carries a per-axis absolute
-error bound, and the origin moves along the geometric normal just past that bound, then one
-float further away. The offset therefore grows with the point's distance from the origin and
+error bound, and the origin moves along the geometric normal just past that bound's projection,
+then one float further away. The offset therefore grows with the point's distance from the origin and
 with its triangle's size, and never depends on one epsilon for the whole scene.
 """
 from __future__ import annotations
@@ -140,15 +140,14 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
 
     ng: (3, n) unit geometric normals; p_error: (3, n) per-axis absolute error bound of p (see
     `barycentric_error`; 0 for points known exactly). The point moves along ±ng, to the side the
-    ray leaves, by d = max(|ng|·p_error, max_k p_error_k): the projection of its error box on the
-    normal clears the true surface (pbrt-v4), and the box's largest half-width covers Embree's
-    own plane test, which works in coordinates relative to the ray origin and so rounds along
-    every axis, not only along the normal (a floor at y = 0 has no error in y at all). Each
-    coordinate is then rounded one float further from the surface, so that the addition's own
-    rounding cannot pull the origin back onto it.
-    Embree's rays start at t = 0: without the offset many would hit their own triangle.
+    ray leaves, by d = |ng|·p_error, the projection of its error box on the normal, so the true
+    surface lies behind the new origin. Each coordinate is then rounded one float further from
+    the surface (on every axis the normal has a component along), so that the addition's own
+    rounding cannot pull the origin back onto it, and a point without error (a floor at y = 0
+    exactly) still leaves its plane.
+    Embree's rays start at t = 0: without the offset most of them would hit their own triangle.
     """
-    d = np.maximum((np.abs(ng) * p_error).sum(0), p_error.max(0))
+    d = (np.abs(ng) * p_error).sum(0)
     side = np.sign((ng * direction).sum(0))
     side[side == 0] = 1
     toward = ng * side

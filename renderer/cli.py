@@ -1,4 +1,4 @@
-"""The command line: `renderer render | scenes | plugins | compare | reference | bench | grade | course`.
+"""The command line: `renderer render | scenes | plugins | compare | reference | bench | grade | course | stress`.
 
 Every command returns an exit status: 0 success, 1 a check that did not pass, 2 bad input.
 Bad input is one line on stderr naming the file or key, never a traceback.
@@ -130,7 +130,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("scenes", help="list the built-in scenes")
     p.set_defaults(func=cmd_scenes)
 
-    for module in ("renderer.plugin_list", "renderer.compare", "renderer.reference", "renderer.bench", "renderer.course.cli"):
+    for module in ("renderer.plugin_list", "renderer.compare", "renderer.reference", "renderer.bench",
+                   "renderer.course.cli", "renderer.stress.cli"):
         try:
             mod = __import__(module, fromlist=["add_subparsers"])
         except ImportError as exc:

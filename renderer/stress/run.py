@@ -78,7 +78,10 @@ def run_case(case: Case, scratch: Path, alpha: float, m: int, seed: int = 1,
     """Render one case with each of its integrators; m is the number of judged rows in the table."""
     from .. import render
 
-    scene = case.build(scratch)
+    with warnings.catch_warnings():
+        # what a case's scene provokes on purpose (dropped zero-area triangles) is its point
+        warnings.simplefilter("ignore")
+        scene = case.build(scratch)
     mask = None if case.mask is None else case.mask(scene)
     rows = []
     spp = max(1, int(round(case.spp * spp_factor)))
