@@ -16,3 +16,20 @@ def pytest_collection_modifyitems(config, items):
     if drop:
         config.hook.pytest_deselected(items=drop)
         items[:] = keep
+
+
+def pytest_terminal_summary(terminalreporter):
+    """The fuzzing counts by loader and outcome, when fuzz tests ran."""
+    from stress.fuzzing import OUTCOMES
+
+    if not OUTCOMES:
+        return
+    families = sorted({f for f, _ in OUTCOMES})
+    outcomes = ["SceneError", "integrator refused", "rendered", "loaded (too large to render here)",
+                "traceback", "non-finite", "hang"]
+    tr = terminalreporter
+    tr.write_sep("-", "loader fuzzing")
+    tr.write_line(f"{'loader':10s} {'cases':>6s} " + " ".join(f"{o:>12s}" for o in outcomes))
+    for f in families:
+        counts = [OUTCOMES.get((f, o), 0) for o in outcomes]
+        tr.write_line(f"{f:10s} {sum(counts):6d} " + " ".join(f"{c:12d}" for c in counts))

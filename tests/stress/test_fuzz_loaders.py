@@ -1,0 +1,147 @@
+"""Property-based fuzzing of both scene loaders with Hypothesis.
+
+Random edits of valid scenes — attributes removed, values replaced by nonsense (NaN, Inf,
+negative, subnormal, huge, unparsable), elements duplicated, removed, renamed or reordered,
+files truncated, include loops, hostile numbers in mesh files — must end in a one-line
+SceneError or a finite render, never a traceback or a hang (`fuzzing.judge`).
+A few hundred cases in the default run; `-m slow` runs a few thousand more.
+"""
+from __future__ import annotations
+
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import renderer
+from renderer.stress.cases import furnace_dict
+from renderer.stress.scenes import diffuse, rgb, sensor
+from stress.fuzzing import edit_dict, edit_xml, judge, small_scene_text
+
+pytestmark = pytest.mark.stress
+
+SCENES = Path(renderer.__file__).parent / "scenes"
+BASE_XML = {p.stem: small_scene_text(p.read_text()) for p in sorted(SCENES.glob("*.xml"))}
+
+#: examples per test: (default run, slow run)
+DEFAULT, SLOW = 60, 600
+
+
+def fuzz_settings(n):
+    return settings(max_examples=n, deadline=None, derandomize=True, database=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+
+
+def default_and_slow(test):
+    """Two tests from one body: a small derandomized run by default, a large one under -m slow."""
+    fast = fuzz_settings(DEFAULT)(given(data=st.data())(test))
+    slow = pytest.mark.slow(fuzz_settings(SLOW)(given(data=st.data())(test)))
+    return fast, slow
+
+
+# -- XML ----------------------------------------------------------------------------------------
+def _xml_case(data):
+    name = data.draw(st.sampled_from(sorted(BASE_XML)), label="scene")
+    root = ET.fromstring(BASE_XML[name])
+    cut = None
+    for _ in range(data.draw(st.integers(1, 3), label="edits")):
+        if edit_xml(root, data) == "truncate":
+            cut = data.draw(st.floats(0, 1), label="cut")
+    text = ET.tostring(root, encoding="unicode")
+    if cut is not None:
+        text = text[:int(cut * len(text))]
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"{name}.xml"
+        path.write_text(text)
+        judge("xml", lambda: renderer.load_file(path))
+
+
+test_xml_edits, test_xml_edits_many = default_and_slow(_xml_case)
+
+
+def _include_case(data):
+    """Files that include each other: loops of length 1 to 3, or a chain ending in a part."""
+    n = data.draw(st.integers(1, 3), label="files")
+    loop = data.draw(st.booleans(), label="loop")
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        part = '<bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.5"/></bsdf>'
+        for i in range(n):
+            target = f"part{(i + 1) % n}.xml" if loop or i + 1 < n else None
+            body = f'<include filename="{target}"/>' if target else part
+            (tmp / f"part{i}.xml").write_text(f'<scene version="3.0.0">{body}</scene>')
+        text = BASE_XML["furnace-sphere"].replace("<emitter", '<include filename="part0.xml"/><emitter', 1)
+        (tmp / "main.xml").write_text(text)
+        outcome = judge("include", lambda: renderer.load_file(tmp / "main.xml"))
+        if loop:
+            assert outcome == "SceneError"
+
+
+test_include_loops, test_include_loops_many = default_and_slow(_include_case)
+
+
+# -- dicts --------------------------------------------------------------------------------------
+def _sky_sphere():
+    return {"type": "scene", "sensor": sensor([0, 0, 4], [0, 0, 0], [0, 1, 0], 40, 8, 1),
+            "ball": {"type": "sphere", "radius": 1.0, "bsdf": {"type": "dielectric"}},
+            "floor": {"type": "rectangle", "bsdf": {"type": "roughconductor", "alpha": 0.2},
+                      "to_world": renderer.translate([0, -1, 0]) @ renderer.rotate([1, 0, 0], -90)},
+            "sky": {"type": "constant", "radiance": rgb(1.0)},
+            "lamp": {"type": "point", "position": [0, 3, 0], "intensity": rgb(5.0)},
+            "integrator": {"type": "path", "max_depth": 4}}
+
+
+BASE_DICTS = {"furnace": furnace_dict(res=4, spp=1), "sky-sphere": _sky_sphere()}
+
+
+def _dict_case(data):
+    name = data.draw(st.sampled_from(sorted(BASE_DICTS)), label="scene")
+    d = BASE_DICTS[name]
+    for _ in range(data.draw(st.integers(1, 3), label="edits")):
+        d = edit_dict(d, data)
+    judge("dict", lambda: renderer.load_dict(d))
+
+
+test_dict_edits, test_dict_edits_many = default_and_slow(_dict_case)
+
+
+# -- mesh files ---------------------------------------------------------------------------------
+HOSTILE_NUMBERS = ["nan", "inf", "-inf", "1e39", "-1e39", "1e38", "3e38", "1e-45", "1e-320",
+                   "-0", "0", "1e30", "-1e30", "1e-30", "x", ""]
+
+
+def _mesh_case(data):
+    """A small OBJ (a tetrahedron) with hostile numbers, indices or lines, in a lit scene."""
+    v = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    f = [[1, 3, 2], [1, 2, 4], [1, 4, 3], [2, 3, 4]]
+    numbers = [[repr(float(x)) for x in row] for row in v]
+    for _ in range(data.draw(st.integers(1, 4), label="edits")):
+        i, j = data.draw(st.integers(0, 3), label="vertex"), data.draw(st.integers(0, 2), label="axis")
+        numbers[i][j] = data.draw(st.one_of(st.sampled_from(HOSTILE_NUMBERS),
+                                            st.floats(allow_nan=True, allow_infinity=True).map(repr)),
+                                  label="number")
+    faces = [[str(x) for x in row] for row in f]
+    if data.draw(st.booleans(), label="bad index"):
+        faces[data.draw(st.integers(0, 3))][data.draw(st.integers(0, 2))] = data.draw(
+            st.sampled_from(["0", "5", "-9", "99999999999", "1.5", "a", "1/2/3", "-1"]))
+    lines = [f"v {' '.join(r)}" for r in numbers] + [f"f {' '.join(r)}" for r in faces]
+    if data.draw(st.booleans(), label="normals"):
+        lines += [f"vn {data.draw(st.sampled_from(HOSTILE_NUMBERS))} 0 1"] * 4
+    text = "\n".join(lines)
+    if data.draw(st.booleans(), label="truncate"):
+        text = text[:data.draw(st.integers(0, len(text)), label="cut")]
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "mesh.obj"
+        path.write_text(text)
+        d = {"type": "scene", "sensor": sensor([0.3, 0.3, 3], [0.3, 0.3, 0], [0, 1, 0], 40, 8, 1),
+             "mesh": {"type": "obj", "filename": str(path), "bsdf": diffuse(0.5),
+                      "emitter": {"type": "area", "radiance": rgb(1.0)}},
+             "sky": {"type": "constant", "radiance": rgb(1.0)}}
+        judge("mesh", lambda: renderer.load_dict(d))
+
+
+test_mesh_files, test_mesh_files_many = default_and_slow(_mesh_case)
