@@ -84,11 +84,21 @@ def read_exr_header(path) -> dict:
         raise ImageError(f"{path}: not a readable OpenEXR file ({exc})") from None
 
 
-def read_exr(path, with_layers: bool = False):
-    """Read an EXR written by us or by Mitsuba.
+#: a negative variance this close to 0 (relative to the pixel's squared value) is float rounding
+#: of E[x²] − E[x]² in the tool that wrote it, and reads as 0; anything below is refused
+VARIANCE_ROUNDING = 8 * float(np.finfo(np.float32).eps)
 
+
+def read_exr(path, with_layers: bool = False):
+    """Read an EXR written by us, by Mitsuba or by another tool.
+
+    Accepted: HALF or FLOAT channels R, G, B (an A channel is ignored), a luminance channel Y,
+    or any single channel (read as grey), plus a `variance.R/G/B` layer and AOV layers.
     Returns (image (H, W, 3) float32, variance (H, W, 3) float32 or None); with `with_layers`,
-    also a dict of the other layers.
+    also a dict of the other layers. Variance values of −0 or negative at float-rounding level
+    (|v| ≤ VARIANCE_ROUNDING · value²) read as 0. Refused with an ImageError naming the file and
+    channel: unreadable files, integer (UINT) colour channels, channels of different sizes,
+    NaN or infinite values, and variances that are clearly negative.
     """
     import OpenEXR
 
@@ -96,31 +106,88 @@ def read_exr(path, with_layers: bool = False):
         raise ImageError(f"{path}: no such file")
     try:
         with OpenEXR.File(str(path), separate_channels=True) as f:
-            ch = {name: np.asarray(c.pixels, np.float32) for name, c in f.channels().items()}
+            raw = {name: c.pixels for name, c in f.channels().items()}
     except Exception as exc:  # OpenEXR raises plain exceptions with terse messages
         raise ImageError(f"{path}: not a readable OpenEXR file ({exc})") from None
+    ch = _float_channels(path, raw)
     if all(c in ch for c in "RGB"):
         image = np.stack([ch["R"], ch["G"], ch["B"]], -1)
-    elif "Y" in ch:
-        image = np.repeat(ch["Y"][..., None], 3, -1)
+    elif "Y" in ch or len(ch) == 1:
+        grey = ch["Y"] if "Y" in ch else next(iter(ch.values()))
+        image = np.repeat(grey[..., None], 3, -1)
     else:
-        raise ImageError(f"{path}: has channels {sorted(ch)}, expected R, G, B (or Y)")
+        raise ImageError(f"{path}: has channels {', '.join(sorted(ch))}; expected R, G, B "
+                         "(and optionally A), a luminance channel Y, or a single channel")
+    _check_finite(path, "the image", image)
     variance = None
     if all(f"variance.{c}" in ch for c in "RGB"):
-        variance = np.stack([ch[f"variance.{c}"] for c in "RGB"], -1)
+        variance = _checked_variance(path, np.stack([ch[f"variance.{c}"] for c in "RGB"], -1), image)
     if not with_layers:
         return image, variance
-    layers = {}
+    # AOV layers: name.R/G/B (an A is ignored), name.X/Y/Z (Mitsuba's normals and positions),
+    # or a layer of one channel (name.Y, Mitsuba's depth name.T)
+    parts: dict[str, list[str]] = {}
     for name in ch:
         if "." in name:
             layer, c = name.rsplit(".", 1)
-            if layer == "variance":
-                continue
-            if c == "Y":
-                layers[layer] = ch[name]
-            elif all(f"{layer}.{k}" in ch for k in "RGB"):
-                layers[layer] = np.stack([ch[f"{layer}.{k}"] for k in "RGB"], -1)
+            if layer != "variance":
+                parts.setdefault(layer, []).append(c)
+    layers = {}
+    for layer, cs in parts.items():
+        for triple in ("RGB", "XYZ"):
+            if all(k in cs for k in triple):
+                layers[layer] = np.stack([ch[f"{layer}.{k}"] for k in triple], -1)
+                break
+        else:
+            if len(cs) == 1:
+                layers[layer] = ch[f"{layer}.{cs[0]}"]
     return image, variance, layers
+
+
+def _float_channels(path, raw: dict) -> dict:
+    """The channels as float32 (H, W) arrays, all of one size; integer channels are refused."""
+    out, shape = {}, None
+    for name, pixels in raw.items():
+        pixels = np.asarray(pixels)
+        if pixels.dtype.kind not in "f":
+            raise ImageError(f"{path}: channel '{name}' holds {pixels.dtype} integers (an EXR "
+                             "UINT channel), not HALF or FLOAT colour values")
+        if pixels.ndim != 2:
+            raise ImageError(f"{path}: channel '{name}' has shape {pixels.shape}, expected (H, W)")
+        if shape is not None and pixels.shape != shape:
+            raise ImageError(f"{path}: channel '{name}' is {pixels.shape[1]}x{pixels.shape[0]} but "
+                             f"others are {shape[1]}x{shape[0]} (subsampled channels are not "
+                             "supported)")
+        shape = pixels.shape
+        out[name] = pixels.astype(np.float32)
+    if not out:
+        raise ImageError(f"{path}: has no channels")
+    return out
+
+
+def _check_finite(path, what: str, values: np.ndarray) -> None:
+    bad = ~np.isfinite(values)
+    if bad.any():
+        row, col = (int(i) for i in np.argwhere(bad)[0][:2])
+        raise ImageError(f"{path}: {what} has {int(bad.sum())} NaN/Inf value(s) (first at row "
+                         f"{row}, column {col})")
+
+
+def _checked_variance(path, variance: np.ndarray, image: np.ndarray) -> np.ndarray:
+    """The variance layer with −0 and rounding-level negatives set to 0; clearly negative or
+    non-finite values are refused."""
+    _check_finite(path, "the variance layer", variance)
+    negative = variance < 0
+    if negative.any():
+        allowed = VARIANCE_ROUNDING * image.astype(np.float64) ** 2
+        clearly = negative & (-variance.astype(np.float64) > allowed)
+        if clearly.any():
+            row, col, c = (int(i) for i in np.argwhere(clearly)[0])
+            raise ImageError(f"{path}: the variance layer has {int(clearly.sum())} negative "
+                             f"value(s) beyond float rounding (variance.{'RGB'[c]} = "
+                             f"{float(variance[row, col, c]):.3g} at row {row}, column {col}): "
+                             "not a variance")
+    return np.maximum(variance, np.float32(0))
 
 
 def linear_to_srgb(x: np.ndarray) -> np.ndarray:
