@@ -25,6 +25,8 @@ def add_subparsers(sub) -> None:
                    help="family-wise significance level of the z-tests (default 0.01)")
     p.add_argument("--no-self-hits", action="store_true",
                    help="skip the self-intersection table")
+    p.add_argument("--roulette", action="store_true",
+                   help="instead of the cases: compare the Russian roulette rules (variance, time)")
     p.add_argument("--rays", type=int, default=20_000,
                    help="rays per row of the self-intersection table (default 20000)")
     p.set_defaults(func=cmd_stress)
@@ -33,6 +35,8 @@ def add_subparsers(sub) -> None:
 def cmd_stress(args) -> int:
     from . import run, selfhits
 
+    if args.roulette:
+        return _roulette(args)
     cases = run.select(args.fast, args.case, args.family)
     if not cases:
         raise ValueError("no stress case matches; `renderer stress` lists them all")
@@ -56,3 +60,15 @@ def cmd_stress(args) -> int:
     for r in failed:
         print(f"FAILED {r.case} with {r.integrator}", file=sys.stderr)
     return 1 if failed else 0
+
+
+def _roulette(args) -> int:
+    from . import roulette
+
+    print("Russian roulette rules on the same scenes, seeds and samples (efficiency relative to "
+          "the first rule of each scene)")
+    print(roulette.HEADER)
+    spp = max(1, int(round(64 * args.spp_factor)))
+    for row in roulette.compare_rules(spp=spp, seed=args.seed):
+        print(row.line(), flush=True)
+    return 0
