@@ -131,7 +131,9 @@ class LightSampler:
             to_light = y - (x if every else np.take(x, sel, axis=1))
             d2 = (to_light * to_light).sum(0)
             d = np.sqrt(d2)
-            w = to_light / d
+            # a light point on the shading point itself (adjacent triangles far from the origin)
+            # gets direction 0, hence cos θ_light = 0 and density 0: no contribution, no NaN
+            w = to_light / np.maximum(d, np.float32(1e-30))
             cos_light = -(n_y * w).sum(0)
             e = scene.tri_emitter[tri]
             # area density p_select/A converted to solid angle: · r² / |cos θ_light|
@@ -191,7 +193,8 @@ class LightSampler:
         a BSDF sample hits an emitter. Returns (m,) per steradian."""
         to_y = y - x_prev
         d2 = (to_y * to_y).sum(0)
-        cos_light = np.abs((n_y * to_y).sum(0)) / np.sqrt(d2)
+        # at distance 0 (y on the previous vertex, to float precision) the density is 0
+        cos_light = np.abs((n_y * to_y).sum(0)) / np.maximum(np.sqrt(d2), 1e-30)
         # area density p_select/A times the Jacobian r²/|cos θ_light|
         pdf = self.p_area[emitter] / self.emitter_area[emitter] * d2 / np.maximum(cos_light, 1e-12)
         return pdf.astype(np.float32)

@@ -5,6 +5,7 @@ import numpy as np
 
 from ..accel import spawn_origin
 from ..frame import to_local, to_world
+from .russian_roulette import RR_MODES
 
 
 class Integrator:
@@ -27,6 +28,10 @@ class Integrator:
             raise ValueError(f"integrator '{self.name}' has no parameter {', '.join(unknown)}; "
                              f"it takes {', '.join(sorted(self.defaults)) or 'none'}")
         settings = {**self.defaults, **params}
+        if "rr" in settings and settings["rr"] not in RR_MODES:
+            # checked here, not halfway through a render
+            raise ValueError(f"integrator '{self.name}': unknown Russian roulette rule "
+                             f"{settings['rr']!r}; choose one of {', '.join(RR_MODES)}")
         for key, value in settings.items():
             setattr(self, key, value)
         self.settings = settings

@@ -128,6 +128,7 @@ class Builder:
         root, where = self.root, self.where
         if not isinstance(root, dict):
             raise where.error(f"a scene must be a dict, got {describe(root)}")
+        check_plugin_types(root, where)
         if root.get("type") != "scene":
             raise where.error(f"the top level must have 'type': 'scene', got {root.get('type')!r}")
         self.collect_ids()
@@ -194,6 +195,21 @@ class Builder:
                 raise p.at(key).error("nested plugins inside an integrator are not supported")
             params[key] = value.get("value") if isinstance(value, dict) else value
         return IntegratorSpec(p.type, params)
+
+
+def check_plugin_types(d: dict, where: Where, seen=None) -> None:
+    """Every nested dict's 'type' must be a string: checked once, before anything compares it
+    (a numpy array there would make every comparison ambiguous). A dict nested in itself is
+    refused too."""
+    seen = set() if seen is None else seen
+    if id(d) in seen:
+        raise where.error("this dict contains itself")
+    seen = seen | {id(d)}
+    if "type" in d and not isinstance(d["type"], str):
+        raise where.error(f"'type' must be a plugin name (a string), got {describe(d['type'])}")
+    for key, value in d.items():
+        if isinstance(value, dict):
+            check_plugin_types(value, object_where(value, d, where, key), seen)
 
 
 def build_scene(root: dict, where: Where, params: dict | None = None) -> Scene:

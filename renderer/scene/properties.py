@@ -92,7 +92,8 @@ def located(where: Where):
 
 
 def describe(value) -> str:
-    text = repr(value)
+    """A short one-line description of a value for error messages (arrays repr on many lines)."""
+    text = " ".join(repr(value).split())
     if len(text) > 40:
         text = text[:37] + "..."
     return f"{type(value).__name__} {text}"

@@ -25,7 +25,7 @@ from typing import Callable
 import numpy as np
 
 from .. import load_dict
-from ..scene import shapes as sh
+from ..shapes import geometry as sh
 from ..scene import transform as tf
 from .scenes import (area, diffuse, inward_cube_faces, rgb, sensor, sliver_cube, tilted_plane,
                      write_obj)
@@ -224,7 +224,7 @@ def rough_mirror_albedo(alpha: float, nodes: int = 512) -> float:
     Gauss–Legendre quadrature in cos θ_i (the lobe is rotationally symmetric at normal
     incidence, so one azimuth suffices). At and below α = 10⁻² the albedo is within
     `mirror_limit_error` of its mirror limit 1, which is returned."""
-    from ..bsdf.roughconductor import RoughConductor
+    from ..bsdfs.roughconductor import RoughConductor
 
     if alpha <= MIRROR_LIMIT_ALPHA:
         return 1.0
