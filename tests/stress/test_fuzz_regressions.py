@@ -1,0 +1,56 @@
+"""The cases the loader fuzzing found, kept as plain tests so that they fail at once if the
+fixes go (each was a traceback or a NaN sample before its fix)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer.stress.cases import furnace_dict
+from renderer.stress.scenes import diffuse, rgb, sensor
+from stress.fuzzing import judge
+
+pytestmark = pytest.mark.stress
+
+
+@pytest.mark.parametrize("where", ["top", "sampler"])
+def test_a_type_that_is_an_array_is_a_scene_error(where):
+    d = furnace_dict(res=4, spp=1)
+    if where == "top":
+        d["type"] = np.full(3, np.nan)
+    else:
+        del d["sensor"]["fov"]
+        d["sensor"]["sampler"]["type"] = np.full(3, np.nan)
+    with pytest.raises(renderer.SceneError, match="'type' must be a plugin name"):
+        renderer.load_dict(d)
+
+
+def test_an_array_in_a_message_stays_on_one_line():
+    d = furnace_dict(res=4, spp=1)
+    d["sensor"]["fov"] = np.zeros((4, 4))
+    assert judge("regression", lambda: renderer.load_dict(d)) == "SceneError"
+
+
+def test_adjacent_faces_far_from_the_origin_give_no_nan(tmp_path):
+    """A tetrahedron with vertices 10⁶–10⁷ from the origin: a ray leaving one face can meet the
+    next at a distance that rounds to 0, where the light's solid-angle density was 0/0."""
+    v = [[0, 2610883.0, 0], [1, 0, 0], [0, 1e-320, 0], [19388099.0, 0, 1]]
+    f = [[1, 3, 2], [1, 2, 4], [1, 4, 3], [2, 3, 4]]
+    lines = [f"v {' '.join(repr(float(x)) for x in r)}" for r in v]
+    lines += [f"f {' '.join(map(str, r))}" for r in f]
+    (tmp_path / "m.obj").write_text("\n".join(lines))
+    d = {"type": "scene", "sensor": sensor([0.3, 0.3, 3], [0.3, 0.3, 0], [0, 1, 0], 40, 8, 1),
+         "mesh": {"type": "obj", "filename": str(tmp_path / "m.obj"), "bsdf": diffuse(0.5),
+                  "emitter": {"type": "area", "radiance": rgb(1.0)}},
+         "sky": {"type": "constant", "radiance": rgb(1.0)}}
+    scene = renderer.load_dict(d)
+    for name in ("path_nee", "path_mis"):
+        result = renderer.render(scene, spp=1, seed=0, integrator=name, threads=1)
+        assert result.stats["non_finite_samples"] == 0, name
+
+
+def test_an_unknown_roulette_rule_is_refused_before_rendering():
+    from renderer.integrators import make_integrator
+
+    with pytest.raises(ValueError, match="unknown Russian roulette rule"):
+        make_integrator("path", rr="sometimes")
