@@ -44,7 +44,8 @@ class ChunkSums:
     The chunk touches the m = min(stop − start, P) pixels first_pixel, first_pixel + 1, … (mod P);
     sum, sum_sq: (channels, m) float64 sums of the values and of their squares; count: (m,)
     samples per pixel. rays / embree_s: rays traced and seconds inside Embree while rendering
-    the chunk (exact when a process renders one chunk at a time); seconds: wall time of the chunk.
+    the chunk (exact when a process renders one chunk at a time); seconds: wall time of the
+    chunk on its worker; cpu_s: CPU time of the thread that rendered it.
     """
 
     start: int
@@ -57,6 +58,7 @@ class ChunkSums:
     rays: int = 0
     embree_s: float = 0.0
     seconds: float = 0.0
+    cpu_s: float = 0.0
 
     @property
     def samples(self) -> int:
@@ -78,7 +80,7 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     `wavefront`, each seeded by its own first sample and added to the chunk's film in order: the
     samples drawn do not depend on the chunk size, only the grouping of the float64 sums does.
     """
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.thread_time()
     scene, integrator = job.scene, job.integrator
     with _build_lock:
         # a worker builds its BVH on the first chunk it renders, once
@@ -96,7 +98,7 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
         film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, rng))
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
                      scene.accel.rays_traced - rays0, scene.accel.seconds - embree0,
-                     time.perf_counter() - t0)
+                     time.perf_counter() - t0, time.thread_time() - cpu0)
 
 
 def split_ranges(total: int, done=(), chunk: int = CHUNK) -> list[tuple[int, int]]:

@@ -122,7 +122,7 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
                    desc=f"{integrator.name}", leave=False)
     rays0, embree0 = scene.accel.rays_traced, scene.accel.seconds
     arrived, merged, stopped, lost = {}, 0, "complete", None
-    rays = embree_s = 0.0
+    rays = embree_s = busy_s = cpu_s = 0.0
     t0 = time.perf_counter()
     deadline = None if time_limit is None else t0 + time_limit
 
@@ -139,6 +139,8 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
                 arrived[i] = sums
                 rays += sums.rays
                 embree_s += sums.embree_s
+                busy_s += sums.seconds
+                cpu_s += sums.cpu_s
                 if bar is not None:
                     bar.update(sums.samples)
                 # merge in chunk order: the sums are added in the same order on every backend
@@ -184,7 +186,11 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
              # share of the workers' wall time spent inside Embree
              "embree_share": embree_s / (workers * elapsed) if elapsed > 0 else 0.0,
              "non_finite_samples": film.non_finite, "integrator": repr(integrator),
-             "stopped": stopped, "chunks": len(ranges)}
+             "stopped": stopped, "chunks": len(ranges),
+             # worker time inside render_chunk, and the rest of the workers' wall time per
+             # chunk: scheduling, sending, merging, waiting (the backend's per-task overhead)
+             "busy_s": busy_s, "cpu_s": cpu_s,
+             "overhead_per_chunk_s": (workers * elapsed - busy_s) / len(ranges) if ranges else 0.0}
     result = RenderResult(film.mean(), film.variance_of_mean(), tuple(integrator.channels), stats,
                           history)
     if stopped == "interrupted":
