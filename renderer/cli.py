@@ -53,6 +53,11 @@ def cmd_render(args) -> int:
     stem = args.out or args.resume or (Path(args.scene).stem + ".exr")
     exr = Path(stem if stem.endswith(".exr") else stem + ".exr")
     check_destination(exr)
+    if partial and partial.history["samples"] >= spp * scene.camera.width * scene.camera.height \
+            and exr == Path(args.resume):
+        print(f"{exr} already holds {partial.history['spp']:.4g} spp; nothing to render "
+              f"(ask for more with --spp)")
+        return 0
     backend = make_backend(args.threads, args.processes, args.cluster)
     status, note = 0, ""
     try:

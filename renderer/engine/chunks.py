@@ -64,6 +64,23 @@ class ChunkSums:
     def samples(self) -> int:
         return self.stop - self.start
 
+    def __getstate__(self):
+        # what travels back from a worker: a chunk with at most one sample per pixel (the usual
+        # case) sends only its float32 values, 12 bytes a sample instead of 56; the sums are
+        # rebuilt exactly (the sum is 0 + float64(v), the sum of squares float64(v)²)
+        state = dict(self.__dict__)
+        if self.samples <= self.count.size:
+            state["sum"] = self.sum.astype(np.float32)
+            del state["sum_sq"], state["count"]
+        return state
+
+    def __setstate__(self, state):
+        if "count" not in state:
+            state["sum"] = state["sum"].astype(np.float64)
+            state["sum_sq"] = np.square(state["sum"])
+            state["count"] = np.ones(state["sum"].shape[1])
+        self.__dict__.update(state)
+
 
 def chunk_rng(seed: int, start: int) -> np.random.Generator:
     """The generator of the chunk that starts at sample `start`."""

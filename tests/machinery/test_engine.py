@@ -73,6 +73,18 @@ def test_a_long_chunk_draws_the_samples_of_its_wavefronts():
     np.testing.assert_array_equal(whole.count, film.count)
 
 
+def test_chunk_sums_travel_compactly_and_come_back_exactly():
+    job = RenderJob(_box(16), make_integrator("path"), seed=8)
+    for start, stop in ((10, 200), (0, 256), (5, 600)):   # one sample per pixel, and wrapping
+        sums = render_chunk(job, start, stop)
+        wire = pickle.dumps(sums)
+        back = pickle.loads(wire)
+        for name in ("sum", "sum_sq", "count"):
+            np.testing.assert_array_equal(getattr(back, name), getattr(sums, name))
+        if stop - start <= 256:
+            assert len(wire) < 16 * (stop - start) + 1000   # float32 values, not three float64 sums
+
+
 def test_film_from_mean_inverts_mean_and_variance():
     rng = np.random.default_rng(1)
     film = Film(3, 2)
