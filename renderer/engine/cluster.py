@@ -12,7 +12,10 @@ chunks that came back.
 """
 from __future__ import annotations
 
+import contextlib
 import logging
+import signal
+import threading
 import uuid
 
 from .chunks import render_chunk
@@ -41,6 +44,21 @@ def _distributed():
     return distributed
 
 
+@contextlib.contextmanager
+def _sigint_ignored_by_children():
+    """Processes started inside the block ignore SIGINT: Ctrl-C in a terminal reaches the whole
+    process group, and local workers should leave it to the render, which stops them itself
+    (an ignored signal stays ignored across exec, and Python then installs no handler)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def parse_cluster(address: str) -> tuple[str, int | None]:
     """('local', N) for 'local:N', ('remote', None) for a scheduler address; ValueError else."""
     if address.startswith("local:"):
@@ -65,9 +83,10 @@ class DaskBackend:
         self.address, self.cluster = address, None
         try:
             if kind == "local":
-                self.cluster = distributed.LocalCluster(
-                    n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                    silence_logs=logging.ERROR)
+                with _sigint_ignored_by_children():
+                    self.cluster = distributed.LocalCluster(
+                        n_workers=n, threads_per_worker=1, processes=True,
+                        dashboard_address=None, silence_logs=logging.ERROR)
                 self.client = distributed.Client(self.cluster)
             else:
                 self.client = distributed.Client(address, timeout=connect_timeout)

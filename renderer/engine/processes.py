@@ -27,6 +27,18 @@ def _render(start: int, stop: int):
     return render_chunk(_job, start, stop)
 
 
+def _stop_workers(pool) -> None:
+    """End the workers of a render that stopped early, instead of waiting for the chunks they
+    are rendering (whose results would be dropped): Python 3.14 has a method for it; before,
+    the executor's process table is the only handle."""
+    terminate = getattr(pool, "terminate_workers", None)
+    if terminate is not None:
+        terminate()
+        return
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        process.terminate()
+
+
 class ProcessBackend:
     """`processes` spawned worker processes, one chunk at a time each."""
 
@@ -56,6 +68,8 @@ class ProcessBackend:
                 for f in sorted(done, key=futures.get):
                     yield futures[f], f.result()
         finally:
+            if pending:
+                _stop_workers(pool)
             pool.shutdown(wait=False, cancel_futures=True)
 
     def close(self) -> None:
