@@ -96,15 +96,27 @@ def _sliver_furnace(scratch: Path):
 
 
 def _coincident_furnace(scratch: Path):
-    """Inside the furnace: a second floor coincident with the first, and a block touching the
-    floor and the wall x = 1 (outward normals), all of the furnace's material."""
+    """Inside the furnace: a second floor coincident with the first, of the same material.
+
+    Only the path tracer without NEE has a closed form here: a ray meets one of the two copies,
+    whichever Embree reports, and sees the same surface. With NEE both copies are lights and
+    neither hides the other, so their emission counts twice: the scene itself is ambiguous."""
     d = furnace_dict()
     _, n, u, v = inward_cube_faces()[2]                       # the floor y = −1, facing +y
     d["floor2"] = {"type": "rectangle", "to_world": tf.translate([0, -1, 0]) @ _frame(u, v, n),
                    "bsdf": diffuse(FURNACE_ALBEDO), "emitter": area(FURNACE_LE)}
+    return load_dict(d, source="<furnace with a coincident floor>")
+
+
+def _touching_furnace(scratch: Path):
+    """Inside the furnace: a block touching the floor and the wall x = 1 (outward normals), and
+    a second block touching the first along a face, all of the furnace's material."""
+    d = furnace_dict()
     d["block"] = {"type": "cube", "to_world": tf.translate([0.7, -0.7, 0.2]) @ tf.scale(0.3),
                   "bsdf": diffuse(FURNACE_ALBEDO), "emitter": area(FURNACE_LE)}
-    return load_dict(d, source="<furnace with coincident and touching surfaces>")
+    d["block2"] = {"type": "cube", "to_world": tf.translate([0.7, -0.7, -0.4]) @ tf.scale(0.3),
+                   "bsdf": diffuse(FURNACE_ALBEDO), "emitter": area(FURNACE_LE)}
+    return load_dict(d, source="<furnace with touching blocks>")
 
 
 def _frame(u, v, n):
@@ -278,9 +290,10 @@ def _build_cases() -> list[Case]:
     cases.append(Case("furnace-of-slivers", "geometry",
                       "walls cut into slivers of aspect 4000, with zero-area triangles",
                       _sliver_furnace, FURNACE_L, fast=True))
-    cases.append(Case("furnace-coincident", "geometry",
-                      "a coincident second floor and a block touching floor and wall",
-                      _coincident_furnace, FURNACE_L))
+    cases.append(Case("furnace-coincident", "geometry", "a coincident second floor (see its doc)",
+                      _coincident_furnace, FURNACE_L, integrators=(("path", {}),)))
+    cases.append(Case("furnace-touching", "geometry", "blocks touching the floor, a wall and each other",
+                      _touching_furnace, FURNACE_L))
     cases.append(Case("camera-inside-solid", "geometry", "camera inside a closed opaque cube",
                       _camera_in_solid, 0.0, fast=True))
     cases.append(Case("open-mesh-back", "geometry", "one-sided open mesh seen from behind",

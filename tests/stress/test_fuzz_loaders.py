@@ -95,7 +95,26 @@ def _sky_sphere():
             "integrator": {"type": "path", "max_depth": 4}}
 
 
-BASE_DICTS = {"furnace": furnace_dict(res=4, spp=1), "sky-sphere": _sky_sphere()}
+def _materials():
+    """The newer plugins: plastics, a blend, a mask, a rough dielectric, a spot. (A texture that
+    varies over the surface needs UVs, which hits do not carry yet: it is left out.)"""
+    checker = rgb(0.6)
+    return {"type": "scene", "sensor": sensor([0, 0, 4], [0, 0, 0], [0, 1, 0], 40, 8, 1),
+            "ball": {"type": "sphere", "radius": 0.7, "segments": 16,
+                     "bsdf": {"type": "roughplastic", "alpha": 0.3, "diffuse_reflectance": checker}},
+            "box": {"type": "cube", "to_world": renderer.translate([1.2, 0, 0]) @ renderer.scale(0.4),
+                    "bsdf": {"type": "blendbsdf", "weight": 0.3,
+                             "a": {"type": "plastic"}, "b": {"type": "roughdielectric", "alpha": 0.2}}},
+            "card": {"type": "rectangle", "to_world": renderer.translate([0, 0, -1]),
+                     "bsdf": {"type": "mask", "opacity": checker,
+                              "bsdf": {"type": "diffuse", "reflectance": checker}}},
+            "spot": {"type": "spot", "to_world": renderer.look_at([0, 3, 3], [0, 0, 0], [0, 1, 0]),
+                     "intensity": rgb(10.0)},
+            "sky": {"type": "constant", "radiance": rgb(0.5)}}
+
+
+BASE_DICTS = {"furnace": furnace_dict(res=4, spp=1), "sky-sphere": _sky_sphere(),
+              "materials": _materials()}
 
 
 def _dict_case(data):
