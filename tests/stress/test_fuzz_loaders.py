@@ -28,7 +28,7 @@ SCENES = Path(renderer.__file__).parent / "scenes"
 BASE_XML = {p.stem: small_scene_text(p.read_text()) for p in sorted(SCENES.glob("*.xml"))}
 
 #: examples per test: (default run, slow run)
-DEFAULT, SLOW = 60, 600
+DEFAULT, SLOW = 60, 1000
 
 
 def fuzz_settings(n):
