@@ -113,8 +113,16 @@ def _materials():
             "sky": {"type": "constant", "radiance": rgb(0.5)}}
 
 
-BASE_DICTS = {"furnace": furnace_dict(res=4, spp=1), "sky-sphere": _sky_sphere(),
-              "materials": _materials()}
+def _furnace():
+    """The stress furnace with a depth limit: an edit that makes an albedo exceed 1 (Mitsuba
+    accepts that) makes a closed scene's true radiance infinite, and without a limit a long
+    enough path overflows to Inf — correctly. With 64 vertices the answer stays finite."""
+    d = furnace_dict(res=4, spp=1)
+    d["integrator"] = {"type": "path", "max_depth": 64}
+    return d
+
+
+BASE_DICTS = {"furnace": _furnace(), "sky-sphere": _sky_sphere(), "materials": _materials()}
 
 
 def _dict_case(data):
