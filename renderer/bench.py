@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import metrics
+from .verify import metrics
 
 __all__ = ["COLUMNS", "run_bench", "time_to_reach", "crossing_report", "format_table", "write_csv",
            "plot_bench", "raw_embree", "add_subparsers"]

@@ -2,7 +2,7 @@
 
 Prints RMSE, relMSE, SSIM and the edge-masked RMSE of A against B (B is the reference), and,
 when both files carry a `variance` layer, the verdict of the statistical image test
-(`renderer.metrics.image_z_test`). Writes three pictures with a diverging colour map (blue: A is
+(`renderer.verify.metrics.image_z_test`). Writes three pictures with a diverging colour map (blue: A is
 darker, white: equal, red: A is brighter): the difference A − B, the relative difference
 (A − B) / (|B| + 0.01), and the per-pixel z map, all computed on luminance.
 
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import metrics
+from .verify import metrics
 from .imageio import ImageError, read_exr, write_png
 
 __all__ = ["diverging", "write_comparison_images", "compare_images", "assert_images_agree",

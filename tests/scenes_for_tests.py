@@ -322,7 +322,7 @@ def quadrants(height, width):
 def agree_with_closed_form(result, expected, masks, alpha, m, channels=(0, 1, 2)):
     """z-tests of the average over each mask of a render against the same average of the
     expected image (H, W) or (H, W, 3): one `StatResult` per mask and channel."""
-    from renderer.stats import z_test_estimate
+    from renderer.verify import z_test_estimate
 
     expected = np.asarray(expected, float)
     if expected.ndim == 2:
@@ -338,7 +338,7 @@ def agree_with_closed_form(result, expected, masks, alpha, m, channels=(0, 1, 2)
 def agree_with_each_other(a, b, masks, alpha, m, channels=(0, 1, 2)):
     """Two-sample z-tests between two independent renders (different seeds) of the same
     scene, on the average over each mask: one `StatResult` per mask and channel."""
-    from renderer.stats import two_estimate_test
+    from renderer.verify import two_estimate_test
 
     out = []
     for mask in masks:

@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 
 import renderer  # noqa: E402
 from renderer.imageio import to_srgb8  # noqa: E402
-from renderer.metrics import rmse  # noqa: E402
+from renderer.verify import rmse  # noqa: E402
 from renderer.scene import transform as tf  # noqa: E402
 
 INTEGRATORS = (("path", "BSDF sampling (path)"), ("path_nee", "light sampling (path_nee)"),

@@ -1,9 +1,11 @@
 """Emitters: one file per Mitsuba emitter type (kind "emitter"), imported here to register them:
-area (attached to shapes), constant (the environment), point, spot.
+area (attached to shapes), constant (the environment), point, spot. `base.py` holds the
+interface they all implement (eval, sample_direction, pdf_direction, power, flags).
 """
+from .base import DirectionSample, Emitter, EmitterFlags
 from .area import AreaEmitter
 from .constant import ConstantEmitter
 from .point import PointLight
 from .spot import SpotLight
 
-__all__ = ["AreaEmitter", "ConstantEmitter", "PointLight", "SpotLight"]
+__all__ = ["DirectionSample", "Emitter", "EmitterFlags", "AreaEmitter", "ConstantEmitter", "PointLight", "SpotLight"]

@@ -5,10 +5,11 @@ import numpy as np
 
 from ..registry import register
 from ..scene.export import rgb
+from .base import Emitter, EmitterFlags, delta_position_sample
 
 
 @register("emitter", "point")
-class PointLight:
+class PointLight(Emitter):
     """Mitsuba's `point`: intensity I (W/sr) at a position; irradiance I·cos θ / r².
 
     Parameters:
@@ -16,6 +17,8 @@ class PointLight:
     - to_world (transform): its translation places the light
     - intensity (color, 1.0): I in W/sr
     """
+
+    flags = EmitterFlags.DELTA_POSITION
 
     def __init__(self, position, intensity):
         self.position = np.asarray(position, np.float64).reshape(3)
@@ -33,6 +36,13 @@ class PointLight:
         else:
             position = props.point("position", np.zeros(3))
         return cls(position, props.color("intensity", 1.0))
+
+    def sample_direction(self, x, u):
+        """The direction to the light: weight I / r², no density (a delta in position)."""
+        return delta_position_sample(x, self.position, self.intensity)
+
+    def power(self):
+        return 4 * np.pi * self.intensity
 
     def to_mitsuba(self) -> dict:
         return {"type": "point", "position": [float(x) for x in self.position],

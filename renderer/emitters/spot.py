@@ -5,10 +5,11 @@ import numpy as np
 
 from ..registry import register
 from ..scene.export import rgb, transform
+from .base import Emitter, EmitterFlags, delta_position_sample
 
 
 @register("emitter", "spot")
-class SpotLight:
+class SpotLight(Emitter):
     """Mitsuba's `spot`: a point light whose intensity falls off with the angle to its axis.
 
     to_world: (4, 4), the light shines along its local +z. Intensity is full inside
@@ -21,6 +22,8 @@ class SpotLight:
     - cutoff_angle (float, 20): the angle in degrees where the intensity reaches 0
     - beam_width (float, ¾ cutoff_angle): the angle in degrees of full intensity
     """
+
+    flags = EmitterFlags.DELTA_POSITION
 
     def __init__(self, to_world, intensity, cutoff_angle=20.0, beam_width=None):
         m = np.asarray(to_world, np.float64).reshape(4, 4)
@@ -58,6 +61,14 @@ class SpotLight:
         return {"type": "spot", "intensity": rgb(self.intensity),
                 "cutoff_angle": float(np.degrees(self.cutoff)),
                 "beam_width": float(np.degrees(self.beam)), "to_world": transform(m)}
+
+    def sample_direction(self, x, u):
+        """The direction to the light: weight I·falloff / r², no density (a delta in position)."""
+        return delta_position_sample(x, self.position, self.intensity, self.falloff)
+
+    def power(self):
+        # full intensity inside the beam, a ramp to the cutoff: about the cone of their mean angle
+        return 2 * np.pi * (1 - np.cos(0.5 * (self.cutoff + self.beam))) * self.intensity
 
     def falloff(self, directions: np.ndarray) -> np.ndarray:
         """Angular factor in [0, 1] toward world directions (3, n) leaving the light: (n,)."""

@@ -5,6 +5,7 @@ import numpy as np
 
 from ..interaction import surface_interaction
 from .base import Integrator
+from .dispatch import each_group
 
 
 class AOVIntegrator(Integrator):
@@ -26,9 +27,8 @@ class AOVIntegrator(Integrator):
             return out
         si = surface_interaction(scene, hit.prim[idx], hit.u[idx], hit.v[idx], hit.t[idx])
         albedo = np.zeros((3, idx.size), np.float32)
-        for group in scene.bsdf_groups:
-            on, bsdf = group.select(si.material)
-            albedo[:, on] = bsdf.albedo()
+        for rays, bsdf in each_group(scene.bsdf_groups, si.material):
+            albedo[:, rays] = bsdf.albedo()
         out[0:3, idx] = albedo
         out[3:6, idx] = si.n
         out[6, idx] = si.distance

@@ -1,10 +1,13 @@
-"""What every integrator shares: settings with Mitsuba's names, and the per-material shading step."""
+"""What every integrator shares: settings with Mitsuba's names, continuing rays, hemisphere
+sampling. The per-group shading steps (BSDF sampling and evaluation, emission) are in
+`dispatch.py`."""
 from __future__ import annotations
 
 import numpy as np
 
 from ..accel import spawn_origin
 from ..frame import to_local, to_world
+from .dispatch import each_group, hit_attributes
 from .russian_roulette import RR_MODES
 
 
@@ -51,68 +54,6 @@ def depth_limit(max_depth: int) -> float:
     return float("inf") if max_depth < 0 else max_depth
 
 
-def emitter_hits(scene, si, wo_world: np.ndarray):
-    """The hits that landed on an area emitter, and what they emit toward wo.
-
-    Returns (lit (k,) positions into the m hits, L_e (3, k)); emitters are one-sided.
-    """
-    lit = np.flatnonzero(si.emitter >= 0)
-    Le = np.zeros((3, lit.size), np.float32)
-    if lit.size == 0:
-        return lit, Le
-    which = si.emitter[lit]
-    cos_o = (np.take(si.n, lit, axis=1) * np.take(wo_world, lit, axis=1)).sum(0)
-    for e, emitter in enumerate(scene.area_emitters):
-        on = which == e
-        if on.any():
-            Le[:, on] = emitter.eval(cos_o[on])
-    return lit, Le
-
-
-def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:
-    """L_e(x, ω_o) at every surface hit toward wo (3, m): 0 where the surface does not emit."""
-    Le = np.zeros((3, si.prim.size), np.float32)
-    lit, Le_lit = emitter_hits(scene, si, wo_world)
-    Le[:, lit] = Le_lit
-    return Le
-
-
-def hit_attributes(si, rays=None):
-    """The `HitAttributes` (UVs) BSDFs may read, for the hits `rays` (indices or a mask; all
-    when None), or None when the scene has no textures (then the interaction carries no uv)."""
-    from ..bsdfs.base import HitAttributes
-
-    uv = getattr(si, "uv", None)
-    if uv is None:
-        return None
-    return HitAttributes(uv if rays is None else uv[:, rays])
-
-
-def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray):
-    """Sample each hit's BSDF, one group of same-kind materials at a time (`Scene.bsdf_groups`).
-
-    u: (3, m) uniform numbers: u[0] chooses the lobe, u[1:3] the direction.
-    Returns (wi_world (3, m), weight (3, m) = f·|cos|/pdf, pdf (m,) per steradian, is_delta (m,)).
-    """
-    m = si.prim.size
-    wo = to_local(wo_world, si.s, si.t, si.n)
-    wi = np.zeros((3, m), np.float32)
-    weight = np.zeros((3, m), np.float32)
-    pdf = np.zeros(m, np.float32)
-    is_delta = np.zeros(m, bool)
-    for group in scene.bsdf_groups:
-        on, bsdf = group.select(si.material)
-        if on.all():
-            # every ray has this kind of material: no masking needed
-            s = bsdf.sample(wo, u[1:3], u[0], hit_attributes(si))
-            return to_world(s.wi, si.s, si.t, si.n), s.weight, s.pdf, s.is_delta
-        if not on.any():
-            continue
-        s = bsdf.sample(wo[:, on], u[1:3, on], u[0, on], hit_attributes(si, on))
-        wi[:, on], weight[:, on], pdf[on], is_delta[on] = s.wi, s.weight, s.pdf, s.is_delta
-    return to_world(wi, si.s, si.t, si.n), weight, pdf, is_delta
-
-
 def continue_rays(scene, si, wi_world: np.ndarray):
     """Origins for rays leaving the hit points along wi, offset off the surface."""
     return spawn_origin(si.p, si.ng, wi_world, si.p_error)
@@ -145,10 +86,8 @@ def sample_hemisphere(scene, si, wo_world: np.ndarray, u: np.ndarray, strategy: 
     wi[2] = np.where(wo[2] < 0, -wi[2], wi[2])
     # END EXERCISE
     f = np.zeros((3, wi.shape[1]), np.float32)
-    for group in scene.bsdf_groups:
-        on, bsdf = group.select(si.material)
-        if on.any():
-            f[:, on] = bsdf.eval(wo[:, on], wi[:, on], hit_attributes(si, on))
+    for rays, bsdf in each_group(scene.bsdf_groups, si.material, skip_delta=True):
+        f[:, rays] = bsdf.eval(wo[:, rays], wi[:, rays], hit_attributes(si, rays))
     # BEGIN EXERCISE ch05.hemisphere-estimator
     # one sample of ∫ f L_i cos dω: f·cos/p times the L_i the caller finds along wi
     weight = f * np.abs(wi[2]) / np.maximum(pdf, np.float32(1e-20))

@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..interaction import surface_interaction
-from .base import Integrator, emitted_radiance
+from .base import Integrator
+from .dispatch import emitted_radiance
 
 
 class EmissionIntegrator(Integrator):

@@ -8,7 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..interaction import surface_interaction
-from .base import Integrator, continue_rays, emitted_radiance, sample_hemisphere
+from .base import Integrator, continue_rays, sample_hemisphere
+from .dispatch import emitted_radiance
 
 
 class HemisphereIntegrator(Integrator):

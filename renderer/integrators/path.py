@@ -7,7 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..interaction import surface_interaction
-from .base import Integrator, continue_rays, depth_limit, emitter_hits, sample_bsdfs
+from .base import Integrator, continue_rays, depth_limit
+from .dispatch import emitter_hits, sample_bsdfs
 from .russian_roulette import russian_roulette
 
 

@@ -17,29 +17,11 @@ from ..accel import shadow_rays
 from ..frame import to_local
 from ..interaction import surface_interaction
 from ..sampling import balance_heuristic, power_heuristic
-from .base import Integrator, continue_rays, depth_limit, emitter_hits, hit_attributes, sample_bsdfs
+from .base import Integrator, continue_rays, depth_limit
+from .dispatch import emitter_hits, eval_bsdfs, sample_bsdfs
 from .russian_roulette import russian_roulette
 
 HEURISTICS = {"balance": balance_heuristic, "power": power_heuristic}
-
-
-def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray):
-    """f (3, m) and the BSDF's sampling pdf (m,) per steradian, one BSDF group at a time."""
-    m = si.prim.size
-    f = np.zeros((3, m), np.float32)
-    pdf = np.zeros(m, np.float32)
-    for group in scene.bsdf_groups:
-        if group.is_delta:
-            continue
-        on, bsdf = group.select(si.material)
-        if on.all():
-            hit = hit_attributes(si)
-            return bsdf.eval(wo_local, wi_local, hit), bsdf.pdf(wo_local, wi_local, hit)
-        if on.any():
-            hit = hit_attributes(si, on)
-            f[:, on] = bsdf.eval(wo_local[:, on], wi_local[:, on], hit)
-            pdf[on] = bsdf.pdf(wo_local[:, on], wi_local[:, on], hit)
-    return f, pdf
 
 
 class NEEPathIntegrator(Integrator):
@@ -78,7 +60,7 @@ class NEEPathIntegrator(Integrator):
             # --- L_i from the sky for escaping paths, weighted against NEE's environment samples ---
             miss = np.flatnonzero(~hit.valid)
             if scene.environment is not None and miss.size and show:
-                w = self._emission_weight(prev_delta[miss], prev_pdf[miss], lights.pdf_environment(miss.size))
+                w = self._emission_weight(prev_delta[miss], prev_pdf[miss], lights.pdf_environment(d[:, miss]))
                 L[:, alive[miss]] += w * beta[:, miss] * scene.environment.eval(d[:, miss])
             keep = np.flatnonzero(hit.valid)
             alive, beta, d = alive[keep], beta[:, keep], d[:, keep]
@@ -101,7 +83,8 @@ class NEEPathIntegrator(Integrator):
             if not lights.empty:
                 self._next_event(scene, lights, si, wo_local, beta, alive, L, rng)
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
-            wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((3, alive.size), np.float32))
+            wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((3, alive.size), np.float32),
+                                                     wo_local=wo_local)
             beta = beta * weight
             survive, beta = russian_roulette(beta, depth, rng, self.rr, self.rr_depth)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))

@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..interaction import surface_interaction
-from .base import (HEMISPHERE_STRATEGIES, Integrator, continue_rays, depth_limit,
-                   emitted_radiance, sample_bsdfs, sample_hemisphere)
+from .base import HEMISPHERE_STRATEGIES, Integrator, continue_rays, depth_limit, sample_hemisphere
+from .dispatch import emitted_radiance, sample_bsdfs
 from .russian_roulette import russian_roulette
 
 

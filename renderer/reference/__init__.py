@@ -97,7 +97,7 @@ def build_reference(definition: mf.Definition, folder=None, spp: int | None = No
     """
     import renderer
     from ..imageio import write_exr, write_png
-    from ..metrics import image_z_test, rmse
+    from ..verify.metrics import image_z_test, rmse
     from . import mitsuba as mt
 
     folder = Path(folder) if folder else mf.default_dir()

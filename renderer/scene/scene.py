@@ -10,7 +10,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..bsdfs import BSDF, BSDFFlags
-from ..bsdfs.base import group_bsdfs
 from ..sensors.perspective import PerspectiveCamera
 from ..emitters import AreaEmitter, ConstantEmitter
 from ..frame import coordinate_system
@@ -82,7 +81,9 @@ class Scene:
     `tri_p0`, `tri_e1`, `tri_e2` (3, T) (first vertex and the two edges), `tri_ng` (3, T) unit
     geometric normals with `tri_s`, `tri_t` the tangents of their frame, `tri_material` (T,) int32 index into `bsdfs`, `tri_emitter` (T,) int32 index
     into `area_emitters` or -1, `tri_area` (T,) float32, and, for smooth shading, `tri_n0/1/2`;
-    `bsdf_groups` lists the materials that can be shaded in one call (`BSDFGroup`).
+    `bsdf_groups` and `area_emitter_groups` list the materials and area emitters that can be
+    shaded in one call (`integrators.dispatch.Group`); `emitters` is every emitter (area ones,
+    then `lights`, then the environment), each bound to the scene (`Emitter.bind`).
     """
 
     def __init__(self, meshes, camera: PerspectiveCamera, spp: int = 16,
@@ -161,9 +162,12 @@ class Scene:
         def soa(parts):
             return np.ascontiguousarray(np.concatenate(parts).T, np.float32)
 
+        from ..integrators.dispatch import make_groups
+
         self.bsdfs = bsdfs
-        self.bsdf_groups = group_bsdfs(bsdfs)
+        self.bsdf_groups = make_groups(bsdfs)
         self.area_emitters = emitters
+        self.area_emitter_groups = make_groups(emitters)
         self.emitter_meshes = emitter_meshes
         self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng = soa(p0), soa(e1), soa(e2), soa(ng)
         self.tri_n0, self.tri_n1, self.tri_n2 = soa(n0), soa(n1), soa(n2)
@@ -179,6 +183,10 @@ class Scene:
         lo, hi = self.all_vertices.min(0), self.all_vertices.max(0)
         self.bbox = (lo, hi)
         self.features = self._features()
+        from ..emitters.area import EmitterTriangles
+
+        self.emitter_triangles = EmitterTriangles(self)
+        self.bind_emitters()
         from ..accel import Accel
         self._accel = Accel(self.all_vertices, self.all_faces)
         return self
@@ -198,12 +206,24 @@ class Scene:
             emitters_visible=len(self.area_emitters) > 0 or self.environment is not None,
         )
 
+    @property
+    def emitters(self) -> list:
+        """Every emitter: the area emitters, then `lights` (point, spot), then the environment."""
+        return list(self.area_emitters) + list(self.lights) + (
+            [self.environment] if self.environment is not None else [])
+
+    def bind_emitters(self) -> None:
+        """Tell each emitter what it needs of the built scene (`Emitter.bind`)."""
+        for i, emitter in enumerate(self.emitters):
+            emitter.bind(self, i)
+
     def light_sampler(self, selection: str = "uniform"):
         """The NEE light sampler of this scene for a selection rule, built once per rule."""
-        from ..lights import LightSampler
+        from ..integrators.light_sampler import LightSampler
 
         if selection not in self._light_samplers:
-            self._light_samplers[selection] = LightSampler(self.build(), selection)
+            self.build().bind_emitters()
+            self._light_samplers[selection] = LightSampler(self, selection)
         return self._light_samplers[selection]
 
     @property

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..integrators import make_integrator
-from ..stats import sidak
+from ..verify import sidak
 from .cases import CASES, Case
 
 #: relative agreement required of a noiseless row: a few float32 roundings

@@ -14,7 +14,7 @@ import pytest
 from scipy import stats as sps
 
 from renderer import montecarlo as mc
-from renderer.stats import sidak
+from renderer.verify import sidak
 
 pytestmark = pytest.mark.chapter(3)
 

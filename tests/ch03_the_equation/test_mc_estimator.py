@@ -16,7 +16,7 @@ import pytest
 from scipy import stats as sps
 
 from renderer import montecarlo as mc
-from renderer.stats import sidak, z_test_estimate
+from renderer.verify import sidak, z_test_estimate
 
 pytestmark = pytest.mark.chapter(3)
 

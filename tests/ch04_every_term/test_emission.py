@@ -24,7 +24,7 @@ FLOAT32 = 4 * 2.0 ** -24
 def test_area_emitter_is_one_sided():
     radiance = np.array([1.0, 2.5, 4.0], np.float32)
     cos_o = np.array([1.0, 0.3, 1e-6, 0.0, -1e-6, -0.7, -1.0], np.float32)
-    Le = AreaEmitter(radiance).eval(cos_o)
+    Le = AreaEmitter(radiance).emitted(cos_o)
     front = cos_o > 0
     assert np.array_equal(Le[:, front], np.repeat(radiance[:, None], front.sum(), 1)), \
         "the front side emits L_e in every direction (Lambertian: no cosine falloff in radiance)"

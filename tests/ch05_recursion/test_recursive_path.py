@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.stats import z_test_estimate
+from renderer.verify import z_test_estimate
 
 from scenes_for_tests import (agree_with_closed_form, agree_with_each_other, cornell_box,
                               failures, furnace_box, furnace_radiance, pixel_average,

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from renderer import sampling
-from renderer.stats import chi2_sphere, sidak, z_test_mean
+from renderer.verify import chi2_sphere, sidak, z_test_mean
 
 pytestmark = pytest.mark.chapter(5)
 

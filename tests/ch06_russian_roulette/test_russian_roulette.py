@@ -17,7 +17,7 @@ import pytest
 
 import renderer
 from renderer.integrators.russian_roulette import russian_roulette, survival_probability
-from renderer.stats import z_test_estimate, z_test_mean
+from renderer.verify import z_test_estimate, z_test_mean
 
 from scenes_for_tests import (agree_with_each_other, cornell_box, failures, furnace_box,
                               furnace_radiance, pixel_average, quadrants, summary)

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.stats import z_test_estimate
+from renderer.verify import z_test_estimate
 
 from scenes_for_tests import cube_coverage, cube_under_sky, pixel_average
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.stats import z_test_estimate
+from renderer.verify import z_test_estimate
 
 from scenes_for_tests import (agree_with_closed_form, facing_emitter, failures, furnace_box,
                               furnace_radiance, mirror_to_emitter, pixel_average,

@@ -16,7 +16,7 @@ import pytest
 
 from renderer.bsdfs import BSDFFlags
 from renderer.bsdfs.dielectric import IOR_PRESETS, Dielectric, lookup_ior
-from renderer.stats import chi2_from_counts
+from renderer.verify import chi2_from_counts
 
 pytestmark = [pytest.mark.chapter(9), pytest.mark.item("ch09.bsdf-sampling")]
 

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from renderer.bsdfs.microfacet import MicrofacetDistribution
-from renderer.stats import chi2_planar
+from renderer.verify import chi2_planar
 
 pytestmark = pytest.mark.chapter(9)
 

@@ -13,7 +13,7 @@ import pytest
 
 from renderer.bsdfs.dielectric import IOR_PRESETS, Dielectric
 from renderer.bsdfs.roughconductor import CONDUCTOR_PRESETS, RoughConductor
-from renderer.stats import two_estimate_test, z_test_estimate
+from renderer.verify import two_estimate_test, z_test_estimate
 
 mi = pytest.importorskip("mitsuba")
 

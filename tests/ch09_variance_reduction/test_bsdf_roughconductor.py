@@ -25,7 +25,7 @@ from scipy import stats as sps
 from renderer.bsdfs import BSDFFlags
 from renderer.bsdfs.roughconductor import RoughConductor, conductor_ior
 from renderer.sampling import cosine_hemisphere
-from renderer.stats import chi2_planar, sidak, two_sample_test, z_test_estimate
+from renderer.verify import chi2_planar, sidak, two_sample_test, z_test_estimate
 
 pytestmark = pytest.mark.chapter(9)
 

@@ -1,4 +1,4 @@
-"""Chapter 9: the light sampler behind next-event estimation (`renderer/lights.py`).
+"""Chapter 9: the light sampler behind next-event estimation (`renderer/integrators/light_sampler.py`, the emitters' own sampling in `renderer/emitters/`).
 
 NEE needs, at a shading point x, a direction ω toward a light and the density of that choice
 *per steradian*, so that L_e(y → x)·|cos θ_x| / p(ω) estimates the irradiance. The sampler picks
@@ -32,7 +32,7 @@ import renderer
 from renderer.emitters import SpotLight
 from renderer.interaction import surface_interaction
 from renderer.radiometry import point_light_irradiance, polygon_irradiance, uniform_sky_irradiance
-from renderer.stats import chi2_from_counts, chi2_planar, two_estimate_test, z_test_estimate
+from renderer.verify import chi2_from_counts, chi2_planar, two_estimate_test, z_test_estimate
 
 from scenes_for_tests import rgb, sensor
 
@@ -216,7 +216,7 @@ def test_the_sampler_reports_the_density_it_samples(objs, selection):
     surf = ~env & ~delta
     assert np.all(ls.pdf[delta] == 0), "delta lights must report pdf 0 (no BSDF ray finds them)"
     assert np.all(ls.pdf[surf] > 0) and np.all(ls.pdf[env] > 0)
-    np.testing.assert_allclose(ls.pdf[env], sampler.pdf_environment(int(env.sum())), rtol=1e-6,
+    np.testing.assert_allclose(ls.pdf[env], sampler.pdf_environment(ls.wi[:, env]), rtol=1e-6,
                                err_msg="sky samples: pdf vs pdf_environment")
 
     hit, si = trace(scene, x[:, surf], ls.wi[:, surf])

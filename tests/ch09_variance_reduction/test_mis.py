@@ -26,9 +26,9 @@ import pytest
 import renderer
 from renderer.integrators.path_nee import MISPathIntegrator
 from renderer.interaction import surface_interaction
-from renderer.metrics import image_z_test
+from renderer.verify import image_z_test
 from renderer.sampling import cosine_hemisphere
-from renderer.stats import sidak, two_estimate_test
+from renderer.verify import sidak, two_estimate_test
 
 from ch09_variance_reduction.test_nee import (POINT, against_closed_form, check_delta_bounces,
                                               plane_image, plane_scene, point_irradiance,
@@ -85,7 +85,7 @@ def test_the_two_weights_of_one_path_sum_to_one(heuristic):
         on = hit.valid & (np.take(scene.tri_emitter, np.maximum(hit.prim, 0)) >= 0)
         si = surface_interaction(scene, hit.prim[on], hit.u[on], hit.v[on], hit.t[on])
         p[on] = sampler.pdf_area_hit(x[:, on], si.p, si.n, si.emitter)
-        p[~hit.valid] = sampler.pdf_environment(int((~hit.valid).sum()))
+        p[~hit.valid] = sampler.pdf_environment(wi[:, ~hit.valid])
         return p, on, ~hit.valid
 
     # light-sampled directions (keep those above the plane that reach the light they sampled)

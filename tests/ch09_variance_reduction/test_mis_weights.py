@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from renderer import sampling
-from renderer.stats import sidak, z_test_mean
+from renderer.verify import sidak, z_test_mean
 
 pytestmark = [pytest.mark.chapter(9), pytest.mark.item("ch09.mis-weights")]
 

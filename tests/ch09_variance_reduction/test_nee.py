@@ -4,7 +4,7 @@ At every non-delta vertex x the direct light is estimated from one light sample 
 
     L_direct ≈ f(x, ω_o, ω_i) · |cos θ_i| · L_e(y → x) / p(ω_i)      (0 when y is hidden),
 
-with p per steradian (`renderer.lights`). Emission that a BSDF-sampled ray then happens to hit
+with p per steradian (`renderer.integrators.light_sampler`). Emission that a BSDF-sampled ray then happens to hit
 is *not* added again (it would be counted twice), except after a delta bounce (a mirror), where
 no light sample could have found it.
 
@@ -33,10 +33,10 @@ import pytest
 from scipy import stats as sps
 
 import renderer
-from renderer.metrics import image_z_test
+from renderer.verify import image_z_test
 from renderer.radiometry import polygon_irradiance
 from renderer.scene import transform as tf
-from renderer.stats import sidak, two_estimate_test, z_test_estimate
+from renderer.verify import sidak, two_estimate_test, z_test_estimate
 
 from scenes_for_tests import (agree_with_each_other, cornell_box, cube_coverage, cube_under_sky,
                               diffuse, facing, failures, mirror_to_emitter, pixel_average, quadrants,

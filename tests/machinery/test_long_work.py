@@ -23,7 +23,7 @@ from renderer.engine.history import HEADER_KEY, load_partial
 from renderer.engine.save import save_render
 from renderer.imageio import ImageError, read_exr, read_exr_header
 from renderer.integrators import make_integrator
-from renderer.metrics import image_z_test
+from renderer.verify import image_z_test
 
 RES = 32
 

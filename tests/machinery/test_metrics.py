@@ -1,4 +1,4 @@
-"""Image metrics and the statistical image test (`renderer.metrics`).
+"""Image metrics and the statistical image test (`renderer.verify.metrics`).
 
 Three kinds of checks:
 - closed forms for RMSE / relMSE / SSIM and the edge-mask rule, on small synthetic images;
@@ -24,8 +24,8 @@ from scipy import ndimage
 from scipy.stats import binomtest
 
 import renderer
-from renderer import metrics
-from renderer.stats import sidak
+from renderer.verify import metrics
+from renderer.verify import sidak
 
 RUNS = 100
 ALPHA_RUN = 0.1

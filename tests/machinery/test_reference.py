@@ -22,11 +22,11 @@ from scipy import ndimage
 from scipy.stats import norm
 
 import renderer
-from renderer import metrics
+from renderer.verify import metrics
 from renderer.cli import main
 from renderer.reference import check_references, load_reference, manifest as mf
 from renderer.reference import mitsuba as mt
-from renderer.stats import sidak
+from renderer.verify import sidak
 
 HAVE_MITSUBA = importlib.util.find_spec("mitsuba") is not None
 needs_mitsuba = pytest.mark.skipif(not HAVE_MITSUBA, reason="Mitsuba 3 is not installed "

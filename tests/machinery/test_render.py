@@ -12,7 +12,7 @@ from renderer.film import Film
 from renderer.integrators.base import Integrator
 from renderer.engine import render_samples
 from renderer.scene import Mesh, Scene
-from renderer.stats import z_test_mean
+from renderer.verify import z_test_mean
 
 
 def _scene(res=16):

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from renderer import sampling
-from renderer.stats import chi2_planar, chi2_sphere, sidak
+from renderer.verify import chi2_planar, chi2_sphere, sidak
 
 CONES = [0.3, -0.5, 0.995]
 N_CHI2 = 1 + len(CONES) + 3          # sphere, cones, disk, triangle, rectangle

@@ -1,4 +1,4 @@
-"""The statistical test kit (`renderer.stats`) tested on both sides.
+"""The statistical test kit (`renderer.verify.stats`) tested on both sides.
 
 A hypothesis test is only useful if
 - under a correct implementation it fails at its stated rate α and no more often (otherwise
@@ -20,7 +20,8 @@ import numpy as np
 import pytest
 from scipy.stats import binomtest, kstest
 
-from renderer import sampling, stats
+from renderer import sampling
+from renderer import verify as stats
 
 # the Šidák family: every call of the kit at level ALPHA in this file, each parametrized case
 # counted (recount when adding one)

@@ -32,7 +32,7 @@ from renderer.bsdfs.roughconductor import RoughConductor
 from renderer.bsdfs.roughdielectric import RoughDielectric
 from renderer.bsdfs.roughplastic import RoughPlastic
 from renderer.bsdfs.twosided import TwoSided
-from renderer.stats import chi2_sphere, sidak, z_test_estimate
+from renderer.verify import chi2_sphere, sidak, z_test_estimate
 
 from .mitsuba_kit import directions
 

@@ -2,7 +2,7 @@
 
 Each test loads a reference's scene file with *our* loader (the reference was rendered by
 Mitsuba from exactly that loaded scene), renders it with a fixed seed at a modest spp, and runs
-the statistical image test (`renderer.metrics.image_z_test`) against the reference's mean and
+the statistical image test (`renderer.verify.metrics.image_z_test`) against the reference's mean and
 variance, at α = 0.01 Šidák-corrected over the N_TESTS comparisons of this file. Nothing here
 needs Mitsuba, only the EXR files. When a test fails, `assert_images_agree` writes ours /
 reference / difference / z-map pictures to tests/output/.
@@ -17,7 +17,7 @@ import pytest
 import renderer
 from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
-from renderer.stats import sidak
+from renderer.verify import sidak
 
 N_TESTS = 5
 ALPHA = sidak(0.01, N_TESTS)

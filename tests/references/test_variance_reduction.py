@@ -5,7 +5,7 @@ Mitsuba's `path` samples lights and BSDFs and combines them with the power heuri
 light: NEE), mirror and glass spheres (delta BSDFs: emission after a delta bounce weighs 1), a
 rough gold sphere under a sky (glossy BSDF sampling against environment sampling) and Veach's
 plates (every mix of roughness and light size). `path_nee` must agree on the Cornell box too.
-The statistical image test is `renderer.metrics.image_z_test`, at α = 0.01 Šidák-corrected over
+The statistical image test is `renderer.verify.metrics.image_z_test`, at α = 0.01 Šidák-corrected over
 the N_TESTS comparisons of this file; nothing here needs Mitsuba, only the EXR files.
 """
 from __future__ import annotations
@@ -15,7 +15,7 @@ import pytest
 import renderer
 from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
-from renderer.stats import sidak
+from renderer.verify import sidak
 
 pytestmark = pytest.mark.chapter(9)
 

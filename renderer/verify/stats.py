@@ -16,7 +16,7 @@ The kit:
 - `chi2_sphere`, `chi2_planar`: Pearson's χ² goodness of fit of a sampler (directions on the
   sphere, points in a rectangle of the plane) against the density it claims, and
   `chi2_from_counts` for any histogram. `plot_chi2` draws observed against expected counts.
-  They live in `renderer/chi2.py` and are re-exported here.
+  They live in `chi2.py` (which builds on this module; this one imports nothing of the kit).
 
 Every test returns a result whose `passed` is the verdict and whose `message` is one human line
 with the measured numbers (what the course checklist prints when a test fails).
@@ -30,9 +30,8 @@ import numpy as np
 from scipy import stats as _sps
 
 __all__ = [
-    "sidak", "StatResult", "Chi2Result",
+    "sidak", "StatResult",
     "z_test_mean", "t_test_mean", "z_test_estimate", "two_sample_test", "two_estimate_test",
-    "chi2_from_counts", "chi2_sphere", "chi2_planar", "plot_chi2",
 ]
 
 
@@ -238,14 +237,3 @@ def two_estimate_test(a, b, alpha: float = 0.01, m: int = 1) -> StatResult:
     message = (f"estimates {ma:.4g} ± {math.sqrt(va):.2g} vs {mb:.4g} ± {math.sqrt(vb):.2g}, "
                f"z = {z:.3g} ({_compare(p, al)})")
     return StatResult("two-sample z-test", z, p, al, p >= al, message)
-
-
-_CHI2_NAMES = ("Chi2Result", "chi2_from_counts", "chi2_sphere", "chi2_planar", "plot_chi2")
-
-
-def __getattr__(name):
-    # the χ² half of the kit lives in chi2.py, which imports this module: load it on first use
-    if name in _CHI2_NAMES:
-        from . import chi2
-        return getattr(chi2, name)
-    raise AttributeError(f"module 'renderer.stats' has no attribute '{name}'")

@@ -5,7 +5,7 @@ bins points of a rectangle of the plane; both integrate the claimed pdf over eve
 Gauss–Legendre quadrature to get the expected counts, pool the cells whose expected count is
 below `min_expected`, and judge Pearson's statistic with its degrees of freedom.
 `chi2_from_counts` does the same for any histogram, `plot_chi2` draws observed against expected.
-They are re-exported by `renderer.stats`, where the rest of the kit lives.
+They are exported by `renderer.verify` with the rest of the kit (`stats.py`).
 """
 from __future__ import annotations
 

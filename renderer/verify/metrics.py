@@ -22,7 +22,7 @@ import numpy as np
 from scipy import ndimage
 from scipy import stats as _sps
 
-from .imageio import linear_to_srgb
+from ..imageio import linear_to_srgb
 from .stats import sidak
 
 __all__ = ["RELMSE_EPSILON", "EDGE_RATIO", "EXACT_RTOL", "EXACT_ATOL", "FLOOR_WINDOW",

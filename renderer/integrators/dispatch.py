@@ -1,0 +1,153 @@
+"""Shading dispatch: "for each group of same-kind plugins, serve its rays in one call".
+
+A scene's BSDFs and emitters are partitioned into groups (`make_groups`): plugins whose
+`batch_key()` agree (the Cornell box's three diffuse walls; every area light) form one group,
+shaded in one vectorised call with per-ray parameters (`gather`). `each_group(groups, ids)`
+yields, for per-ray plugin ids, the rays of each group (an index array, or `slice(None)` when
+every ray is in one group, so that no gathering or scattering is needed) and the object to
+call. Every loop over materials or emitters in the integrators goes through here.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..frame import to_local, to_world
+
+__all__ = ["Group", "make_groups", "each_group", "hit_attributes", "sample_bsdfs", "eval_bsdfs",
+           "emitter_hits", "emitted_radiance"]
+
+ALL = slice(None)
+
+
+class Group:
+    """Plugins served together: their indices into the scene's list and how to call them."""
+
+    def __init__(self, members: list[int], objects: list, n_objects: int):
+        self.members = np.asarray(members)
+        self.objects = [objects[m] for m in members]
+        self.is_delta = bool(self.objects[0].is_delta)
+        self.in_group = np.zeros(n_objects, bool)
+        self.in_group[self.members] = True
+        self.position = np.zeros(n_objects, np.int64)
+        self.position[self.members] = np.arange(len(members))
+
+    def select(self, ids: np.ndarray):
+        """For per-ray ids (m,): (mask of the rays in this group, the object to call)."""
+        if len(self.members) == 1:
+            return ids == self.members[0], self.objects[0]
+        on = self.in_group[ids]
+        which = self.position[ids[on]]
+        return on, type(self.objects[0]).gather(self.objects, which)
+
+
+def make_groups(objects: list) -> list[Group]:
+    """Partition plugins into groups that can be served in one call each (by `batch_key()`)."""
+    by_key: dict = {}
+    groups = []
+    for i, obj in enumerate(objects):
+        key = obj.batch_key()
+        if key is None:
+            groups.append([i])
+        elif key in by_key:
+            by_key[key].append(i)
+        else:
+            by_key[key] = [i]
+            groups.append(by_key[key])
+    return [Group(g, objects, len(objects)) for g in groups]
+
+
+def each_group(groups: list[Group], ids: np.ndarray, skip_delta: bool = False):
+    """Yield (rays, object) per group present among the per-ray `ids` (m,).
+
+    `rays` is `slice(None)` when every ray belongs to the group (then no other group is
+    yielded), otherwise the index array of its rays. `skip_delta` leaves out the groups whose
+    plugins are pure deltas (nothing to evaluate).
+    """
+    for group in groups:
+        if skip_delta and group.is_delta:
+            continue
+        on, obj = group.select(ids)
+        if on.all():
+            yield ALL, obj
+            return
+        rays = np.flatnonzero(on)
+        if rays.size:
+            yield rays, obj
+
+
+# -- BSDFs ---------------------------------------------------------------------------------
+def hit_attributes(si, rays=ALL):
+    """The `HitAttributes` (UVs) BSDFs may read, for the hits `rays` (indices, a mask or all), or
+    None when the scene has no textures (then the interaction carries no uv)."""
+    from ..bsdfs.base import HitAttributes
+
+    uv = getattr(si, "uv", None)
+    if uv is None:
+        return None
+    return HitAttributes(uv[:, rays])
+
+
+def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None):
+    """Sample each hit's BSDF, one group of same-kind materials at a time (`Scene.bsdf_groups`).
+
+    u: (3, m) uniform numbers: u[0] chooses the lobe, u[1:3] the direction. wo_local: wo already
+    in the local frame, when the caller has it (it is not computed again).
+    Returns (wi_world (3, m), weight (3, m) = f·|cos|/pdf, pdf (m,) per steradian, is_delta (m,)).
+    """
+    m = si.prim.size
+    wo = to_local(wo_world, si.s, si.t, si.n) if wo_local is None else wo_local
+    wi = np.zeros((3, m), np.float32)
+    weight = np.zeros((3, m), np.float32)
+    pdf = np.zeros(m, np.float32)
+    is_delta = np.zeros(m, bool)
+    for rays, bsdf in each_group(scene.bsdf_groups, si.material):
+        s = bsdf.sample(wo[:, rays], u[1:3, rays], u[0, rays], hit_attributes(si, rays))
+        if rays is ALL:
+            return to_world(s.wi, si.s, si.t, si.n), s.weight, s.pdf, s.is_delta
+        wi[:, rays], weight[:, rays], pdf[rays], is_delta[rays] = s.wi, s.weight, s.pdf, s.is_delta
+    return to_world(wi, si.s, si.t, si.n), weight, pdf, is_delta
+
+
+def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray, with_pdf: bool = True):
+    """f (3, m) and (with_pdf) the BSDF's sampling pdf (m,) per steradian, per BSDF group.
+
+    Delta BSDFs are skipped: their f and pdf are 0 for every pair of directions.
+    """
+    m = si.prim.size
+    f = np.zeros((3, m), np.float32)
+    pdf = np.zeros(m, np.float32) if with_pdf else None
+    for rays, bsdf in each_group(scene.bsdf_groups, si.material, skip_delta=True):
+        wo, wi, hit = wo_local[:, rays], wi_local[:, rays], hit_attributes(si, rays)
+        if rays is ALL:
+            return bsdf.eval(wo, wi, hit), (bsdf.pdf(wo, wi, hit) if with_pdf else None)
+        f[:, rays] = bsdf.eval(wo, wi, hit)
+        if with_pdf:
+            pdf[rays] = bsdf.pdf(wo, wi, hit)
+    return f, pdf
+
+
+# -- emitters ------------------------------------------------------------------------------
+def emitter_hits(scene, si, wo_world: np.ndarray):
+    """The hits that landed on an area emitter, and what they emit toward wo.
+
+    Returns (lit (k,) positions into the m hits, L_e (3, k)); emitters are one-sided.
+    """
+    lit = np.flatnonzero(si.emitter >= 0)
+    Le = np.zeros((3, lit.size), np.float32)
+    if lit.size == 0:
+        return lit, Le
+    d = -np.take(wo_world, lit, axis=1)
+    n = np.take(si.n, lit, axis=1)
+    for rays, emitter in each_group(scene.area_emitter_groups, si.emitter[lit]):
+        if rays is ALL:
+            return lit, emitter.eval(d, n)
+        Le[:, rays] = emitter.eval(d[:, rays], n[:, rays])
+    return lit, Le
+
+
+def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:
+    """L_e(x, ω_o) at every surface hit toward wo (3, m): 0 where the surface does not emit."""
+    Le = np.zeros((3, si.prim.size), np.float32)
+    lit, Le_lit = emitter_hits(scene, si, wo_world)
+    Le[:, lit] = Le_lit
+    return Le

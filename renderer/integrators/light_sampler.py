@@ -1,0 +1,125 @@
+"""Chapter 9: choosing a light for next-event estimation.
+
+The light sampler only *chooses*: one emitter among all of the scene's (`Scene.emitters`: area
+emitters, then point and spot lights, then the environment), uniformly (as Mitsuba does) or in
+proportion to power. The chosen emitter samples a direction toward itself with its own density
+per steradian (`Emitter.sample_direction`, `renderer/emitters/`); the density of the whole
+strategy is p_select · p_emitter.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..emitters.base import luminance
+from .dispatch import ALL, each_group, make_groups
+
+SELECTION = ("uniform", "power")
+
+
+@dataclass
+class LightSample:
+    """One light sample per shading point.
+
+    wi: (3, m) unit direction toward the light; distance: (m,) to the sampled point (inf for the
+    environment); radiance_over_pdf: (3, m) L_e toward the point divided by the solid-angle pdf
+    (intensity / (r²·p_select) for point lights); pdf: (m,) per steradian (0 for delta lights,
+    which MIS must not weight); is_delta: (m,). For the shadow ray: point (3, m) the sampled
+    position, ng (3, m) the light's geometric normal there and point_error (3, m) the float32
+    error bound of the position (all zero for point lights, exact, and for the environment).
+    """
+
+    wi: np.ndarray
+    distance: np.ndarray
+    radiance_over_pdf: np.ndarray
+    pdf: np.ndarray
+    is_delta: np.ndarray
+    point: np.ndarray
+    ng: np.ndarray
+    point_error: np.ndarray
+
+
+class LightSampler:
+    """Chooses emitters for a built scene, and asks the chosen one for a direction."""
+
+    def __init__(self, scene, selection: str = "uniform"):
+        if selection not in SELECTION:
+            raise ValueError(f"light selection '{selection}' is not one of {', '.join(SELECTION)}")
+        self.scene = scene
+        self.emitters = list(scene.emitters)
+        self.n_lights = len(self.emitters)
+        if self.n_lights == 0:
+            self.select = np.zeros(0)
+        elif selection == "uniform":
+            self.select = np.full(self.n_lights, 1 / self.n_lights)
+        else:
+            power = np.array([luminance(e.power()) for e in self.emitters])
+            self.select = power / power.sum() if power.sum() > 0 else \
+                np.full(self.n_lights, 1 / self.n_lights)
+        self.cdf = np.cumsum(self.select)
+        if self.cdf.size:
+            self.cdf /= self.cdf[-1]
+        self.groups = make_groups(self.emitters)
+        n_area = len(scene.area_emitters)
+        self.area_groups = scene.area_emitter_groups
+        self.p_area = self.select[:n_area]
+        self.p_env = float(self.select[-1]) if scene.environment is not None else 0.0
+
+    @property
+    def empty(self) -> bool:
+        return self.n_lights == 0
+
+    def sample(self, x: np.ndarray, u: np.ndarray) -> LightSample:
+        """Sample a light for shading points x (3, m) with uniform numbers u (3, m).
+
+        u₀ chooses the emitter; u₁, u₂ go to the emitter's own direction sampling.
+        """
+        m = x.shape[1]
+        chosen = np.minimum(np.searchsorted(self.cdf, u[0], side="right"), self.n_lights - 1)
+        wi = np.zeros((3, m), np.float32)
+        wi[2] = 1
+        dist = np.zeros(m, np.float32)
+        value = np.zeros((3, m), np.float32)
+        pdf = np.zeros(m, np.float32)
+        delta = np.zeros(m, bool)
+        point, point_ng, point_error = (np.zeros((3, m), np.float32) for _ in range(3))
+        for rays, emitter in each_group(self.groups, chosen):
+            s = emitter.sample_direction(x[:, rays], u[1:, rays])
+            p_select = self.select[chosen[rays]].astype(np.float32)
+            # the strategy's density: choose this light, then this direction on it
+            # BEGIN EXERCISE ch09.light-sampling
+            p = p_select * s.pdf
+            over_pdf = s.weight / p_select
+            # END EXERCISE
+            if rays is ALL:
+                return LightSample(s.wi, s.distance, over_pdf.astype(np.float32),
+                                   p.astype(np.float32), s.is_delta, s.point, s.ng, s.point_error)
+            wi[:, rays], dist[rays], value[:, rays] = s.wi, s.distance, over_pdf
+            pdf[rays], delta[rays] = p, s.is_delta
+            point[:, rays], point_ng[:, rays], point_error[:, rays] = s.point, s.ng, s.point_error
+        return LightSample(wi, dist, value, pdf, delta, point, point_ng, point_error)
+
+    def pdf_area_hit(self, x_prev: np.ndarray, y: np.ndarray, n_y: np.ndarray,
+                     emitter: np.ndarray) -> np.ndarray:
+        """Solid-angle density with which `sample` would have chosen the emitter points y (3, m)
+        (normals n_y, area-emitter ids (m,), all ≥ 0) as seen from x_prev (3, m): what MIS needs
+        when a BSDF sample hits an emitter. Returns (m,) per steradian."""
+        to_y = y - x_prev
+        distance = np.sqrt((to_y * to_y).sum(0))
+        # at distance 0 (y on the previous vertex, to float precision) the density is 0
+        wi = to_y / np.maximum(distance, 1e-30)
+        pdf = np.zeros(y.shape[1], np.float32)
+        for rays, area in each_group(self.area_groups, emitter):
+            p = self.p_area[emitter[rays]] * area.pdf_direction(wi[:, rays], distance[rays],
+                                                                 n_y[:, rays])
+            if rays is ALL:
+                return p.astype(np.float32)
+            pdf[rays] = p
+        return pdf
+
+    def pdf_environment(self, d: np.ndarray) -> np.ndarray:
+        """Solid-angle density of choosing the escaping directions d (3, m) by sampling the
+        environment."""
+        env = self.scene.environment
+        return (self.p_env * env.pdf_direction(d)).astype(np.float32)
