@@ -7,15 +7,25 @@ The public API is shaped like Mitsuba 3's so that its users feel at home::
     image, variance = renderer.render(scene, spp=64, seed=1, integrator="path")
     renderer.write_exr("out.exr", image, variance)
 """
-from __future__ import annotations
-
 from .imageio import read_exr, write_exr, write_png
 from .engine import RenderResult
 from .scene.errors import SceneError
 from .scene.transform import look_at, rotate, scale, translate
 
-__all__ = ["load_file", "load_dict", "load_builtin", "render", "read_exr", "write_exr",
+__all__ = ["__version__", "load_file", "load_dict", "load_builtin", "render", "read_exr", "write_exr",
            "write_png", "RenderResult", "SceneError", "look_at", "rotate", "scale", "translate"]
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("renderer")
+    except PackageNotFoundError:  # run from a source tree that was never installed
+        return "0+unknown"
+
+
+__version__ = _version()
 
 
 def load_file(path, **params):
@@ -57,6 +67,6 @@ def render(scene, spp: int | None = None, seed: int = 0, integrator=None, thread
 
     if not isinstance(integrator, Integrator):
         integrator = from_scene(scene.integrator, integrator, **params)
-    return render_samples(scene, integrator, spp or scene.spp, seed=seed, threads=threads,
-                          progress=progress, backend=backend, time_limit=time_limit,
-                          resume=resume, chunk=chunk or CHUNK)
+    return render_samples(scene, integrator, scene.spp if spp is None else spp, seed=seed,
+                          threads=threads, progress=progress, backend=backend,
+                          time_limit=time_limit, resume=resume, chunk=chunk or CHUNK)

@@ -36,6 +36,67 @@ def load_scene(name_or_path: str, params: dict):
     return renderer.load_file(name_or_path, **params)
 
 
+#: image suffixes `--out` cannot write (it writes an EXR and its PNG preview)
+_OTHER_IMAGE_SUFFIXES = (".jpg", ".jpeg", ".hdr", ".tif", ".tiff", ".bmp", ".pfm", ".ppm")
+
+
+def output_paths(out: str | None, scene: str) -> tuple[Path, Path]:
+    """(NAME.exr, NAME.png) for `--out`: NAME, NAME.exr and NAME.png all name the pair; without
+    `--out`, the scene's name in the working directory."""
+    if out is None:
+        base = Path(Path(scene).stem)
+    else:
+        path = Path(out)
+        suffix = path.suffix.lower()
+        if suffix in (".exr", ".png"):
+            base = path.with_suffix("")
+        elif suffix in _OTHER_IMAGE_SUFFIXES:
+            raise ValueError(f"--out {out}: this command writes an EXR and a PNG preview; give "
+                             f"NAME, NAME.exr or NAME.png")
+        else:
+            base = path
+    if not base.name or base.name in (".", ".."):
+        raise ValueError(f"--out {out}: needs a file name, not a folder")
+    return base.parent / (base.name + ".exr"), base.parent / (base.name + ".png")
+
+
+def _student_render(scene, args, render):
+    """A student copy's default render: the scene's integrator if every chapter it needs is
+    finished, else the most complete one of the finished chapters (see course.student)."""
+    from renderer.course.exercise import find_exercise_not_implemented, grade_command
+    from renderer.course.student import default_integrators, open_exercises
+    from renderer.integrators import INTEGRATORS, MITSUBA_TYPES, from_scene
+
+    exercises = open_exercises() if args.integrator is None else None
+    if not exercises:
+        return render(from_scene(scene.integrator, args.integrator, max_depth=args.max_depth,
+                                 rr_depth=args.rr_depth))
+    wanted = MITSUBA_TYPES.get(scene.integrator.type, scene.integrator.type)
+    chapter_of = {name: cls.chapter for name, cls in INTEGRATORS.items()}
+    first = exercises[0]
+    open_items = ", ".join(f"{e.item} ({e.where()})" for e in exercises
+                           if e.chapter == first.chapter)
+    for name in default_integrators(wanted, chapter_of, exercises):
+        integrator = from_scene(scene.integrator, name, max_depth=args.max_depth,
+                                rr_depth=args.rr_depth)
+        try:
+            result = render(integrator)
+        except Exception as exc:  # an exercise of a finished-looking chapter still stubbed
+            if find_exercise_not_implemented(exc) is None:
+                raise
+            continue
+        if name != wanted:
+            print(f"student copy: chapter {first.chapter} is not finished yet ({open_items}); "
+                  f"this render uses {name} (chapter {chapter_of[name]}) instead of the scene's "
+                  f"{wanted} (chapter {chapter_of.get(wanted, '?')}). Check your work with "
+                  f"`{grade_command(first.item)}`", file=sys.stderr)
+        return result
+    from renderer.course.exercise import ExerciseNotImplemented
+
+    # nothing renders without the open exercise: main prints its one line
+    raise ExerciseNotImplemented(first.item, file=first.file, function=first.function)
+
+
 def cmd_render(args) -> int:
     import signal
 
@@ -43,16 +104,15 @@ def cmd_render(args) -> int:
     from renderer.engine import RenderInterrupted, RenderLost, make_backend
     from renderer.engine.history import load_partial
     from renderer.engine.save import check_destination, save_render
-    from renderer.integrators import from_scene
+    from renderer.tonemap import tonemap
 
+    if args.spp is not None and args.spp < 1:
+        raise ValueError(f"--spp must be at least 1, got {args.spp}")
+    exr, _ = output_paths(args.out or args.resume, args.scene)
+    check_destination(exr)
     scene = load_scene(args.scene, _parse_defines(args.define))
-    integrator = from_scene(scene.integrator, args.integrator, max_depth=args.max_depth,
-                            rr_depth=args.rr_depth)
     partial = load_partial(args.resume) if args.resume else None
     spp = args.spp or (partial.history["target_spp"] if partial else scene.spp)
-    stem = args.out or args.resume or (Path(args.scene).stem + ".exr")
-    exr = Path(stem if stem.endswith(".exr") else stem + ".exr")
-    check_destination(exr)
     if partial and partial.history["samples"] >= spp * scene.camera.width * scene.camera.height \
             and exr == Path(args.resume):
         print(f"{exr} already holds {partial.history['spp']:.4g} spp; nothing to render "
@@ -60,11 +120,17 @@ def cmd_render(args) -> int:
         return 0
     backend = make_backend(args.threads, args.processes, args.cluster)
     status, note = 0, ""
+
+    tried = []   # the integrators rendered with, the last one is the image's
+
+    def render(integrator):
+        tried.append(integrator)
+        return renderer.render(scene, spp=spp, seed=args.seed, integrator=integrator,
+                               progress=not args.quiet, backend=backend,
+                               time_limit=args.time_limit, resume=partial, chunk=args.chunk)
+
     try:
-        result = renderer.render(scene, spp=spp, seed=args.seed, integrator=integrator,
-                                 progress=not args.quiet, backend=backend,
-                                 time_limit=args.time_limit, resume=partial,
-                                 chunk=args.chunk)
+        result = _student_render(scene, args, render)
     except RenderInterrupted as stop:
         # a second Ctrl-C must not cut the write short
         signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -76,10 +142,11 @@ def cmd_render(args) -> int:
     h = result.history
     if result.stats["stopped"] == "time limit":
         note = f"stopped at the time limit of {args.time_limit:g} s"
-    exr, png = save_render(result, exr)
+    exr, png = save_render(result, exr, preview=lambda image: tonemap(image, args.exposure,
+                                                                       args.tonemap))
     s = result.stats
     print(f"{exr} and {png}: {scene.camera.width}x{scene.camera.height}, {h['spp']:.4g} spp, "
-          f"{integrator.name}, {s['time_s']:.2f} s, {s['samples_per_s'] / 1e6:.2f} M samples/s, "
+          f"{tried[-1].name}, {s['time_s']:.2f} s, {s['samples_per_s'] / 1e6:.2f} M samples/s, "
           f"{s['rays_per_s'] / 1e6:.2f} M rays/s ({s['backend']})")
     if not result.complete:
         print(f"{note}: {h['samples']} of {h['target_samples']} samples are in {exr} "
@@ -97,10 +164,14 @@ def cmd_scenes(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    import renderer
     from renderer.engine import CHUNK
     from renderer.integrators import integrator_names
+    from renderer.tonemap import TONEMAPS
 
     parser = argparse.ArgumentParser(prog="renderer", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version",
+                        version=f"renderer {renderer.__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("render", help="render a built-in scene or a Mitsuba 3 XML file")
@@ -126,7 +197,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", metavar="PARTIAL.exr",
                    help="continue an interrupted render (to --spp, default its target) with "
                         "fresh samples and its own seed; writes back to it unless --out is given")
-    p.add_argument("--out", help="output NAME.exr (NAME.png is written beside it)")
+    p.add_argument("--out", metavar="NAME[.exr|.png]",
+                   help="writes NAME.exr (linear, with variance) and NAME.png (preview); "
+                        "default: the scene's name in the working directory")
+    p.add_argument("--exposure", type=float, default=0.0, metavar="STOPS",
+                   help="brighten (or darken, negative) the PNG preview by 2^STOPS")
+    p.add_argument("--tonemap", choices=TONEMAPS, default="clip",
+                   help="the PNG preview's curve: clip (as Mitsuba), reinhard, aces "
+                        "(the EXR stays linear)")
     p.add_argument("-D", dest="define", action="append", metavar="NAME=VALUE",
                    help="override a <default> parameter of the scene file")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -149,6 +227,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     from renderer.engine import ClusterUnavailable
+    from renderer.course.exercise import find_exercise_not_implemented, todo_line
     from renderer.imageio import ImageError
     from renderer.scene.errors import SceneError
 
@@ -157,12 +236,19 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (SceneError, ImageError, ValueError, FileNotFoundError, ClusterUnavailable) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:
+        # a student's unfinished exercise: one line naming it and how to check it, exit 2
+        stub = find_exercise_not_implemented(exc)
+        if stub is not None:
+            print(todo_line(stub), file=sys.stderr)
+            return 2
+        if isinstance(exc, (SceneError, ImageError, ValueError, FileNotFoundError)):
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        raise
 
 
 if __name__ == "__main__":

@@ -9,8 +9,15 @@ A checklist names what a student must be able to do at the end of a chapter:
     id = "ch05.cosine-sampling"     # chNN. + a name; NN is this chapter
     level = "beginner"              # beginner | intermediate | advanced
     text = "Sample directions with density cos θ / π"
-    hint = "Sample a disk uniformly, then lift the point onto the hemisphere"
+    hints = [                       # graded: a nudge first, the near-answer last
+        "Which density on the unit disk becomes cos θ / π once lifted onto the hemisphere?",
+        "Sample the disk uniformly (r = √u₁, φ = 2π u₂), then lift: z = √(1 − r²)",
+    ]
     weight = 1                      # optional, default 1: its share of the chapter's score
+    visibility = "visible"          # optional: Gradescope's visibility of this item's result
+
+`hint = "..."` (one string) is accepted as a single-level `hints`. `renderer grade` shows the
+first hint; `--hint N` (or repeated failing runs of the item) shows hints up to level N.
 
 The closing chapter may also list `[[seed_item]]` tables: a skill of the lesson's final
 checklist (`text`, `level`) with the autograded items that demonstrate it (`items = [...]`).
@@ -27,13 +34,16 @@ from pathlib import Path
 from .regions import ITEM_ID
 from .repo import tomllib
 
-__all__ = ["Item", "SeedItem", "Chapter", "ChecklistError", "LEVELS", "load_checklist",
+__all__ = ["Item", "SeedItem", "Chapter", "ChecklistError", "LEVELS", "VISIBILITIES",
+           "load_checklist",
            "load_checklists", "all_items"]
 
 LEVELS = ("beginner", "intermediate", "advanced")
 _FOLDER = re.compile(r"(?P<number>\d{2})-[A-Za-z0-9_-]+")
 _CHAPTER_KEYS = {"chapter", "title", "item", "seed_item"}
-_ITEM_KEYS = {"id", "level", "text", "hint", "weight"}
+_ITEM_KEYS = {"id", "level", "text", "hint", "hints", "weight", "visibility"}
+#: Gradescope's visibility values, for an item's `visibility`
+VISIBILITIES = ("visible", "after_published", "after_due_date", "hidden")
 _SEED_KEYS = {"text", "level", "items"}
 
 
@@ -47,8 +57,18 @@ class Item:
     chapter: int
     level: str
     text: str
-    hint: str
+    hints: tuple[str, ...]          # graded: hints[0] a nudge, hints[-1] the near-answer
     weight: float = 1.0
+    visibility: str = "visible"
+
+    @property
+    def hint(self) -> str:
+        """The first (gentlest) hint."""
+        return self.hints[0]
+
+    def hints_up_to(self, level: int) -> tuple[str, ...]:
+        """Hints 1..level (at least the first, at most all of them)."""
+        return self.hints[:max(1, min(level, len(self.hints)))]
 
 
 @dataclass(frozen=True)
@@ -89,6 +109,23 @@ def _level(data: dict, where: str) -> str:
         raise ChecklistError(f"{where}: 'level' must be one of {' | '.join(LEVELS)}, "
                              f"found {level!r}")
     return level
+
+
+def _hints(data: dict, where: str) -> tuple[str, ...]:
+    """`hints = [...]` (graded, gentlest first) or a single `hint = "..."`; exactly one of them."""
+    if "hint" in data and "hints" in data:
+        raise ChecklistError(f"{where}: give either 'hints' or 'hint', not both")
+    if "hint" not in data and "hints" not in data:
+        raise ChecklistError(f"{where}: missing key 'hints' (a list, the gentlest first; or "
+                             f"'hint', one string)")
+    if "hint" in data:
+        return (_text(data, "hint", where),)
+    hints = data["hints"]
+    if (not isinstance(hints, list) or not hints
+            or not all(isinstance(h, str) and h.strip() for h in hints)):
+        raise ChecklistError(f"{where}: 'hints' must be a non-empty list of non-empty strings, "
+                             f"found {hints!r}")
+    return tuple(h.strip() for h in hints)
 
 
 def _unknown_keys(data: dict, allowed: set[str], where: str) -> None:
@@ -143,8 +180,12 @@ def load_checklist(path: str | os.PathLike) -> Chapter:
         weight = table.get("weight", 1)
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not weight > 0:
             raise ChecklistError(f"{at}: 'weight' must be a positive number, found {weight!r}")
+        visibility = table.get("visibility", "visible")
+        if visibility not in VISIBILITIES:
+            raise ChecklistError(f"{at}: 'visibility' must be one of {' | '.join(VISIBILITIES)}, "
+                                 f"found {visibility!r}")
         chapter.items.append(Item(item_id, number, _level(table, at), _text(table, "text", at),
-                                  _text(table, "hint", at), float(weight)))
+                                  _hints(table, at), float(weight), visibility))
 
     seeds = data.get("seed_item", [])
     if not isinstance(seeds, list) or not all(isinstance(t, dict) for t in seeds):

@@ -49,7 +49,7 @@ def _root(args) -> Path:
 
 @_handled
 def cmd_export(args) -> int:
-    result = export(_root(args), args.dest, args.chapter, args.through)
+    result = export(_root(args), args.dest, args.chapter, args.through, force=args.force)
     last = args.chapter if args.through is None else args.through
     chapters = f"chapter {args.chapter}" + (f" to {last}" if last != args.chapter else "")
     print(f"exported {len(result.files)} files to {result.dest} with the exercises of {chapters} "
@@ -58,6 +58,7 @@ def cmd_export(args) -> int:
         print(f"  {region.file}:{region.begin}  {region.function}  {region.item}")
     if not result.stubbed:
         print("  (no exercise regions in those chapters)")
+    print(f"the student's instructions: {result.dest / 'README.md'}")
     return 0
 
 
@@ -193,7 +194,7 @@ def cmd_grade(args) -> int:
     from .grade import grade
 
     result = grade(args.chapter, args.json, args.html, root=_root(args), slow=args.slow,
-                   items=args.item or ())
+                   items=args.item or (), hint=args.hint)
     for problem in result.problems:
         print(f"problem: {problem}", file=sys.stderr)
     if result.chapters:
@@ -224,8 +225,10 @@ def add_subparsers(subparsers) -> None:
                    help="the chapter whose exercises become stubs")
     p.add_argument("--through", type=int, default=None, metavar="M",
                    help="stub chapters N..M (use the last chapter to hide every later solution)")
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty folder, or one inside the source tree")
     _root_option(p)
-    p.add_argument("dest", metavar="DEST", help="a new (or empty) folder for the copy")
+    p.add_argument("dest", metavar="DEST", help="a new (or empty) folder outside the source tree")
     p.set_defaults(func=cmd_export)
 
     p = commands.add_parser("list", help="every chapter: its exercises and checklist items")
@@ -265,6 +268,9 @@ def add_subparsers(subparsers) -> None:
     g.add_argument("--json", default=None, metavar="PATH", help="write Gradescope results.json")
     g.add_argument("--html", default=None, metavar="PATH", help="write an HTML report")
     g.add_argument("--slow", action="store_true", help="include the tests marked slow")
+    g.add_argument("--hint", type=int, default=1, metavar="N",
+                   help="show the graded hints of unfinished items up to level N (1: a nudge; "
+                        "the last level nearly gives the answer)")
     _root_option(g)
     g.set_defaults(func=cmd_grade)
 

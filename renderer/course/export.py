@@ -7,7 +7,8 @@ solution inside every exercise region of chapters N..M with a stub:
     def eval(self, wo, wi):
         # BEGIN EXERCISE ch04.lambertian-brdf
         from renderer.course.exercise import ExerciseNotImplemented
-        raise ExerciseNotImplemented('ch04.lambertian-brdf', 'f is the albedo over pi ...')
+        raise ExerciseNotImplemented('ch04.lambertian-brdf', 'What is f for light ...',
+                                     file='renderer/bsdf/diffuse.py', function='Diffuse.eval')
         # END EXERCISE
 
 The marker lines stay, so a solution can be pasted (or `restore`d) back. Regions of the other
@@ -53,7 +54,8 @@ class ExportResult:
 def stub_lines(region: Region, hint: str) -> list[str]:
     """The stub that replaces a region's solution (without line endings)."""
     return [f"{region.indent}from renderer.course.exercise import ExerciseNotImplemented",
-            f"{region.indent}raise ExerciseNotImplemented({region.item!r}, {hint!r})"]
+            f"{region.indent}raise ExerciseNotImplemented({region.item!r}, {hint!r}, "
+            f"file={region.file.as_posix()!r}, function={region.function!r})"]
 
 
 def replace_regions(text: str, regions: Iterable[Region],
@@ -75,13 +77,23 @@ def _check_parses(path: Path, text: str, what: str) -> None:
 
 
 def export(repo_root: str | os.PathLike, dest: str | os.PathLike, chapter: int,
-           through: int | None = None, package: str = "renderer") -> ExportResult:
+           through: int | None = None, package: str = "renderer",
+           force: bool = False) -> ExportResult:
     """Write the student copy for chapters `chapter`..`through` (default: just `chapter`).
 
-    Every region of those chapters must name an item of a checklist (its hint goes into the
-    stub). `dest` must not exist or be empty. Returns what was copied and stubbed.
+    Every region of those chapters must name an item of a checklist (its first hint goes into
+    the stub). `dest` must be outside the source tree and must not exist or be empty, unless
+    `force`. The copy's README.md is the student's (`student.student_readme`); the project's
+    README moves to docs/USAGE.md. Returns what was copied and stubbed.
     """
     root = Path(repo_root).resolve()
+    target = Path(dest).resolve()
+    if target == root or target in root.parents:
+        raise ExportError(f"{target} is the source repository or contains it: export into a "
+                          f"folder of its own")
+    if root in target.parents and not force:
+        raise ExportError(f"{target} is inside the source repository {root}: export outside it "
+                          f"(or pass --force)")
     last = chapter if through is None else through
     if last < chapter:
         raise ExportError(f"--through {last} is before --chapter {chapter}")
@@ -113,9 +125,23 @@ def export(repo_root: str | os.PathLike, dest: str | os.PathLike, chapter: int,
         stubbed[rel] = text
 
     dest = Path(dest)
-    result = ExportResult(dest.resolve(), copy_project(root, dest), chosen)
+    try:
+        result = ExportResult(dest.resolve(), copy_project(root, dest, overwrite=force), chosen)
+    except FileExistsError as exc:
+        raise ExportError(str(exc)) from exc
     for rel, text in stubbed.items():
         (dest / rel).write_text(text, encoding="utf-8", newline="")
+    readme = dest / "README.md"
+    if readme.is_file():
+        usage = dest / "docs" / "USAGE.md"
+        usage.parent.mkdir(parents=True, exist_ok=True)
+        usage.write_text(readme.read_text(encoding="utf-8"), encoding="utf-8")
+    from .student import student_readme  # (student.py reads the manifest this module writes)
+
+    titles = {c.number: c.title for c in chapters}
+    texts = {item_id: item.text for item_id, item in items.items()}
+    readme.write_text(student_readme(root, chapter, last, chosen, titles, texts),
+                      encoding="utf-8")
     (dest / MANIFEST).write_text(json.dumps({
         "chapter": chapter, "through": last,
         "stubbed": [{"item": r.item, "file": r.file.as_posix(), "function": r.function}

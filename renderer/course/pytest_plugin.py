@@ -10,7 +10,8 @@ Tests say what they verify with two markers:
 After the run the plugin prints, for every chapter that had tests selected, its checklist
 (`chapters/*/checklist.toml` under pytest's rootdir) with ✓ / ✗ (reason, hint) / TODO and the
 score; see `renderer.course.report` for the rules. A test failing with `ExerciseNotImplemented`
-anywhere in its exception chain is TODO, not a failure.
+anywhere in its exception chain is TODO, not a failure: pytest reports it as skipped, with one
+line naming the exercise (identical lines fold into one in pytest's summary).
 
 Options:
   --chapter N          run only the tests of chapter N (repeatable). A chapter whose checklist
@@ -20,6 +21,8 @@ Options:
   --checklist-json P   write Gradescope's results.json to P (one entry per checklist item)
   --checklist-html P   write a self-contained HTML report to P, with the images tests attached
   --checklist-dump P   write every test's markers and outcome as JSON (for tools)
+  --checklist-hint N   show each unfinished item's graded hints up to level N (default 1)
+  --checklist-hint-levels P   JSON {item id: level}: levels earned by earlier failing runs
 
 It stays silent when no selected test carries a chapter or item marker, and never fails a run
 because a checklist is missing. Disable it entirely with `-p no:renderer_checklist`.
@@ -27,6 +30,7 @@ because a checklist is missing. Disable it entirely with `-p no:renderer_checkli
 from __future__ import annotations
 
 import functools
+import json
 import sys
 from pathlib import Path
 
@@ -34,7 +38,7 @@ import pytest
 
 from . import report as _report
 from .checklist import ChecklistError, load_checklists
-from .exercise import find_exercise_not_implemented
+from .exercise import find_exercise_not_implemented, todo_line
 from .regions import ITEM_ID
 
 _MARKERS = {
@@ -59,6 +63,10 @@ def pytest_addoption(parser):
                     help="write the checklist as a self-contained HTML report")
     group.addoption("--checklist-dump", metavar="PATH", default=None,
                     help="write every test's markers and outcome as JSON")
+    group.addoption("--checklist-hint", metavar="N", type=int, default=1,
+                    help="show the graded hints of unfinished items up to level N")
+    group.addoption("--checklist-hint-levels", metavar="PATH", default=None,
+                    help="JSON {item id: hint level} earned by earlier failing runs")
 
 
 def pytest_configure(config):
@@ -180,10 +188,15 @@ class ChecklistPlugin:
         stub = find_exercise_not_implemented(call.excinfo.value)
         if stub is not None:
             stub_item, hint = getattr(stub, "item", ""), getattr(stub, "hint", "")
-            # a stub's traceback says nothing the student needs: one line instead. This holds
-            # for every test, also those without course markers (the machinery's own tests
-            # reach the stubs of a student copy too)
-            report.longrepr = f"TODO: exercise {stub_item} is not implemented yet (hint: {hint})"
+            # a stub is not a failure but work not started: the test is reported as skipped
+            # with one line (pytest folds identical skips into one summary line), never a
+            # traceback; the hints come once per item, with the checklist. This holds for every
+            # test, also those without course markers (the machinery's own tests reach the
+            # stubs of a student copy too)
+            entry = call.excinfo.traceback[-1]
+            location = getattr(stub, "file", "") or str(entry.path)
+            report.outcome = "skipped"
+            report.longrepr = (location, entry.lineno + 1, todo_line(stub))
             if item.nodeid in self.records:
                 report.checklist_outcome = ("todo", stub_item, hint)
         elif item.nodeid in self.records:
@@ -193,9 +206,10 @@ class ChecklistPlugin:
         record = self.records.get(report.nodeid)
         if record is None:
             return
-        if report.failed:
-            fallback = ("failed", _first_line(getattr(report, "longreprtext", "")) or "failed", "")
-            record.update(*getattr(report, "checklist_outcome", fallback))
+        if hasattr(report, "checklist_outcome"):
+            record.update(*report.checklist_outcome)
+        elif report.failed:
+            record.update("failed", _first_line(getattr(report, "longreprtext", "")) or "failed")
         elif report.skipped:
             reason = ""
             if hasattr(report, "wasxfail"):
@@ -211,10 +225,22 @@ class ChecklistPlugin:
 
     # -- reporting -----------------------------------------------------------------------------
 
+    def _hints(self) -> dict:
+        levels = {}
+        path = self.config.getoption("checklist_hint_levels")
+        if path:
+            try:
+                levels = {str(k): int(v) for k, v in
+                          json.loads(Path(path).read_text(encoding="utf-8")).items()}
+            except (OSError, ValueError, AttributeError) as exc:
+                self.problems.append(f"{path}: cannot read the hint levels: {exc}")
+        return {"hint_level": self.config.getoption("checklist_hint"), "hint_levels": levels}
+
     def summary(self) -> _report.Summary:
         if self._summary is None:
             self._summary = _report.summarize(self.chapters, list(self.records.values()),
-                                              items=self.wanted_items, problems=self.problems)
+                                              items=self.wanted_items, problems=self.problems,
+                                              **self._hints())
         return self._summary
 
     def _relevant(self) -> bool:

@@ -24,6 +24,8 @@ EXCLUDED_DIRS = {
 # ... and build output, at the top level only
 EXCLUDED_TOP_DIRS = {"build", "dist", "out"}
 EXCLUDED_FILE_SUFFIXES = (".pyc", ".pyo")
+# ... and a student's own state: the failing-run counts that unlock graded hints
+EXCLUDED_FILES = {".course-progress.json"}
 
 
 def find_root(start: str | os.PathLike | None = None) -> Path:
@@ -51,7 +53,8 @@ def is_excluded(relpath: str | os.PathLike, is_dir: bool = False) -> bool:
         return True
     if folders and folders[0] in EXCLUDED_TOP_DIRS:
         return True
-    if not is_dir and parts and parts[-1].endswith(EXCLUDED_FILE_SUFFIXES):
+    if not is_dir and parts and (parts[-1].endswith(EXCLUDED_FILE_SUFFIXES)
+                                 or parts[-1] in EXCLUDED_FILES):
         return True
     return len(folders) >= 3 and folders[0] == "chapters" and folders[2] == "mutants"
 
@@ -95,16 +98,21 @@ def project_files(root: str | os.PathLike) -> list[Path]:
     return sorted(result)
 
 
-def copy_project(root: str | os.PathLike, dest: str | os.PathLike) -> list[Path]:
+def copy_project(root: str | os.PathLike, dest: str | os.PathLike,
+                 overwrite: bool = False) -> list[Path]:
     """Copy the project's files (see `project_files`) from `root` into `dest`; returns them.
 
-    `dest` must not exist yet or be an empty folder, and must not be `root` or contain it.
+    `dest` must not be `root` or contain it, and must not exist yet or be an empty folder
+    unless `overwrite` (then the copied files replace those of the same name; others stay).
     """
     root, dest = Path(root).resolve(), Path(dest).resolve()
     if dest == root or dest in root.parents:
         raise ValueError(f"cannot copy {root} into {dest}: the destination contains the source")
-    if dest.exists() and (not dest.is_dir() or any(dest.iterdir())):
-        raise FileExistsError(f"{dest} exists and is not an empty folder")
+    if dest.exists() and not dest.is_dir():
+        raise FileExistsError(f"{dest} exists and is not a folder")
+    if not overwrite and dest.exists() and any(dest.iterdir()):
+        raise FileExistsError(f"{dest} exists and is not an empty folder (--force writes "
+                              f"into it anyway)")
     files = [f for f in project_files(root) if not _inside(root / f, dest)]
     for rel in files:
         target = dest / rel

@@ -27,7 +27,7 @@ from pathlib import Path
 from .checklist import Chapter, Item, SeedItem, all_items
 
 __all__ = ["TestRecord", "ItemResult", "ChapterResult", "SeedResult", "Summary", "summarize",
-           "attach_images", "format_text", "gradescope_json", "html_report", "dump",
+           "attach_images", "format_text", "item_line", "hint_lines", "hint_level", "gradescope_json", "html_report", "dump",
            "USER_PROPERTY"]
 
 USER_PROPERTY = "checklist_images"   # the key attach_images uses in a test's user_properties
@@ -110,6 +110,9 @@ class Summary:
     unknown_items: dict[str, list[str]]  # item id used by tests but in no checklist -> node ids
     untagged: list[str]                 # tests with a chapter marker but no item marker
     problems: list[str]                 # checklist loading errors, bad markers
+    hint_level: int = 1                 # graded hints shown for every item (`--hint N`)
+    hint_levels: dict[str, int] = field(default_factory=dict)  # item id -> level earned by
+                                        # earlier failing runs (`renderer grade` keeps count)
 
     @property
     def score(self) -> float:
@@ -142,7 +145,8 @@ def _item_result(item: Item, tests: list[TestRecord]) -> ItemResult:
 
 
 def summarize(chapters: list[Chapter], records: list[TestRecord], items: set[str] | None = None,
-              every_chapter: bool = False, problems: list[str] | None = None) -> Summary:
+              every_chapter: bool = False, problems: list[str] | None = None,
+              hint_level: int = 1, hint_levels: dict[str, int] | None = None) -> Summary:
     """The checklist results of a session.
 
     `items` restricts each chapter to those item ids (the plugin's --item selection).
@@ -175,7 +179,8 @@ def summarize(chapters: list[Chapter], records: list[TestRecord], items: set[str
             missing = [(i, status[i]) for i in seed.items if status[i] != "passed"]
             seeds.append(SeedResult(seed, not missing, missing))
     untagged = [r.nodeid for r in records if not r.items]
-    return Summary(results, seeds, unknown, untagged, list(problems or []))
+    return Summary(results, seeds, unknown, untagged, list(problems or []), hint_level,
+                   dict(hint_levels or {}))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -243,16 +248,37 @@ def _tests_note(result: ItemResult) -> str:
 
 
 def item_line(result: ItemResult, symbols: dict[str, str] = _SYMBOLS, dash: str = "—") -> str:
-    """One checklist line: `✓ text (n/n tests)`, `✗ text — reason — hint: ...`, ..."""
+    """One checklist line: `✓ text (n/n tests)`, `✗ text — reason`, `TODO text`, ...
+    (the hints follow on lines of their own: `hint_lines`)."""
     text, symbol = result.item.text, symbols[result.status]
     if result.status == "passed":
         return f"{symbol} {text} {_tests_note(result)}"
     if result.status == "failed":
-        return f"{symbol} {text} {dash} {result.reason} {dash} hint: {result.item.hint}"
+        return f"{symbol} {text} {dash} {result.reason}"
     if result.status == "todo":
         extra = f" ({result.reason})" if result.reason.startswith("needs ") else ""
-        return f"{symbol} {text}{extra} {dash} hint: {result.item.hint}"
+        return f"{symbol} {text}{extra}"
     return f"{symbol} {text} ({result.reason})"
+
+
+def hint_level(summary: "Summary", item: Item) -> int:
+    """How many of an item's graded hints to show: the requested level (`--hint N`), raised by
+    the item's earlier failing runs (`Summary.hint_levels`), within 1..len(hints)."""
+    level = max(summary.hint_level, summary.hint_levels.get(item.id, 1))
+    return max(1, min(level, len(item.hints)))
+
+
+def hint_lines(result: ItemResult, level: int) -> list[str]:
+    """The item's hints up to `level`, once per item, and how to ask for the next one."""
+    if result.status not in ("failed", "todo"):
+        return []
+    hints = result.item.hints
+    lines = [f"hint {n}/{len(hints)}: {h}" if len(hints) > 1 else f"hint: {h}"
+             for n, h in enumerate(result.item.hints_up_to(level), start=1)]
+    if level < len(hints):
+        lines.append(f"(a closer hint: `renderer grade --chapter {result.item.chapter} "
+                     f"--hint {level + 1}`)")
+    return lines
 
 
 def format_text(summary: Summary, ascii_only: bool = False) -> list[str]:
@@ -266,7 +292,9 @@ def format_text(summary: Summary, ascii_only: bool = False) -> list[str]:
                    if chapter.max_score else "")
         lines.append(f"Chapter {chapter.chapter.number} {dash} {chapter.chapter.title}: "
                      f"score {_number(chapter.score)}/{_number(chapter.max_score)}{percent}")
-        lines.extend("  " + item_line(r, symbols, dash) for r in chapter.items)
+        for r in chapter.items:
+            lines.append("  " + item_line(r, symbols, dash))
+            lines.extend("      " + h for h in hint_lines(r, hint_level(summary, r.item)))
     if len(summary.chapters) > 1:
         lines.append(f"Total: {_number(summary.score)}/{_number(summary.max_score)}")
     if summary.seeds is not None:
@@ -288,8 +316,8 @@ def format_text(summary: Summary, ascii_only: bool = False) -> list[str]:
 # ----------------------------------------------------------------------------------------------
 # Gradescope
 
-def _item_output(result: ItemResult) -> str:
-    lines = [item_line(result)]
+def _item_output(result: ItemResult, level: int) -> str:
+    lines = [item_line(result)] + ["  " + h for h in hint_lines(result, level)]
     for test in result.tests:
         reason = f": {test.reason}" if test.reason and test.outcome != "passed" else ""
         lines.append(f"  {test.outcome:7s} {test.nodeid}{reason}")
@@ -307,8 +335,8 @@ def gradescope_json(summary: Summary) -> dict:
                 "score": result.score,
                 "max_score": result.item.weight,
                 "status": "passed" if result.status == "passed" else "failed",
-                "output": _item_output(result),
-                "visibility": "visible",
+                "output": _item_output(result, hint_level(summary, result.item)),
+                "visibility": result.item.visibility,
             })
     return {
         "score": summary.score,
@@ -438,7 +466,8 @@ def html_report(summary: Summary, title: str = "Course checklist") -> str:
                 detail.append(esc(_tests_note(result)))
             else:
                 detail.append(esc(result.reason))
-                detail.append(f"<div class='hint'>hint: {esc(result.item.hint)}</div>")
+                detail.extend(f"<div class='hint'>{esc(h)}</div>"
+                              for h in hint_lines(result, hint_level(summary, result.item)))
             tests = _tests_html(result)
             images = "".join(_image_html(e) for t in result.tests for e in t.images)
             parts.append(

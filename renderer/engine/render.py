@@ -42,6 +42,13 @@ class RenderResult:
         # so that `image, variance = render(...)` works
         return iter((self.image, self.variance))
 
+    def __len__(self):
+        return 2
+
+    def __getitem__(self, index):
+        """`result[0]` is the image, `result[1]` the variance (as when unpacked)."""
+        return (self.image, self.variance)[index]
+
     def layer(self, prefix: str) -> np.ndarray:
         """The channels whose names start with `prefix.` (AOVs), as (H, W, k)."""
         idx = [i for i, c in enumerate(self.channels) if c.split(".")[0] == prefix]

@@ -43,8 +43,9 @@ def _layers(result):
     return result.image[..., :3], None, layers
 
 
-def save_render(result, exr: Path) -> tuple[Path, Path]:
+def save_render(result, exr: Path, preview=None) -> tuple[Path, Path]:
     """Write `result` as exr and the PNG preview beside it; returns the paths written.
+    `preview(image)` shapes the PNG's pixels (exposure, tone curve: `renderer.tonemap`).
 
     ImageError if the image is not finite, or if the files cannot be written — then the
     image is saved under the temporary folder and the message says where.
@@ -56,7 +57,7 @@ def save_render(result, exr: Path) -> tuple[Path, Path]:
     try:
         write_exr(exr, image, variance, layers=layers, header=header)
         png = exr.with_suffix(".png")
-        write_png(png, image)
+        write_png(png, image if preview is None else preview(image))
         return exr, png
     except ImageError as exc:
         fd, rescue = tempfile.mkstemp(prefix=f"{exr.stem}-", suffix=".exr")

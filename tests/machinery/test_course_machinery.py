@@ -323,7 +323,7 @@ GOOD_ITEM = 'id = "ch03.x"\nlevel = "beginner"\ntext = "T"\nhint = "H"\n'
     ('chapter = 3\ntitle = "T"\n[[item]]\n' + GOOD_ITEM.replace("beginner", "expert"),
      "'level' must be one of beginner | intermediate | advanced"),
     ('chapter = 3\ntitle = "T"\n[[item]]\n' + GOOD_ITEM.replace('hint = "H"\n', ""),
-     "missing key 'hint'"),
+     "missing key 'hints'"),
     ('chapter = 3\ntitle = "T"\n[[item]]\n' + GOOD_ITEM + 'hnit = "typo"\n',
      "unknown key(s) 'hnit'"),
     ('chapter = 3\ntitle = "T"\n[[item]]\n' + GOOD_ITEM + 'weight = -1\n',
@@ -400,10 +400,12 @@ def test_course_export_refuses_bad_requests(course, tmp_path):
     with pytest.raises(ExportError, match="before --chapter"):
         export(course, tmp_path / "b", chapter=2, through=1)
     write(tmp_path / "full" / "file.txt", "x")
-    with pytest.raises(FileExistsError):
+    with pytest.raises(ExportError, match="not an empty folder"):
         export(course, tmp_path / "full", chapter=1)
-    with pytest.raises(ValueError, match="contains the source"):
+    with pytest.raises(ExportError, match="is the source repository or contains it"):
         export(course, course.parent, chapter=1)
+    with pytest.raises(ExportError, match="inside the source repository"):
+        export(course, course / "student", chapter=1)
     (course / "renderer" / "calc.py").write_text(CALC.replace("ch02.twice", "ch02.missing"))
     with pytest.raises(ExportError, match=r"renderer/calc.py:\d+ \(ch02.missing\)"):
         export(course, tmp_path / "c", chapter=2)
@@ -486,7 +488,8 @@ def test_course_plugin_reports_passed_failed_and_not_run_items(course, tmp_path)
     assert "  ✓ Scale a number (1/1 tests)" in out
     assert "  – Something nobody tests yet (no test of this item ran)" in out
     assert "Chapter 2 — More: score 0/1" in out
-    assert ("  ✗ Double a number — twice(2) gave 4, expected 5 — hint: two times x") in out
+    assert ("  ✗ Double a number — twice(2) gave 4, expected 5\n"
+            "      hint: two times x\n") in out
     assert "second line of the message" not in out.split("course checklist")[1]
 
     data = json.loads(results.read_text())
@@ -508,8 +511,8 @@ def test_course_plugin_reports_stubs_as_todo_in_a_student_copy(course, tmp_path)
     done = run_pytest(dest, "--checklist-json", str(tmp_path / "r.json"))
     out = done.stdout
     assert "Chapter 1 — Basics: score 0/4 (0%)" in out, out
-    assert "  TODO Add two numbers — hint: the plus operator" in out
-    assert "  TODO Scale a number — hint: multiply by self.k" in out
+    assert "  TODO Add two numbers\n      hint: the plus operator\n" in out
+    assert "  TODO Scale a number\n      hint: multiply by self.k\n" in out
     assert "  ✓ Double a number (1/1 tests)" in out
     data = json.loads((tmp_path / "r.json").read_text())
     check_gradescope_schema(data)

@@ -23,17 +23,18 @@ def test_a_machinery_test_without_course_markers():
 
 def test_course_stub_in_an_untagged_test_prints_one_line_not_a_traceback(course, tmp_path):
     # bug: only tests with course markers had the stub's traceback replaced; the machinery's
-    # own tests (no markers) printed tracebacks through the stub in a student copy
+    # own tests (no markers) printed tracebacks through the stub in a student copy. Now every
+    # test that reaches a stub is skipped with one line, folded into one summary line
     write(course / "tests" / "test_untagged.py", UNTAGGED)
     dest = tmp_path / "student"
     export(course, dest, chapter=1)
-    out = run_pytest(dest).stdout
-    section = out.split("test_a_machinery_test_without_course_markers ___")[1]
-    section = section.split("course checklist")[0]
-    assert "TODO: exercise ch01.add is not implemented yet (hint: the plus operator)" in section
+    out = run_pytest(dest, "-rs").stdout
+    assert ("SKIPPED [3] renderer/calc.py:8: TODO: exercise ch01.add is not written yet: fill "
+            "in add in renderer/calc.py, then check it with `renderer grade --chapter 1`") in out
     assert "raise ExerciseNotImplemented" not in out, out   # no traceback through a stub
     assert "assert add(2, 2) == 4" not in out, out
-    assert "  TODO Add two numbers — hint: the plus operator" in out   # the checklist unchanged
+    assert "  TODO Add two numbers\n      hint: the plus operator\n" in out   # once per item
+    assert out.count("the plus operator") == 1, out
 
 
 def test_course_restore_without_from_never_restores_a_copy_from_itself(course, tmp_path,
