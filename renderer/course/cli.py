@@ -2,7 +2,9 @@
 
 `add_subparsers(subparsers)` adds two commands to the `renderer` command line:
 
-    renderer course export --chapter N [--through M] [--root REPO] DEST
+    renderer course export --chapter N [--through M] [--force] [--root REPO] DEST
+    renderer course gradescope --chapter N [--format gradescope|prairielearn] [--leaderboard]
+                               [--visibility ITEM=WHEN ...] [--force] [--root REPO] DEST
     renderer course list [--root REPO]
     renderer course mutants [--chapter N] [--mutant ID] [--slow] [--timeout S] [--root REPO]
     renderer course restore [--from SOURCE] [--chapter N] DEST
@@ -59,6 +61,35 @@ def cmd_export(args) -> int:
     if not result.stubbed:
         print("  (no exercise regions in those chapters)")
     print(f"the student's instructions: {result.dest / 'README.md'}")
+    return 0
+
+
+@_handled
+def cmd_gradescope(args) -> int:
+    from .autograder import bundle
+
+    visibility = {}
+    for pair in args.visibility:
+        item, sep, when = pair.partition("=")
+        if not sep:
+            raise ExportError(f"--visibility expects ITEM=WHEN, got '{pair}'")
+        visibility[item.strip()] = when.strip()
+    leaderboard = None
+    if args.leaderboard:
+        leaderboard = {"reference": args.leaderboard_reference,
+                       "integrator": args.leaderboard_integrator, "spp": args.leaderboard_spp}
+    files = bundle(_root(args), args.dest, args.chapter, args.through, fmt=args.format,
+                   leaderboard=leaderboard, visibility=visibility, force=args.force)
+    print(f"wrote the {args.format} autograder for chapter {args.chapter} to {args.dest}:")
+    for path in files:
+        print(f"  {path}")
+    if args.format == "gradescope":
+        print("upload autograder.zip to Gradescope; to try it locally, lay out a folder like "
+              "/autograder (source/ = the bundle, submission/, results/) and run "
+              "source/run_autograder with AUTOGRADER_ROOT set to it")
+    else:
+        print("copy tests/ into the question's folder, build the image from Dockerfile and add "
+              "info.json.example's externalGradingOptions to the question's info.json")
     return 0
 
 
@@ -230,6 +261,30 @@ def add_subparsers(subparsers) -> None:
     _root_option(p)
     p.add_argument("dest", metavar="DEST", help="a new (or empty) folder outside the source tree")
     p.set_defaults(func=cmd_export)
+
+    p = commands.add_parser("gradescope", help="an autograder bundle for Gradescope (or "
+                                               "PrairieLearn) grading one chapter")
+    p.add_argument("--chapter", type=int, required=True, metavar="N",
+                   help="the chapter whose exercises are graded")
+    p.add_argument("--through", type=int, default=None, metavar="M",
+                   help="grade chapters N..M (their exercises are stubbed in the bundle)")
+    p.add_argument("--format", choices=("gradescope", "prairielearn"), default="gradescope",
+                   help="the platform (default gradescope)")
+    p.add_argument("--leaderboard", action="store_true",
+                   help="report the efficiency 1/(MSE·time) of the student's renderer")
+    p.add_argument("--leaderboard-reference", default="cornell-box", metavar="NAME",
+                   help="the committed reference the leaderboard renders (default cornell-box)")
+    p.add_argument("--leaderboard-integrator", default=None, metavar="NAME",
+                   help="the integrator it renders with (default: the scene's)")
+    p.add_argument("--leaderboard-spp", type=int, default=16, metavar="N",
+                   help="samples per pixel of the leaderboard render (default 16)")
+    p.add_argument("--visibility", action="append", default=[], metavar="ITEM=WHEN",
+                   help="when students see an item's result: visible, after_published, "
+                        "after_due_date, hidden (repeatable; default: the checklist's)")
+    p.add_argument("--force", action="store_true", help="write into a non-empty folder")
+    _root_option(p)
+    p.add_argument("dest", metavar="DEST", help="a new (or empty) folder for the bundle")
+    p.set_defaults(func=cmd_gradescope)
 
     p = commands.add_parser("list", help="every chapter: its exercises and checklist items")
     _root_option(p)
