@@ -178,19 +178,10 @@ def _submitted_files(submission: Path, wanted: list[str]) -> tuple[dict[str, Pat
 
 def _leaderboard(copy: Path, spec: dict) -> tuple[list[dict], str]:
     """Render `spec` with the student's code in a subprocess; Gradescope leaderboard entries."""
-    code = (
-        "import json, sys, time\n"
-        "import numpy as np\n"
-        "import renderer\n"
-        "from renderer.reference import load_reference\n"
-        "ref = load_reference(sys.argv[1])\n"
-        "scene = ref.scene()\n"
-        "t0 = time.perf_counter()\n"
-        "image = renderer.render(scene, spp=int(sys.argv[3]), seed=1,\n"
-        "                        integrator=sys.argv[2] or None).image\n"
-        "seconds = time.perf_counter() - t0\n"
-        "mse = float(np.mean((image.astype(np.float64) - ref.image) ** 2))\n"
-        "print(json.dumps({'mse': mse, 'time': seconds}))\n")
+    code = ("import json, sys\n"
+            "from renderer.course.renders import render_reference\n"
+            "f = render_reference(sys.argv[1], sys.argv[2] or None, int(sys.argv[3]))\n"
+            "print(json.dumps({'mse': f['mse'], 'time': f['seconds']}))\n")
     env = dict(os.environ, PYTHONPATH=str(copy), PYTHONDONTWRITEBYTECODE="1")
     done = subprocess.run([sys.executable, "-c", code, spec["reference"],
                            spec.get("integrator") or "", str(spec.get("spp", 16))],

@@ -19,6 +19,11 @@ A checklist names what a student must be able to do at the end of a chapter:
 `hint = "..."` (one string) is accepted as a single-level `hints`. `renderer grade` shows the
 first hint; `--hint N` (or repeated failing runs of the item) shows hints up to level N.
 
+A chapter whose code renders names its picture for the HTML report, made with the student's
+code beside the committed Mitsuba reference (shown whether or not the tests pass):
+
+    render = { reference = "cornell-box", integrator = "path_recursive", spp = 16 }
+
 The closing chapter may also list `[[seed_item]]` tables: a skill of the lesson's final
 checklist (`text`, `level`) with the autograded items that demonstrate it (`items = [...]`).
 
@@ -40,7 +45,8 @@ __all__ = ["Item", "SeedItem", "Chapter", "ChecklistError", "LEVELS", "VISIBILIT
 
 LEVELS = ("beginner", "intermediate", "advanced")
 _FOLDER = re.compile(r"(?P<number>\d{2})-[A-Za-z0-9_-]+")
-_CHAPTER_KEYS = {"chapter", "title", "item", "seed_item"}
+_CHAPTER_KEYS = {"chapter", "title", "item", "seed_item", "render"}
+_RENDER_KEYS = {"reference", "integrator", "spp"}
 _ITEM_KEYS = {"id", "level", "text", "hint", "hints", "weight", "visibility"}
 #: Gradescope's visibility values, for an item's `visibility`
 VISIBILITIES = ("visible", "after_published", "after_due_date", "hidden")
@@ -86,6 +92,8 @@ class Chapter:
     path: Path                      # the checklist.toml file
     items: list[Item] = field(default_factory=list)
     seed_items: list[SeedItem] = field(default_factory=list)
+    #: the chapter's render for the HTML report: {"reference", "integrator", "spp"} or None
+    render: dict | None = None
 
     @property
     def folder(self) -> Path:
@@ -157,6 +165,20 @@ def load_checklist(path: str | os.PathLike) -> Chapter:
         raise ChecklistError(f"{where}: 'chapter' is {number} but the folder "
                              f"{path.parent.name} says chapter {int(folder.group('number'))}")
     chapter = Chapter(number, _text(data, "title", where), path)
+    if "render" in data:
+        render = data["render"]
+        if not isinstance(render, dict):
+            raise ChecklistError(f"{where}: 'render' must be a table {{reference = ..., "
+                                 f"integrator = ..., spp = ...}}")
+        _unknown_keys(render, _RENDER_KEYS, f"{where}: render")
+        spp = render.get("spp", 16)
+        if isinstance(spp, bool) or not isinstance(spp, int) or spp < 1:
+            raise ChecklistError(f"{where}: render: 'spp' must be a positive integer, "
+                                 f"found {spp!r}")
+        chapter.render = {"reference": _text(render, "reference", f"{where}: render"),
+                          "integrator": _text(render, "integrator", f"{where}: render",
+                                              required=False) or None,
+                          "spp": spp}
 
     tables = data.get("item", [])
     if not isinstance(tables, list) or not all(isinstance(t, dict) for t in tables):

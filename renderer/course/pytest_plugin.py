@@ -255,7 +255,9 @@ class ChecklistPlugin:
         if json_path:
             _report.write_json(json_path, _report.gradescope_json(summary))
         if html_path:
-            _report.write_text(html_path, _report.html_report(summary))
+            renders = {c.chapter.number: _chapter_render(c.chapter.render)
+                       for c in summary.chapters if c.chapter.render}
+            _report.write_text(html_path, _report.html_report(summary, renders=renders))
         if dump_path:
             full = _report.summarize(self.chapters, list(self.records.values()),
                                      items=self.wanted_items, every_chapter=True,
@@ -274,6 +276,29 @@ class ChecklistPlugin:
         terminalreporter.write_sep("=", "course checklist")
         for line in lines:
             terminalreporter.write_line(line)
+
+
+def _chapter_render(spec: dict) -> dict:
+    """The chapter's render with the code under test, beside its reference, for the HTML
+    report: an image entry, or {"note": why there is none}."""
+    import tempfile
+
+    try:
+        from .renders import render_reference
+
+        with tempfile.TemporaryDirectory(prefix="checklist-render-") as folder:
+            figures = render_reference(spec["reference"], spec.get("integrator"),
+                                       spec.get("spp", 16), out_dir=folder)
+            label = (f"your render: {spec['reference']}, {figures['integrator']}, "
+                     f"{figures['spp']} spp, {figures['seconds']:.1f} s, MSE against the "
+                     f"reference {figures['mse']:.3g}")
+            entry = {"label": label, "images": {k: figures[k]
+                                                for k in ("ours", "reference", "diff")}}
+            return _report.take_attachments("", [(_report.USER_PROPERTY, entry)])[0]
+    except Exception as exc:  # the report must be written whatever the student's code does
+        stub = find_exercise_not_implemented(exc)
+        return {"note": todo_line(stub) if stub is not None else
+                f"your render of {spec['reference']} failed: {type(exc).__name__}: {exc}"}
 
 
 def _can_encode(terminalreporter) -> bool:

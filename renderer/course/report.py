@@ -444,8 +444,12 @@ def _tests_html(result: ItemResult) -> str:
     return f"<div class='tests'>{''.join(parts)}</div>"
 
 
-def html_report(summary: Summary, title: str = "Course checklist") -> str:
-    """A self-contained HTML page: the checklist, reasons, hints, and attached images."""
+def html_report(summary: Summary, title: str = "Course checklist",
+                renders: dict[int, dict] | None = None) -> str:
+    """A self-contained HTML page: the checklist, reasons, hints, and attached images.
+
+    `renders`: chapter number -> the chapter's render beside its reference (an image entry as
+    `take_attachments` makes them), or {"note": why there is none}; shown under the title."""
     esc = html.escape
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{esc(title)}</title>"
              f"<style>{_CSS}</style></head><body><h1>{esc(title)}</h1>"]
@@ -457,8 +461,12 @@ def html_report(summary: Summary, title: str = "Course checklist") -> str:
         parts.append(f"<p class='failed'>Checklist problem: {esc(problem)}</p>")
     for chapter in summary.chapters:
         parts.append(f"<h2>Chapter {chapter.chapter.number} — {esc(chapter.chapter.title)} "
-                     f"({_number(chapter.score)} / {_number(chapter.max_score)})</h2>"
-                     f"<table>{_COLUMNS}<tr><th></th><th>Item</th><th>Level</th>"
+                     f"({_number(chapter.score)} / {_number(chapter.max_score)})</h2>")
+        shown = (renders or {}).get(chapter.chapter.number)
+        if shown is not None:
+            parts.append(_image_html(shown) if "images" in shown else
+                         f"<p class='hint'>{esc(shown['note'])}</p>")
+        parts.append(f"<table>{_COLUMNS}<tr><th></th><th>Item</th><th>Level</th>"
                      "<th>Result</th></tr>")
         for result in chapter.items:
             detail = []

@@ -64,7 +64,7 @@ def _summary_with_a_long_failing_test():
     from renderer.course.checklist import Chapter, Item
     from renderer.course.report import TestRecord, summarize
 
-    item = Item("ch01.add", 1, "beginner", "Add two numbers", "the plus operator")
+    item = Item("ch01.add", 1, "beginner", "Add two numbers", ("the plus operator",))
     chapter = Chapter(1, "Basics", Path("chapters/01-basics/checklist.toml"), [item])
     long_id = "tests/references/test_against_mitsuba.py::" + "test_" + "x" * 150
     records = [TestRecord(f"tests/t.py::test_ok{i}", 1, ("ch01.add",), "passed")
@@ -140,3 +140,99 @@ def test_course_mutant_table_stays_readable_and_ends_with_counts_per_chapter():
         "chapter 9: 1 mutant: 1 ERROR",
         "total: 5 mutants: 2 caught, 2 SURVIVED (1 expected), 1 ERROR",
     ]
+
+
+GRADED = '''\
+chapter = 2
+title = "More"
+
+[[item]]
+id = "ch02.twice"
+level = "beginner"
+text = "Double a number"
+hints = ["what does doubling mean?", "add x to itself", "return 2 * x"]
+'''
+
+TWO_TESTS = '''\
+import pytest
+
+from renderer.calc import twice
+
+pytestmark = pytest.mark.chapter(2)
+
+
+@pytest.mark.item("ch02.twice")
+def test_twice_four():
+    assert twice(4) == 8, f"twice(4) gave {twice(4)}"
+
+
+@pytest.mark.item("ch02.twice")
+def test_twice_one():
+    assert twice(1) == 2, f"twice(1) gave {twice(1)}"
+'''
+
+
+def _hints_shown(root, tmp_path, **kw):
+    import json
+
+    from renderer.course.grade import grade
+
+    out = tmp_path / "r.json"
+    grade(2, json_path=out, root=root, capture=True, **kw)
+    return json.loads(out.read_text())["tests"][0]["output"]
+
+
+def test_course_graded_hints_a_nudge_first_more_on_request_or_after_failing_runs(course,
+                                                                               tmp_path):
+    write(course / "chapters" / "02-more" / "checklist.toml", GRADED)
+    write(course / "tests" / "test_more.py", TWO_TESTS)
+    (course / "renderer" / "calc.py").write_text(CALC.replace("return 2 * x", "return x + 1"))
+    first = _hints_shown(course, tmp_path)
+    # two failing tests, one item: its hint once, the gentlest only, and how to get the next
+    assert first.count("hint 1/3: what does doubling mean?") == 1, first
+    assert "add x to itself" not in first and "return 2 * x" not in first
+    assert "(a closer hint: `renderer grade --chapter 2 --hint 2`)" in first
+    asked = _hints_shown(course, tmp_path, hint=3, count_failures=False)
+    assert "hint 2/3: add x to itself" in asked and "hint 3/3: return 2 * x" in asked
+    assert "a closer hint" not in asked
+    # the second failing run in a row earns level 2 on the next run, the fourth level 3
+    assert "hint 2/3" not in _hints_shown(course, tmp_path)
+    third = _hints_shown(course, tmp_path)
+    assert "hint 2/3: add x to itself" in third and "hint 3/3" not in third
+    _hints_shown(course, tmp_path)
+    assert "hint 3/3: return 2 * x" in _hints_shown(course, tmp_path)
+    # a pass resets the count
+    (course / "renderer" / "calc.py").write_text(CALC)
+    _hints_shown(course, tmp_path)
+    (course / "renderer" / "calc.py").write_text(CALC.replace("return 2 * x", "return x + 1"))
+    assert "hint 2/3" not in _hints_shown(course, tmp_path)
+
+
+def test_course_html_report_shows_the_chapters_render_beside_the_reference(monkeypatch):
+    # bug: a report without an image test showed no pictures, even for chapters that render
+    import renderer
+    from renderer.course import pytest_plugin, report
+    from renderer.course.checklist import Chapter, Item
+    from renderer.course.exercise import ExerciseNotImplemented
+
+    spec = {"reference": "cornell-box-emission", "integrator": "emission", "spp": 2}
+    entry = pytest_plugin._chapter_render(spec)
+    assert set(entry["images"]) == {"ours", "reference", "diff"}
+    assert all(image["data"] for image in entry["images"].values())
+    assert entry["label"].startswith("your render: cornell-box-emission, emission, 2 spp")
+    item = Item("ch01.add", 1, "beginner", "Add two numbers", ("the plus operator",))
+    chapter = Chapter(1, "Basics", Path("chapters/01-basics/checklist.toml"), [item],
+                      render=spec)
+    passed = report.TestRecord("t::a", 1, ("ch01.add",), "passed")
+    summary = report.summarize([chapter], [passed])
+    page = report.html_report(summary, renders={1: entry})
+    for name in ("ours", "reference", "diff"):
+        assert f'<img alt="{name}" src="data:image/png;base64,' in page   # tests passed
+
+    def stub(*args, **kwargs):
+        raise ExerciseNotImplemented("ch01.emission-only", "", "renderer/x.py", "f")
+
+    monkeypatch.setattr(renderer, "render", stub)
+    note = pytest_plugin._chapter_render(spec)["note"]
+    assert note.startswith("TODO: exercise ch01.emission-only is not written yet")
+    assert "TODO: exercise ch01.emission-only" in report.html_report(summary, renders={1: {"note": note}})
