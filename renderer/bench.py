@@ -332,9 +332,48 @@ def _ladder(text: str) -> list[int]:
     return values
 
 
+def _bench_reference(args):
+    """(scene, reference image, its variance, a note) for `renderer bench SCENE`.
+
+    SCENE is a committed reference (its scene file and parameters, its image), or a built-in
+    scene or a Mitsuba XML file: then the reference is rendered now by Mitsuba from the very
+    scene we loaded (`--reference-spp` samples per pixel in 16 chunks, as `reference build`
+    does), since no committed image exists for it.
+    """
+    from .cli import _parse_defines, load_scene
+    from .reference import load_reference, reference_names
+    from .reference import manifest as mf
+    from .reference import mitsuba as mt
+
+    params = _parse_defines(args.define)
+    if args.scene in reference_names() or args.scene in mf.load_definitions(mf.default_dir()):
+        # a committed reference (or one defined but never built: the error says how to build it)
+        ref = load_reference(args.scene)
+        return (ref.scene(**params), ref.image, ref.variance,
+                f"{ref.entry['spp']} spp {ref.entry['mitsuba']['variant']} (committed)")
+    scene = load_scene(args.scene, params)
+    try:
+        variant, _, note = mt.choose_variant("auto")
+    except mt.MitsubaUnavailable as exc:
+        raise ValueError(f"{args.scene} has no committed reference (committed: "
+                         f"{', '.join(reference_names()) or 'none'}) and Mitsuba cannot render "
+                         f"one now: {exc}") from None
+    import tempfile
+
+    print(f"{args.scene}: no committed reference; Mitsuba {variant} renders one now from the "
+          f"same scene ({args.reference_spp} spp, {note})")
+    mi = mt.import_mitsuba(variant)
+    chunks = 16
+    with tempfile.TemporaryDirectory(prefix="renderer-bench-") as tmp:
+        mi_scene = mi.load_dict(mt.scene_to_mitsuba(scene, tmp,
+                                                    spp=max(1, args.reference_spp // chunks)))
+        result = mt.render_chunks(mi, mi_scene, args.reference_spp, chunks, seed=10_000,
+                                  progress=not args.quiet, desc=f"reference {args.scene}")
+    return scene, result.mean, result.variance, f"{result.spp} spp {result.variant} (just now)"
+
+
 def cmd_bench(args) -> int:
     from .integrators import integrator_names
-    from .reference import load_reference
     from .reference import mitsuba as mt
 
     integrators = [x.strip() for x in args.integrators.split(",") if x.strip()]
@@ -344,8 +383,7 @@ def cmd_bench(args) -> int:
               f"{', '.join(integrator_names())}", file=sys.stderr)
         return 2
     ladder = _ladder(args.spp_ladder)
-    ref = load_reference(args.scene)
-    scene = ref.scene()
+    scene, ref_image, ref_variance, ref_note = _bench_reference(args)
     variants = []
     if args.mitsuba:
         try:
@@ -358,13 +396,12 @@ def cmd_bench(args) -> int:
     from .engine import make_backend
 
     cam = scene.camera
-    sigma = float(np.sqrt(np.mean(ref.variance)))
+    sigma = float(np.sqrt(np.mean(ref_variance)))
     backend = make_backend(args.threads, args.processes, args.cluster)
     print(f"bench {args.scene}: {cam.width}x{cam.height}, ladder {ladder} spp, "
-          f"{backend.describe()}; reference {ref.entry['spp']} spp "
-          f"{ref.entry['mitsuba']['variant']}, rms σ {sigma:.3g}")
+          f"{backend.describe()}; reference {ref_note}, rms σ {sigma:.3g}")
     try:
-        rows = run_bench(scene, ref.image, integrators, ladder, variants, threads=args.threads,
+        rows = run_bench(scene, ref_image, integrators, ladder, variants, threads=args.threads,
                          seed=args.seed, log=None if args.quiet else print, backend=backend)
     finally:
         backend.close()
@@ -404,7 +441,13 @@ def add_subparsers(sub) -> None:
     """Register `renderer bench`."""
     p = sub.add_parser("bench", help="time against error for our integrators (and Mitsuba)")
     p.add_argument("scene", nargs="?", default="cornell-box-256",
-                   help="a reference name from reference/manifest.json (default cornell-box-256)")
+                   help="a committed reference (`renderer reference list`; default "
+                        "cornell-box-256), a built-in scene (`renderer scenes`) or a Mitsuba "
+                        "XML file: without a committed reference Mitsuba renders one first")
+    p.add_argument("-D", dest="define", action="append", metavar="NAME=VALUE",
+                   help="override a <default> parameter of the scene")
+    p.add_argument("--reference-spp", type=int, default=1024, metavar="N",
+                   help="samples per pixel of a reference rendered now (default 1024)")
     p.add_argument("--integrators", default="path", help="comma-separated integrator names")
     p.add_argument("--spp-ladder", default=",".join(map(str, DEFAULT_LADDER)),
                    help="comma-separated samples per pixel (default 1,4,16,64,256)")

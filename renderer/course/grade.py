@@ -120,7 +120,8 @@ def grade(chapter: int | Iterable[int] | None = None, json_path: str | os.PathLi
     """
     root = find_root(root)
     args = ["tests"] if (root / "tests").is_dir() else []
-    args += ["-p", "no:cacheprovider"]
+    # the short summary lists failures, errors and skips: a stub's one TODO line is a skip
+    args += ["-p", "no:cacheprovider", "-rfEs"]
     if not slow:
         args += ["-m", "not slow"]
     for number in _chapters(chapter, root):

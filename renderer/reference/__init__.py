@@ -73,9 +73,14 @@ def load_reference(name: str, folder=None) -> Reference:
     folder = Path(folder) if folder else mf.default_dir()
     entries = mf.load_manifest(folder)
     if name not in entries:
+        from ..scene.builtin import BUILTIN_SCENES
+
+        buildable = name in mf.load_definitions(folder) or name in BUILTIN_SCENES
+        how = (f"; build it with `renderer reference build {name}`" if buildable else
+               "; reference build takes an entry of references.toml, a built-in scene or an "
+               ".xml file")
         raise FileNotFoundError(f"no reference '{name}' in {folder / mf.MANIFEST} (built: "
-                                f"{', '.join(sorted(entries)) or 'none'}; build it with "
-                                f"`renderer reference build {name}`)")
+                                f"{', '.join(sorted(entries)) or 'none'}{how})")
     entry = entries[name]
     image, variance = read_exr(folder / entry["image"])
     if variance is None:
@@ -195,6 +200,8 @@ def check_references(folder=None) -> dict[str, list[str]]:
 # ---------------------------------------------------------------------------------------------
 
 def _definitions_for(args, folder: Path) -> list[mf.Definition]:
+    from ..scene.builtin import BUILTIN_SCENES
+
     definitions = mf.load_definitions(folder)
     params = {}
     for pair in args.define or []:
@@ -212,16 +219,18 @@ def _definitions_for(args, folder: Path) -> list[mf.Definition]:
             d = definitions[item]
             chosen.append(mf.Definition(d.name, d.scene, {**d.params, **params}, d.spp,
                                         d.description))
-        elif item.endswith(".xml"):
-            path = Path(item).resolve()
+        elif item.endswith(".xml") or item in BUILTIN_SCENES:
+            # a scene file, or a built-in scene by name (its file in the package)
+            path = Path(BUILTIN_SCENES.get(item, item)).resolve()
             if not path.exists():
                 raise FileNotFoundError(f"{item}: no such scene file")
-            name = args.name or path.stem
+            name = args.name or (item if item in BUILTIN_SCENES else path.stem)
             chosen.append(mf.Definition(name, os.path.relpath(path, folder.resolve()), params,
                                         args.spp or 8192, f"built from {item}"))
         else:
             raise ValueError(f"'{item}' is neither a reference in {folder / mf.DEFINITIONS} "
-                             f"({', '.join(sorted(definitions)) or 'none'}) nor an .xml file")
+                             f"({', '.join(sorted(definitions)) or 'none'}), a built-in scene "
+                             f"({', '.join(sorted(BUILTIN_SCENES))}) nor an .xml file")
     return chosen
 
 

@@ -196,10 +196,14 @@ def stale_reasons(name: str, entry: dict, folder: Path,
             reasons.append(f"{f} changed" if now[f] != "missing" else f"{f} is missing")
     if definition is not None:
         wanted = definition.as_dict()
+        chunks = entry.get("chunks") or 1
+        built = dict(entry)
+        if entry.get("spp") == -(-int(wanted["spp"]) // chunks) * chunks:
+            built["spp"] = wanted["spp"]  # the build rounds spp up to whole chunks
         for key in ("scene", "params", "spp"):
-            if wanted[key] != entry.get(key):
+            if wanted[key] != built.get(key):
                 reasons.append(f"its definition's {key} is {wanted[key]!r}, the build used "
-                               f"{entry.get(key)!r}")
+                               f"{built.get(key)!r}")
     image = folder / entry.get("image", f"{name}.exr")
     if not image.exists():
         reasons.append(f"its image {image.name} is missing")
