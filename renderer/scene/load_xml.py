@@ -25,6 +25,7 @@ import numpy as np
 from . import transform as tf
 from .errors import SceneError
 from .load_dict import build_scene
+from .overrides import MITSUBA_OVERRIDES, apply_overrides
 from .properties import Located, Where
 
 __all__ = ["load_file", "load_string"]
@@ -377,25 +378,31 @@ class _Converter:
         up = self.attr(el, "up")
         return tf.look_at(origin, target, None if up is None else self.numbers(el, up, "up", (3,)))
 
-    def check_overrides(self, source: str):
-        unused = sorted(set(self.overrides) - self.used)
+    def check_overrides(self, source: str) -> dict:
+        """The overrides the file never used that Mitsuba users pass anyway (spp, resx, ...:
+        `overrides.MITSUBA_OVERRIDES`), to be applied to the scene; any other is an error."""
+        unused = sorted(set(self.overrides) - self.used - set(MITSUBA_OVERRIDES))
         if unused:
             declared = sorted(self.used | (set(self.values) - set(self.overrides)))
             raise SceneError(f"parameter {', '.join(unused)} was given but the scene never uses "
-                             f"${unused[0]} (its parameters: {', '.join(declared) or 'none'})",
-                             source)
+                             f"${unused[0]} (its parameters: {', '.join(declared) or 'none'}; "
+                             f"{', '.join(MITSUBA_OVERRIDES)} apply to any scene)", source)
+        return {k: v for k, v in self.overrides.items()
+                if k in MITSUBA_OVERRIDES and k not in self.used}
 
 
 def load_file(path, **params):
     """Load a Mitsuba 3 XML scene file into a `Scene`.
 
     `params` override the file's `<default>` parameters (strings or numbers, like `-D name=value`
-    on the command line). Relative mesh file names are resolved against the file's folder.
+    on the command line); spp, resx, resy, integrator and max_depth apply even where the file
+    does not use them (`overrides.py`). Relative mesh file names are resolved against the file's
+    folder.
     """
     shown = str(path)
     conv = _Converter(params)
     root = conv.convert_file(Path(path), shown)
-    conv.check_overrides(shown)
+    apply_overrides(root, conv.check_overrides(shown), shown)
     effective = {k: v for k, v in conv.values.items()}
     return build_scene(root, root.where, params=effective)
 
@@ -410,5 +417,5 @@ def load_string(text: str, base_dir=None, source: str = "<string>", **params):
     scene = Located(Where(source, "<scene>", root.line, base), "scene")
     scene["type"] = "scene"
     conv.scene_children(root, scene)
-    conv.check_overrides(source)
+    apply_overrides(scene, conv.check_overrides(source), source)
     return build_scene(scene, scene.where, params=dict(conv.values))
