@@ -8,7 +8,7 @@ solution inside every exercise region of chapters N..M with a stub:
         # BEGIN EXERCISE ch04.lambertian-brdf
         from renderer.course.exercise import ExerciseNotImplemented
         raise ExerciseNotImplemented('ch04.lambertian-brdf', 'What is f for light ...',
-                                     file='renderer/bsdf/diffuse.py', function='Diffuse.eval')
+                                     file='renderer/bsdfs/diffuse.py', function='Diffuse.eval')
         # END EXERCISE
 
 The marker lines stay, so a solution can be pasted (or `restore`d) back. Regions of the other

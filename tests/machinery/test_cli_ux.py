@@ -50,11 +50,11 @@ def test_an_unwritable_out_fails_before_rendering(tmp_path, capsys):
     blocker.write_text("not a folder")
     assert cli.main(["render", "--out", str(blocker / "pic.exr"), *TINY]) == 2
     captured = capsys.readouterr()
-    assert "cannot write" in captured.err and "a-file" in captured.err
+    assert "a-file is a file, not a folder" in captured.err
     assert "samples/s" not in captured.out   # nothing was rendered
     (tmp_path / "pic.exr").mkdir()
     assert cli.main(["render", "--out", str(tmp_path / "pic.exr"), *TINY]) == 2
-    assert "it is a folder" in capsys.readouterr().err
+    assert "is a folder, not a file name" in capsys.readouterr().err
 
 
 def test_exposure_and_tonemap_shape_the_png_only(tmp_path):
