@@ -373,10 +373,11 @@ def _bench_reference(args):
 
 
 def cmd_bench(args) -> int:
-    from .integrators import integrator_names
+    from .integrators import ALIASES, integrator_names
     from .reference import mitsuba as mt
 
-    integrators = [x.strip() for x in args.integrators.split(",") if x.strip()]
+    integrators = [ALIASES.get(x.strip(), x.strip()) for x in args.integrators.split(",")
+                   if x.strip()]
     unknown = sorted(set(integrators) - set(integrator_names()))
     if unknown:
         print(f"error: unknown integrator {', '.join(unknown)}; choose from "
@@ -448,7 +449,8 @@ def add_subparsers(sub) -> None:
                    help="override a <default> parameter of the scene")
     p.add_argument("--reference-spp", type=int, default=1024, metavar="N",
                    help="samples per pixel of a reference rendered now (default 1024)")
-    p.add_argument("--integrators", default="path", help="comma-separated integrator names")
+    p.add_argument("--integrators", default="path",
+                   help="comma-separated integrator names (default path, Mitsuba's path tracer)")
     p.add_argument("--spp-ladder", default=",".join(map(str, DEFAULT_LADDER)),
                    help="comma-separated samples per pixel (default 1,4,16,64,256)")
     p.add_argument("--mitsuba", action="store_true",

@@ -166,7 +166,7 @@ def cmd_scenes(args) -> int:
 def build_parser() -> argparse.ArgumentParser:
     import renderer
     from renderer.engine import CHUNK
-    from renderer.integrators import integrator_names
+    from renderer.integrators import ALIASES, integrator_names
     from renderer.tonemap import TONEMAPS
 
     parser = argparse.ArgumentParser(prog="renderer", description=__doc__.splitlines()[0])
@@ -177,8 +177,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("render", help="render a built-in scene or a Mitsuba 3 XML file")
     p.add_argument("scene", nargs="?", default="cornell-box",
                    help="a built-in scene name (see `renderer scenes`) or an XML file")
-    p.add_argument("--integrator", choices=integrator_names(),
-                   help="our integrator (default: the one the scene asks for)")
+    p.add_argument("--integrator", choices=integrator_names() + sorted(ALIASES),
+                   metavar="{" + ",".join(integrator_names()) + "}",
+                   help="our integrator (default: the one the scene asks for; `path` is "
+                        "Mitsuba's path tracer)")
     p.add_argument("--spp", type=int, help="samples per pixel (default: the scene's sample_count)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-depth", type=int, help="Mitsuba's max_depth (-1: unlimited)")
@@ -245,7 +247,8 @@ def main(argv=None) -> int:
         if stub is not None:
             print(todo_line(stub), file=sys.stderr)
             return 2
-        if isinstance(exc, (SceneError, ImageError, ValueError, FileNotFoundError)):
+        if isinstance(exc, (SceneError, ImageError, ValueError, FileNotFoundError,
+                            ClusterUnavailable)):
             print(f"error: {exc}", file=sys.stderr)
             return 2
         raise

@@ -86,7 +86,7 @@ def main(argv=None):
     s = scene(120, 80, args.spp)
     for ax, (title, integrator, params) in zip(axes[2:], [
             ("L_e only (emission integrator)", "emission", {}),
-            (f"path tracer, {args.spp} spp", "path", {})]):
+            (f"path tracer, {args.spp} spp", "path_bsdf", {})]):
         result = renderer.render(s, spp=args.spp, seed=1, integrator=integrator, **params)
         ax.imshow(to_srgb8(result.image))
         ax.set_title(title)

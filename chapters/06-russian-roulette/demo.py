@@ -47,7 +47,7 @@ def main(argv=None):
     for label, params in [("no roulette", {"rr": "none"}), ("roulette from vertex 2", {"rr": "mitsuba", "rr_depth": 2})]:
         means, errs, rays = [], [], []
         for k in depths:
-            r = renderer.render(box, spp=args.spp, seed=k, integrator="path", max_depth=k, **params)
+            r = renderer.render(box, spp=args.spp, seed=k, integrator="path_bsdf", max_depth=k, **params)
             means.append(r.image[..., 0].mean())
             errs.append(2 * np.sqrt(r.variance[..., 0].sum()) / r.variance[..., 0].size)
             rays.append(r.stats["rays"] / r.stats["samples"])

@@ -45,7 +45,7 @@ def main(argv=None):
 
     fig, axes = plt.subplots(1, 4, figsize=(17, 4.2))
     box = renderer.load_builtin("cornell-box", res=args.res, spp=args.spp)
-    result = renderer.render(box, spp=args.spp, seed=1, integrator="path", max_depth=-1)
+    result = renderer.render(box, spp=args.spp, seed=1, integrator="path_bsdf", max_depth=-1)
     axes[0].imshow(to_srgb8(result.image))
     axes[0].set_title(f"Cornell box, path, {args.spp} spp, "
                       f"{result.stats['rays'] / result.stats['samples']:.2f} rays/sample")
@@ -53,7 +53,7 @@ def main(argv=None):
     cube = cube_under_sky(args.res, 16)
     row = args.res // 2
     for ax, hide in zip(axes[1:3], (False, True)):
-        image = renderer.render(cube, spp=16, seed=2, integrator="path", hide_emitters=hide).image
+        image = renderer.render(cube, spp=16, seed=2, integrator="path_bsdf", hide_emitters=hide).image
         ax.imshow(to_srgb8(image))
         ax.axhline(row, color="tab:red", lw=0.8)
         ax.set_title(f"cube under the sky, hide_emitters={hide}")

@@ -2,8 +2,8 @@
 
 Two rows, written to the path given on the command line (default `ch09-variance-reduction.png`):
 1. Mitsuba's Cornell box (a small light under the ceiling) at the same samples per pixel with
-   `path` (BSDF sampling only), `path_nee` (next-event estimation) and `path_mis` (both, power
-   heuristic), each titled with its RMSE against a high-spp `path_mis` render and its time;
+   `path` (BSDF sampling only), `path_nee` (next-event estimation) and `path` (both, power
+   heuristic), each titled with its RMSE against a high-spp `path` render and its time;
 2. a Veach-style scene: four metal plates, rough at the back to smooth at the front (GGX
    α = 0.12 … 0.005), lit by four spheres of the same power, tiny to large, rendered with
    direct light only (max_depth 2) by BSDF sampling alone, light sampling alone and MIS.
@@ -28,8 +28,8 @@ from renderer.imageio import to_srgb8  # noqa: E402
 from renderer.verify import rmse  # noqa: E402
 from renderer.scene import transform as tf  # noqa: E402
 
-INTEGRATORS = (("path", "BSDF sampling (path)"), ("path_nee", "light sampling (path_nee)"),
-               ("path_mis", "MIS, power heuristic (path_mis)"))
+INTEGRATORS = (("path_bsdf", "BSDF sampling (path_bsdf)"), ("path_nee", "light sampling (path_nee)"),
+               ("path", "MIS, power heuristic (path)"))
 
 #: the four plates (back to front): GGX roughness α
 ROUGHNESS = (0.12, 0.05, 0.02, 0.005)
@@ -92,12 +92,12 @@ def main(argv=None):
     fig, axes = plt.subplots(2, 3, figsize=(15, 9.2), gridspec_kw={"height_ratios": [1.0, 0.62]},
                              constrained_layout=True)
     box = renderer.load_builtin("cornell-box", res=args.res, spp=args.spp)
-    reference = renderer.render(box, spp=args.ref_spp, seed=99, integrator="path_mis").image
+    reference = renderer.render(box, spp=args.ref_spp, seed=99, integrator="path").image
     row(axes[0], box, args.spp, reference, "Cornell box", seed=1)
 
     width = 2 * args.res
     plates = plates_scene(width, int(width * 9 / 16), args.spp)
-    reference = renderer.render(plates, spp=args.ref_spp // 4, seed=98, integrator="path_mis", max_depth=2).image
+    reference = renderer.render(plates, spp=args.ref_spp // 4, seed=98, integrator="path", max_depth=2).image
     row(axes[1], plates, args.spp, reference, "plates", seed=2, max_depth=2)
     fig.suptitle("Chapter 9: the same samples per pixel, three ways to find the light\n"
                  "top: Mitsuba's Cornell box; bottom: direct light only, GGX α = "

@@ -15,20 +15,29 @@ INTEGRATORS = {cls.name: cls for cls in (EmissionIntegrator, AOVIntegrator, Hemi
                                          RecursivePathIntegrator, PathIntegrator,
                                          NEEPathIntegrator, MISPathIntegrator)}
 
-#: how Mitsuba's integrator types map onto ours: Mitsuba's `path` does NEE with MIS (power
-#: heuristic), which is our `path_mis`; `--integrator path` picks the BSDF-sampling-only tracer
-MITSUBA_TYPES = {"path": "path_mis", "aov": "aov"}
+#: how Mitsuba's integrator types map onto ours: the same names (`path` is Mitsuba's path
+#: tracer, NEE with MIS, in both); the chapter 7 tracer without NEE is `path_bsdf`
+MITSUBA_TYPES = {"path": "path", "aov": "aov"}
+
+#: older names still accepted: `path_mis` was Mitsuba's `path` before it took that name
+ALIASES = {"path_mis": "path"}
 
 
 def integrator_names():
     return sorted(INTEGRATORS)
 
 
-def make_integrator(name: str, **params) -> Integrator:
-    """An integrator by our name (see `integrator_names()`), with Mitsuba-named parameters."""
+def canonical(name: str) -> str:
+    """Our name for `name` (an integrator name or one of ALIASES); ValueError if unknown."""
+    name = ALIASES.get(name, name)
     if name not in INTEGRATORS:
         raise ValueError(f"unknown integrator '{name}'; choose one of {', '.join(integrator_names())}")
-    return INTEGRATORS[name](**params)
+    return name
+
+
+def make_integrator(name: str, **params) -> Integrator:
+    """An integrator by our name (see `integrator_names()`), with Mitsuba-named parameters."""
+    return INTEGRATORS[canonical(name)](**params)
 
 
 def from_scene(spec, name: str | None = None, **overrides) -> Integrator:
@@ -42,9 +51,8 @@ def from_scene(spec, name: str | None = None, **overrides) -> Integrator:
         raise ValueError(f"the scene's integrator type '{spec.type}' is not supported; "
                          f"supported: {', '.join(sorted(MITSUBA_TYPES))}, or pick one of "
                          f"{', '.join(integrator_names())} with --integrator")
-    cls = INTEGRATORS.get(chosen)
-    if cls is None:
-        raise ValueError(f"unknown integrator '{chosen}'; choose one of {', '.join(integrator_names())}")
+    chosen = canonical(chosen)
+    cls = INTEGRATORS[chosen]
     params = {k: v for k, v in spec.params.items() if k in cls.defaults}
     given = {k: v for k, v in overrides.items() if v is not None}
     ignored = sorted(set(given) - set(cls.defaults))

@@ -14,7 +14,7 @@ from .dispatch import emitted_radiance
 
 class HemisphereIntegrator(Integrator):
     """Emission plus one hemisphere-sampled bounce; the same expectation as Mitsuba's
-    `path` with max_depth = 2 for non-delta materials.
+    `path` (and our `path_bsdf`) with max_depth = 2 for non-delta materials.
 
     Leaves out: light that bounces more than once, and mirrors (delta lobes cannot be found by
     hemisphere sampling, see `sample_hemisphere`). `sampling` is "uniform" or "cosine".

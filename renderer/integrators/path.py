@@ -1,6 +1,7 @@
 """Chapter 7: the iterative path tracer (throughput form) with Russian roulette (chapter 6).
 
-Only BSDF sampling: a path finds light by hitting an emitter. NEE and MIS come in chapter 9.
+Only BSDF sampling: a path finds light by hitting an emitter, hence its name `path_bsdf`. NEE
+and MIS come in chapter 9, in `path` (Mitsuba's path tracer).
 """
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ class PathIntegrator(Integrator):
     clamp(max β, 0.05, 0.95)) or "none" (stop only at max_depth).
     """
 
-    name = "path"
+    name = "path_bsdf"
     chapter = 7
     defaults = {"max_depth": -1, "rr_depth": 5, "rr": "mitsuba", "hide_emitters": False}
 

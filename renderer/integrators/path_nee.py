@@ -6,8 +6,9 @@ second way; the two estimates are combined with MIS weights that sum to one:
 
 - `heuristic = "none"` (path_nee): the light sample takes all the weight; emitters hit by BSDF
   rays count only after delta bounces (mirrors, glass), where NEE cannot help.
-- `heuristic = "balance"` or `"power"` (path_mis): w_s = p_s^β / Σ_k p_k^β with β = 1 or 2,
-  the densities compared per steradian. This is Mitsuba's `path`.
+- `heuristic = "balance"` or `"power"` (`path`, the default power): w_s = p_s^β / Σ_k p_k^β
+  with β = 1 or 2, the densities compared per steradian. This is Mitsuba's `path`, under its
+  name and with its defaults (max_depth −1, rr_depth 5, power heuristic).
 """
 from __future__ import annotations
 
@@ -27,7 +28,7 @@ HEURISTICS = {"balance": balance_heuristic, "power": power_heuristic}
 class NEEPathIntegrator(Integrator):
     """Iterative path tracer with next-event estimation (no MIS).
 
-    Same settings as `path` plus `light_selection` ("uniform", as Mitsuba, or "power").
+    Same settings as `path_bsdf` plus `light_selection` ("uniform", as Mitsuba, or "power").
     """
 
     name = "path_nee"
@@ -134,9 +135,10 @@ class NEEPathIntegrator(Integrator):
 
 
 class MISPathIntegrator(NEEPathIntegrator):
-    """The path tracer with NEE and MIS (power heuristic by default): Mitsuba's `path`."""
+    """The path tracer with NEE and MIS (power heuristic by default): Mitsuba's `path`, under
+    the same name (`path_mis` is accepted for it too)."""
 
-    name = "path_mis"
+    name = "path"
     defaults = {**NEEPathIntegrator.defaults, "heuristic": "power"}
 
     def __init__(self, **params):

@@ -33,7 +33,7 @@ def test_area_emitter_is_one_sided():
 
 @pytest.mark.item("ch04.emission")
 @pytest.mark.parametrize("integrator, params",
-                         [("emission", {}), ("path", {"max_depth": 1})],
+                         [("emission", {}), ("path_bsdf", {"max_depth": 1})],
                          ids=["emission", "path-depth1"])
 def test_camera_sees_L_e_on_the_front_and_nothing_behind(integrator, params):
     radiance = 2.0

@@ -97,11 +97,11 @@ def test_camera_sees_the_emitter_through_the_mirror(reflectance):
     exactly ρ_s·L_e, with zero variance. With max_depth = 1 the mirror is black."""
     radiance = 3.0
     scene = mirror_to_emitter(radiance=radiance, reflectance=reflectance)
-    result = renderer.render(scene, spp=4, seed=1, integrator="path", max_depth=2)
+    result = renderer.render(scene, spp=4, seed=1, integrator="path_bsdf", max_depth=2)
     rho = np.ones(3) if reflectance is None else np.asarray(reflectance)
     expected = rho * radiance
     err = np.abs(result.image - expected).max((0, 1)) / expected
     assert np.all(err <= FLOAT32), \
         f"pixels {result.image.reshape(-1, 3).min(0)}–{result.image.reshape(-1, 3).max(0)} vs ρ_s·L_e = {expected}"
-    direct = renderer.render(scene, spp=1, seed=2, integrator="path", max_depth=1)
+    direct = renderer.render(scene, spp=1, seed=2, integrator="path_bsdf", max_depth=1)
     assert np.all(direct.image == 0), "with one vertex only, nothing emits toward the camera"

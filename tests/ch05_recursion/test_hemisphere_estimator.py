@@ -38,7 +38,7 @@ def cornell():
     scene = cornell_box(res=16)
     renders = {s: renderer.render(scene, spp=256, seed=10 + i, integrator="hemisphere", sampling=s)
                for i, s in enumerate(STRATEGIES)}
-    renders["path"] = renderer.render(scene, spp=256, seed=20, integrator="path", max_depth=2)
+    renders["path"] = renderer.render(scene, spp=256, seed=20, integrator="path_bsdf", max_depth=2)
     return scene, renders
 
 
@@ -103,7 +103,7 @@ def test_uniform_and_cosine_sampling_agree(cornell):
 
 @pytest.mark.item("ch05.hemisphere-estimator")
 def test_hemisphere_agrees_with_path_tracer_at_depth_two(cornell):
-    """`path` with max_depth = 2 samples the BSDF instead (the same cosine density for diffuse
+    """`path_bsdf` with max_depth = 2 samples the BSDF instead (the same cosine density for diffuse
     surfaces, but with its own code path): the same expectation as hemisphere sampling."""
     _, renders = cornell
     results = agree_with_each_other(renders["cosine"], renders["path"], quadrants(16, 16), ALPHA, M)

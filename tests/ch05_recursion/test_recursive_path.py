@@ -81,7 +81,7 @@ def test_recursive_and_iterative_path_tracers_agree():
     scene = cornell_box(res=16)
     recursive = renderer.render(scene, spp=256, seed=50, integrator="path_recursive",
                                 max_depth=6, rr="none")
-    iterative = renderer.render(scene, spp=256, seed=51, integrator="path", max_depth=6, rr="none")
+    iterative = renderer.render(scene, spp=256, seed=51, integrator="path_bsdf", max_depth=6, rr="none")
     results = agree_with_each_other(recursive, iterative, quadrants(16, 16), ALPHA, M)
     print(summary(results))
     assert all(r.passed for r in results), failures(results)

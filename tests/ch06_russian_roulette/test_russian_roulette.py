@@ -26,7 +26,7 @@ pytestmark = pytest.mark.chapter(6)
 
 MODES = ("mitsuba", "seed")
 UNIT_CASES = [("mitsuba", 0.3, 0.3), ("seed", 0.3, 0.3), ("seed", 0.01, 0.05)]   # mode, max β, q
-FURNACE_CASES = [(mode, integrator) for mode in MODES for integrator in ("path_recursive", "path")]
+FURNACE_CASES = [(mode, integrator) for mode in MODES for integrator in ("path_recursive", "path_bsdf")]
 FURNACES = [(0.7, 2), (0.2, 3)]                                                  # albedo, rr_depth
 # statistical tests: survival rate and expectation (2 × 3), furnaces (2 × 4), truncated
 # furnace (2), Cornell box roulette vs none (4 quadrants × 3 channels)
@@ -96,8 +96,8 @@ def test_roulette_keeps_the_truncated_furnace_and_shortens_paths(mode):
     a, Le, depth = 0.7, 1.0, 12
     scene = furnace_box(a, Le, res=16)
     exact = furnace_radiance(a, Le, depth)
-    plain = renderer.render(scene, spp=64, seed=11, integrator="path", max_depth=depth, rr="none")
-    rr = renderer.render(scene, spp=64, seed=12 + MODES.index(mode), integrator="path", max_depth=depth,
+    plain = renderer.render(scene, spp=64, seed=11, integrator="path_bsdf", max_depth=depth, rr="none")
+    rr = renderer.render(scene, spp=64, seed=12 + MODES.index(mode), integrator="path_bsdf", max_depth=depth,
                          rr=mode, rr_depth=2)
     assert np.abs(plain.image - exact).max() <= 2 * (depth + 1) * FLOAT32 * exact
     mean, var = pixel_average(rr)
@@ -114,8 +114,8 @@ def test_roulette_keeps_the_truncated_furnace_and_shortens_paths(mode):
 @pytest.mark.item("ch06.russian-roulette")
 def test_roulette_agrees_with_no_roulette_on_a_cornell_box():
     scene = cornell_box(res=16)
-    plain = renderer.render(scene, spp=256, seed=21, integrator="path", max_depth=10, rr="none")
-    rr = renderer.render(scene, spp=256, seed=22, integrator="path", max_depth=10, rr="mitsuba", rr_depth=2)
+    plain = renderer.render(scene, spp=256, seed=21, integrator="path_bsdf", max_depth=10, rr="none")
+    rr = renderer.render(scene, spp=256, seed=22, integrator="path_bsdf", max_depth=10, rr="mitsuba", rr_depth=2)
     results = agree_with_each_other(plain, rr, quadrants(16, 16), ALPHA, M)
     length_plain = plain.stats["rays"] / plain.stats["samples"]
     length_rr = rr.stats["rays"] / rr.stats["samples"]

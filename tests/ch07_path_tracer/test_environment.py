@@ -39,7 +39,7 @@ def cube():
 @pytest.mark.parametrize("hide_emitters", [False, True], ids=["sky-visible", "hide-emitters"])
 def test_lambertian_cube_under_a_constant_sky(cube, hide_emitters):
     scene, cover = cube
-    result = renderer.render(scene, spp=64, seed=40 + hide_emitters, integrator="path",
+    result = renderer.render(scene, spp=64, seed=40 + hide_emitters, integrator="path_bsdf",
                              hide_emitters=hide_emitters)
     image = result.image[..., 0].astype(float)
     on_cube = ALBEDO * SKY

@@ -38,7 +38,7 @@ FLOAT32 = 2.0 ** -24
 def test_white_furnace_truncated_series(max_depth):
     """Each vertex adds its L_e once, weighted by the throughput so far; the loop stops after
     max_depth vertices, having traced exactly max_depth rays per camera sample."""
-    result = renderer.render(furnace_box(ALBEDO, RADIANCE), spp=16, seed=max_depth, integrator="path",
+    result = renderer.render(furnace_box(ALBEDO, RADIANCE), spp=16, seed=max_depth, integrator="path_bsdf",
                              max_depth=max_depth, rr="none")
     expected = furnace_radiance(ALBEDO, RADIANCE, max_depth)
     err = (np.abs(result.image.astype(float) - expected) / expected).max()
@@ -56,7 +56,7 @@ def test_white_furnace_with_roulette_converges_to_the_infinite_series(rr):
     """No depth limit, Russian roulette from the fifth vertex (Mitsuba's default): every
     channel converges to L_e/(1 − a). The throughput's largest channel sets q for all three."""
     result = renderer.render(furnace_box(ALBEDO, RADIANCE, res=16), spp=64, seed=30 + RR_MODES.index(rr),
-                             integrator="path", max_depth=-1, rr=rr)
+                             integrator="path_bsdf", max_depth=-1, rr=rr)
     mean, var = pixel_average(result)
     expected = furnace_radiance(ALBEDO, RADIANCE, -1)
     results = [z_test_estimate((mean[c], var[c]), expected[c], alpha=ALPHA, m=M) for c in range(3)]
@@ -71,7 +71,7 @@ def test_white_furnace_with_roulette_converges_to_the_infinite_series(rr):
 def test_square_light_over_a_plane_matches_lambert():
     albedo, radiance = 0.8, 4.0
     scene = square_light_over_plane(albedo, radiance, res=12)
-    result = renderer.render(scene, spp=256, seed=33, integrator="path")
+    result = renderer.render(scene, spp=256, seed=33, integrator="path_bsdf")
     results = agree_with_closed_form(result, plane_expected_image(scene, albedo, radiance),
                                      quadrants(12, 12), ALPHA, M, channels=(0,))
     print(summary(results))
@@ -83,8 +83,8 @@ def test_square_light_over_a_plane_matches_lambert():
 def test_hide_emitters_hides_only_what_the_camera_sees_directly():
     """hide_emitters blacks out an emitter in front of the camera, but light that reaches
     the camera by a bounce (here through a mirror) still counts."""
-    hidden = renderer.render(facing_emitter(2.0), spp=4, seed=34, integrator="path", hide_emitters=True)
+    hidden = renderer.render(facing_emitter(2.0), spp=4, seed=34, integrator="path_bsdf", hide_emitters=True)
     assert np.all(hidden.image == 0), f"a directly visible emitter shows {hidden.image.max()}"
-    seen = renderer.render(mirror_to_emitter(3.0), spp=4, seed=35, integrator="path", hide_emitters=True)
+    seen = renderer.render(mirror_to_emitter(3.0), spp=4, seed=35, integrator="path_bsdf", hide_emitters=True)
     assert np.abs(seen.image - 3.0).max() <= 4 * FLOAT32 * 3.0, \
         f"the emitter seen in a mirror shows {seen.image.min()}–{seen.image.max()} vs L_e = 3"

@@ -1,4 +1,4 @@
-"""Chapter 9: multiple importance sampling (`path_mis`, Mitsuba's `path`).
+"""Chapter 9: multiple importance sampling (`path`, as Mitsuba's `path`).
 
 Direct light is found two ways at every non-delta vertex: by a light sample (density p_light
 per steradian) and by the BSDF sample that happens to hit an emitter (density p_bsdf). MIS
@@ -136,7 +136,7 @@ def test_mis_under_a_square_light_matches_lambert(half, radiance, heuristic):
     is a sizeable share of the image: weights that do not sum to one show up as a bias."""
     scene = renderer.load_dict(plane_scene(square_light(half, radiance), res=16))
     result = renderer.render(scene, spp=16, seed=1100 + int(10 * half) + len(heuristic),
-                             integrator="path_mis", heuristic=heuristic)
+                             integrator="path", heuristic=heuristic)
     expected = plane_image(scene, square_light_irradiance(half, radiance))
     results = against_closed_form(result, expected, quadrants(16, 16), m=M)
     print(f"{heuristic}, half-size {half}: {summary(results)}")
@@ -148,10 +148,10 @@ def test_mis_under_a_square_light_matches_lambert(half, radiance, heuristic):
 @pytest.mark.parametrize("heuristic", HEURISTICS)
 def test_mis_and_bsdf_sampling_agree_on_a_cornell_box(heuristic):
     scene = cornell_box(res=16)
-    a = renderer.render(scene, spp=256, seed=1200, integrator="path")
-    b = renderer.render(scene, spp=128, seed=1201 + len(heuristic), integrator="path_mis", heuristic=heuristic)
+    a = renderer.render(scene, spp=256, seed=1200, integrator="path_bsdf")
+    b = renderer.render(scene, spp=128, seed=1201 + len(heuristic), integrator="path", heuristic=heuristic)
     results = agree_with_each_other(a, b, quadrants(16, 16), ALPHA, M)
-    print(f"Cornell box, path vs path_mis ({heuristic}): {summary(results)}")
+    print(f"Cornell box, path_bsdf vs path ({heuristic}): {summary(results)}")
     assert all(r.passed for r in results), failures(results)
 
 
@@ -163,13 +163,13 @@ def test_mis_with_a_point_light_and_with_the_sky():
     position, intensity = POINT
     scene = renderer.load_dict(plane_scene({"bulb": {"type": "point", "position": position,
                                                      "intensity": rgb(intensity)}}, res=16))
-    result = renderer.render(scene, spp=32, seed=1300, integrator="path_mis")
+    result = renderer.render(scene, spp=32, seed=1300, integrator="path")
     results = against_closed_form(result, plane_image(scene, point_irradiance(position, intensity)),
                                   quadrants(16, 16), m=M)
     albedo, sky = 0.6, 1.5
     cube = cube_under_sky(albedo, sky, res=24)
     cover = cube_coverage(cube)
-    seen = renderer.render(cube, spp=32, seed=1301, integrator="path_mis")
+    seen = renderer.render(cube, spp=32, seed=1301, integrator="path")
     results += against_closed_form(seen, cover * albedo * sky + (1 - cover) * sky, [cover > 0], m=M)
     print(f"point light and sky: {summary(results)}")
     assert all(r.passed for r in results), failures(results)
@@ -177,7 +177,7 @@ def test_mis_with_a_point_light_and_with_the_sky():
 
 @pytest.mark.item("ch09.mis-emission")
 def test_mis_emission_after_a_delta_bounce_keeps_its_full_weight():
-    check_delta_bounces("path_mis")
+    check_delta_bounces("path")
 
 
 # --------------------------------------------------------------------------------------------
@@ -204,29 +204,29 @@ def test_mis_is_never_much_worse_than_the_better_strategy():
     on the plate the three estimators must also agree."""
     k = 16
     small = renderer.load_dict(plane_scene(square_light(0.05, 400.0), res=16))
-    path, t_path = replicate(small, "path", k, 32, 1400)
-    mis, t_mis = replicate(small, "path_mis", k, 32, 1500)
+    path, t_path = replicate(small, "path_bsdf", k, 32, 1400)
+    mis, t_mis = replicate(small, "path", k, 32, 1500)
     nee, t_nee = replicate(small, "path_nee", k, 32, 1600)
     ratio, p, passed = variance_ratio_test(path[:, 0], mis[:, 0], ALPHA, M)
-    print(f"small light: Var[path]/Var[path_mis] = {ratio:.3g} (F-test p = {p:.3g}), "
-          f"Var[path_nee]/Var[path_mis] = {nee[:, 0].var(ddof=1) / mis[:, 0].var(ddof=1):.3g}; "
-          f"time path {t_path:.2f} s, path_nee {t_nee:.2f} s, path_mis {t_mis:.2f} s")
+    print(f"small light: Var[path_bsdf]/Var[path] = {ratio:.3g} (F-test p = {p:.3g}), "
+          f"Var[path_nee]/Var[path] = {nee[:, 0].var(ddof=1) / mis[:, 0].var(ddof=1):.3g}; "
+          f"time path_bsdf {t_path:.2f} s, path_nee {t_nee:.2f} s, path {t_mis:.2f} s")
     assert passed, f"small light: MIS is not less noisy than BSDF sampling: ratio {ratio:.3g}, p = {p:.3g}"
 
     # the expected ratio is ~7 (measured at 1024 spp): 32 renders give the F-test a wide margin
     k = 32
     plate = glossy_plate(0.05)
-    path, t_path = replicate(plate, "path", k, 16, 1700)
+    path, t_path = replicate(plate, "path_bsdf", k, 16, 1700)
     nee, t_nee = replicate(plate, "path_nee", k, 16, 1800)
-    mis, t_mis = replicate(plate, "path_mis", k, 16, 1900)
+    mis, t_mis = replicate(plate, "path", k, 16, 1900)
     ratio, p, passed = variance_ratio_test(nee[:, 0], mis[:, 0], ALPHA, M)
-    print(f"glossy plate: Var[path_nee]/Var[path_mis] = {ratio:.3g} (F-test p = {p:.3g}), "
-          f"Var[path]/Var[path_mis] = {path[:, 0].var(ddof=1) / mis[:, 0].var(ddof=1):.3g}; "
-          f"time path {t_path:.2f} s, path_nee {t_nee:.2f} s, path_mis {t_mis:.2f} s")
+    print(f"glossy plate: Var[path_nee]/Var[path] = {ratio:.3g} (F-test p = {p:.3g}), "
+          f"Var[path_bsdf]/Var[path] = {path[:, 0].var(ddof=1) / mis[:, 0].var(ddof=1):.3g}; "
+          f"time path_bsdf {t_path:.2f} s, path_nee {t_nee:.2f} s, path {t_mis:.2f} s")
     assert passed, f"glossy plate: MIS is not less noisy than NEE: ratio {ratio:.3g}, p = {p:.3g}"
     results = [two_estimate_test((a[:, 0].mean(), a[:, 0].var(ddof=1) / k), (mis[:, 0].mean(), mis[:, 0].var(ddof=1) / k),
                                  alpha=ALPHA, m=M) for a in (path, nee)]
-    print(f"glossy plate, path and path_nee vs path_mis: {summary(results)}")
+    print(f"glossy plate, path_bsdf and path_nee vs path: {summary(results)}")
     assert all(r.passed for r in results), failures(results)
 
 
@@ -242,10 +242,10 @@ def blocks(height, width, n=4):
 @pytest.mark.item("ch09.mis-emission")
 @pytest.mark.item("ch09.mis-weights")
 @pytest.mark.mitsuba
-def test_path_mis_matches_mitsubas_path_on_its_cornell_box():
+def test_path_matches_mitsubas_path_on_its_cornell_box():
     """Mitsuba's Cornell box (our built-in copy of `mi.cornell_box()` with a box filter), max_depth
     8, loaded by Mitsuba from the same XML file: 16 renders of 64 spp with different seeds give
-    its per-pixel mean and variance. Ours: path_mis at 1024 spp. Two-sample z-tests on 16
+    its per-pixel mean and variance. Ours: path at 1024 spp. Two-sample z-tests on 16
     blocks × 3 channels and the per-pixel image z-test."""
     mi = pytest.importorskip("mitsuba", reason="Mitsuba 3 is not installed (pip install mitsuba)")
     from renderer.scene.builtin import builtin_path
@@ -264,7 +264,7 @@ def test_path_mis_matches_mitsubas_path_on_its_cornell_box():
     mean, var = stack.mean(0), stack.var(0, ddof=1) / 16
 
     scene = renderer.load_file(path, res=res, max_depth=depth)
-    ours = renderer.render(scene, spp=1024, seed=2100, integrator="path_mis", max_depth=depth)
+    ours = renderer.render(scene, spp=1024, seed=2100, integrator="path", max_depth=depth)
     results = []
     for mask in blocks(res, res):
         p = int(mask.sum())

@@ -11,12 +11,12 @@ no light sample could have found it.
 Checked here, each against a closed form computed in the test:
 - a diffuse plane under a square light, small and large: L = ρ/π · E (Lambert's polygon
   formula), averaged over each pixel's footprint by Gauss–Legendre; per-quadrant z-tests;
-- on a small Cornell box, NEE and BSDF sampling (`path`) agree (two-sample tests per quadrant
+- on a small Cornell box, NEE and BSDF sampling (`path_bsdf`) agree (two-sample tests per quadrant
   and channel);
 - NEE's variance under a small bright light is lower than BSDF sampling's, by a measured
   factor (an F-test on the image averages of independent renders);
 - a point light over the plane: L = ρ/π · I cos θ / r²; BSDF sampling can never hit a point
-  light (a delta in position), so `path` renders exactly 0;
+  light (a delta in position), so `path_bsdf` renders exactly 0;
 - a spot light: inside its beam exactly the point light's image, beyond its cutoff exactly 0,
   and Mitsuba's linear falloff in between; against Mitsuba's own render when it is installed;
 - a Lambertian cube under a constant sky: ρ·L_env with light samples of the sky; a tinted
@@ -224,7 +224,7 @@ def test_nee_under_a_square_light_matches_lambert(half, radiance, spp):
 @pytest.mark.item("ch09.nee")
 def test_nee_and_bsdf_sampling_agree_on_a_cornell_box():
     scene = cornell_box(res=16)
-    a = renderer.render(scene, spp=256, seed=201, integrator="path")
+    a = renderer.render(scene, spp=256, seed=201, integrator="path_bsdf")
     b = renderer.render(scene, spp=128, seed=202, integrator="path_nee")
     results = agree_with_each_other(a, b, quadrants(16, 16), ALPHA, M)
     ratio = a.variance.mean() / b.variance.mean() * 2
@@ -242,16 +242,16 @@ def test_nee_has_lower_variance_than_bsdf_sampling_under_a_small_light():
     scene = renderer.load_dict(plane_scene(square_light(half, radiance), res=16))
     expected = plane_image(scene, square_light_irradiance(half, radiance)).mean()
     k = 16
-    path, t_path = replicate(scene, "path", k, 64, 300)
+    path, t_path = replicate(scene, "path_bsdf", k, 64, 300)
     nee, t_nee = replicate(scene, "path_nee", k, 64, 400)
     ratio, p, passed = variance_ratio_test(path[:, 0], nee[:, 0], ALPHA, M)
     efficiency = ratio * t_path / t_nee
-    print(f"small light: Var[path]/Var[path_nee] = {ratio:.3g} (F-test p = {p:.3g}), "
+    print(f"small light: Var[path_bsdf]/Var[path_nee] = {ratio:.3g} (F-test p = {p:.3g}), "
           f"time {t_path:.2f} s vs {t_nee:.2f} s, efficiency ratio {efficiency:.3g}")
     assert passed, f"NEE is not significantly less noisy: variance ratio {ratio:.3g}, F-test p = {p:.3g}"
     # both unbiased: the mean of all 16 renders against the closed form (the path one too,
     # as a control that the scene's closed form is right for BSDF sampling as well)
-    for name, v in (("path", path[:, 0]), ("path_nee", nee[:, 0])):
+    for name, v in (("path_bsdf", path[:, 0]), ("path_nee", nee[:, 0])):
         r = z_test_estimate((v.mean(), v.var(ddof=1) / k), expected, alpha=ALPHA, m=M)
         print(f"  {name}: {r.message}")
         assert r.passed, f"{name} under a small light: {r.message}"
@@ -266,12 +266,12 @@ POINT = ([0.2, 0.1, 1.0], 3.0)        # position, intensity (W/sr)
 
 @pytest.mark.item("ch09.nee")
 def test_point_light_over_a_plane_and_why_bsdf_sampling_cannot_see_it():
-    """L = ρ/π · I cos θ / r² at every pixel; `path` can never hit a point (probability 0):
+    """L = ρ/π · I cos θ / r² at every pixel; `path_bsdf` can never hit a point (probability 0):
     its image is exactly black."""
     position, intensity = POINT
     d = plane_scene({"bulb": {"type": "point", "position": position, "intensity": rgb(intensity)}}, res=16)
     scene = renderer.load_dict(d, source="<point light over a plane>")
-    bsdf_only = renderer.render(scene, spp=16, seed=500, integrator="path")
+    bsdf_only = renderer.render(scene, spp=16, seed=500, integrator="path_bsdf")
     assert np.all(bsdf_only.image == 0), f"path sees a point light: max {bsdf_only.image.max()}"
 
     result = renderer.render(scene, spp=32, seed=501, integrator="path_nee")

@@ -24,14 +24,14 @@ HAVE_MITSUBA = importlib.util.find_spec("mitsuba") is not None
 @pytest.fixture(scope="module")
 def tiny():
     scene = renderer.load_builtin("cornell-box", res=32)
-    reference = renderer.render(scene, spp=256, seed=99, integrator="path").image
+    reference = renderer.render(scene, spp=256, seed=99, integrator="path_bsdf").image
     return scene, reference
 
 
 @pytest.fixture(scope="module")
 def rows(tiny):
     scene, reference = tiny
-    return bench.run_bench(scene, reference, ["path", "emission"], [1, 4])
+    return bench.run_bench(scene, reference, ["path_bsdf", "emission"], [1, 4])
 
 
 def test_rows_have_every_column_and_consistent_values(rows):
@@ -120,7 +120,7 @@ def test_bad_ladder_is_a_clear_error(capsys):
 @pytest.mark.skipif(not HAVE_MITSUBA, reason="Mitsuba 3 is not installed")
 def test_bench_runs_mitsuba_in_the_same_run(tiny):
     scene, reference = tiny
-    rows = bench.run_bench(scene, reference, ["path"], [1, 2], mitsuba_variants=["scalar_rgb"])
+    rows = bench.run_bench(scene, reference, ["path_bsdf"], [1, 2], mitsuba_variants=["scalar_rgb"])
     assert [r["curve"] for r in rows] == ["ours path", "mitsuba scalar_rgb"] * 2
     assert all(r["renderer"] == "mitsuba" and math.isnan(r["rays_per_s"])
                for r in rows if r["curve"].startswith("mitsuba"))

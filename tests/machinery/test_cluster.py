@@ -64,7 +64,7 @@ class _Interrupting:
 
 
 def test_dask_gives_the_image_of_threads_bit_for_bit(local_cluster):
-    scene, integrator = _box(), make_integrator("path_mis")
+    scene, integrator = _box(), make_integrator("path")
     local = render_samples(scene, integrator, spp=4, seed=3, chunk=1000, backend=ThreadBackend(2))
     dask = render_samples(scene, integrator, spp=4, seed=3, chunk=1000, backend=local_cluster)
     assert dask.stats["backend"].startswith("Dask, 2 workers") and dask.stats["chunks"] == 5
@@ -81,7 +81,7 @@ def test_a_worker_killed_mid_render_changes_nothing(local_cluster):
     def kill():
         os.kill(victim, signal.SIGKILL)
 
-    scene, integrator = _box(), make_integrator("path")
+    scene, integrator = _box(), make_integrator("path_bsdf")
     backend = _Interrupting(local_cluster, kill)
     dask = render_samples(scene, integrator, spp=16, seed=5, chunk=1024, backend=backend)
     assert backend.acted and dask.complete
@@ -119,7 +119,7 @@ def test_a_lost_scheduler_keeps_the_chunks_done_and_the_render_resumes(tmp_path)
                                    "--no-dashboard", "--no-nanny"], **quiet)
         remote = DaskBackend(address)
         remote.client.wait_for_workers(1, timeout=60)
-        scene, integrator = _box(), make_integrator("path")
+        scene, integrator = _box(), make_integrator("path_bsdf")
         backend = _Interrupting(remote, scheduler.kill)
         with pytest.raises(RenderLost, match="lost the Dask scheduler") as lost:
             render_samples(scene, integrator, spp=16, seed=7, chunk=1024, backend=backend)

@@ -55,7 +55,7 @@ def test_default_render_uses_only_finished_chapters_and_says_so(copy):
 
 def test_an_unfinished_exercise_is_one_line_and_exit_2_on_the_command_line(copy):
     done = run(copy, "-m", "renderer", "render", "-D", "res=8", "-D", "spp=1", "--quiet",
-               "--integrator", "path_mis")
+               "--integrator", "path")
     assert done.returncode == 2
     assert done.stderr.strip() == TODO
 

@@ -44,7 +44,7 @@ def test_chunk_sums_wrap_around_the_image_and_add_up():
     """A chunk that starts near the end of the image wraps to its start; its sums land on the
     right pixels (a direct accumulation of the same samples is the judge)."""
     scene = _box(8)
-    integrator = make_integrator("path")
+    integrator = make_integrator("path_bsdf")
     job = RenderJob(scene, integrator, seed=4)
     n = 64
     sums = render_chunk(job, 60, 60 + 100)  # pixels 60..63, then 0..63, then 0..31
@@ -61,7 +61,7 @@ def test_chunk_sums_wrap_around_the_image_and_add_up():
 
 def test_a_long_chunk_draws_the_samples_of_its_wavefronts():
     """A chunk of three wavefronts draws exactly what three one-wavefront chunks draw."""
-    job = RenderJob(_box(8), make_integrator("path"), seed=6)
+    job = RenderJob(_box(8), make_integrator("path_bsdf"), seed=6)
     long = render_chunk(job, 50, 350, wavefront=100)   # wavefronts 50-100, 100-200, 200-300, 300-350
     film = Film(8, 8)
     for a, b in ((50, 100), (100, 200), (200, 300), (300, 350)):
@@ -129,7 +129,7 @@ def test_chunks_that_come_back_out_of_order_are_merged_in_order():
 
 def test_processes_give_the_image_of_threads_bit_for_bit():
     scene = _box(32)
-    integrator = make_integrator("path_mis")
+    integrator = make_integrator("path")
     threads = render_samples(scene, integrator, spp=4, seed=9, chunk=1500,
                              backend=ThreadBackend(2))
     procs = render_samples(scene, integrator, spp=4, seed=9, chunk=1500,

@@ -50,7 +50,7 @@ class _CtrlCAfter(ThreadBackend):
 
 
 def test_ctrl_c_keeps_the_chunks_done_and_the_history_says_so():
-    scene, integrator = _box(), make_integrator("path_mis")
+    scene, integrator = _box(), make_integrator("path")
     with pytest.raises(RenderInterrupted) as stop:
         render_samples(scene, integrator, spp=32, seed=1, chunk=2048, backend=_CtrlCAfter(3))
     partial = stop.value.result
@@ -62,7 +62,7 @@ def test_ctrl_c_keeps_the_chunks_done_and_the_history_says_so():
 
 
 def test_time_limit_stops_between_chunks():
-    scene, integrator = _box(), make_integrator("path_mis")
+    scene, integrator = _box(), make_integrator("path")
     t0 = time.perf_counter()
     result = render_samples(scene, integrator, spp=4096, seed=1, chunk=2048, time_limit=0.5)
     assert time.perf_counter() - t0 < 30  # the whole render would take minutes
@@ -75,7 +75,7 @@ def test_a_resumed_render_is_statistically_one_long_render(tmp_path):
     expectation and the variance of an independent uninterrupted render (image z-test at
     α = 0.01), and it is the uninterrupted render of the same seed up to float32 rounding of the
     stored part — the resumed chunks are exactly the missing ones, each with its own seed."""
-    scene, integrator = _box(), make_integrator("path_mis")
+    scene, integrator = _box(), make_integrator("path")
     spp, chunk = 32, 1024
     with pytest.raises(RenderInterrupted) as stop:
         render_samples(scene, integrator, spp=spp, seed=21, chunk=chunk, backend=_CtrlCAfter(5))
@@ -96,7 +96,7 @@ def test_a_resumed_render_is_statistically_one_long_render(tmp_path):
 
 
 def test_the_exr_records_its_sample_count_and_history(tmp_path):
-    scene, integrator = _box(), make_integrator("path")
+    scene, integrator = _box(), make_integrator("path_bsdf")
     result = render_samples(scene, integrator, spp=3, seed=4)
     path = tmp_path / "r.exr"
     save_render(result, path)
@@ -111,13 +111,13 @@ def test_the_exr_records_its_sample_count_and_history(tmp_path):
 
 
 def test_resume_refuses_another_scene_or_integrator(tmp_path):
-    result = render_samples(_box(), make_integrator("path"), spp=1)
+    result = render_samples(_box(), make_integrator("path_bsdf"), spp=1)
     path = tmp_path / "r.exr"
     save_render(result, path)
     with pytest.raises(ValueError, match="integrator"):
-        render_samples(_box(), make_integrator("path_mis"), spp=2, resume=load_partial(path))
+        render_samples(_box(), make_integrator("path"), spp=2, resume=load_partial(path))
     with pytest.raises(ValueError, match="resolution"):
-        render_samples(renderer.load_builtin("cornell-box", res=16), make_integrator("path"),
+        render_samples(renderer.load_builtin("cornell-box", res=16), make_integrator("path_bsdf"),
                        spp=2, resume=load_partial(path))
     renderer.write_exr(tmp_path / "plain.exr", result.image, result.variance)
     with pytest.raises(ImageError, match="no render history"):
@@ -155,7 +155,7 @@ def test_a_write_is_whole_or_absent(tmp_path, monkeypatch):
 
 
 def test_a_failed_write_keeps_what_was_rendered(tmp_path, monkeypatch):
-    result = render_samples(_box(), make_integrator("path"), spp=2, seed=3)
+    result = render_samples(_box(), make_integrator("path_bsdf"), spp=2, seed=3)
     real_replace = os.replace
 
     def refuse(src, dst):

@@ -6,7 +6,7 @@ Three kinds of checks:
   construction: over RUNS seeds it may reject no more often than its α (Gaussian pixels, and
   heavy-tailed pixels where most samples are 0 — the regime of a BSDF-sampled path tracer at
   low spp), while the same data without the variance floor is rejected far too often;
-- power on real renders of the Cornell box (64 × 64, max_depth 4, our `path` integrator): a
+- power on real renders of the Cornell box (64 × 64, max_depth 4, our `path_bsdf` integrator): a
   correct render passes against a render with another seed, at low and at high spp, and the test
   fails for a render that is 2 % too dark, blurred by a gaussian filter of σ = 0.5 pixel (what
   Mitsuba's default reconstruction filter does), or missing one bounce (max_depth 3).
@@ -305,12 +305,12 @@ def cornell():
 @pytest.fixture(scope="module")
 def other_seed(cornell):
     """The comparison image: the same scene and integrator with another seed."""
-    return renderer.render(cornell, spp=SPP, seed=101, integrator="path")
+    return renderer.render(cornell, spp=SPP, seed=101, integrator="path_bsdf")
 
 
 @pytest.fixture(scope="module")
 def correct(cornell):
-    return renderer.render(cornell, spp=SPP, seed=202, integrator="path")
+    return renderer.render(cornell, spp=SPP, seed=202, integrator="path_bsdf")
 
 
 def test_correct_render_passes_at_high_spp(correct, other_seed):
@@ -321,7 +321,7 @@ def test_correct_render_passes_at_high_spp(correct, other_seed):
 
 @pytest.mark.parametrize("spp", [64, 128])
 def test_correct_render_passes_at_low_spp(cornell, other_seed, spp):
-    low = renderer.render(cornell, spp=spp, seed=303 + spp, integrator="path")
+    low = renderer.render(cornell, spp=spp, seed=303 + spp, integrator="path_bsdf")
     r = metrics.image_z_test(low.image, low.variance, other_seed.image, other_seed.variance,
                              alpha=RENDER_ALPHA)
     assert r.passed, r.message
@@ -345,7 +345,7 @@ def test_fails_when_blurred_by_a_gaussian_filter(correct, other_seed, method):
 
 
 def test_fails_when_missing_one_bounce(cornell, other_seed):
-    short = renderer.render(cornell, spp=SHORT_SPP, seed=404, integrator="path",
+    short = renderer.render(cornell, spp=SHORT_SPP, seed=404, integrator="path_bsdf",
                             max_depth=DEPTH - 1)
     r = metrics.image_z_test(short.image, short.variance, other_seed.image, other_seed.variance,
                              alpha=RENDER_ALPHA)

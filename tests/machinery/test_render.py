@@ -27,9 +27,9 @@ def _scene(res=16):
 
 def test_same_seed_same_image_and_seeds_differ():
     scene = _scene()
-    a = renderer.render(scene, spp=8, seed=5, integrator="path", threads=2)
-    b = renderer.render(scene, spp=8, seed=5, integrator="path", threads=2)
-    c = renderer.render(scene, spp=8, seed=6, integrator="path", threads=2)
+    a = renderer.render(scene, spp=8, seed=5, integrator="path_bsdf", threads=2)
+    b = renderer.render(scene, spp=8, seed=5, integrator="path_bsdf", threads=2)
+    c = renderer.render(scene, spp=8, seed=6, integrator="path_bsdf", threads=2)
     np.testing.assert_array_equal(a.image, b.image)
     np.testing.assert_array_equal(a.variance, b.variance)
     assert not np.array_equal(a.image, c.image)
@@ -41,7 +41,7 @@ def test_thread_count_does_not_change_the_image():
     from renderer.engine import ThreadBackend
 
     scene = _scene(32)
-    integrator = renderer.integrators.make_integrator("path")
+    integrator = renderer.integrators.make_integrator("path_bsdf")
     # chunks of 1000 samples: several per pass over the 1024 pixels, some wrapping the image
     one, two, three = (render_samples(scene, integrator, spp=4, seed=2, chunk=1000,
                                       backend=ThreadBackend(n)) for n in (1, 2, 3))
@@ -69,8 +69,8 @@ def test_render_variance_predicts_the_spread_between_seeds():
     z-tested against 0. A variance not divided by N, or with the wrong ddof, is rejected.
     """
     scene = _scene(32)
-    r1 = renderer.render(scene, spp=64, seed=10, integrator="path")
-    r2 = renderer.render(scene, spp=64, seed=11, integrator="path")
+    r1 = renderer.render(scene, spp=64, seed=10, integrator="path_bsdf")
+    r2 = renderer.render(scene, spp=64, seed=11, integrator="path_bsdf")
     d = ((r1.image - r2.image) ** 2 - (r1.variance + r2.variance)).astype(np.float64)
     # the three channels of a pixel are correlated: test the per-pixel channel sum
     per_pixel = d.sum(-1).ravel()
@@ -109,7 +109,7 @@ def test_stats_count_rays_and_time():
 def test_bad_arguments():
     scene = _scene(4)
     with pytest.raises(ValueError, match="spp"):
-        renderer.render(scene, spp=-1, integrator="path")
+        renderer.render(scene, spp=-1, integrator="path_bsdf")
     with pytest.raises(ValueError, match="unknown integrator"):
         renderer.render(scene, spp=1, integrator="nope")
     with pytest.raises(ValueError, match="no parameter"):

@@ -43,21 +43,21 @@ def test_emission_only_matches_mitsuba_max_depth_1(request):
 @pytest.mark.item("ch07.iterative-path")
 def test_path_matches_mitsuba_cornell_box(request):
     """The BSDF-sampled path tracer at 64 spp against Mitsuba's path tracer at 8192 spp."""
-    _render_and_compare("cornell-box", "path", spp=64, seed=12, request=request)
+    _render_and_compare("cornell-box", "path_bsdf", spp=64, seed=12, request=request)
 
 
 @pytest.mark.chapter(7)
 @pytest.mark.item("ch07.iterative-path")
 def test_path_matches_mitsuba_on_a_wide_film_with_vertical_fov(request):
     """160 x 96 pixels, fov_axis y: the camera's aspect-ratio conventions and the path tracer."""
-    _render_and_compare("cornell-box-wide", "path", spp=64, seed=13, request=request)
+    _render_and_compare("cornell-box-wide", "path_bsdf", spp=64, seed=13, request=request)
 
 
 @pytest.mark.chapter(7)
 @pytest.mark.item("ch07.iterative-path")
 def test_path_matches_mitsuba_in_the_closed_furnace(request):
     """Unlimited depth with Russian roulette inside an emitting, reflecting cube (L = 2)."""
-    _render_and_compare("furnace-box", "path", spp=32, seed=14, request=request)
+    _render_and_compare("furnace-box", "path_bsdf", spp=32, seed=14, request=request)
 
 
 @pytest.mark.chapter(7)
@@ -69,4 +69,4 @@ def test_path_matches_mitsuba_for_a_sphere_under_a_constant_sky(request):
     no noise at all while Mitsuba's (light-sampled) ones do: the count leaves those pixels out
     and they are judged by the image sums.
     """
-    _render_and_compare("sphere-env", "path", spp=32, seed=15, request=request)
+    _render_and_compare("sphere-env", "path_bsdf", spp=32, seed=15, request=request)

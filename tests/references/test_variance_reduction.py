@@ -1,7 +1,7 @@
 """Chapter 9's integrators against the committed Mitsuba 3 references in `reference/`.
 
 Mitsuba's `path` samples lights and BSDFs and combines them with the power heuristic; our
-`path_mis` must agree with it on scenes where each strategy matters: the Cornell box (a small
+`path` must agree with it on scenes where each strategy matters: the Cornell box (a small
 light: NEE), mirror and glass spheres (delta BSDFs: emission after a delta bounce weighs 1), a
 rough gold sphere under a sky (glossy BSDF sampling against environment sampling) and Veach's
 plates (every mix of roughness and light size). `path_nee` must agree on the Cornell box too.
@@ -32,7 +32,7 @@ def _render_and_compare(name: str, integrator: str, spp: int, seed: int, request
 
 
 @pytest.mark.item("ch09.nee")
-@pytest.mark.parametrize("integrator", ["path_nee", "path_mis"])
+@pytest.mark.parametrize("integrator", ["path_nee", "path"])
 def test_nee_and_mis_match_mitsuba_on_the_cornell_box(integrator, request):
     _render_and_compare("cornell-box", integrator, spp=32, seed=21, request=request)
 
@@ -40,14 +40,14 @@ def test_nee_and_mis_match_mitsuba_on_the_cornell_box(integrator, request):
 @pytest.mark.item("ch09.mis-emission")
 def test_mis_matches_mitsuba_through_mirror_and_glass(request):
     """Caustics and reflections reach the camera only along BSDF-sampled delta bounces."""
-    _render_and_compare("cornell-glass-mirror", "path_mis", spp=64, seed=22, request=request)
+    _render_and_compare("cornell-glass-mirror", "path", spp=64, seed=22, request=request)
 
 
 @pytest.mark.item("ch09.bsdf-sampling")
 def test_mis_matches_mitsuba_on_a_rough_gold_sphere_under_a_sky(request):
-    _render_and_compare("gold-sphere-env", "path_mis", spp=32, seed=23, request=request)
+    _render_and_compare("gold-sphere-env", "path", spp=32, seed=23, request=request)
 
 
 @pytest.mark.item("ch09.mis-weights")
 def test_mis_matches_mitsuba_on_veach_plates(request):
-    _render_and_compare("veach-mis", "path_mis", spp=64, seed=24, request=request)
+    _render_and_compare("veach-mis", "path", spp=64, seed=24, request=request)
