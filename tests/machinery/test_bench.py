@@ -37,7 +37,7 @@ def rows(tiny):
 def test_rows_have_every_column_and_consistent_values(rows):
     assert len(rows) == 4
     assert [(r["curve"], r["spp"]) for r in rows] == [
-        ("ours path", 1), ("ours emission", 1), ("ours path", 4), ("ours emission", 4)]
+        ("ours path_bsdf", 1), ("ours emission", 1), ("ours path_bsdf", 4), ("ours emission", 4)]
     for r in rows:
         assert set(bench.COLUMNS) <= set(r)
         assert r["time_s"] > 0 and r["rays_per_s"] > 0
@@ -121,6 +121,6 @@ def test_bad_ladder_is_a_clear_error(capsys):
 def test_bench_runs_mitsuba_in_the_same_run(tiny):
     scene, reference = tiny
     rows = bench.run_bench(scene, reference, ["path_bsdf"], [1, 2], mitsuba_variants=["scalar_rgb"])
-    assert [r["curve"] for r in rows] == ["ours path", "mitsuba scalar_rgb"] * 2
+    assert [r["curve"] for r in rows] == ["ours path_bsdf", "mitsuba scalar_rgb"] * 2
     assert all(r["renderer"] == "mitsuba" and math.isnan(r["rays_per_s"])
                for r in rows if r["curve"].startswith("mitsuba"))
