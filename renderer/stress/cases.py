@@ -37,7 +37,7 @@ FURNACE_L = FURNACE_LE / (1 - FURNACE_ALBEDO)
 SKY, RHO = 1.5, 0.6
 
 #: the path tracers a furnace is rendered with
-PATH_TRACERS = (("path", {}), ("path_nee", {}), ("path_mis", {}))
+PATH_TRACERS = (("path_bsdf", {}), ("path_nee", {}), ("path", {}))
 
 
 @dataclass
@@ -291,7 +291,7 @@ def _build_cases() -> list[Case]:
                       "walls cut into slivers of aspect 4000, with zero-area triangles",
                       _sliver_furnace, FURNACE_L, fast=True))
     cases.append(Case("furnace-coincident", "geometry", "a coincident second floor (see its doc)",
-                      _coincident_furnace, FURNACE_L, integrators=(("path", {}),)))
+                      _coincident_furnace, FURNACE_L, integrators=(("path_bsdf", {}),)))
     cases.append(Case("furnace-touching", "geometry", "blocks touching the floor, a wall and each other",
                       _touching_furnace, FURNACE_L))
     cases.append(Case("camera-inside-solid", "geometry", "camera inside a closed opaque cube",
@@ -313,7 +313,7 @@ def _build_cases() -> list[Case]:
         limit = alpha <= MIRROR_LIMIT_ALPHA
         cases.append(Case(f"roughness-{alpha:g}", "materials", f"GGX mirror of α = {alpha:g}",
                           _rough_mirror(alpha), SKY * rough_mirror_albedo(alpha),
-                          integrators=(("path", {}), ("path_mis", {})),
+                          integrators=(("path_bsdf", {}), ("path", {})),
                           fast=alpha in (1e-4, 1.0),
                           model_error=SKY * mirror_limit_error(alpha) if limit else 0.0))
     for int_ior, ext_ior in ((1.0001, 1.0), (1.5, 1.0), (3.0, 1.0), (1.0, 1.5)):
@@ -321,20 +321,20 @@ def _build_cases() -> list[Case]:
         cases.append(Case(f"glass-inside-eta-{eta:.5g}", "materials",
                           f"camera inside a glass sphere, η = {eta:.5g}: L = η²·L_furnace",
                           _glass_sphere(int_ior, ext_ior, True), eta * eta * FURNACE_L,
-                          integrators=(("path", {}), ("path_mis", {})), fast=eta == 3.0))
+                          integrators=(("path_bsdf", {}), ("path", {})), fast=eta == 3.0))
     cases.append(Case("glass-outside-eta-1.5", "materials", "glass sphere seen from outside",
                       _glass_sphere(1.5, 1.0, False), FURNACE_L,
-                      integrators=(("path", {}), ("path_mis", {}))))
+                      integrators=(("path_bsdf", {}), ("path", {}))))
     cases.append(Case("radiance-1e8", "radiance", "an emitter of 1e8 beside one of 1e-8",
-                      _bright_and_dim, 1e8, integrators=(("path_mis", {}),), mask=_columns(0, 3),
+                      _bright_and_dim, 1e8, integrators=(("path", {}),), mask=_columns(0, 3),
                       fast=True))
     cases.append(Case("radiance-1e-8", "radiance", "an emitter of 1e-8 beside one of 1e8",
-                      _bright_and_dim, 1e-8, integrators=(("path_mis", {}),), mask=_columns(5, 8),
+                      _bright_and_dim, 1e-8, integrators=(("path", {}),), mask=_columns(5, 8),
                       fast=True))
     for name, albedo, depth, integrator, fast in (
-            ("deep-furnace", DEEP_ALBEDO, DEEP_DEPTH, "path", False),
-            ("deep-furnace-nee", DEEP_ALBEDO, DEEP_DEPTH, "path_mis", False),
-            ("deep-furnace-0.99", 0.99, 300, "path", True)):
+            ("deep-furnace", DEEP_ALBEDO, DEEP_DEPTH, "path_bsdf", False),
+            ("deep-furnace-nee", DEEP_ALBEDO, DEEP_DEPTH, "path", False),
+            ("deep-furnace-0.99", 0.99, 300, "path_bsdf", True)):
         deep = {"max_depth": depth}
         cases.append(Case(name, "roulette", f"albedo {albedo} at max_depth {depth}: the geometric sum",
                           _deep_furnace(albedo), deep_furnace_radiance(albedo, depth),

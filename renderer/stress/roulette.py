@@ -53,12 +53,12 @@ def _scenes():
     """(label, scene, integrator name, parameters, closed form or None)."""
     furnace = lambda a, res: load_dict(furnace_dict(res=res, spp=64, albedo=a))
     box = load_builtin("cornell-box", res=32, spp=16, max_depth=-1)
-    return [("furnace a=0.999, max_depth 1000", furnace(0.999, 4), "path", {"max_depth": 1000},
+    return [("furnace a=0.999, max_depth 1000", furnace(0.999, 4), "path_bsdf", {"max_depth": 1000},
              deep_furnace_radiance(0.999, 1000)),
-            ("furnace a=0.97, no depth limit", furnace(0.97, 8), "path", {"max_depth": -1},
+            ("furnace a=0.97, no depth limit", furnace(0.97, 8), "path_bsdf", {"max_depth": -1},
              1.0 / 0.03),
-            ("furnace a=0.7, no depth limit", furnace(0.7, 8), "path", {"max_depth": -1}, 1.0 / 0.3),
-            ("Cornell box 32², no depth limit", box, "path_mis", {"max_depth": -1}, None)]
+            ("furnace a=0.7, no depth limit", furnace(0.7, 8), "path_bsdf", {"max_depth": -1}, 1.0 / 0.3),
+            ("Cornell box 32², no depth limit", box, "path", {"max_depth": -1}, None)]
 
 
 def compare_rules(rules=RULES, spp: int = 64, seed: int = 1) -> list[RouletteRow]:

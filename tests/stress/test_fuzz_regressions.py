@@ -44,7 +44,7 @@ def test_adjacent_faces_far_from_the_origin_give_no_nan(tmp_path):
                   "emitter": {"type": "area", "radiance": rgb(1.0)}},
          "sky": {"type": "constant", "radiance": rgb(1.0)}}
     scene = renderer.load_dict(d)
-    for name in ("path_nee", "path_mis"):
+    for name in ("path_nee", "path"):
         result = renderer.render(scene, spp=1, seed=0, integrator=name, threads=1)
         assert result.stats["non_finite_samples"] == 0, name
 
