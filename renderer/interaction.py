@@ -17,7 +17,8 @@ class SurfaceInteraction:
     offsets must clear); ng: (3, m) unit geometric normal (front side of the triangle);
     n, s, t: (3, m) the shading frame (n is the interpolated vertex normal on smooth meshes);
     prim: (m,) triangle index; material: (m,) BSDF index; emitter: (m,) area-emitter index or -1;
-    distance: (m,) distance from the ray origin.
+    distance: (m,) distance from the ray origin; uv: (2, m) texture coordinates (None when no
+    BSDF of the scene reads a texture).
     """
 
     p: np.ndarray
@@ -30,6 +31,7 @@ class SurfaceInteraction:
     material: np.ndarray
     emitter: np.ndarray
     distance: np.ndarray
+    uv: np.ndarray | None = None
 
 
 def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
@@ -56,6 +58,21 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
             n = ng.copy()
             n[:, smooth] = ns
             s[:, smooth], t[:, smooth] = coordinate_system(ns)
+    uv = texture_coordinates(scene, prim, u, v, p) if getattr(scene, "needs_uv", False) else None
     return SurfaceInteraction(p, p_error, ng, n, s, t, prim,
                               np.take(scene.tri_material, prim), np.take(scene.tri_emitter, prim),
-                              distance)
+                              distance, uv)
+
+
+def texture_coordinates(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray, p: np.ndarray):
+    """uv (2, m) float32 of hits on triangles prim with barycentrics (u, v) at points p (3, m):
+    the corners' uv interpolated, then, on shapes with an exact parameterisation, that
+    parameterisation at the hit point taken back to object space."""
+    take = lambda a: np.take(a, prim, axis=1)
+    uv = take(scene.tri_uv0) * (1 - u - v) + take(scene.tri_uv1) * u + take(scene.tri_uv2) * v
+    for lo, hi, uv_map, to_object in scene.uv_maps:
+        on = np.flatnonzero((prim >= lo) & (prim < hi))
+        if on.size:
+            q = to_object[:3, :3] @ p[:, on].astype(np.float64) + to_object[:3, 3:]
+            uv[:, on] = uv_map(q)
+    return uv.astype(np.float32)

@@ -228,8 +228,11 @@ class RoughConductor(BSDF):
         """f(wo, wi) (3, n) float32 in 1/sr, without the cosine; 0 unless both are above."""
         upper, cos_o, cos_i, D, g1_o, g1_i, dot, _ = self._terms(wo, wi, hit=hit)
         with np.errstate(divide="ignore", invalid="ignore"):
-            # D G / (4 cos θ_o cos θ_i): the microfacet model without Fresnel
+            # BEGIN EXERCISE ch09.microfacet
+            # D G / (4 cos θ_o cos θ_i): the microfacet model without Fresnel, with Smith's
+            # separable G = G1(wo, h) G1(wi, h)
             value = D * g1_o * g1_i / (4.0 * cos_o * cos_i)
+            # END EXERCISE
         value = np.where(upper & (D > 0), value, 0.0)
         f = self.fresnel(dot) * self.specular_reflectance[:, None] * value
         return f.astype(np.float32)
@@ -241,12 +244,14 @@ class RoughConductor(BSDF):
     def _pdf(self, upper, cos_o, cos_i, D, g1_o, g1_i, dot, h_z):
         """Density per steradian of wi: the normal density over the Jacobian 4 |wo·h|."""
         with np.errstate(divide="ignore", invalid="ignore"):
+            # BEGIN EXERCISE ch09.bsdf-sampling
             if self.sample_visible:
                 # D_wo(h) / (4 wo·h) = G1(wo, h) D(h) / (4 cos θ_o): the wo·h cancels
                 pdf = g1_o * D / (4.0 * cos_o)
             else:
                 # D(h) cos θ_h / (4 wo·h)
                 pdf = D * h_z / (4.0 * dot)
+            # END EXERCISE
         # the facet must face both directions (G1's χ⁺ tests the same in eval)
         return np.where(upper & (dot > 0) & (D > 0), pdf, 0.0)
 
@@ -261,8 +266,10 @@ class RoughConductor(BSDF):
         wo64 = wo.astype(np.float64)
         u = _uniforms(u)
         m = d._visible_normals(wo64, u) if self.sample_visible else d._normals(u)
+        # BEGIN EXERCISE ch09.bsdf-sampling
         # mirror wo about the facet normal
         wi = (2.0 * (wo64[0] * m[0] + wo64[1] * m[1] + wo64[2] * m[2]) * m - wo64).astype(np.float32)
+        # END EXERCISE
         # pdf and weight are evaluated at the float32 direction returned, so that they agree
         # with pdf(wo, wi) and eval(wo, wi) to rounding
         terms = self._terms(wo, wi, hit=hit)

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..bsdfs.base import BSDFFlags
+
 #: the oldest LLVM that Dr.Jit's LLVM backend supports
 LLVM_MIN_MAJOR = 16
 VARIANTS = ("scalar_rgb", "llvm_ad_rgb")
@@ -156,17 +158,23 @@ def mitsuba_version() -> str:
 # our Scene -> a Mitsuba scene dict
 # ---------------------------------------------------------------------------------------------
 
-def write_ply(path, vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray | None = None):
-    """A binary little-endian PLY with float32 positions (and normals) and int32 triangles."""
+def write_ply(path, vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray | None = None,
+              uv: np.ndarray | None = None):
+    """A binary little-endian PLY with float32 positions (and normals, and texture coordinates
+    u, v, which Mitsuba reads unflipped) and int32 triangles."""
     vertices = np.asarray(vertices, np.float32)
     faces = np.asarray(faces, np.int32)
     props = ["x", "y", "z"] + (["nx", "ny", "nz"] if normals is not None else [])
+    props += ["u", "v"] if uv is not None else []
     vert = np.empty(len(vertices), [(p, "<f4") for p in props])
     for i, p in enumerate("xyz"):
         vert[p] = vertices[:, i]
     if normals is not None:
         for i, p in enumerate(("nx", "ny", "nz")):
             vert[p] = np.asarray(normals, np.float32)[:, i]
+    if uv is not None:
+        for i, p in enumerate("uv"):
+            vert[p] = np.asarray(uv, np.float32)[:, i]
     face = np.empty(len(faces), [("n", "u1"), ("idx", "<i4", (3,))])
     face["n"] = 3
     face["idx"] = faces
@@ -207,7 +215,9 @@ def scene_to_mitsuba(scene, workdir, spp: int = 16, integrator: dict | None = No
          "sensor": sensor}
     for i, mesh in enumerate(scene.meshes):
         path = workdir / f"mesh_{i:03d}.ply"
-        write_ply(path, mesh.vertices, mesh.faces, mesh.normals)
+        textured = bool(mesh.bsdf.flags & BSDFFlags.SPATIALLY_VARYING)
+        write_ply(path, mesh.vertices, mesh.faces, mesh.normals,
+                  mesh.vertex_uv() if textured else None)
         shape = {"type": "ply", "filename": str(path), "face_normals": mesh.normals is None,
                  "bsdf": mesh.bsdf.to_mitsuba()}
         if mesh.emitter is not None:

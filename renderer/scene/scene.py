@@ -22,7 +22,10 @@ class Mesh:
 
     vertices: (V, 3) float32 positions; faces: (F, 3) int32 vertex indices, counter-clockwise
     around the outward (front) normal; normals: (V, 3) float32 unit vertex normals for smooth
-    shading, or None for flat shading with the geometric normal.
+    shading, or None for flat shading with the geometric normal. Texture coordinates: `uv`
+    (V, 2) per vertex (mesh files), or `uv_map` = (function of object-space points (3, m) →
+    uv (2, m), world-to-object 4×4) for the built-in shapes' exact parameterisations; with
+    neither, a triangle's uv are its barycentric coordinates, as in Mitsuba.
     """
 
     name: str
@@ -31,12 +34,28 @@ class Mesh:
     bsdf: BSDF
     normals: np.ndarray | None = None
     emitter: AreaEmitter | None = None
+    uv: np.ndarray | None = None
+    uv_map: tuple | None = None
 
     def __post_init__(self):
         self.vertices = np.ascontiguousarray(self.vertices, np.float32).reshape(-1, 3)
         self.faces = np.ascontiguousarray(self.faces, np.int32).reshape(-1, 3)
         if self.normals is not None:
             self.normals = np.ascontiguousarray(self.normals, np.float32).reshape(-1, 3)
+        if self.uv is not None:
+            self.uv = np.ascontiguousarray(self.uv, np.float32).reshape(-1, 2)
+
+    def vertex_uv(self) -> np.ndarray | None:
+        """Texture coordinates per vertex (V, 2) float32 — the parameterisation evaluated at
+        the vertices for built-in shapes (exact for the flat ones; across a sphere's seam an
+        interpolation of them is not) — or None when the mesh has neither."""
+        if self.uv is not None:
+            return self.uv
+        if self.uv_map is None:
+            return None
+        uv_map, to_object = self.uv_map
+        q = to_object[:3, :3] @ self.vertices.T.astype(np.float64) + to_object[:3, 3:]
+        return uv_map(q).T.copy()
 
     def triangle_areas(self) -> np.ndarray:
         v = self.vertices.astype(np.float64)
@@ -182,6 +201,7 @@ class Scene:
         self.all_faces = np.concatenate(faces).astype(np.int32)
         lo, hi = self.all_vertices.min(0), self.all_vertices.max(0)
         self.bbox = (lo, hi)
+        self._build_uv()
         self.features = self._features()
         from ..emitters.area import EmitterTriangles
 
@@ -190,6 +210,31 @@ class Scene:
         from ..accel import Accel
         self._accel = Accel(self.all_vertices, self.all_faces)
         return self
+
+    def _build_uv(self):
+        """Texture coordinates, only when some BSDF reads a texture (`needs_uv`): per-triangle
+        corner uv `tri_uv0/1/2` (2, T) (a mesh's vertex uv, else the barycentric corners
+        (0, 0), (1, 0), (0, 1)), and `uv_maps` = [(triangle range, function, world-to-object)]
+        for the shapes whose exact parameterisation replaces the interpolation."""
+        self.needs_uv = any(b.flags & BSDFFlags.SPATIALLY_VARYING for b in self.bsdfs)
+        self.uv_maps = []
+        if not self.needs_uv:
+            return
+        corners = [[], [], []]
+        start = 0
+        for mesh in self.meshes:
+            count = len(mesh.faces)
+            if mesh.uv is not None:
+                for k in range(3):
+                    corners[k].append(mesh.uv[mesh.faces[:, k]])
+            else:
+                for k, c in enumerate(((0, 0), (1, 0), (0, 1))):
+                    corners[k].append(np.tile(np.array(c, np.float32), (count, 1)))
+            if mesh.uv_map is not None:
+                self.uv_maps.append((start, start + count) + tuple(mesh.uv_map))
+            start += count
+        self.tri_uv0, self.tri_uv1, self.tri_uv2 = (
+            np.ascontiguousarray(np.concatenate(c).T, np.float32) for c in corners)
 
     def _features(self) -> SceneFeatures:
         flags = BSDFFlags.NONE

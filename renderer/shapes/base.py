@@ -9,7 +9,10 @@ and file reading too.
 """
 from __future__ import annotations
 
+import numpy as np
+
 from ..scene.properties import located
+from ..uv_maps import UV_MAPS
 from ..scene.scene import Mesh
 from . import geometry as geo
 
@@ -44,7 +47,12 @@ class Shape:
             geo.check_mesh(v, f, what)
         if bsdf is None:
             bsdf = props.builder.default_bsdf()
-        return Mesh(name, v, f, bsdf, n, emitter)
+        # texture coordinates: Mitsuba's parameterisation of a built-in shape, evaluated at the
+        # object-space hit point, or the file's per-vertex uv
+        uv_map = None
+        if shape.uv_name is not None:
+            uv_map = (UV_MAPS[shape.uv_name], np.linalg.inv(shape.object_to_world(to_world)))
+        return Mesh(name, v, f, bsdf, n, emitter, uv=getattr(shape, "vertex_uv", None), uv_map=uv_map)
 
     @classmethod
     def read(cls, props) -> "Shape":
@@ -52,6 +60,12 @@ class Shape:
 
     #: for shapes with fixed object-space triangles: a function returning (v, f, n)
     object_triangles = None
+    #: the name of the shape's parameterisation in `renderer.uv_maps` (None: per-vertex uv)
+    uv_name = None
+
+    def object_to_world(self, to_world):
+        """The matrix that places the shape's object space (where `uv_maps` apply)."""
+        return to_world
 
     def triangles(self, props, to_world, flip: bool, what: str):
         """World-space (vertices (V, 3), faces (F, 3), normals (V, 3) or None)."""

@@ -18,3 +18,4 @@ class Cube(Shape):
     """
 
     object_triangles = staticmethod(geo.cube)
+    uv_name = "cube"

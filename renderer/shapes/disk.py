@@ -22,6 +22,8 @@ class Disk(Shape):
     - emitter (nested emitter): an area emitter
     """
 
+    uv_name = "disk"
+
     def __init__(self, segments: int = geo.DISK_SEGMENTS):
         self.segments = segments
 

@@ -157,25 +157,30 @@ def angle_weighted_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
     return out / length
 
 
-def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool):
-    """Read an `obj` or `ply` file: (vertices, faces, normals) in object space.
+def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool,
+                   flip_tex_coords: bool = True):
+    """Read an `obj` or `ply` file: (vertices, faces, normals, uv) in object space.
 
     normals are the file's vertex normals, or None when the file has none or `face_normals` asks
-    for flat shading. `shown` is the file name as the scene wrote it, used in error messages.
+    for flat shading; uv (V, 2) the texture coordinates, or None. OBJ files are read by
+    `renderer.obj_reader` (Mitsuba's face-varying vertices, fans, `flip_tex_coords`); PLY by
+    trimesh (u/v, s/t or texture_u/texture_v, not flipped, as Mitsuba). `shown` is the file name
+    as the scene wrote it, used in error messages.
     """
     import trimesh
 
     if not path.is_file():
         raise SceneError(f"cannot read {fmt} file '{shown}': file not found "
                          f"(looked for {path})")
+    if fmt == "obj":
+        from ..obj_reader import read_obj
+
+        v, f, n, uv = read_obj(path, flip_tex_coords)
+        return v, f, (None if face_normals else n), uv
+    uvs = []
     try:
-        if fmt == "obj":
-            with open(path, "r", encoding="utf-8", errors="replace") as fh:
-                data = trimesh.exchange.obj.load_obj(fh)
-            parts = list(data["geometry"].values()) if "geometry" in data else [data]
-        else:
-            with open(path, "rb") as fh:
-                parts = [trimesh.exchange.ply.load_ply(fh)]
+        with open(path, "rb") as fh:
+            parts = [trimesh.exchange.ply.load_ply(fh)]
         vertices, faces, normals, offset = [], [], [], 0
         for part in parts:
             if len(part.get("faces", ())) == 0:
@@ -185,6 +190,9 @@ def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool):
             faces.append(np.asarray(mesh.faces, np.int64) + offset)
             vn = part.get("vertex_normals")
             normals.append(None if vn is None else np.asarray(vn, np.float64).reshape(-1, 3))
+            tex = getattr(part.get("visual"), "uv", None)
+            uvs.append(None if tex is None or len(tex) != len(mesh.vertices)
+                       else np.asarray(tex, np.float64).reshape(-1, 2))
             offset += len(mesh.vertices)
     except (OSError, ValueError, KeyError, IndexError, TypeError, AttributeError) as e:
         raise SceneError(f"cannot parse {fmt} file '{shown}': {e}") from None
@@ -194,14 +202,15 @@ def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool):
     f = np.concatenate(faces)
     if f.min() < 0 or f.max() >= len(v):
         raise SceneError(f"{fmt} file '{shown}' has a face index outside its {len(v)} vertices")
+    uv = np.concatenate(uvs) if uvs and all(t is not None for t in uvs) else None
     if face_normals:
-        return v, f, None
+        return v, f, None, uv
     if all(n is not None and len(n) == len(x) for n, x in zip(normals, vertices)):
         n = np.concatenate(normals)
         length = np.linalg.norm(n, axis=1)
         if np.all(np.isfinite(n)) and np.all(length > 0):
-            return v, f, n / length[:, None]
-    return v, f, None
+            return v, f, n / length[:, None], uv
+    return v, f, None, uv
 
 
 # -- placing a shape in the world --------------------------------------------------------------

@@ -19,8 +19,11 @@ class MeshFile(Shape):
     Zero-area triangles are dropped with a warning.
     """
 
-    def __init__(self, filename: str, face_normals: bool = False):
+    def __init__(self, filename: str, face_normals: bool = False, flip_tex_coords: bool = True):
         self.filename, self.face_normals = filename, face_normals
+        self.flip_tex_coords = flip_tex_coords
+        #: the file's texture coordinates (V, 2), once read (None without)
+        self.vertex_uv = None
 
     @classmethod
     def read(cls, props):
@@ -31,7 +34,8 @@ class MeshFile(Shape):
         if not path.is_absolute():
             path = (props.where.base_dir or Path.cwd()) / path
         with located(props.at("filename")):
-            v, f, n = geo.read_mesh_file(path, props.type, self.filename, self.face_normals)
+            v, f, n, self.vertex_uv = geo.read_mesh_file(path, props.type, self.filename,
+                                                         self.face_normals, self.flip_tex_coords)
         v, f, n = geo.place(v, f, n, to_world, flip, normals_define_front=n is not None)
         f, dropped = geo.drop_degenerate(v, f)
         if dropped and len(f):
@@ -45,12 +49,13 @@ class MeshFile(Shape):
 
 @register("shape", "obj")
 class ObjMesh(MeshFile):
-    """A Wavefront OBJ mesh (see `MeshFile`). Texture coordinates are not read yet.
+    """A Wavefront OBJ mesh (see `MeshFile`), with its texture coordinates (face-varying
+    vertices split as Mitsuba does; v flipped unless flip_tex_coords is false).
 
     Parameters:
     - filename (string): the .obj file
     - face_normals (boolean, false): flat shading
-    - flip_tex_coords (boolean, true): accepted (no texture coordinates are read yet)
+    - flip_tex_coords (boolean, true): v ← 1 − v for the texture coordinates
     - to_world (transform, identity): object to world
     - flip_normals (boolean, false): the back becomes the front
     - bsdf (nested bsdf, diffuse 0.5): its material
@@ -59,14 +64,14 @@ class ObjMesh(MeshFile):
 
     @classmethod
     def read(cls, props):
-        shape = super().read(props)
-        props.bool("flip_tex_coords", True)
-        return shape
+        return cls(props.string("filename"), props.bool("face_normals", False),
+                   props.bool("flip_tex_coords", True))
 
 
 @register("shape", "ply")
 class PlyMesh(MeshFile):
-    """A PLY mesh, ASCII or binary (see `MeshFile`).
+    """A PLY mesh, ASCII or binary (see `MeshFile`), with texture coordinates from vertex
+    properties u/v, s/t or texture_u/texture_v (not flipped, as in Mitsuba).
 
     Parameters:
     - filename (string): the .ply file

@@ -18,3 +18,4 @@ class Rectangle(Shape):
     """
 
     object_triangles = staticmethod(geo.rectangle)
+    uv_name = "rectangle"

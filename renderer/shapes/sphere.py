@@ -29,6 +29,11 @@ class Sphere(Shape):
     - emitter (nested emitter): an area emitter
     """
 
+    uv_name = "sphere"
+
+    def object_to_world(self, to_world):
+        return to_world @ tf.translate(self.center) @ tf.scale(self.radius)
+
     def __init__(self, center=(0.0, 0.0, 0.0), radius: float = 1.0,
                  segments: int = geo.SPHERE_SEGMENTS):
         self.center = np.asarray(center, np.float64)
@@ -42,7 +47,7 @@ class Sphere(Shape):
     def triangles(self, props, to_world, flip, what):
         with located(props.at("segments")):
             mesh = geo.sphere(self.segments)
-        to_world = to_world @ tf.translate(self.center) @ tf.scale(self.radius)
+        to_world = self.object_to_world(to_world)
         if not tf.is_similarity(to_world):
             raise props.at("to_world").error(
                 f"the to_world of {what} has non-uniform scaling or shear, which a sphere does "

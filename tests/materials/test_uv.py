@@ -65,3 +65,83 @@ def test_obj_texture_coordinates_match_mitsuba(tmp_path):
         np.testing.assert_allclose(v, np.array(m.vertex_positions_buffer()).reshape(-1, 3), atol=1e-7)
         np.testing.assert_array_equal(f, np.array(m.faces_buffer()).reshape(-1, 3))
         np.testing.assert_allclose(uv, np.array(m.vertex_texcoords_buffer()).reshape(-1, 2), atol=1e-7)
+
+
+@pytest.mark.mitsuba
+@pytest.mark.parametrize("name, tolerance", [("rectangle", 2e-5), ("cube", 2e-5), ("sphere", 2e-3),
+                                             ("disk", 2e-3)])
+def test_hit_uv_through_our_loader_matches_mitsuba(name, tolerance):
+    """The same textured shape loaded by us and by Mitsuba, the same rays: our interaction's uv
+    equals Mitsuba's si.uv — to float32 rounding for the flat shapes, and within the
+    tessellation's offset of the hit point for the curved ones (the sagitta of a 128-segment
+    sphere, ~3e-4 of the radius, moves uv by up to ~1e-3)."""
+    import renderer
+    from renderer.interaction import surface_interaction
+
+    mi = mitsuba_scalar()
+    rng = np.random.default_rng(2)
+    rot = np.eye(4)
+    c, s = np.cos(0.6), np.sin(0.6)
+    rot[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+    rot[:3, 3] = [0.2, -0.1, 0.3]
+    shape = {"type": name, "to_world": rot,
+             "bsdf": {"type": "diffuse", "reflectance": {"type": "checkerboard"}}}
+    sensor = {"type": "perspective", "film": {"type": "hdrfilm", "width": 4, "height": 4,
+                                              "rfilter": {"type": "box"}}}
+    ours = renderer.load_dict({"type": "scene", "sensor": sensor, "s": shape}).build()
+    theirs = mi.load_dict({"type": "scene", "s": {**shape, "to_world": mi.ScalarTransform4f(rot.tolist())}})
+    o = rng.normal(size=(3, 400)) * 3
+    target = rot[:3, :3] @ rng.uniform(-0.8, 0.8, (3, 400)) + rot[:3, 3:]
+    d = target - o
+    d /= np.linalg.norm(d, axis=0)
+    hit = ours.accel.intersect(o.astype(np.float32), d.astype(np.float32))
+    ok = np.flatnonzero(hit.valid)
+    si = surface_interaction(ours, hit.prim[ok], hit.u[ok], hit.v[ok], hit.t[ok])
+    diffs = []
+    for j, k in enumerate(ok):
+        m = theirs.ray_intersect(mi.Ray3f(mi.Point3f(*o[:, k]), mi.Vector3f(*d[:, k])))
+        if m.is_valid():
+            e = np.abs(si.uv[:, j] - np.array(m.uv))
+            if name in PERIODIC:
+                e[PERIODIC[name]] = min(e[PERIODIC[name]], 1 - e[PERIODIC[name]])
+            diffs.append(e.max())
+    assert len(diffs) > 100
+    assert max(diffs) < tolerance, f"{name}: uv differs from Mitsuba's by up to {max(diffs):.3g}"
+
+
+def test_textured_rectangle_under_a_uniform_sky_is_its_texture():
+    """A diffuse rectangle textured by a checkerboard, seen from above under a constant sky L
+    with nothing else in the scene: every point reflects ρ(uv)·L exactly (the irradiance is
+    π L). Pixels away from the checks' edges must equal color0 where x < 0, y < 0 and x > 0,
+    y > 0 (rectangle uv = ((x + 1)/2, (y + 1)/2), checks of ½), color1 elsewhere — to the
+    render's own noise (z-test per pixel, α = 0.01 Šidák over the pixels)."""
+    import renderer
+    from renderer.stats import sidak
+    from scipy import stats as sps
+
+    res = 24
+    d = {"type": "scene", "integrator": {"type": "path", "max_depth": 2},
+         "sensor": {"type": "perspective", "fov": 30,
+                    "to_world": renderer.look_at([0, 0, 8], [0, 0, 0], [0, 1, 0]),
+                    "film": {"type": "hdrfilm", "width": res, "height": res, "rfilter": {"type": "box"}}},
+         "sky": {"type": "constant", "radiance": 1.5},
+         "plane": {"type": "rectangle", "to_world": np.diag([3.0, 3, 1, 1]),
+                   "bsdf": {"type": "diffuse", "reflectance": {
+                       "type": "checkerboard", "color0": {"type": "rgb", "value": [0.8, 0.2, 0.1]},
+                       "color1": {"type": "rgb", "value": [0.1, 0.3, 0.6]}}}}}
+    result = renderer.render(renderer.load_dict(d), spp=32, seed=5)
+    # the pixel centres in the world: x to the right, y up (row 0 at the top)
+    half = 8 * np.tan(np.radians(15))
+    c = (np.arange(res) + 0.5) / res * 2 - 1
+    x, y = np.meshgrid(c * half, -c * half)
+    inside = (np.abs(x) < 2.8) & (np.abs(y) < 2.8)
+    # away from the checks' edges (x = 0, y = 0 and the rim) by more than a pixel
+    pixel = 2 * half / res
+    clear = inside & (np.abs(x) > pixel) & (np.abs(y) > pixel)
+    first = (x < 0) == (y < 0)
+    rho = np.where(first[..., None], [0.8, 0.2, 0.1], [0.1, 0.3, 0.6])
+    expected = 1.5 * rho
+    z = (result.image - expected) / np.sqrt(np.maximum(result.variance, 1e-12))
+    p = 2 * sps.norm.sf(np.abs(z[clear]))
+    assert clear.sum() > 200
+    assert p.min() >= sidak(0.01, p.size), f"worst pixel z = {np.abs(z[clear]).max():.2f}"
