@@ -41,7 +41,7 @@ REQUIRED = {("shape", "obj"): {"filename": "t.obj"}, ("shape", "ply"): {"filenam
             ("bsdf", "twosided"): {"bsdf": {"type": "diffuse"}}, ("sensor", "perspective"): {"fov": 30},
             ("bsdf", "mask"): {"bsdf": {"type": "diffuse"}},
             ("bsdf", "blendbsdf"): {"weight": 0.5, "a": {"type": "diffuse"}, "b": {"type": "diffuse"}},
-            ("texture", "bitmap"): {"filename": "t.png"}}
+            ("texture", "bitmap"): {"filename": "t.png"}, ("emitter", "envmap"): {"filename": "t.exr"}}
 
 
 def _scene_with(kind: str, plugin: dict) -> dict:
@@ -91,6 +91,8 @@ def test_plugin_keeps_the_contract(kind, name, tmp_path):
     (tmp_path / "t.obj").write_text(OBJ)
     from skimage import io
     io.imsave(tmp_path / "t.png", np.zeros((2, 2, 3), np.uint8), check_contrast=False)
+    from renderer.imageio import write_exr
+    write_exr(tmp_path / "t.exr", np.ones((4, 8, 3), np.float32))
     plugin = {"type": name, **REQUIRED.get((kind, name), {}), "not_a_parameter": 1}
     with pytest.warns() if name in ("stratified", "multijitter", "ldsampler", "orthogonal") \
             else _nothing():

@@ -15,7 +15,7 @@
 import numpy as np
 import pytest
 
-from renderer.envmap import EnvironmentMap, direction_to_uv, uv_to_direction
+from renderer.emitters.envmap import EnvironmentMap, direction_to_uv, uv_to_direction
 from renderer.verify import chi2_planar, chi2_sphere, z_test_mean
 
 from .mitsuba_kit import mitsuba_scalar

@@ -116,7 +116,7 @@ def test_textured_rectangle_under_a_uniform_sky_is_its_texture():
     y > 0 (rectangle uv = ((x + 1)/2, (y + 1)/2), checks of ½), color1 elsewhere — to the
     render's own noise (z-test per pixel, α = 0.01 Šidák over the pixels)."""
     import renderer
-    from renderer.stats import sidak
+    from renderer.verify import sidak
     from scipy import stats as sps
 
     res = 24

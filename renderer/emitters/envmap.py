@@ -25,8 +25,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from .textures import LUMINANCE
-from .textures.image_files import read_texture_image
+from pathlib import Path
+
+from ..registry import register
+from ..scene.export import transform
+from ..scene.properties import located
+from ..textures import LUMINANCE
+from ..textures.image_files import read_texture_image
+from .base import DirectionSample, Emitter, EmitterFlags
 
 
 def direction_to_uv(d: np.ndarray):
@@ -44,9 +50,24 @@ def uv_to_direction(u: np.ndarray, v: np.ndarray):
     return np.stack([np.sin(phi) * sin_t, np.cos(theta), -np.cos(phi) * sin_t]), sin_t
 
 
-class EnvironmentMap:
+@register("emitter", "envmap")
+class EnvironmentMap(Emitter):
     """filename (EXR, HDR, PFM, or an 8-bit image, sRGB-decoded) or data (H, W, 3) linear rgb;
-    scale (default 1); to_world (4×4, a rotation: default identity)."""
+    scale (default 1); to_world (4×4, a rotation: default identity). At most one environment
+    per scene, as in Mitsuba. Difference from Mitsuba: the sampling density is piecewise
+    constant (Mitsuba's is piecewise bilinear); the radiance is the same.
+
+    Parameters:
+    - filename (string): the lat-long image, resolved against the scene file's folder
+    - scale (float, 1.0): factor on the radiance
+    - to_world (transform, identity): a rotation of the map
+    """
+
+    flags = EmitterFlags.INFINITE
+    #: the scene keeps it as its `environment` (at most one)
+    is_environment = True
+    #: radius of the scene's bounding sphere (set by `bind`)
+    scene_radius = 1.0
 
     def __init__(self, filename=None, data=None, scale=1.0, to_world=None):
         if (filename is None) == (data is None):
@@ -79,6 +100,28 @@ class EnvironmentMap:
         src = self.filename or f"array {self.width}×{self.height}"
         return f"EnvironmentMap({src}, scale={self.scale:g})"
 
+    @classmethod
+    def from_props(cls, props):
+        filename = props.string("filename")
+        path = Path(filename).expanduser()
+        if not path.is_absolute():
+            path = (props.where.base_dir or Path.cwd()) / path
+        scale = props.float("scale", 1.0, nonnegative=True)
+        to_world = props.matrix("to_world")
+        with located(props.where):
+            return cls(path, scale=scale, to_world=to_world)
+
+    def to_mitsuba(self) -> dict:
+        if self.filename is None:
+            raise ValueError("an envmap made from an array has no file for Mitsuba; write it first")
+        m = np.eye(4)
+        m[:3, :3] = self.rotation
+        return {"type": "envmap", "filename": self.filename, "scale": self.scale,
+                "to_world": transform(m)}
+
+    def bind(self, scene, index):
+        self.scene_radius = max(0.5 * float(np.linalg.norm(scene.bbox[1] - scene.bbox[0])), 1e-3)
+
     # -----------------------------------------------------------------------------------------
     # radiance
     # -----------------------------------------------------------------------------------------
@@ -101,7 +144,7 @@ class EnvironmentMap:
         bottom = np.take(t, r1 + ix0, axis=1) * (1 - fx) + np.take(t, r1 + ix1, axis=1) * fx
         return top * (1 - fy) + bottom * fy
 
-    def eval(self, directions: np.ndarray) -> np.ndarray:
+    def eval(self, directions: np.ndarray, n=None) -> np.ndarray:
         """L_i arriving from world directions (3, n) (pointing away from the scene): (3, n)."""
         u, v = direction_to_uv(self.to_local(directions))
         return (self._lookup(u, v) * np.float32(self.scale)).astype(np.float32)
@@ -185,25 +228,25 @@ class EnvironmentMap:
     # the emitter interface: what NEE and MIS ask of an infinite light
     # -----------------------------------------------------------------------------------------
 
-    def sample_direction(self, x: np.ndarray, u: np.ndarray):
-        """(wi (3, m), distance (m,) = ∞, L/p (3, m), pdf (m,) per steradian, is_delta (m,))
-        from reference points x (3, m): the environment is at infinity, so x does not matter."""
+    def sample_direction(self, x: np.ndarray, u: np.ndarray) -> DirectionSample:
+        """Directions toward the environment from points x (3, m) (at infinity, x does not
+        matter), drawn by `sample`: distance ∞, weight L/p, pdf per steradian."""
         wi, pdf, ratio = self.sample(u[:2])
         m = wi.shape[1]
-        return wi, np.full(m, np.inf, np.float32), ratio, pdf, np.zeros(m, bool)
+        return DirectionSample(wi, np.full(m, np.inf, np.float32), ratio, pdf, np.zeros(m, bool))
 
     def pdf_direction(self, wi: np.ndarray, distance=None, n_y=None) -> np.ndarray:
         """The density per steradian (m,) of choosing the escaping directions wi (3, m)."""
         return self.pdf(wi)
 
-    def power(self, scene_radius: float) -> np.ndarray:
+    def power(self) -> np.ndarray:
         """Φ (3,) rgb through a disk of the scene's bounding radius r facing each direction:
         π r² ∫ L dω, the measure light selection weighs environments by."""
         w, h = self.width, self.height
-        # ∫ L dω of the bilinear interpolant: cell means × the cells' solid angles
+        # ∫ L dω of the interpolant: each cell's corner mean × its solid angle
         t = self.data.astype(np.float64)
         corners = 0.25 * (t[:-1] + t[1:] + np.roll(t[:-1], -1, 1) + np.roll(t[1:], -1, 1))
         edges = np.linspace(0, np.pi, h)
         solid = (np.cos(edges[:-1]) - np.cos(edges[1:])) * (2 * np.pi / w)
         integral = (corners * solid[:, None, None]).sum((0, 1)) * self.scale
-        return (np.pi * scene_radius ** 2 * integral).astype(np.float32)
+        return (np.pi * self.scene_radius ** 2 * integral).astype(np.float32)

@@ -1,0 +1,122 @@
+"""Figure: every material we support on the same sphere under the same environment map, ours
+beside Mitsuba 3's (needs the optional `mitsuba`).
+
+Each row is one BSDF on a sphere over a grey floor, lit only by the reference sky
+(`reference/scenes/maps/sky.exr`, with its sun); the left column is our `path_mis`, the right
+one Mitsuba's `path` on the very scene we loaded (exported by `to_mitsuba`), both at the same
+spp. Each row's title gives the relative difference of the mean pixel value and the per-pixel
+z-test verdict (our variance and Mitsuba's).
+
+Run:  .venv/bin/python chapters/09-variance-reduction/materials_grid.py [out.png] [--spp N]
+      [--res R]
+"""
+
+import argparse
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import renderer  # noqa: E402
+from renderer.imageio import to_srgb8  # noqa: E402
+from renderer.scene.transform import look_at  # noqa: E402
+
+SKY = Path(__file__).resolve().parents[2] / "reference" / "scenes" / "maps" / "sky.exr"
+TILES = SKY.parent / "tiles.png"
+
+
+def rgb(*v):
+    return {"type": "rgb", "value": list(v)}
+
+
+MATERIALS = [
+    ("diffuse", {"type": "diffuse", "reflectance": rgb(0.6, 0.6, 0.6)}),
+    ("diffuse, bitmap texture", {"type": "diffuse", "reflectance": {
+        "type": "bitmap", "filename": str(TILES)}}),
+    ("diffuse, checkerboard", {"type": "diffuse", "reflectance": {
+        "type": "checkerboard", "color0": rgb(0.8, 0.2, 0.1), "to_uv": np.diag([8.0, 4, 1, 1])}}),
+    ("plastic", {"type": "plastic", "diffuse_reflectance": rgb(0.7, 0.15, 0.1)}),
+    ("plastic, nonlinear", {"type": "plastic", "diffuse_reflectance": rgb(0.7, 0.15, 0.1),
+                            "nonlinear": True}),
+    ("roughplastic beckmann 0.1", {"type": "roughplastic", "diffuse_reflectance": rgb(0.1, 0.25, 0.7)}),
+    ("roughplastic ggx 0.3", {"type": "roughplastic", "distribution": "ggx", "alpha": 0.3,
+                              "diffuse_reflectance": rgb(0.1, 0.25, 0.7)}),
+    ("dielectric", {"type": "dielectric"}),
+    ("roughdielectric beckmann 0.1", {"type": "roughdielectric", "alpha": 0.1}),
+    ("roughdielectric ggx 0.4", {"type": "roughdielectric", "distribution": "ggx", "alpha": 0.4}),
+    ("conductor Au", {"type": "conductor", "material": "Au"}),
+    ("roughconductor Cu ggx 0.15", {"type": "roughconductor", "distribution": "ggx",
+                                    "alpha": 0.15, "material": "Cu"}),
+    ("roughconductor Al, checker alpha", {"type": "roughconductor", "material": "Al", "alpha": {
+        "type": "checkerboard", "color0": 0.05, "color1": 0.4, "to_uv": np.diag([8.0, 4, 1, 1])}}),
+    ("blendbsdf 0.4 diffuse / Cu", {"type": "blendbsdf", "weight": 0.4,
+                                    "a": {"type": "diffuse", "reflectance": rgb(0.3, 0.6, 0.3)},
+                                    "b": {"type": "roughconductor", "distribution": "ggx",
+                                          "alpha": 0.1, "material": "Cu"}}),
+    ("mask 0.5 over plastic", {"type": "mask", "opacity": 0.5,
+                               "bsdf": {"type": "plastic", "diffuse_reflectance": rgb(0.7, 0.6, 0.1)}}),
+    ("twosided: diffuse front, Au back", {"type": "twosided",
+                                          "a": {"type": "diffuse", "reflectance": rgb(0.2, 0.5, 0.8)},
+                                          "b": {"type": "roughconductor", "material": "Au"}}),
+]
+
+
+def scene_dict(bsdf: dict, res: int, spp: int) -> dict:
+    return {"type": "scene", "integrator": {"type": "path", "max_depth": 8},
+            "sensor": {"type": "perspective", "fov": 32,
+                       "to_world": look_at([0, 0.9, 3.4], [0, 0.05, 0], [0, 1, 0]),
+                       "sampler": {"type": "independent", "sample_count": spp},
+                       "film": {"type": "hdrfilm", "width": res, "height": res,
+                                "rfilter": {"type": "box"}}},
+            "sky": {"type": "envmap", "filename": str(SKY), "scale": 0.8},
+            "ball": {"type": "sphere", "center": [0, 0.1, 0], "radius": 0.6, "bsdf": bsdf},
+            "floor": {"type": "rectangle", "to_world": np.array(
+                [[3, 0, 0, 0], [0, 0, 3, -0.5], [0, -3, 0, 0], [0, 0, 0, 1]], np.float64),
+                "bsdf": {"type": "diffuse", "reflectance": rgb(0.4, 0.4, 0.4)}}}
+
+
+def mitsuba_render(scene, spp: int, seed: int = 7):
+    from renderer.reference.mitsuba import import_mitsuba, scene_to_mitsuba
+
+    mi = import_mitsuba("scalar_rgb")
+    with tempfile.TemporaryDirectory() as tmp:
+        d = scene_to_mitsuba(scene, tmp, spp=spp)
+        d["integrator"] = {"type": "path", "max_depth": 8}
+        images = [np.array(mi.render(mi.load_dict(d), seed=seed + k, spp=spp // 4)) for k in range(4)]
+    stack = np.stack(images)
+    return stack.mean(0), stack.var(0, ddof=1) / len(images)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", nargs="?", default="materials-grid.png")
+    ap.add_argument("--spp", type=int, default=64)
+    ap.add_argument("--res", type=int, default=64)
+    args = ap.parse_args()
+    rows = []
+    for label, bsdf in MATERIALS:
+        scene = renderer.load_dict(scene_dict(bsdf, args.res, args.spp))
+        ours = renderer.render(scene, spp=args.spp, seed=3, integrator="path_mis")
+        theirs, theirs_var = mitsuba_render(scene, args.spp)
+        z = (ours.image - theirs) / np.sqrt(ours.variance + theirs_var + 1e-8)
+        rel = ours.image.mean() / max(theirs.mean(), 1e-12) - 1
+        rows.append((label, ours.image, theirs, rel, float(np.mean(np.abs(z) > 3.29))))
+        print(f"{label:36s} mean ours/Mitsuba − 1 = {rel:+.4f}, |z| > 3.29 in {rows[-1][4]:.2%} of pixels")
+    fig, axes = plt.subplots(len(rows), 2, figsize=(4.2, 2.1 * len(rows)))
+    for (label, a, b, rel, frac), ax in zip(rows, axes):
+        for img, axis, who in ((a, ax[0], "ours"), (b, ax[1], "Mitsuba")):
+            axis.imshow(to_srgb8(img))
+            axis.set_xticks([])
+            axis.set_yticks([])
+            axis.set_title(f"{label}\n{who}" + (f" ({rel:+.2%})" if who == "ours" else ""), fontsize=6)
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=130)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

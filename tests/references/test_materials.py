@@ -1,0 +1,42 @@
+"""Materials and environment maps against committed Mitsuba 3 references (`reference/`).
+
+- `envmap-spheres`: a diffuse and a rough copper sphere lit only by an environment map with a
+  sun. BSDF sampling alone (`path`), environment sampling alone (`path_nee`) and both with MIS
+  (`path_mis`) must each agree with Mitsuba's `path`; their mean per-pixel variances at the
+  same spp are printed (the note quotes them): NEE wins on the sun, BSDF sampling cannot find
+  it, MIS has the lowest variance of the three.
+
+Each comparison is the statistical image test at α = 0.01, Šidák-corrected over N_TESTS.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer.compare import assert_images_agree
+from renderer.reference import load_reference
+from renderer.verify import sidak
+
+N_TESTS = 3
+ALPHA = sidak(0.01, N_TESTS)
+VARIANCES = {}
+
+
+def _render(name, integrator, spp, seed):
+    ref = load_reference(name)
+    scene = ref.scene()
+    result = renderer.render(scene, spp=spp, seed=seed, integrator=integrator)
+    return ref, result
+
+
+@pytest.mark.chapter(9)
+@pytest.mark.item("ch09.mis-emission")
+@pytest.mark.parametrize("integrator, spp", [("path", 128), ("path_nee", 32), ("path_mis", 32)])
+def test_envmap_spheres_match_mitsuba_with_each_strategy(integrator, spp, request):
+    ref, result = _render("envmap-spheres", integrator, spp, seed=21)
+    VARIANCES[integrator] = float(result.variance.mean()) * spp
+    print(f"envmap-spheres {integrator}: mean per-pixel variance × spp = {VARIANCES[integrator]:.4g}")
+    assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                        name=request.node.name, alpha=ALPHA, request=request)
+
