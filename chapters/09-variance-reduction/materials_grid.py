@@ -2,7 +2,7 @@
 beside Mitsuba 3's (needs the optional `mitsuba`).
 
 Each row is one BSDF on a sphere over a grey floor, lit only by the reference sky
-(`reference/scenes/maps/sky.exr`, with its sun); the left column is our `path_mis`, the right
+(`reference/scenes/maps/sky.exr`, with its sun); the left column is our `path` (NEE + MIS), the right
 one Mitsuba's `path` on the very scene we loaded (exported by `to_mitsuba`), both at the same
 spp. Each row's title gives the relative difference of the mean pixel value and the per-pixel
 z-test verdict (our variance and Mitsuba's).
@@ -100,7 +100,7 @@ def main():
     rows = []
     for label, bsdf in MATERIALS:
         scene = renderer.load_dict(scene_dict(bsdf, args.res, args.spp))
-        ours = renderer.render(scene, spp=args.spp, seed=3, integrator="path_mis")
+        ours = renderer.render(scene, spp=args.spp, seed=3, integrator="path")
         theirs, theirs_var = mitsuba_render(scene, args.spp)
         z = (ours.image - theirs) / np.sqrt(ours.variance + theirs_var + 1e-8)
         rel = ours.image.mean() / max(theirs.mean(), 1e-12) - 1

@@ -1,8 +1,8 @@
 """Materials and environment maps against committed Mitsuba 3 references (`reference/`).
 
 - `envmap-spheres`: a diffuse and a rough copper sphere lit only by an environment map with a
-  sun. BSDF sampling alone (`path`), environment sampling alone (`path_nee`) and both with MIS
-  (`path_mis`) must each agree with Mitsuba's `path`; their mean per-pixel variances at the
+  sun. BSDF sampling alone (`path_bsdf`), environment sampling alone (`path_nee`) and both with
+  MIS (`path`, Mitsuba's path tracer) must each agree with Mitsuba's `path`; their mean per-pixel variances at the
   same spp are printed (the note quotes them): NEE wins on the sun, BSDF sampling cannot find
   it, MIS has the lowest variance of the three.
 
@@ -32,7 +32,7 @@ def _render(name, integrator, spp, seed):
 
 @pytest.mark.chapter(9)
 @pytest.mark.item("ch09.mis-emission")
-@pytest.mark.parametrize("integrator, spp", [("path", 128), ("path_nee", 32), ("path_mis", 32)])
+@pytest.mark.parametrize("integrator, spp", [("path_bsdf", 128), ("path_nee", 32), ("path", 32)])
 def test_envmap_spheres_match_mitsuba_with_each_strategy(integrator, spp, request):
     ref, result = _render("envmap-spheres", integrator, spp, seed=21)
     VARIANCES[integrator] = float(result.variance.mean()) * spp
