@@ -3,6 +3,8 @@
 Directions are compared with Mitsuba's `sensor.sample_ray` for several film sizes and every
 `fov_axis`, live when Mitsuba is installed and against the committed fixture otherwise. The
 comparison is deterministic geometry, so the tolerance is float32 rounding, not statistics.
+`pixel_rays` (the box filter's samples) is checked apart: every sample inside its own pixel,
+uniform there (a χ² test at α = 0.01).
 """
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ import pytest
 
 from renderer.sensors.perspective import PerspectiveCamera, horizontal_fov
 from renderer.scene.transform import look_at
+from renderer.stats import chi2_from_counts
 
 pytestmark = pytest.mark.chapter(1)
 
@@ -83,3 +86,65 @@ def test_fov_along_its_axis(axis):
     angle = math.degrees(math.acos(np.clip(np.dot(d[:, 0], d[:, 1]), -1, 1)))
     assert angle == pytest.approx(fov, abs=1e-3)
     assert horizontal_fov(fov, "x", w, h) == fov
+
+
+# --------------------------------------------------------------------------------------------
+# where inside its pixel a camera sample lands (`pixel_rays`, the box filter)
+# --------------------------------------------------------------------------------------------
+
+#: a film with odd, unequal sides and a camera turned off the axes, so that no symmetry hides
+#: a swapped or shifted coordinate
+PIXEL_FILM = (7, 5)
+PIXEL_CAMERA = ((0.3, -0.4, 2.0), (0.1, 0.2, -1.0), (0.2, 1.0, 0.1))
+SUBPIXEL_CELLS = 6          # the unit pixel is cut into 6 × 6 cells for the χ² test
+PIXEL_ALPHA = 0.01          # one χ² test in this family
+
+
+def film_position(cam, o, d):
+    """Film coordinates (2, n) in [0, 1]² of rays through the pinhole: the inverse of the
+    perspective projection, from the ray's direction in camera space (+x left, +y up, +z
+    forward) and the horizontal field of view alone."""
+    R = cam.to_world[:3, :3] / np.linalg.norm(cam.to_world[:3, :3], axis=0)
+    local = R.T @ np.asarray(d, np.float64)
+    x, y = local[0] / local[2], local[1] / local[2]
+    return np.stack([0.5 * (1 - x / cam.tan_half_x), 0.5 * (1 - y * cam.aspect / cam.tan_half_x)])
+
+
+@pytest.mark.item("ch01.camera-rays")
+def test_pixel_samples_are_uniform_inside_their_own_pixel():
+    """A box-filtered pixel averages the radiance over its own square of the film: the film
+    position of each camera sample must lie inside the pixel `pixel_rays` says it belongs to,
+    and be uniform there. Pooled over all pixels, the position inside the pixel (in pixel
+    units, [0, 1)²) is χ²-tested against the uniform density; a half-pixel shift, samples at
+    the pixel centre, or one random number used for both axes all fail. The rays start on the
+    near-clip plane along their direction."""
+    w, h = PIXEL_FILM
+    cam = PerspectiveCamera(look_at(*PIXEL_CAMERA), 45.0, "x", w, h, near_clip=0.05)
+    rng = np.random.default_rng(11)
+    rounds = 4000                                   # 4000 samples per pixel, 140 000 in all
+    pixels = np.tile(np.arange(w * h), rounds)
+    got, o, d = cam.pixel_rays(rng, pixels)
+    assert np.array_equal(got, pixels), "pixel_rays must return the pixels it was asked for"
+    every, _, _ = cam.pixel_rays(np.random.default_rng(1))
+    assert np.array_equal(every, np.arange(w * h)), "pixels=None means every pixel, in order"
+
+    film = film_position(cam, o, d) * np.array([[w], [h]])
+    col, row = pixels % w, pixels // w
+    frac = film - np.stack([col, row])
+    tol = 1e-4                                       # float32 rounding, in pixel units
+    outside = ~np.all((frac > -tol) & (frac < 1 + tol), axis=0)
+    assert not outside.any(), (
+        f"{outside.sum()} of {pixels.size} samples lie outside their own pixel (e.g. pixel "
+        f"({col[outside][0]}, {row[outside][0]}) at {frac[:, outside][:, 0].round(3).tolist()} "
+        f"in pixel units)")
+    # the origin is on the near-clip plane: o = position + d · near_clip / cos
+    cos = (cam.to_world[:3, 2:3] / np.linalg.norm(cam.to_world[:3, 2]) * d).sum(0)
+    np.testing.assert_allclose(o, cam.position[:, None] + d * (cam.near_clip / cos), atol=1e-5)
+
+    k = SUBPIXEL_CELLS
+    cells = np.clip((frac * k).astype(int), 0, k - 1)
+    counts = np.bincount(cells[1] * k + cells[0], minlength=k * k)
+    r = chi2_from_counts(counts, np.full(k * k, pixels.size / (k * k)), alpha=PIXEL_ALPHA, m=1,
+                         describe=lambda i: f"sub-pixel cell (x {i % k}/{k}, y {i // k}/{k})")
+    print(f"{pixels.size} camera samples in their pixels: {r.message}")
+    assert r.passed, f"positions inside the pixel are not uniform: {r.message}"

@@ -19,18 +19,24 @@ import renderer
 from renderer.integrators.russian_roulette import russian_roulette, survival_probability
 from renderer.verify import z_test_estimate, z_test_mean
 
-from scenes_for_tests import (agree_with_each_other, cornell_box, failures, furnace_box,
-                              furnace_radiance, pixel_average, quadrants, summary)
+from scenes_for_tests import (agree_with_each_other, cornell_box, diffuse, failures, furnace_box,
+                              furnace_radiance, pixel_average, quadrants, rgb, sensor, summary)
 
 pytestmark = pytest.mark.chapter(6)
 
 MODES = ("mitsuba", "seed")
-UNIT_CASES = [("mitsuba", 0.3, 0.3), ("seed", 0.3, 0.3), ("seed", 0.01, 0.05)]   # mode, max β, q
+# mode, max β, q: q follows β below 0.95, is clamped there above it (β > 1 after glass, where
+# refraction scales radiance by η²), and "seed" keeps it at least 0.05
+UNIT_CASES = [("mitsuba", 0.3, 0.3), ("seed", 0.3, 0.3), ("seed", 0.01, 0.05),
+              ("mitsuba", 0.97, 0.95), ("mitsuba", 2.25, 0.95), ("seed", 2.25, 0.95)]
 FURNACE_CASES = [(mode, integrator) for mode in MODES for integrator in ("path_recursive", "path_bsdf")]
 FURNACES = [(0.7, 2), (0.2, 3)]                                                  # albedo, rr_depth
-# statistical tests: survival rate and expectation (2 × 3), furnaces (2 × 4), truncated
-# furnace (2), Cornell box roulette vs none (4 quadrants × 3 channels)
-M = 2 * len(UNIT_CASES) + len(FURNACES) * len(FURNACE_CASES) + len(MODES) + 12
+GLASS_CASES = [("path_bsdf", "mitsuba"), ("path_bsdf", "seed"), ("path_nee", "mitsuba"), ("path", "mitsuba")]
+GLASS_SEEDS = (0, 1, 2)
+# statistical tests: survival rate and expectation (2 per unit case), furnaces (2 × 4), truncated
+# furnace (2), Cornell box roulette vs none (4 quadrants × 3 channels), glass furnace (4 × 3)
+M = (2 * len(UNIT_CASES) + len(FURNACES) * len(FURNACE_CASES) + len(MODES) + 12
+     + len(GLASS_CASES) * len(GLASS_SEEDS))
 ALPHA = 0.01
 FLOAT32 = 2.0 ** -24
 N = 200_000
@@ -124,3 +130,37 @@ def test_roulette_agrees_with_no_roulette_on_a_cornell_box():
     print(summary(results))
     assert all(r.passed for r in results), failures(results)
     assert length_rr < length_plain, f"{length_rr:.3f} rays per sample with roulette vs {length_plain:.3f}"
+
+
+def glass_furnace(albedo=0.6, radiance=1.0, res=12, spp=64):
+    """The furnace box (a closed cube [-1, 1]³, every face diffuse with albedo a and emitting
+    L_e inward) with a lossless glass sphere in front of the camera. Radiance is uniform in the
+    furnace, L = L_e/(1 − a), and a lossless dielectric leaves a uniform field unchanged (inside
+    the glass L·η², outside L again), so every pixel is L_e/(1 − a) still. A path through the
+    sphere has β·η⁻² inside it and is divided by q there; on the way out refraction multiplies
+    β by η² = 2.25, so the next roulette sees β > 1 and must clamp q."""
+    return renderer.load_dict({
+        "type": "scene",
+        "sensor": sensor([0, 0, -0.85], [0, 0, 1], [0, 1, 0], 70, res, spp=spp),
+        "box": {"type": "cube", "flip_normals": True, "bsdf": diffuse(albedo),
+                "emitter": {"type": "area", "radiance": rgb(radiance)}},
+        "glass": {"type": "sphere", "center": [0, 0, 0.25], "radius": 0.6,
+                  "bsdf": {"type": "dielectric", "int_ior": 1.5, "ext_ior": 1.0}},
+    }, source="<glass furnace>")
+
+
+@pytest.mark.item("ch06.russian-roulette")
+@pytest.mark.parametrize("seed", GLASS_SEEDS)
+@pytest.mark.parametrize("integrator, mode", GLASS_CASES)
+def test_roulette_is_unbiased_when_glass_lifts_the_throughput_above_one(integrator, mode, seed):
+    """No depth limit, roulette from the first vertex: the glass furnace must read
+    L_e/(1 − a) (see `glass_furnace`) with every tracer that uses roulette, at several seeds.
+    A q that is not clamped at β > 1 keeps the path (u < q always) yet divides it by q > 1."""
+    a, Le = 0.6, 1.0
+    case = GLASS_CASES.index((integrator, mode))
+    result = renderer.render(glass_furnace(a, Le), seed=500 + 10 * case + seed,
+                             integrator=integrator, max_depth=-1, rr=mode, rr_depth=1)
+    mean, var = pixel_average(result)
+    r = z_test_estimate((mean[0], var[0]), furnace_radiance(a, Le, -1), alpha=ALPHA, m=M)
+    print(f"glass furnace, {integrator}, rr {mode}, seed {seed}: {r.message}")
+    assert r.passed, f"{integrator} with rr = {mode} in the glass furnace: {r.message}"

@@ -1,0 +1,301 @@
+"""Library mutants: realistic bugs planted in the library outside the exercise regions.
+
+The course's mutants (`mutants.py`) prove that each exercise's tests can fail. The rest of the
+library — camera, film, samplers, BSDFs, emitters and light sampling, integrators, the
+accelerator wrapper, the statistical kit, the image test, the loader — gets the same proof
+here. Each mutant is a `[[mutant]]` table in `tests/mutants/*.toml`:
+
+    [[mutant]]
+    id = "camera.half-pixel-shift"
+    description = "film positions shifted by half a pixel"      # the bug, in words
+    file = "renderer/camera.py"
+    find = "(np.take(grid[0], pixels) + u[0])"                   # exactly once in the file
+    replace = "(np.take(grid[0], pixels) + u[0] + 0.5)"
+    tests = ["tests/ch01_first_hit/test_camera.py"]             # pytest paths or node ids
+    expect = "caught"                  # or "survives", with a `reason` (unbiased, equivalent)
+    reason = "..."
+
+`run_library_mutants()` copies the project once into a scratch folder (the working tree is never
+touched), runs each distinct `tests` list there unmodified (a baseline: a failure on the
+unmodified copy would prove nothing), then applies each mutant in turn, runs its tests with
+`-x` (the first failure is enough), and puts the file back. Outcomes: caught, survived,
+missing (the `find` text is not in the file exactly once, or the file is gone: the code moved
+and the mutant must be retargeted), error (the baseline failed), no-tests.
+"""
+from __future__ import annotations
+
+import ast
+import json
+import os
+import re
+import subprocess
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable
+
+from .grade import run_pytest
+from .repo import copy_project, find_root, tomllib
+
+__all__ = ["LibraryMutant", "LibraryMutantError", "LibraryResult", "MUTANTS_DIR",
+           "load_library_mutants", "locate", "run_library_mutants", "format_library_table",
+           "format_library_summary"]
+
+#: where the library mutants live, relative to the repository root
+MUTANTS_DIR = "tests/mutants"
+_KEYS = {"id", "description", "file", "find", "replace", "tests", "expect", "reason"}
+_REQUIRED = ("id", "description", "file", "find", "replace")
+_ID = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
+OUTCOMES = ("caught", "survived", "missing", "error", "no-tests")
+
+
+class LibraryMutantError(ValueError):
+    """A mutant file that breaks a rule of the format; the message names the file and key."""
+
+
+@dataclass(frozen=True)
+class LibraryMutant:
+    id: str
+    description: str
+    file: str                 # relative to the repository root, forward slashes
+    find: str
+    replace: str
+    tests: tuple[str, ...]    # pytest arguments: paths or node ids relative to the root
+    expect: str               # "caught" or "survives"
+    reason: str               # why a survivor is harmless ("" for expect = "caught")
+    source: Path              # the TOML file it came from
+
+
+@dataclass
+class LibraryResult:
+    mutant: LibraryMutant
+    outcome: str                                     # one of OUTCOMES
+    failed: list[str] = field(default_factory=list)  # node ids of the tests that failed
+    detail: str = ""
+    seconds: float = 0.0
+
+    @property
+    def as_expected(self) -> bool:
+        wanted = "caught" if self.mutant.expect == "caught" else "survived"
+        return self.outcome == wanted
+
+
+def _tables(path: Path) -> list[tuple[str, dict]]:
+    try:
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+    except tomllib.TOMLDecodeError as exc:
+        raise LibraryMutantError(f"{path}: not valid TOML: {exc}") from exc
+    tables = data.get("mutant")
+    if set(data) != {"mutant"} or not isinstance(tables, list):
+        raise LibraryMutantError(f"{path}: a library mutant file holds [[mutant]] tables and "
+                                 f"nothing else")
+    return [(f"{path}: mutant[{i}] ({t.get('id', '?')})", t) for i, t in enumerate(tables)]
+
+
+def _mutant(where: str, table: dict, path: Path) -> LibraryMutant:
+    unknown = sorted(set(table) - _KEYS)
+    if unknown:
+        raise LibraryMutantError(f"{where}: unknown key(s) {', '.join(map(repr, unknown))} "
+                                 f"(allowed: {', '.join(sorted(_KEYS))})")
+    for key in _REQUIRED:
+        if not isinstance(table.get(key), str) or not table[key]:
+            raise LibraryMutantError(f"{where}: '{key}' must be a non-empty string")
+    if not _ID.fullmatch(table["id"]):
+        raise LibraryMutantError(f"{where}: 'id' must be letters, digits, '.', '-', '_'")
+    tests = table.get("tests")
+    if not (isinstance(tests, list) and tests and all(isinstance(t, str) and t for t in tests)):
+        raise LibraryMutantError(f"{where}: 'tests' must be a non-empty list of pytest paths or "
+                                 f"node ids")
+    expect = table.get("expect", "caught")
+    if expect not in ("caught", "survives"):
+        raise LibraryMutantError(f"{where}: 'expect' must be \"caught\" or \"survives\", "
+                                 f"found {expect!r}")
+    reason = table.get("reason", "")
+    if expect == "survives" and not (isinstance(reason, str) and reason.strip()):
+        raise LibraryMutantError(f"{where}: a mutant expected to survive needs a 'reason' (why "
+                                 f"no test can see it: unbiased, equivalent, ...)")
+    if table["find"] == table["replace"]:
+        raise LibraryMutantError(f"{where}: 'replace' is the same as 'find'")
+    return LibraryMutant(table["id"], table["description"], Path(table["file"]).as_posix(),
+                         table["find"], table["replace"], tuple(tests), expect, reason, path)
+
+
+def load_library_mutants(root: str | os.PathLike | None = None) -> list[LibraryMutant]:
+    """Every mutant of `root/tests/mutants/*.toml`, checked for the format (keys, unique ids,
+    a reason for each expected survivor). Whether `find` still occurs in its file is not
+    checked here: a mutant whose code moved is reported as `missing` when it runs."""
+    root = find_root(root) if root is None else Path(root)
+    mutants: list[LibraryMutant] = []
+    seen: dict[str, Path] = {}
+    for path in sorted((root / MUTANTS_DIR).glob("*.toml")):
+        for where, table in _tables(path):
+            mutant = _mutant(where, table, path)
+            if mutant.id in seen:
+                raise LibraryMutantError(f"{where}: 'id' {mutant.id!r} is also used in "
+                                         f"{seen[mutant.id]}")
+            seen[mutant.id] = path
+            mutants.append(mutant)
+    return mutants
+
+
+def locate(root: str | os.PathLike, mutant: LibraryMutant) -> tuple[str | None, str]:
+    """(the mutated text of the mutant's file, "") or (None, why it cannot be applied).
+
+    The `find` text must occur exactly once in the file, and a mutated Python file must still
+    parse (a mutant is a wrong program, not a broken one)."""
+    path = Path(root) / mutant.file
+    if not path.is_file():
+        return None, f"{mutant.file} does not exist"
+    text = path.read_text(encoding="utf-8")
+    count = text.count(mutant.find)
+    if count != 1:
+        found = "not found" if count == 0 else f"found {count} times"
+        return None, f"'find' is {found} in {mutant.file}"
+    mutated = text.replace(mutant.find, mutant.replace)
+    if mutant.file.endswith(".py"):
+        try:
+            ast.parse(mutated)
+        except SyntaxError as exc:
+            return None, f"the mutated {mutant.file} does not parse (line {exc.lineno}: {exc.msg})"
+    return mutated, ""
+
+
+def _run_tests(copy: Path, tests: tuple[str, ...], slow: bool, scratch: Path,
+               timeout: float | None, stop_early: bool):
+    dump = scratch / "dump.json"
+    dump.unlink(missing_ok=True)
+    args = [*tests, "-q", "-p", "no:cacheprovider", "--no-checklist"]
+    if stop_early:
+        args.append("-x")
+    if not slow:
+        args += ["-m", "not slow"]
+    try:
+        done = run_pytest(copy, args, dump, capture=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, None, f"timed out after {timeout:g} s"
+    data = json.loads(dump.read_text(encoding="utf-8")) if dump.is_file() else None
+    tail = "\n".join((done.stdout or "").strip().splitlines()[-15:])
+    return done.returncode, data, tail
+
+
+def _baseline(copy: Path, tests: tuple[str, ...], slow: bool, scratch: Path,
+              timeout: float | None) -> tuple[str, str] | None:
+    """None when `tests` pass on the unmodified copy, else (outcome, detail) for its mutants."""
+    code, data, tail = _run_tests(copy, tests, slow, scratch, timeout, stop_early=False)
+    if code is None or data is None:
+        return "error", f"the unmodified tests did not run: {tail}"
+    failing = [t["nodeid"] for t in data["tests"] if t["outcome"] not in ("passed", "skipped")]
+    if failing or code not in (0, 5):
+        return "error", "the unmodified tests do not pass: " + (", ".join(failing) or tail)
+    if not any(t["outcome"] == "passed" for t in data["tests"]):
+        return "no-tests", "no test passed on the unmodified copy (all skipped or none found)"
+    return None
+
+
+def run_library_mutants(root: str | os.PathLike | None = None, ids: Iterable[str] | None = None,
+                        slow: bool = False, timeout: float | None = 900.0,
+                        progress=None) -> list[LibraryResult]:
+    """Apply each library mutant in a scratch copy of the repository and run its tests.
+
+    `ids` restricts the run to those mutant ids (unknown ids are an error); `slow` also runs
+    the tests marked slow; `progress(result)` is called after each mutant.
+    """
+    root = find_root(root) if root is None else Path(root)
+    mutants = load_library_mutants(root)
+    if ids is not None:
+        wanted = list(ids)
+        unknown = sorted(set(wanted) - {m.id for m in mutants})
+        if unknown:
+            raise LibraryMutantError(f"no library mutant with id {', '.join(unknown)}")
+        mutants = [m for m in mutants if m.id in set(wanted)]
+    results: list[LibraryResult] = []
+    if not mutants:
+        return results
+    with tempfile.TemporaryDirectory(prefix="renderer-library-mutants-") as tmp:
+        copy, scratch = Path(tmp) / "repo", Path(tmp) / "scratch"
+        scratch.mkdir()
+        copy_project(root, copy)
+        baselines: dict[tuple[str, ...], tuple[str, str] | None] = {}
+        for mutant in mutants:
+            start = time.perf_counter()
+            mutated, why = locate(copy, mutant)
+            if mutated is None:
+                result = LibraryResult(mutant, "missing", detail=why)
+            else:
+                if mutant.tests not in baselines:
+                    baselines[mutant.tests] = _baseline(copy, mutant.tests, slow, scratch, timeout)
+                problem = baselines[mutant.tests]
+                if problem is not None:
+                    result = LibraryResult(mutant, problem[0], detail=problem[1])
+                else:
+                    result = _run_mutant(copy, mutant, mutated, slow, scratch, timeout)
+            result.seconds = time.perf_counter() - start
+            results.append(result)
+            if progress is not None:
+                progress(result)
+    return results
+
+
+def _run_mutant(copy: Path, mutant: LibraryMutant, mutated: str, slow: bool, scratch: Path,
+                timeout: float | None) -> LibraryResult:
+    path = copy / mutant.file
+    original = path.read_bytes()
+    try:
+        path.write_text(mutated, encoding="utf-8", newline="")
+        code, data, tail = _run_tests(copy, mutant.tests, slow, scratch, timeout, stop_early=True)
+    finally:
+        path.write_bytes(original)
+    if code is None:
+        return LibraryResult(mutant, "caught", detail=tail)
+    tests = (data or {}).get("tests", [])
+    failed = [t["nodeid"] for t in tests if t["outcome"] in ("failed", "todo")]
+    if failed:
+        return LibraryResult(mutant, "caught", failed)
+    if code not in (0, 5):  # collection or import errors: the mutant broke the module
+        return LibraryResult(mutant, "caught", detail=f"pytest exit code {code}: {tail}")
+    return LibraryResult(mutant, "survived")
+
+
+def format_library_table(results: list[LibraryResult]) -> list[str]:
+    """One aligned line per mutant: id, file, outcome (and what caught it, or why it survives)."""
+    rows = [("mutant", "file", "result")]
+    for r in results:
+        if r.outcome == "caught":
+            names = [n.rsplit("::", 1)[-1] for n in r.failed]
+            text = "caught by " + ", ".join(names) if names else f"caught ({r.detail.splitlines()[-1] if r.detail else ''})"
+        elif r.outcome == "survived":
+            text = (f"survived (expected: {r.mutant.reason})" if r.as_expected
+                    else "SURVIVED — a gap: no test sees this bug")
+        elif r.outcome == "missing":
+            text = f"FIND-STRING MISSING: {r.detail}"
+        elif r.outcome == "no-tests":
+            text = f"NO TESTS: {r.detail}"
+        else:
+            text = f"ERROR: {r.detail.splitlines()[0] if r.detail else 'unknown'}"
+        rows.append((r.mutant.id, r.mutant.file, text))
+    widths = [max(len(row[i]) for row in rows) for i in range(2)]
+    return [f"{a:<{widths[0]}}  {b:<{widths[1]}}  {c}" for a, b, c in rows]
+
+
+def format_library_summary(results: list[LibraryResult], seconds: float | None = None) -> list[str]:
+    """The totals: how many mutants, caught, expected survivors, and every kind of failure."""
+    n = len(results)
+    count = {o: sum(r.outcome == o for r in results) for o in OUTCOMES}
+    expected_survivors = sum(r.outcome == "survived" and r.as_expected for r in results)
+    parts = [f"{count['caught']} caught", f"{expected_survivors} survived as documented"]
+    gaps = count["survived"] - expected_survivors
+    if gaps:
+        parts.append(f"{gaps} SURVIVED unexpectedly")
+    wrongly_caught = sum(r.outcome == "caught" and not r.as_expected for r in results)
+    if wrongly_caught:
+        parts.append(f"{wrongly_caught} caught although documented to survive")
+    for outcome, label in (("missing", "find-string missing"), ("error", "error"),
+                           ("no-tests", "without tests")):
+        if count[outcome]:
+            parts.append(f"{count[outcome]} {label}")
+    line = f"library mutants: {n} in all: " + ", ".join(parts)
+    if seconds is not None:
+        line += f" ({seconds:.0f} s)"
+    return [line]
