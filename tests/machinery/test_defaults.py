@@ -28,9 +28,9 @@ IOR_BK7, IOR_AIR = 1.5046, 1.000277
 SENSOR = {"type": "perspective", "fov": 45.0, "film": {"type": "hdrfilm", "rfilter": {"type": "box"}}}
 
 
-def load(**objects):
+def load(sensor=SENSOR, **objects):
     """A scene of `objects` seen by a sensor that leaves every default alone."""
-    return renderer.load_dict({"type": "scene", "sensor": SENSOR, **objects}, source="<defaults>")
+    return renderer.load_dict({"type": "scene", "sensor": sensor, **objects}, source="<defaults>")
 
 
 @pytest.fixture(scope="module")
@@ -142,3 +142,17 @@ def test_the_pinned_values_are_mitsubas(mi):
     assert "beckmann" in text.lower() and "sample_visible = 1" in text, text
     params = mi.traverse(mi.load_dict({"type": "constant"}))
     assert np.allclose(np.asarray(params["radiance.value"]), 1.0)
+
+
+@pytest.mark.parametrize("name", ["path", "path_nee", "path_mis"])
+def test_max_depth_zero_renders_nothing(name):
+    """Mitsuba's path tracer returns 0 at max_depth 0 (not even emitters seen directly); only
+    negative values mean 'no limit'."""
+    small = {**SENSOR, "film": {**SENSOR["film"], "width": 4, "height": 4}}
+    scene = load(small, sky={"type": "constant"},
+                 light={"type": "rectangle", "emitter": {"type": "area"},
+                        "to_world": renderer.look_at([0, 0, 1], [0, 0, 0], [0, 1, 0]) @ renderer.scale(0.2)})
+    result = renderer.render(scene, spp=2, integrator=name, max_depth=0)
+    assert np.all(result.image == 0), f"{name} at max_depth 0 rendered {result.image.max()}"
+    seen = renderer.render(scene, spp=2, integrator=name, max_depth=1)
+    assert np.all(seen.image > 0), "the light and the sky are in view at max_depth 1"
