@@ -7,6 +7,7 @@
                                [--visibility ITEM=WHEN ...] [--force] [--root REPO] DEST
     renderer course list [--root REPO]
     renderer course mutants [--chapter N] [--mutant ID] [--slow] [--timeout S] [--root REPO]
+    renderer course mutants --library [--mutant ID] [--jobs J] [--slow] [--timeout S] [--root REPO]
     renderer course restore [--from SOURCE] [--chapter N] DEST
     renderer grade [--chapter N] [--item ID] [--json results.json] [--html report.html]
                    [--slow] [--root REPO]
@@ -194,9 +195,48 @@ def cmd_restore(args) -> int:
     return 0
 
 
+def cmd_library_mutants(args) -> int:
+    """The library mutants (tests/mutants/*.toml): table, totals, run time."""
+    import time
+
+    from .library_mutants import (LibraryMutantError, format_library_summary,
+                                  format_library_table, run_library_mutants)
+
+    def progress(result):
+        print(f"  {result.mutant.id}: {result.outcome} ({result.seconds:.0f} s)", file=sys.stderr,
+              flush=True)
+
+    start = time.perf_counter()
+    try:
+        results = run_library_mutants(_root(args), ids=args.mutant or None, slow=args.slow,
+                                      timeout=args.timeout, jobs=args.jobs, progress=progress)
+    except LibraryMutantError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    if not results:
+        print("no library mutants")
+        return 0
+    for line in format_library_table(results) + format_library_summary(
+            results, time.perf_counter() - start):
+        print(line)
+    unexpected = [r for r in results if not r.as_expected]
+    if unexpected:
+        print(f"{len(unexpected)} of {len(results)} library mutants did not end as expected: "
+              + ", ".join(f"{r.mutant.id} ({r.outcome})" for r in unexpected))
+        return 1
+    return 0
+
+
 @_handled
 def cmd_mutants(args) -> int:
     from .mutants import MutantError, format_summary, format_table, run_mutants
+
+    if args.library:
+        if args.chapter is not None:
+            print("error: --library and --chapter exclude each other (library mutants belong "
+                  "to no chapter)", file=sys.stderr)
+            return 2
+        return cmd_library_mutants(args)
 
     def progress(result):
         print(f"  {result.mutant.id}: {result.outcome}", file=sys.stderr, flush=True)
@@ -293,11 +333,15 @@ def add_subparsers(subparsers) -> None:
     p = commands.add_parser("mutants", help="check that each item's tests catch its mutants")
     p.add_argument("--chapter", type=int, default=None, metavar="N",
                    help="only the mutants of chapter N")
+    p.add_argument("--library", action="store_true",
+                   help="the library's mutants (tests/mutants/*.toml) instead of the course's")
     p.add_argument("--mutant", action="append", default=[], metavar="ID",
                    help="only this mutant (repeatable)")
     p.add_argument("--slow", action="store_true", help="include the tests marked slow")
     p.add_argument("--timeout", type=float, default=600.0, metavar="S",
                    help="seconds allowed per pytest run (default 600)")
+    p.add_argument("--jobs", type=int, default=1, metavar="J",
+                   help="with --library: run J mutants at once, each in its own copy (default 1)")
     _root_option(p)
     p.set_defaults(func=cmd_mutants)
 

@@ -15,25 +15,26 @@ here. Each mutant is a `[[mutant]]` table in `tests/mutants/*.toml`:
     expect = "caught"                  # or "survives", with a `reason` (unbiased, equivalent)
     reason = "..."
 
-`run_library_mutants()` copies the project once into a scratch folder (the working tree is never
-touched), runs each distinct `tests` list there unmodified (a baseline: a failure on the
-unmodified copy would prove nothing), then applies each mutant in turn, runs its tests with
-`-x` (the first failure is enough), and puts the file back. Outcomes: caught, survived,
+`run_library_mutants()` copies the project into a scratch folder (one per worker; the working
+tree is never touched), runs the tests of all mutants there once unmodified (a baseline: a
+failure on the unmodified copy would prove nothing), then applies each mutant in turn, runs its
+tests with `-x` (the first failure is enough), and puts the file back. Outcomes: caught, survived,
 missing (the `find` text is not in the file exactly once, or the file is gone: the code moved
 and the mutant must be retargeted), error (the baseline failed), no-tests.
 """
 from __future__ import annotations
 
 import ast
-import json
 import os
 import re
 import subprocess
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
+from xml.etree import ElementTree
 
 from .grade import run_pytest
 from .repo import copy_project, find_root, tomllib
@@ -45,7 +46,7 @@ __all__ = ["LibraryMutant", "LibraryMutantError", "LibraryResult", "MUTANTS_DIR"
 #: where the library mutants live, relative to the repository root
 MUTANTS_DIR = "tests/mutants"
 _KEYS = {"id", "description", "file", "find", "replace", "tests", "expect", "reason"}
-_REQUIRED = ("id", "description", "file", "find", "replace")
+_REQUIRED = ("id", "description", "file", "find")
 _ID = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 OUTCOMES = ("caught", "survived", "missing", "error", "no-tests")
 
@@ -102,6 +103,8 @@ def _mutant(where: str, table: dict, path: Path) -> LibraryMutant:
     for key in _REQUIRED:
         if not isinstance(table.get(key), str) or not table[key]:
             raise LibraryMutantError(f"{where}: '{key}' must be a non-empty string")
+    if not isinstance(table.get("replace"), str):
+        raise LibraryMutantError(f"{where}: 'replace' must be a string (empty deletes 'find')")
     if not _ID.fullmatch(table["id"]):
         raise LibraryMutantError(f"{where}: 'id' must be letters, digits, '.', '-', '_'")
     tests = table.get("tests")
@@ -162,45 +165,76 @@ def locate(root: str | os.PathLike, mutant: LibraryMutant) -> tuple[str | None, 
     return mutated, ""
 
 
+def _junit_outcomes(path: Path) -> dict[str, str] | None:
+    """{node id: passed | failed | skipped} from pytest's JUnit XML report (None if absent)."""
+    if not path.is_file():
+        return None
+    outcomes = {}
+    for case in ElementTree.parse(path).getroot().iter("testcase"):
+        module = (case.get("classname") or "").replace(".", "/")
+        nodeid = f"{module}.py::{case.get('name')}"
+        if case.find("failure") is not None or case.find("error") is not None:
+            outcomes[nodeid] = "failed"
+        elif case.find("skipped") is not None:
+            outcomes[nodeid] = "skipped"
+        else:
+            outcomes[nodeid] = "passed"
+    return outcomes
+
+
 def _run_tests(copy: Path, tests: tuple[str, ...], slow: bool, scratch: Path,
                timeout: float | None, stop_early: bool):
-    dump = scratch / "dump.json"
-    dump.unlink(missing_ok=True)
-    args = [*tests, "-q", "-p", "no:cacheprovider", "--no-checklist"]
+    """(pytest's exit code or None on timeout, {node id: outcome} or None, the output's tail)."""
+    report = scratch / "junit.xml"
+    report.unlink(missing_ok=True)
+    args = [*tests, "-q", "-p", "no:cacheprovider", "--no-checklist", f"--junitxml={report}"]
     if stop_early:
         args.append("-x")
     if not slow:
         args += ["-m", "not slow"]
     try:
-        done = run_pytest(copy, args, dump, capture=True, timeout=timeout)
+        done = run_pytest(copy, args, scratch / "dump.json", capture=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         return None, None, f"timed out after {timeout:g} s"
-    data = json.loads(dump.read_text(encoding="utf-8")) if dump.is_file() else None
     tail = "\n".join((done.stdout or "").strip().splitlines()[-15:])
-    return done.returncode, data, tail
+    return done.returncode, _junit_outcomes(report), tail
 
 
-def _baseline(copy: Path, tests: tuple[str, ...], slow: bool, scratch: Path,
-              timeout: float | None) -> tuple[str, str] | None:
-    """None when `tests` pass on the unmodified copy, else (outcome, detail) for its mutants."""
-    code, data, tail = _run_tests(copy, tests, slow, scratch, timeout, stop_early=False)
-    if code is None or data is None:
-        return "error", f"the unmodified tests did not run: {tail}"
-    failing = [t["nodeid"] for t in data["tests"] if t["outcome"] not in ("passed", "skipped")]
-    if failing or code not in (0, 5):
-        return "error", "the unmodified tests do not pass: " + (", ".join(failing) or tail)
-    if not any(t["outcome"] == "passed" for t in data["tests"]):
-        return "no-tests", "no test passed on the unmodified copy (all skipped or none found)"
-    return None
+def _selects(test: str, nodeid: str) -> bool:
+    """Does the pytest argument `test` (a folder, a file or a node id) select `nodeid`?"""
+    test = test.rstrip("/")
+    return nodeid == test or nodeid.startswith(test + "::") or nodeid.startswith(test + "/") \
+        or nodeid.startswith(test + "[")
+
+
+def _baseline(copy: Path, mutants: list[LibraryMutant], slow: bool, scratch: Path,
+              timeout: float | None) -> dict[str, tuple[str, str]]:
+    """One run of every mutant's tests on the unmodified copy: {mutant id: (outcome, detail)}
+    for the mutants whose tests fail there (a failure would prove nothing) or select none."""
+    tests = tuple(dict.fromkeys(t for m in mutants for t in m.tests))
+    code, outcomes, tail = _run_tests(copy, tests, slow, scratch, timeout, stop_early=False)
+    if code is None or outcomes is None:
+        return {m.id: ("error", f"the unmodified tests did not run: {tail}") for m in mutants}
+    problems = {}
+    for m in mutants:
+        mine = {n: o for n, o in outcomes.items() if any(_selects(t, n) for t in m.tests)}
+        failing = [n for n, o in mine.items() if o == "failed"]
+        if failing:
+            problems[m.id] = ("error", "the unmodified tests do not pass: " + ", ".join(failing))
+        elif "passed" not in mine.values():
+            problems[m.id] = ("no-tests", "no test passed on the unmodified copy (all skipped or "
+                                          "none found)")
+    return problems
 
 
 def run_library_mutants(root: str | os.PathLike | None = None, ids: Iterable[str] | None = None,
-                        slow: bool = False, timeout: float | None = 900.0,
+                        slow: bool = False, timeout: float | None = 900.0, jobs: int = 1,
                         progress=None) -> list[LibraryResult]:
     """Apply each library mutant in a scratch copy of the repository and run its tests.
 
     `ids` restricts the run to those mutant ids (unknown ids are an error); `slow` also runs
-    the tests marked slow; `progress(result)` is called after each mutant.
+    the tests marked slow; `jobs` mutants run at once, each worker in its own copy;
+    `progress(result)` is called after each mutant. Results come in the mutants' order.
     """
     root = find_root(root) if root is None else Path(root)
     mutants = load_library_mutants(root)
@@ -210,32 +244,58 @@ def run_library_mutants(root: str | os.PathLike | None = None, ids: Iterable[str
         if unknown:
             raise LibraryMutantError(f"no library mutant with id {', '.join(unknown)}")
         mutants = [m for m in mutants if m.id in set(wanted)]
-    results: list[LibraryResult] = []
     if not mutants:
-        return results
+        return []
+    jobs = max(1, min(int(jobs), len(mutants)))
     with tempfile.TemporaryDirectory(prefix="renderer-library-mutants-") as tmp:
-        copy, scratch = Path(tmp) / "repo", Path(tmp) / "scratch"
-        scratch.mkdir()
-        copy_project(root, copy)
-        baselines: dict[tuple[str, ...], tuple[str, str] | None] = {}
+        workers = []
+        for w in range(jobs):
+            copy, scratch = Path(tmp) / f"repo{w}", Path(tmp) / f"scratch{w}"
+            scratch.mkdir()
+            copy_project(root, copy)
+            workers.append((copy, scratch))
+        done: dict[str, LibraryResult] = {}
+        runnable = []
         for mutant in mutants:
-            start = time.perf_counter()
-            mutated, why = locate(copy, mutant)
+            mutated, why = locate(workers[0][0], mutant)
             if mutated is None:
-                result = LibraryResult(mutant, "missing", detail=why)
+                done[mutant.id] = LibraryResult(mutant, "missing", detail=why)
+                if progress is not None:
+                    progress(done[mutant.id])
             else:
-                if mutant.tests not in baselines:
-                    baselines[mutant.tests] = _baseline(copy, mutant.tests, slow, scratch, timeout)
-                problem = baselines[mutant.tests]
-                if problem is not None:
-                    result = LibraryResult(mutant, problem[0], detail=problem[1])
-                else:
-                    result = _run_mutant(copy, mutant, mutated, slow, scratch, timeout)
-            result.seconds = time.perf_counter() - start
-            results.append(result)
-            if progress is not None:
-                progress(result)
-    return results
+                runnable.append((mutant, mutated))
+        problems = _baseline(*workers[0], [m for m, _ in runnable], slow, timeout) \
+            if runnable else {}
+        queue = []
+        for mutant, mutated in runnable:
+            if mutant.id in problems:
+                done[mutant.id] = LibraryResult(mutant, *problems[mutant.id])
+                if progress is not None:
+                    progress(done[mutant.id])
+            else:
+                queue.append((mutant, mutated))
+        lock = threading.Lock()
+
+        def work(copy: Path, scratch: Path):
+            while True:
+                with lock:
+                    if not queue:
+                        return
+                    mutant, mutated = queue.pop(0)
+                start = time.perf_counter()
+                result = _run_mutant(copy, mutant, mutated, slow, scratch, timeout)
+                result.seconds = time.perf_counter() - start
+                with lock:
+                    done[mutant.id] = result
+                    if progress is not None:
+                        progress(result)
+
+        threads = [threading.Thread(target=work, args=wk) for wk in workers]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    return [done[m.id] for m in mutants]
 
 
 def _run_mutant(copy: Path, mutant: LibraryMutant, mutated: str, slow: bool, scratch: Path,
@@ -244,13 +304,12 @@ def _run_mutant(copy: Path, mutant: LibraryMutant, mutated: str, slow: bool, scr
     original = path.read_bytes()
     try:
         path.write_text(mutated, encoding="utf-8", newline="")
-        code, data, tail = _run_tests(copy, mutant.tests, slow, scratch, timeout, stop_early=True)
+        code, outcomes, tail = _run_tests(copy, mutant.tests, slow, scratch, timeout, stop_early=True)
     finally:
         path.write_bytes(original)
     if code is None:
         return LibraryResult(mutant, "caught", detail=tail)
-    tests = (data or {}).get("tests", [])
-    failed = [t["nodeid"] for t in tests if t["outcome"] in ("failed", "todo")]
+    failed = [t for t, o in (outcomes or {}).items() if o == "failed"]
     if failed:
         return LibraryResult(mutant, "caught", failed)
     if code not in (0, 5):  # collection or import errors: the mutant broke the module

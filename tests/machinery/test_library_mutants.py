@@ -1,0 +1,68 @@
+"""The library mutants (tests/mutants/*.toml): well formed, and, in the slow run, each caught
+by its tests or surviving exactly where its file says it is harmless.
+
+The default run checks the format only (it costs nothing). `pytest -m slow` applies every
+mutant in a scratch copy and runs its tests (`renderer course mutants --library` does the same
+and prints the table): several minutes.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from renderer.course.library_mutants import (LibraryMutant, LibraryMutantError, format_library_summary,
+                                             format_library_table, load_library_mutants, locate,
+                                             run_library_mutants)
+
+ROOT = Path(__file__).resolve().parents[2]
+#: the library parts the audit covers, each with at least one mutant
+PARTS = ("renderer/camera.py", "renderer/film.py", "renderer/sampling.py", "renderer/bsdf",
+         "renderer/emitters.py", "renderer/lights.py", "renderer/integrators", "renderer/accel.py",
+         "renderer/stats.py", "renderer/chi2.py", "renderer/metrics.py", "renderer/scene",
+         "renderer/engine.py")
+
+
+def test_library_mutants_are_well_formed():
+    mutants = load_library_mutants(ROOT)     # raises LibraryMutantError naming file and key
+    print(f"{len(mutants)} library mutants, {sum(m.expect == 'survives' for m in mutants)} "
+          f"documented survivors")
+    assert len(mutants) >= 40
+    for m in mutants:
+        assert m.description.strip()
+        for test in m.tests:
+            assert (ROOT / test.split("::")[0]).exists(), f"{m.id}: no test file {test}"
+    covered = {part for part in PARTS for m in mutants if m.file.startswith(part)}
+    assert covered == set(PARTS), f"parts without library mutants: {sorted(set(PARTS) - covered)}"
+
+
+def test_a_survivor_needs_a_reason(tmp_path):
+    folder = tmp_path / "tests" / "mutants"
+    folder.mkdir(parents=True)
+    (tmp_path / "pyproject.toml").write_text("")
+    (folder / "a.toml").write_text(
+        '[[mutant]]\nid = "x"\ndescription = "d"\nfile = "f.py"\nfind = "a"\nreplace = "b"\n'
+        'tests = ["tests"]\nexpect = "survives"\n', encoding="utf-8")
+    with pytest.raises(LibraryMutantError, match="reason"):
+        load_library_mutants(tmp_path)
+
+
+def test_a_find_string_that_moved_is_reported_missing(tmp_path):
+    (tmp_path / "f.py").write_text("x = 1\nx = 1\n", encoding="utf-8")
+    base = dict(id="m", description="d", file="f.py", replace="y = 2", tests=("t",),
+                expect="caught", reason="", source=tmp_path / "a.toml")
+    assert locate(tmp_path, LibraryMutant(find="z = 3", **base))[1].startswith("'find' is not found")
+    assert "found 2 times" in locate(tmp_path, LibraryMutant(find="x = 1", **base))[1]
+    assert "does not exist" in locate(tmp_path, LibraryMutant(**{**base, "file": "g.py"}, find="x"))[1]
+    text, why = locate(tmp_path, LibraryMutant(find="x = 1\nx = 1\n", **base))
+    assert why == "" and text == "y = 2"
+    assert "does not parse" in locate(tmp_path, LibraryMutant(**{**base, "replace": "y ="},
+                                                                find="x = 1\nx = 1\n"))[1]
+
+
+@pytest.mark.slow
+def test_every_library_mutant_ends_as_documented():
+    results = run_library_mutants(ROOT, timeout=900)
+    print("\n".join(format_library_table(results) + format_library_summary(results)))
+    wrong = [f"{r.mutant.id}: {r.outcome} {r.detail}" for r in results if not r.as_expected]
+    assert not wrong, "library mutants that did not end as documented:\n  " + "\n  ".join(wrong)
