@@ -207,7 +207,7 @@ def _selects(test: str, nodeid: str) -> bool:
         or nodeid.startswith(test + "[")
 
 
-def _baseline(copy: Path, mutants: list[LibraryMutant], slow: bool, scratch: Path,
+def _baseline(copy: Path, scratch: Path, mutants: list[LibraryMutant], slow: bool,
               timeout: float | None) -> dict[str, tuple[str, str]]:
     """One run of every mutant's tests on the unmodified copy: {mutant id: (outcome, detail)}
     for the mutants whose tests fail there (a failure would prove nothing) or select none."""

@@ -5,9 +5,11 @@ divided by q: E[β'] = q·(β/q) + (1 − q)·0 = β. Two survival rules: "mitsu
 0.95), and the lesson's "seed", q = clamp(max β, 0.05, 0.95).
 
 The checks are z-tests at α = 0.01, Šidák-corrected over the M statistical tests of this file:
-the survival rate and the expectation of β' of the function itself; the white furnace without
-a depth limit, whose closed form is L_e/(1 − a) (a the albedo); and roulette against no
-roulette at the same max_depth, which must agree while the paths get shorter. Path lengths are
+the survival rate and the expectation of β' of the function itself, also for β > 1 (q clamped
+at 0.95); the white furnace without a depth limit, whose closed form is L_e/(1 − a) (a the
+albedo), also with a glass sphere inside, which lifts the throughput above one, for every tracer
+that uses roulette, at several seeds; and roulette against no roulette at the same max_depth,
+which must agree while the paths get shorter. Path lengths are
 measured as rays traced per camera sample (`stats['rays'] / stats['samples']`).
 """
 from __future__ import annotations
