@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy import stats as sps
 
 import renderer
 from renderer.bsdfs import Diffuse
@@ -115,3 +116,41 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="no parameter"):
         renderer.render(scene, spp=1, integrator="emission", max_depth=3) if False else \
             renderer.integrators.make_integrator("emission", max_depth=3)
+
+
+class _UniformIntegrator(Integrator):
+    """Returns one of the integrator's own uniform numbers per sample, and counts the samples."""
+
+    name = "uniform-test"
+    defaults = {}
+
+    def __init__(self):
+        super().__init__()
+        self.calls = []
+
+    def radiance(self, scene, origins, directions, rng):
+        n = origins.shape[1]
+        self.calls.append(n)            # list.append is atomic: safe from the worker threads
+        return np.repeat(rng.random((1, n), dtype=np.float32), 3, axis=0)
+
+
+def test_every_sample_is_taken_once_with_fresh_random_numbers():
+    """Many chunks of samples (1024 spp of a 16 × 16 film: more than one chunk holds): the
+    engine must hand the integrator every one of the W·H·spp samples exactly once, and the
+    random numbers of different chunks must be independent. With values uniform in [0, 1) the
+    pixel means are close to normal with mean 1/2 and variance 1/(12·spp), so
+    Σ (m − 1/2)² · 12·spp over the P pixels is χ² with P degrees of freedom (two-sided test).
+    Chunks that repeat one stream repeat the samples of a pixel and multiply it by the number
+    of copies; the film's variance must be 1/(12·spp) as well."""
+    spp, res = 1024, 16
+    scene = _scene(res)
+    integrator = _UniformIntegrator()
+    result = render_samples(scene, integrator, spp=spp, seed=5, threads=2)
+    assert sum(integrator.calls) == res * res * spp, f"{sum(integrator.calls)} samples taken"
+    assert len(integrator.calls) > 1, "the test needs several chunks"
+    m = result.image[..., 0].astype(np.float64).ravel()
+    statistic = float(((m - 0.5) ** 2 * (12 * spp)).sum())
+    p = 2 * min(sps.chi2.sf(statistic, m.size), sps.chi2.cdf(statistic, m.size))
+    assert p >= 0.01, (f"spread of the pixel means: χ² = {statistic:.1f} with {m.size} degrees "
+                       f"of freedom, p = {p:.3g} < 0.01")
+    np.testing.assert_allclose(result.variance[..., 0].mean(), 1 / (12 * spp), rtol=0.05)
