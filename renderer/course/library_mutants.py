@@ -165,14 +165,23 @@ def locate(root: str | os.PathLike, mutant: LibraryMutant) -> tuple[str | None, 
     return mutated, ""
 
 
-def _junit_outcomes(path: Path) -> dict[str, str] | None:
-    """{node id: passed | failed | skipped} from pytest's JUnit XML report (None if absent)."""
+def _junit_outcomes(path: Path, root: Path) -> dict[str, str] | None:
+    """{node id: passed | failed | skipped} from pytest's JUnit XML report (None if absent).
+
+    JUnit names a test by a dotted class name (module path, then any test classes) and its
+    name; the module is the longest prefix that is a file under `root`."""
     if not path.is_file():
         return None
     outcomes = {}
     for case in ElementTree.parse(path).getroot().iter("testcase"):
-        module = (case.get("classname") or "").replace(".", "/")
-        nodeid = f"{module}.py::{case.get('name')}"
+        parts = (case.get("classname") or "").split(".")
+        for cut in range(len(parts), 0, -1):
+            module = "/".join(parts[:cut]) + ".py"
+            if (root / module).is_file():
+                nodeid = "::".join([module, *parts[cut:], case.get("name") or ""])
+                break
+        else:
+            nodeid = "::".join(parts + [case.get("name") or ""])
         if case.find("failure") is not None or case.find("error") is not None:
             outcomes[nodeid] = "failed"
         elif case.find("skipped") is not None:
@@ -197,7 +206,7 @@ def _run_tests(copy: Path, tests: tuple[str, ...], slow: bool, scratch: Path,
     except subprocess.TimeoutExpired:
         return None, None, f"timed out after {timeout:g} s"
     tail = "\n".join((done.stdout or "").strip().splitlines()[-15:])
-    return done.returncode, _junit_outcomes(report), tail
+    return done.returncode, _junit_outcomes(report, copy), tail
 
 
 def _selects(test: str, nodeid: str) -> bool:
@@ -212,7 +221,9 @@ def _baseline(copy: Path, scratch: Path, mutants: list[LibraryMutant], slow: boo
     """One run of every mutant's tests on the unmodified copy: {mutant id: (outcome, detail)}
     for the mutants whose tests fail there (a failure would prove nothing) or select none."""
     tests = tuple(dict.fromkeys(t for m in mutants for t in m.tests))
-    code, outcomes, tail = _run_tests(copy, tests, slow, scratch, timeout, stop_early=False)
+    # the baseline runs every mutant's tests at once: allow it several runs' time
+    code, outcomes, tail = _run_tests(copy, tests, slow, scratch,
+                                      None if timeout is None else 4 * timeout, stop_early=False)
     if code is None or outcomes is None:
         return {m.id: ("error", f"the unmodified tests did not run: {tail}") for m in mutants}
     problems = {}
@@ -269,7 +280,8 @@ def run_library_mutants(root: str | os.PathLike | None = None, ids: Iterable[str
         queue = []
         for mutant, mutated in runnable:
             if mutant.id in problems:
-                done[mutant.id] = LibraryResult(mutant, *problems[mutant.id])
+                outcome, detail = problems[mutant.id]
+                done[mutant.id] = LibraryResult(mutant, outcome, detail=detail)
                 if progress is not None:
                     progress(done[mutant.id])
             else:
