@@ -102,3 +102,21 @@ def test_bsdf_pdf_is_the_density_of_its_sampler(name, view):
                     quad=(2, 3), pdf_rtol=1e-3)
     print(f"{name}, θ_o = {view[0]}°: {r.message}")
     assert r.passed, f"{name} seen from θ_o = {view[0]}°: {r.message}"
+
+
+#: registered BSDF types with only delta lobes: `pdf` is 0 by definition; their lobe choice is
+#: tested in test_bsdf_dielectric.py and chapter 4's mirror tests
+DELTA_ONLY = {"conductor", "dielectric"}
+
+
+def test_every_registered_bsdf_is_in_the_catalogue():
+    """A new BSDF plugin must join CATALOGUE above (its Mitsuba dict), so that its pdf is tested
+    against its sampler like every other; delta-only ones are listed in DELTA_ONLY."""
+    from renderer.registry import registered
+
+    plugins = registered("bsdf")
+    covered = {plugins[d["type"]] for d in CATALOGUE.values() if d["type"] in plugins}
+    covered |= {plugins[name] for name in DELTA_ONLY if name in plugins}
+    missing = sorted(name for name, cls in plugins.items() if cls not in covered)
+    assert not missing, (f"BSDF plugins whose pdf is not tested against their sampler: "
+                         f"{', '.join(missing)}; add a Mitsuba dict for each to CATALOGUE in {__file__}")

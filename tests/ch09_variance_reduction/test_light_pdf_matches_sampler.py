@@ -97,3 +97,19 @@ def test_light_directions_follow_the_summed_light_densities(scene, selection, po
                     res=(16, 32), seed=seed, u_dim=3, quad=(8, 3), alpha=ALPHA, m=M)
     print(f"light directions from {point}, {selection} selection: {r.message}")
     assert r.passed, f"{selection} selection from {point}: {r.message}"
+
+
+#: the emitter types the scene above samples (area, constant: by density; point: delta), and
+#: the delta ones tested elsewhere (spot: its falloff in test_lights.py)
+COVERED_EMITTERS = {"area", "constant", "point", "spot"}
+
+
+def test_every_registered_emitter_is_covered():
+    """A new emitter plugin must join the scene above (or, if it is a delta light, the set
+    COVERED_EMITTERS with a test of its own), so that its density is tested against the
+    directions the light sampler draws for it."""
+    from renderer.registry import registered
+
+    missing = sorted(set(registered("emitter")) - COVERED_EMITTERS)
+    assert not missing, (f"emitter plugins whose sampling density is not tested: {', '.join(missing)}; "
+                         f"add them to the scene of {__file__}")
