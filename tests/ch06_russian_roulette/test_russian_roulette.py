@@ -155,13 +155,16 @@ def glass_furnace(albedo=0.6, radiance=1.0, res=12, spp=64):
 @pytest.mark.parametrize("seed", GLASS_SEEDS)
 @pytest.mark.parametrize("integrator, mode", GLASS_CASES)
 def test_roulette_is_unbiased_when_glass_lifts_the_throughput_above_one(integrator, mode, seed):
-    """No depth limit, roulette from the first vertex: the glass furnace must read
-    L_e/(1 − a) (see `glass_furnace`) with every tracer that uses roulette, at several seeds.
-    A q that is not clamped at β > 1 keeps the path (u < q always) yet divides it by q > 1."""
+    """Roulette from the first vertex: the glass furnace must read L_e/(1 − a) (see
+    `glass_furnace`) with every tracer that uses roulette, at several seeds. A q that is not
+    clamped at β > 1 keeps the path (u < q always) yet divides it by q > 1. max_depth 64 only
+    guarantees that a broken roulette cannot keep a path alive forever: a path of 64 vertices
+    has at least 21 diffuse ones (crossing the sphere takes two glass vertices between walls),
+    so the light beyond the limit is below a²¹ ≈ 2·10⁻⁵ of L."""
     a, Le = 0.6, 1.0
     case = GLASS_CASES.index((integrator, mode))
     result = renderer.render(glass_furnace(a, Le), seed=500 + 10 * case + seed,
-                             integrator=integrator, max_depth=-1, rr=mode, rr_depth=1)
+                             integrator=integrator, max_depth=64, rr=mode, rr_depth=1)
     mean, var = pixel_average(result)
     r = z_test_estimate((mean[0], var[0]), furnace_radiance(a, Le, -1), alpha=ALPHA, m=M)
     print(f"glass furnace, {integrator}, rr {mode}, seed {seed}: {r.message}")
