@@ -8,7 +8,8 @@ Checked here, from outside (wo.z > 0) and from inside (wo.z < 0):
 - energy: the transmitted weight is the radiance factor (η_near/η_far)², so that
   F + (1 − F) · weight_t · (η_far/η_near)² = 1;
 - total internal reflection from inside beyond the critical angle: always the mirror, F = 1;
-- the Fresnel reflectance's closed form at normal incidence and its symmetry F(θ) = F(θ_t);
+- the Fresnel reflectance: the Fresnel equations at every angle from both sides (and at
+  Brewster's angle), the closed form at normal incidence, and its symmetry F(θ) = F(θ_t);
 - delta bookkeeping: eval and pdf are 0, `is_delta` is set, tints scale the two lobes.
 """
 import numpy as np
@@ -167,3 +168,41 @@ def test_dielectric_lobe_choice_chi2(ior, theta):
         return
     r = chi2_from_counts(observed, expected, alpha=0.01, m=len(LOBE_CASES))
     assert r.passed, f"θ_o = {theta}°: {r.message} (F = {F:.5f})"
+
+
+def fresnel_equations(theta_i_deg, eta_near, eta_far):
+    """Unpolarised reflectance of a smooth interface, from the Fresnel equations written out:
+    r_s = (η₁ cos θ_i − η₂ cos θ_t)/(η₁ cos θ_i + η₂ cos θ_t),
+    r_p = (η₂ cos θ_i − η₁ cos θ_t)/(η₂ cos θ_i + η₁ cos θ_t), F = (r_s² + r_p²)/2, with
+    η₁ sin θ_i = η₂ sin θ_t (1 beyond the critical angle)."""
+    ti = np.radians(theta_i_deg)
+    s = eta_near / eta_far * np.sin(ti)
+    if s >= 1:
+        return 1.0
+    ci, ct = np.cos(ti), np.sqrt(1 - s * s)
+    rs = (eta_near * ci - eta_far * ct) / (eta_near * ci + eta_far * ct)
+    rp = (eta_far * ci - eta_near * ct) / (eta_far * ci + eta_near * ct)
+    return 0.5 * (rs * rs + rp * rp)
+
+
+@pytest.mark.parametrize("ior", IORS, ids=lambda p: f"{p[0]:g}/{p[1]:g}")
+def test_dielectric_fresnel_at_every_angle_from_both_sides(ior):
+    """F at oblique incidence, from outside and from inside, against the Fresnel equations
+    (normal incidence and reciprocity alone would let r_p be replaced by r_s); at Brewster's
+    angle tan θ_B = η_far/η_near the p-polarised part vanishes and F = r_s²/2."""
+    b = Dielectric(*ior)
+    for theta in (10.0, 30.0, 50.0, 65.0, 80.0, 88.0):
+        for inside in (False, True):
+            near, far = (ior[0], ior[1]) if inside else (ior[1], ior[0])
+            wo = direction(180.0 - theta if inside else theta)
+            got = float(b.reflect_probability(wo)[0])
+            want = fresnel_equations(theta, near, far)
+            assert got == pytest.approx(want, rel=1e-4, abs=1e-6), (
+                f"η {near:g} → {far:g}, θ = {theta}°: F = {got:.6g}, Fresnel's equations {want:.6g}")
+    near, far = ior[1], ior[0]
+    brewster = np.degrees(np.arctan(far / near))
+    ct = np.cos(np.radians(90.0 - brewster))          # θ_t = 90° − θ_B at Brewster's angle
+    ci = np.cos(np.radians(brewster))
+    rs = (near * ci - far * ct) / (near * ci + far * ct)
+    got = float(b.reflect_probability(direction(brewster))[0])
+    assert got == pytest.approx(0.5 * rs * rs, rel=1e-4), f"Brewster's angle {brewster:.2f}°"
