@@ -61,7 +61,12 @@ def test_a_find_string_that_moved_is_reported_missing(tmp_path):
 
 
 @pytest.mark.slow
-def test_every_library_mutant_ends_as_documented():
+def test_every_library_mutant_ends_as_documented(request):
+    # tens of minutes: only when the slow tests are asked for (`pytest -m slow`), even where
+    # the default run does not deselect them
+    expression = request.config.option.markexpr or ""
+    if "slow" not in expression or "not slow" in expression:
+        pytest.skip("runs the whole library mutant set: ask for it with -m slow")
     results = run_library_mutants(ROOT, timeout=900)
     print("\n".join(format_library_table(results) + format_library_summary(results)))
     wrong = [f"{r.mutant.id}: {r.outcome} {r.detail}" for r in results if not r.as_expected]
