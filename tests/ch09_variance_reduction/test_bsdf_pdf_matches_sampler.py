@@ -13,7 +13,10 @@ rejects and a two-sided one mirrors):
   `pdf` leaves out must be the samples the sampler rejects, pdf 0);
 - the pdf a sample reports is `pdf(wo, wi)` for the same directions (inside the χ² kit);
 - its weight is eval·|cos θ_i|/pdf, to float32 rounding.
-Delta BSDFs (conductor, dielectric) have `pdf` 0 by definition and their lobe choice is tested
+BSDFs with a delta lobe beside smooth ones (plastic's coating, a mask's pass-through) leave
+that lobe's probability out of `pdf`: its samples are the χ² test's rejected cell. Every
+registered BSDF type must be in the catalogue (or be delta-only). Delta BSDFs (conductor,
+dielectric) have `pdf` 0 by definition and their lobe choice is tested
 in test_bsdf_dielectric.py. Family: α = 0.01, Šidák over all χ² tests; fixed seeds.
 """
 from __future__ import annotations
@@ -41,11 +44,27 @@ CATALOGUE = {
     "twosided-roughconductor": {"type": "twosided",
                                 "bsdf": {"type": "roughconductor", "distribution": "ggx",
                                          "alpha": 0.2}},
+    # a diffuse base under a smooth coating: the coating's delta lobe is the mass pdf leaves out
+    "plastic": {"type": "plastic", "diffuse_reflectance": rgb([0.5, 0.3, 0.2])},
+    "roughplastic": {"type": "roughplastic", "distribution": "ggx", "alpha": 0.2},
+    # reflection and transmission: the whole sphere, from outside and from inside
+    "roughdielectric": {"type": "roughdielectric", "distribution": "ggx", "alpha": 0.3,
+                        "int_ior": 1.5, "ext_ior": 1.0},
+    "blendbsdf": {"type": "blendbsdf", "weight": 0.3,
+                  "bsdf_0": {"type": "diffuse", "reflectance": rgb(0.7)},
+                  "bsdf_1": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.15}},
+    # the pass-through part of a mask is a delta lobe straight through the surface
+    "mask": {"type": "mask", "opacity": 0.6, "bsdf": {"type": "diffuse", "reflectance": rgb(0.5)}},
 }
 #: viewing directions (θ_o in degrees, φ_o); θ_o > 90° looks at the surface from below
 VIEWS = [(0.0, 0.0), (45.0, 0.6), (80.0, 2.0), (130.0, 1.0)]
 #: covered by test_bsdf_roughconductor.py in depth already: here only in the slow run
-SLOW = {"roughconductor-beckmann-aniso", "roughconductor-ggx-all-normals"}
+SLOW = {"roughconductor-beckmann-aniso", "roughconductor-ggx-all-normals", "roughplastic", "blendbsdf"}
+#: (cells in cos θ × φ, quadrature pieces × points per cell) where the default (16 × 32, 2 × 3)
+#: is too coarse: the transmitted lobe of a rough dielectric is squeezed toward the normal
+GRID = {"roughdielectric": ((32, 32), (4, 4))}
+#: BSDFs that reflect light arriving from below (two-sided, or transmitting)
+FROM_BELOW = ("twosided", "roughdielectric")
 CASES = [(name, view) for name in CATALOGUE for view in VIEWS]
 ALPHA = 0.01
 M = len(CASES)
@@ -74,7 +93,8 @@ def test_bsdf_pdf_is_the_density_of_its_sampler(name, view):
 
     def sample(u):
         k = u.shape[1]
-        s = bsdf.sample(np.repeat(wo, k, axis=1), u.astype(np.float32))
+        # u[:2] places the direction, u[2] chooses the lobe of a BSDF with several
+        s = bsdf.sample(np.repeat(wo, k, axis=1), u[:2].astype(np.float32), u[2].astype(np.float32))
         # where the sampler draws, its weight is f·|cos θ_i| / p
         drawn = s.pdf > 0
         wi, weight, p = s.wi[:, drawn], s.weight[:, drawn], s.pdf[drawn]
@@ -89,17 +109,20 @@ def test_bsdf_pdf_is_the_density_of_its_sampler(name, view):
     def pdf(w):
         return bsdf.pdf(np.repeat(wo, w.shape[1], axis=1), w)
 
-    if wo[2, 0] < 0 and not name.startswith("twosided"):
-        # one-sided, seen from below: nothing is reflected, every sample is rejected, and the
-        # density of every direction is 0
+    if wo[2, 0] < 0 and not name.startswith(FROM_BELOW):
+        # one-sided, seen from below: nothing is reflected (a mask still lets light through,
+        # a delta), every sample is rejected, and the density of every direction is 0
         rng = np.random.default_rng([7, seed])
-        s = bsdf.sample(np.repeat(wo, 1000, axis=1), rng.random((2, 1000), dtype=np.float32))
-        assert np.all(s.pdf == 0) and np.all(s.weight == 0), f"{name} reflects light from below"
+        s = bsdf.sample(np.repeat(wo, 1000, axis=1), rng.random((2, 1000), dtype=np.float32),
+                        rng.random(1000, dtype=np.float32))
+        assert np.all(s.pdf == 0) and np.all((s.weight == 0).all(0) | s.is_delta), \
+            f"{name} reflects light from below"
         w = rng.normal(size=(3, 1000))
         assert np.all(pdf((w / np.linalg.norm(w, axis=0)).astype(np.float32)) == 0)
         return
-    r = chi2_sphere(sample, pdf, n=N, res=(16, 32), seed=[7, seed], alpha=ALPHA, m=M,
-                    quad=(2, 3), pdf_rtol=1e-3)
+    res, quad = GRID.get(name, ((16, 32), (2, 3)))
+    r = chi2_sphere(sample, pdf, n=N, res=res, seed=[7, seed], alpha=ALPHA, m=M,
+                    u_dim=3, quad=quad, pdf_rtol=1e-3)
     print(f"{name}, θ_o = {view[0]}°: {r.message}")
     assert r.passed, f"{name} seen from θ_o = {view[0]}°: {r.message}"
 
