@@ -17,7 +17,7 @@ import pytest
 
 from renderer.sensors.perspective import PerspectiveCamera, horizontal_fov
 from renderer.scene.transform import look_at
-from renderer.stats import chi2_from_counts
+from renderer.verify import chi2_from_counts
 
 pytestmark = pytest.mark.chapter(1)
 

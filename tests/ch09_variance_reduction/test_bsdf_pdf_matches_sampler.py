@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.stats import chi2_sphere
+from renderer.verify import chi2_sphere
 
 from scenes_for_tests import rgb, sensor
 

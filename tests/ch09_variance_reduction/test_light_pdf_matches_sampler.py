@@ -25,7 +25,7 @@ import pytest
 
 import renderer
 from renderer.interaction import surface_interaction
-from renderer.stats import chi2_sphere
+from renderer.verify import chi2_sphere
 
 from ch09_variance_reduction.test_lights import area, fan_obj, light_scene, triangle_obj
 from scenes_for_tests import rgb
@@ -53,7 +53,7 @@ def direction_density(scene, sampler, x, w):
     point x (3,): p_environment plus, for every emitter the ray x + t·w crosses, `pdf_area_hit`
     of that crossing (the sampler chooses points on emitters regardless of what lies between)."""
     k = w.shape[1]
-    total = sampler.pdf_environment(k).astype(np.float64)
+    total = sampler.pdf_environment(w).astype(np.float64)
     origin = np.repeat(np.asarray(x, np.float32).reshape(3, 1), k, axis=1)
     d = np.ascontiguousarray(w, np.float32)
     o = origin.copy()

@@ -18,9 +18,10 @@ from renderer.course.library_mutants import (LibraryMutant, LibraryMutantError, 
 ROOT = Path(__file__).resolve().parents[2]
 #: the library parts the audit covers, each with at least one mutant
 PARTS = ("renderer/sensors", "renderer/film.py", "renderer/sampling.py", "renderer/bsdfs",
-         "renderer/emitters", "renderer/lights.py", "renderer/integrators", "renderer/accel.py",
-         "renderer/stats.py", "renderer/chi2.py", "renderer/metrics.py", "renderer/scene",
-         "renderer/shapes", "renderer/films", "renderer/samplers", "renderer/engine")
+         "renderer/emitters", "renderer/integrators/light_sampler.py", "renderer/integrators",
+         "renderer/accel.py", "renderer/verify/stats.py", "renderer/verify/chi2.py",
+         "renderer/verify/metrics.py", "renderer/scene", "renderer/shapes", "renderer/films",
+         "renderer/samplers", "renderer/engine")
 
 
 def test_library_mutants_are_well_formed():
