@@ -1,7 +1,7 @@
 """Chapter 9: NEE and MIS estimate the same truncated sum as BSDF sampling, at every max_depth.
 
 `max_depth` counts path vertices (Mitsuba's rule): at max_depth k the image is the sum of the
-light that reaches the camera along paths of at most k vertices. BSDF sampling (`path`) finds
+light that reaches the camera along paths of at most k vertices. BSDF sampling (`path_bsdf`) finds
 the light of a k-vertex path only by hitting an emitter at vertex k. Next-event estimation finds
 the same light one vertex earlier, with a light sample at vertex k − 1, so a tracer with NEE must
 take its last light sample at vertex k − 1 and none at vertex k: one sample too many adds
@@ -13,9 +13,10 @@ sphere (glossy: MIS weights matter), a glass sphere and a mirror block (delta ve
 sample, and emission found after them keeps weight 1), a ceiling light and a dim sky seen
 through the open front (area and environment light samples).
 
-For each tracer with NEE (path_nee; path_mis with the power and with the balance heuristic) and
+For each tracer with NEE (path_nee; path, Mitsuba's NEE + MIS, with the power and with the balance
+heuristic) and
 each max_depth in (2, 3, 5), the average of each image quadrant and channel is compared with
-`path` at the same max_depth by a two-sample z-test on independent renders. Family: α = 0.01,
+`path_bsdf` at the same max_depth by a two-sample z-test on independent renders. Family: α = 0.01,
 Šidák-corrected over all of them; fixed seeds.
 """
 from __future__ import annotations
@@ -33,10 +34,10 @@ ALPHA = 0.01
 DEPTHS = (2, 3, 5)
 TRACERS = [
     pytest.param("path_nee", {}, marks=pytest.mark.item("ch09.nee"), id="path_nee"),
-    pytest.param("path_mis", {"heuristic": "power"}, marks=pytest.mark.item("ch09.mis-emission"),
-                 id="path_mis-power"),
-    pytest.param("path_mis", {"heuristic": "balance"}, marks=pytest.mark.item("ch09.mis-emission"),
-                 id="path_mis-balance"),
+    pytest.param("path", {"heuristic": "power"}, marks=pytest.mark.item("ch09.mis-emission"),
+                 id="path-power"),
+    pytest.param("path", {"heuristic": "balance"}, marks=pytest.mark.item("ch09.mis-emission"),
+                 id="path-balance"),
 ]
 RES = 16
 # two-sample z-tests: tracers × depths × 4 quadrants × 3 channels
@@ -86,8 +87,8 @@ def scene():
 
 @pytest.fixture(scope="module")
 def bsdf_only(scene):
-    """`path` at each max_depth (the estimator every tracer must agree with), rendered once."""
-    return {depth: renderer.render(scene, spp=SPP_BSDF, seed=300 + depth, integrator="path",
+    """`path_bsdf` at each max_depth (the estimator every tracer must agree with), rendered once."""
+    return {depth: renderer.render(scene, spp=SPP_BSDF, seed=300 + depth, integrator="path_bsdf",
                                    max_depth=depth)
             for depth in DEPTHS}
 
@@ -100,7 +101,7 @@ def test_light_sampling_tracers_agree_with_bsdf_sampling_at_small_max_depth(name
         name + (f"-{settings['heuristic']}" if settings else ""))
     ours = renderer.render(scene, spp=SPP_NEE, seed=seed, integrator=name, max_depth=depth, **settings)
     results = agree_with_each_other(bsdf_only[depth], ours, quadrants(RES, RES), ALPHA, M)
-    print(f"{name} {settings or ''} at max_depth {depth} vs path: {summary(results)}")
+    print(f"{name} {settings or ''} at max_depth {depth} vs path_bsdf: {summary(results)}")
     assert all(r.passed for r in results), (
         f"{name} {settings or ''} at max_depth {depth} disagrees with BSDF sampling:\n"
         + failures(results))

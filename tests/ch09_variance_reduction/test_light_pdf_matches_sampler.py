@@ -68,7 +68,7 @@ def direction_density(scene, sampler, x, w):
         rows = active[on[lit]]
         total[rows] += sampler.pdf_area_hit(origin[:, rows], si.p[:, lit], si.n[:, lit], si.emitter[lit])
         # continue just past each crossing
-        o = (si.p + d[:, on] * (4 * scene.accel.epsilon)).astype(np.float32)
+        o = (si.p + d[:, on] * np.float32(1e-4)).astype(np.float32)
         d = d[:, on]
         active = active[on]
     return total

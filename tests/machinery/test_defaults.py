@@ -43,7 +43,7 @@ def mi():
     return mitsuba
 
 
-@pytest.mark.parametrize("name", ["path", "path_nee", "path_mis"])
+@pytest.mark.parametrize("name", ["path_bsdf", "path_nee", "path"])
 def test_path_tracers_default_to_mitsubas_depths(name):
     """The iterative tracers take Mitsuba's settings (the chapter 5 recursive tracer is a
     lesson, not a Mitsuba plugin: its own max_depth 8 and no roulette)."""
@@ -57,12 +57,12 @@ def test_path_tracers_default_to_mitsubas_depths(name):
 
 def test_mitsubas_path_is_mis_with_the_power_heuristic():
     """A scene asking for Mitsuba's `path` without settings gets NEE + MIS with the power
-    heuristic and Mitsuba's depths; `path_mis` alone also defaults to the power heuristic."""
+    heuristic and Mitsuba's depths; `path` alone also defaults to the power heuristic."""
     scene = load(integrator={"type": "path"})
     integrator = from_scene(scene.integrator)
-    assert integrator.name == "path_mis"
+    assert integrator.name == "path"
     assert integrator.heuristic == "power"
-    assert make_integrator("path_mis").heuristic == "power"
+    assert make_integrator("path").heuristic == "power"
     assert make_integrator("path_nee").heuristic == "none"
     for key, value in PATH_DEFAULTS.items():
         assert getattr(integrator, key) == value, f"scene's path: {key} = {getattr(integrator, key)}"
@@ -70,7 +70,7 @@ def test_mitsubas_path_is_mis_with_the_power_heuristic():
 
 def test_the_light_sampler_chooses_lights_uniformly_by_default():
     assert make_integrator("path_nee").light_selection == "uniform"
-    assert make_integrator("path_mis").light_selection == "uniform"
+    assert make_integrator("path").light_selection == "uniform"
 
 
 def test_sensor_film_and_sampler_defaults():
@@ -144,7 +144,7 @@ def test_the_pinned_values_are_mitsubas(mi):
     assert np.allclose(np.asarray(params["radiance.value"]), 1.0)
 
 
-@pytest.mark.parametrize("name", ["path", "path_nee", "path_mis"])
+@pytest.mark.parametrize("name", ["path_bsdf", "path_nee", "path"])
 def test_max_depth_zero_renders_nothing(name):
     """Mitsuba's path tracer returns 0 at max_depth 0 (not even emitters seen directly); only
     negative values mean 'no limit'."""
