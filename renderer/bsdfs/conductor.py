@@ -55,8 +55,8 @@ class Conductor(BSDF):
         has_eta, has_k = props.has("eta"), props.has("k")
         if has_eta != has_k:
             raise props.where.error("a conductor needs both 'eta' and 'k', or neither")
-        eta = props.color("eta") if has_eta else None
-        k = props.color("k") if has_k else None
+        eta = props.color("eta", mode="unbounded") if has_eta else None
+        k = props.color("k", mode="unbounded") if has_k else None
         with located(props.where):
             return cls(eta, k, props.color("specular_reflectance", 1.0), material=material)
 

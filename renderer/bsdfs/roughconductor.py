@@ -170,10 +170,10 @@ class RoughConductor(BSDF):
                   "sample_visible": props.bool("sample_visible", True)}
         for key in ("alpha", "alpha_u", "alpha_v"):
             if props.has(key):
-                kwargs[key] = props.texture(key)
+                kwargs[key] = props.texture(key, mode="unbounded")
         for key in ("eta", "k"):
             if props.has(key):
-                kwargs[key] = props.color(key)
+                kwargs[key] = props.color(key, mode="unbounded")
         with located(props.where):
             return cls(**kwargs)
 

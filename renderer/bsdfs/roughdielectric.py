@@ -102,7 +102,7 @@ class RoughDielectric(BSDF):
                   "sample_visible": props.bool("sample_visible", True)}
         for key in ("alpha", "alpha_u", "alpha_v"):
             if props.has(key):
-                kwargs[key] = props.texture(key)
+                kwargs[key] = props.texture(key, mode="unbounded")
         with located(props.where):
             return cls(**kwargs)
 

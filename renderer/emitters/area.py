@@ -97,7 +97,7 @@ class AreaEmitter(Emitter):
 
     @classmethod
     def from_props(cls, props):
-        return cls(props.color("radiance", 1.0))
+        return cls(props.color("radiance", 1.0, mode="emission"))
 
     def to_mitsuba(self) -> dict:
         return {"type": "area", "radiance": rgb(self.radiance)}

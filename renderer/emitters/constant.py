@@ -35,7 +35,7 @@ class ConstantEmitter(Emitter):
 
     @classmethod
     def from_props(cls, props):
-        return cls(props.color("radiance", 1.0))
+        return cls(props.color("radiance", 1.0, mode="emission"))
 
     def to_mitsuba(self) -> dict:
         return {"type": "constant", "radiance": rgb(self.radiance)}

@@ -25,8 +25,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from pathlib import Path
-
 from ..registry import register
 from ..scene.export import transform
 from ..scene.properties import located
@@ -103,9 +101,8 @@ class EnvironmentMap(Emitter):
     @classmethod
     def from_props(cls, props):
         filename = props.string("filename")
-        path = Path(filename).expanduser()
-        if not path.is_absolute():
-            path = (props.where.base_dir or Path.cwd()) / path
+        # resolved as Mitsuba does: the main scene file's folder and its <path> folders
+        path = props.where.resolve_file(filename)
         scale = props.float("scale", 1.0, nonnegative=True)
         to_world = props.matrix("to_world")
         with located(props.where):

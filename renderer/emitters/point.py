@@ -35,7 +35,7 @@ class PointLight(Emitter):
             position = props.matrix("to_world")[:3, 3]
         else:
             position = props.point("position", np.zeros(3))
-        return cls(position, props.color("intensity", 1.0))
+        return cls(position, props.color("intensity", 1.0, mode="emission"))
 
     def sample_direction(self, x, u):
         """The direction to the light: weight I / r², no density (a delta in position)."""

@@ -41,7 +41,7 @@ class SpotLight(Emitter):
     @classmethod
     def from_props(cls, props):
         to_world = props.matrix("to_world")
-        intensity = props.color("intensity", 1.0)
+        intensity = props.color("intensity", 1.0, mode="emission")
         cutoff = props.float("cutoff_angle", 20.0, positive=True)
         beam = props.float("beam_width", 0.75 * cutoff, nonnegative=True)
         if not (0 < cutoff < 180) or beam > cutoff:

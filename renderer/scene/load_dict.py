@@ -31,11 +31,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from .. import registry
 from ..bsdfs import Diffuse
 from .catalogue import a_kind, kind_of_type, type_problem
 from .properties import (VALUE_TYPES, Located, Properties, Where, describe, entry_where,
                          object_where)
+from .resolver import FileResolver
 from .scene import IntegratorSpec, Scene
 
 __all__ = ["load_dict", "build_scene", "Builder", "Where", "Located"]
@@ -48,7 +51,7 @@ class Builder:
         self.root, self.where = root, where
         self.ids: dict[str, tuple[dict, Where]] = {}
         self.built: dict[int, object] = {}
-        self._default_bsdf = None
+        self._default_bsdfs: dict = {}
 
     # references --------------------------------------------------------------------------
     def collect_ids(self):
@@ -59,6 +62,12 @@ class Builder:
         for key, value in self.root.items():
             if isinstance(value, dict):
                 self._nested_ids(value, object_where(value, self.root, self.where, key), top=True)
+        for target, (source, where) in getattr(self.root, "aliases", {}).items():
+            if source not in self.ids:
+                raise where.error(f"<alias>: unknown id '{source}'")
+            if target in self.ids:
+                raise where.error(f"<alias>: the id '{target}' is already used")
+            self.ids[target] = self.ids[source]
 
     def _nested_ids(self, d: dict, where: Where, top=False):
         ident = d.get("id")
@@ -117,11 +126,13 @@ class Builder:
         self.built[id(d)] = obj
         return obj
 
-    def default_bsdf(self):
-        """Mitsuba's default for a shape without a bsdf: diffuse with reflectance 0.5 (shared)."""
-        if self._default_bsdf is None:
-            self._default_bsdf = Diffuse([0.5, 0.5, 0.5])
-        return self._default_bsdf
+    def default_bsdf(self, black: bool = False):
+        """Mitsuba's default for a shape without a bsdf: diffuse with reflectance 0.5, or 0 on a
+        shape that emits (one shared object each)."""
+        key = "black" if black else "gray"
+        if key not in self._default_bsdfs:
+            self._default_bsdfs[key] = Diffuse(np.zeros(3) if black else np.full(3, 0.5))
+        return self._default_bsdfs[key]
 
     # the scene ---------------------------------------------------------------------------
     def build(self, params: dict | None = None) -> Scene:
@@ -220,9 +231,9 @@ def build_scene(root: dict, where: Where, params: dict | None = None) -> Scene:
 def load_dict(d: dict, source: str = "<dict>", base_dir=None) -> Scene:
     """Load a scene from a dict in Mitsuba 3's `load_dict` schema.
 
-    `source` names the dict in error messages; relative mesh file names are resolved against
+    `source` names the dict in error messages; relative file names are resolved against
     `base_dir` (default: the current directory). Transforms may be 4×4 array-likes, the helpers
     of `renderer.scene.transform`, or objects with a `.matrix` (Mitsuba's ScalarTransform4f).
     """
     base = Path(base_dir) if base_dir is not None else Path.cwd()
-    return build_scene(d, Where(source, "scene", None, base))
+    return build_scene(d, Where(source, "scene", None, FileResolver([base])))

@@ -10,9 +10,19 @@ and then built by the same `build_scene` as dicts are. What the XML layer itself
 - Property tags: `integer`, `float`, `boolean`, `string`, `rgb`, `spectrum` (a constant value),
   `point`, `vector` and `transform`, whose children `translate`, `rotate`, `scale`, `matrix` and
   `lookat` are composed in document order, each applied after the previous ones.
-- `<ref id="..."/>` (optionally with a `name`), `id` attributes, `<include filename="..."/>`.
-- Versions 2.x and 3.x (Mitsuba 3 reads both with the same names); older files used other
-  property names and are rejected.
+- `<ref id="..."/>` (optionally with a `name`), `id` attributes, `<alias id="a" as="b"/>`.
+- `<include filename="..."/>`: the including file's folder is tried first, then the search
+  paths; the included file's root is a `<scene>` (its children join this scene) or one object.
+- `<path value="..."/>` (directly inside the root): a search folder, relative to the file's own
+  folder, put in front of the file resolver (`resolver.py`); in an included file only while
+  that file is parsed. Mesh file names are resolved after parsing against the main file's
+  folder and its search paths, as Mitsuba does.
+- `version="x.y.z"` (three parts) on every file's root; any version is read, and below 2.0.0
+  Mitsuba's upgrade is applied: camelCase property names become snake_case (`intIOR` →
+  `int_ior`, `toWorld` → `to_world`) and diffuse's `diffuse_reflectance` is `reflectance`.
+- `<spectrum>`: a constant, wavelength:value pairs, or `filename` of a .spd file (read here,
+  from the including file's folder first, as Mitsuba does); converted to rgb by the plugin
+  (`spectra.py`).
 """
 from __future__ import annotations
 
@@ -22,11 +32,13 @@ from xml.parsers import expat
 
 import numpy as np
 
+from . import spectra
 from . import transform as tf
 from .errors import SceneError
 from .load_dict import build_scene
 from .overrides import MITSUBA_OVERRIDES, apply_overrides
 from .properties import Located, Where
+from .resolver import FileResolver
 
 __all__ = ["load_file", "load_string"]
 
@@ -39,7 +51,8 @@ TRANSFORM_TAGS = ("translate", "rotate", "scale", "matrix", "lookat")
 _INT = re.compile(r"[+-]?[0-9]+")
 _FLOAT = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _PARAM = re.compile(r"\$([A-Za-z_][A-Za-z0-9_]*)")
-_VERSION = re.compile(r"([0-9]+)\.([0-9]+)(?:\.([0-9]+))?")
+_VERSION = re.compile(r"([0-9]+)\.([0-9]+)\.([0-9]+)")
+_CAMEL = re.compile(r"(?<=[a-z0-9])(?=[A-Z])")
 
 
 class _Element:
@@ -83,15 +96,17 @@ def _parse(data: bytes, source: str) -> _Element:
 class _Converter:
     """Turns XML elements into `Located` dicts, substituting parameters on the way."""
 
-    def __init__(self, overrides: dict):
+    def __init__(self, overrides: dict, resolver: FileResolver):
         self.overrides = {str(k): str(v) for k, v in overrides.items()}
         self.values: dict[str, str] = dict(self.overrides)
         self.used: set[str] = set()
         self.files: list[Path] = []
+        self.versions: list[tuple[int, int, int]] = []
+        self.resolver = resolver
 
     # -- helpers ---------------------------------------------------------------------------
     def where(self, el: _Element) -> Where:
-        return Where(el.source, el.describe(), el.line, self.files[-1].parent)
+        return Where(el.source, el.describe(), el.line, self.resolver)
 
     def fail(self, el: _Element, message: str) -> SceneError:
         return self.where(el).error(message)
@@ -144,39 +159,59 @@ class _Converter:
             raise self.fail(el, message) if el is not None else SceneError(message, shown)
         return self.check_root(_parse(path.read_bytes(), shown), shown)
 
-    def check_root(self, root: _Element, shown: str) -> _Element:
-        """The root must be a `<scene>` with a Mitsuba 2.x or 3.x version."""
-        if root.tag != "scene":
+    def check_root(self, root: _Element, shown: str, scene_only: bool = True) -> _Element:
+        """The root is a `<scene>` (an included file's may be one object) with a version
+        of three parts; its version is pushed on `versions` (pop it when the file is done)."""
+        if root.tag != "scene" and (scene_only or root.tag not in OBJECT_TAGS):
             raise SceneError(f"the root element must be <scene>, found <{root.tag}>", shown,
                              line=root.line)
-        self.check_attrs(root, ("version",))
         version = root.attrib.get("version")
         if version is None:
-            raise SceneError('<scene> is missing the version attribute (write <scene '
+            raise SceneError(f'<{root.tag}> is missing the version attribute (write <scene '
                              'version="3.0.0">)', shown, line=root.line)
         match = _VERSION.fullmatch(version.strip())
         if match is None:
-            raise SceneError(f"<scene version=\"{version}\">: not a version number like 3.0.0",
-                             shown, line=root.line)
-        if int(match.group(1)) not in (2, 3):
-            raise SceneError(f"<scene version=\"{version}\">: only Mitsuba 2.x and 3.x scenes "
-                             "are supported (older ones use other property names)", shown,
-                             line=root.line)
+            raise SceneError(f"<{root.tag} version=\"{version}\">: not a version number of three "
+                             "parts like 3.0.0", shown, line=root.line)
+        if root.tag == "scene":
+            self.check_attrs(root, ("version",))
+        self.versions.append(tuple(int(g) for g in match.groups()))
         return root
+
+    def property_name(self, name: str, owner_type: str | None) -> str:
+        """Mitsuba's upgrade of files older than 2.0.0: camelCase names become snake_case."""
+        if self.versions and self.versions[-1] < (2, 0, 0):
+            name = _CAMEL.sub("_", name).lower()
+            if owner_type == "diffuse" and name == "diffuse_reflectance":
+                name = "reflectance"
+        return name
 
     def convert_file(self, path: Path, shown: str) -> Located:
         self.files.append(path.resolve())
         root = self.read(path, shown)
-        scene = Located(Where(shown, "<scene>", root.line, path.resolve().parent), "scene")
+        scene = Located(Where(shown, "<scene>", root.line, self.resolver), "scene")
         scene["type"] = "scene"
         self.scene_children(root, scene)
         self.files.pop()
+        self.versions.pop()
         return scene
 
-    def scene_children(self, root: _Element, scene: Located):
+    def scene_children(self, root: _Element, scene: Located, included: bool = False):
         """The children of a `<scene>` (or of an included one) into the scene dict."""
+        added = []
         for el in root.children:
-            if el.tag == "default":
+            if el.tag == "path":
+                self.check_attrs(el, ("value",))
+                folder = self.files[-1].parent / self.attr(el, "value", required=True)
+                self.resolver.prepend(folder)
+                added.append(folder)
+            elif el.tag == "alias":
+                self.check_attrs(el, ("id", "as"))
+                source, target = self.attr(el, "id", required=True), self.attr(el, "as", required=True)
+                if target in scene or target in scene.aliases:
+                    raise self.fail(el, f"<alias>: the id '{target}' is already used")
+                scene.aliases[target] = (source, self.where(el))
+            elif el.tag == "default":
                 self.check_attrs(el, ("name", "value"))
                 name = self.attr(el, "name", required=True)
                 value = el.attrib.get("value")
@@ -188,24 +223,31 @@ class _Converter:
             elif el.tag == "include":
                 self.include(el, scene)
             elif el.tag in OBJECT_TAGS:
-                self.check_attrs(el, ("type", "id"))
-                obj = self.object(el)
-                ident = self.attr(el, "id")
-                if ident is not None:
-                    if ident in scene:
-                        raise self.fail(el, f"the id '{ident}' is used twice")
-                    key = ident
-                else:
-                    key = self.fresh_key(scene, obj["type"])
-                    scene.generated.add(key)
-                scene[key] = obj
-                scene.entry_where[key] = obj.where
+                self.check_attrs(el, ("type", "id", "name"))
+                self.add_object(el, scene)
             elif el.tag in PROPERTY_TAGS or el.tag == "ref":
                 raise self.fail(el, f"<{el.tag}> cannot stand directly inside <scene>; put it "
                                     "inside the plugin it belongs to")
             else:
                 raise self.fail(el, f"unknown tag <{el.tag}> in <scene> (supported: shape, "
-                                    "bsdf, emitter, sensor, integrator, default, include)")
+                                    "bsdf, emitter, sensor, integrator, texture, default, "
+                                    "include, path, alias)")
+        if included:
+            for folder in added:
+                self.resolver.remove(folder)
+
+    def add_object(self, el: _Element, scene: Located):
+        obj = self.object(el)
+        ident = self.attr(el, "id")
+        if ident is not None:
+            if ident in scene:
+                raise self.fail(el, f"the id '{ident}' is used twice")
+            key = ident
+        else:
+            key = self.fresh_key(scene, obj["type"])
+            scene.generated.add(key)
+        scene[key] = obj
+        scene.entry_where[key] = obj.where
 
     @staticmethod
     def fresh_key(d: dict, base: str) -> str:
@@ -217,16 +259,24 @@ class _Converter:
     def include(self, el: _Element, scene: Located):
         self.check_attrs(el, ("filename",))
         filename = self.attr(el, "filename", required=True)
-        path = Path(filename)
-        if not path.is_absolute():
-            path = self.files[-1].parent / path
+        tried = self.resolver.candidates(filename, first=self.files[-1].parent)
+        path = next((p for p in tried if p.is_file()), None)
+        if path is None:
+            raise self.fail(el, f"cannot read the included file '{filename}': file not found "
+                                f"(looked in {', '.join(str(p.parent) for p in tried)})")
         if path.resolve() in self.files:
             raise self.fail(el, f"'{filename}' includes itself")
+        if len(self.files) > 15:
+            raise self.fail(el, "includes are nested more than 15 deep")
         shown = str(path)
         self.files.append(path.resolve())
-        root = self.read(path, shown, el)
-        self.scene_children(root, scene)
+        root = self.check_root(_parse(path.read_bytes(), shown), shown, scene_only=False)
+        if root.tag == "scene":
+            self.scene_children(root, scene, included=True)
+        else:
+            self.add_object(root, scene)
         self.files.pop()
+        self.versions.pop()
 
     # -- plugins and properties ------------------------------------------------------------
     def object(self, el: _Element) -> Located:
@@ -236,6 +286,7 @@ class _Converter:
         for child in el.children:
             if child.tag in PROPERTY_TAGS:
                 key, value = self.property(child)
+                key = self.property_name(key, t)
             elif child.tag in OBJECT_TAGS:
                 self.check_attrs(child, ("type", "id", "name"))
                 value = self.object(child)
@@ -279,7 +330,15 @@ class _Converter:
         if tag == "spectrum" and "filename" in el.attrib:
             if "value" in el.attrib:
                 raise self.fail(el, "give a spectrum either a value or a filename")
-            return name, {"type": "spectrum", "filename": self.attr(el, "filename")}
+            # read now, as Mitsuba does while parsing: from the folder of the file that included
+            # this one (this file's own folder for the main file), then the search paths
+            filename = self.attr(el, "filename")
+            path = self.resolver.resolve(filename, first=self.files[max(len(self.files) - 2, 0)].parent)
+            try:
+                wl, values = spectra.read_spd(path, filename)
+            except SceneError as e:
+                raise self.fail(el, e.detail) from None
+            return name, {"type": "spectrum", "value": list(zip(wl.tolist(), values.tolist()))}
         text = self.attr(el, "value", required=True)
         if tag == "integer":
             if not _INT.fullmatch(text.strip()):
@@ -297,7 +356,7 @@ class _Converter:
             return name, text
         if tag == "rgb":
             return name, {"type": "rgb", "value": self.numbers(el, text, name, (1, 3))}
-        # a spectrum: one constant value, or wavelength:value pairs (which are not supported)
+        # a spectrum: one constant value, or wavelength:value pairs
         tokens = [t for t in re.split(r"[\s,]+", text.strip()) if t]
         if len(tokens) == 1 and ":" not in tokens[0]:
             return name, {"type": "spectrum", "value": self.number(el, tokens[0], name)}
@@ -308,6 +367,10 @@ class _Converter:
                 raise self.fail(el, f"could not parse the spectrum '{text}': expected one value "
                                     "or wavelength:value pairs")
             pairs.append(tuple(self.number(el, x, name) for x in parts))
+        try:
+            spectra.check_pairs(pairs)
+        except SceneError as e:
+            raise self.fail(el, e.detail) from None
         return name, {"type": "spectrum", "value": pairs}
 
     def vector(self, el: _Element, default) -> np.ndarray:
@@ -396,11 +459,11 @@ def load_file(path, **params):
 
     `params` override the file's `<default>` parameters (strings or numbers, like `-D name=value`
     on the command line); spp, resx, resy, integrator and max_depth apply even where the file
-    does not use them (`overrides.py`). Relative mesh file names are resolved against the file's
-    folder.
+    does not use them (`overrides.py`). Relative file names are resolved against the file's
+    folder and its `<path>` folders (`resolver.py`).
     """
     shown = str(path)
-    conv = _Converter(params)
+    conv = _Converter(params, FileResolver([Path(path).resolve().parent]))
     root = conv.convert_file(Path(path), shown)
     apply_overrides(root, conv.check_overrides(shown), shown)
     effective = {k: v for k, v in conv.values.items()}
@@ -408,14 +471,15 @@ def load_file(path, **params):
 
 
 def load_string(text: str, base_dir=None, source: str = "<string>", **params):
-    """Load a scene from XML text; mesh files are relative to `base_dir` (default: the current
-    folder) and `source` names the text in error messages."""
-    conv = _Converter(params)
+    """Load a scene from XML text; relative file names are resolved against `base_dir` (default:
+    the current folder) and `source` names the text in error messages."""
     base = (Path(base_dir) if base_dir is not None else Path.cwd()).resolve()
+    conv = _Converter(params, FileResolver([base]))
     conv.files.append(base / source)
     root = conv.check_root(_parse(text.encode("utf-8"), source), source)
-    scene = Located(Where(source, "<scene>", root.line, base), "scene")
+    scene = Located(Where(source, "<scene>", root.line, conv.resolver), "scene")
     scene["type"] = "scene"
     conv.scene_children(root, scene)
+    conv.versions.pop()
     apply_overrides(scene, conv.check_overrides(source), source)
     return build_scene(scene, scene.where, params=dict(conv.values))

@@ -16,9 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
+from . import spectra
 from . import transform as tf
 from .catalogue import kind_of_type, type_problem
 from .errors import SceneError
+from .resolver import FileResolver
 
 __all__ = ["Where", "Located", "Properties", "entry_where", "object_where", "located",
            "VALUE_TYPES", "MISSING", "describe", "is_number"]
@@ -37,7 +39,8 @@ class Where:
     source: str
     path: str
     line: int | None = None
-    base_dir: Path | None = None
+    #: the scene's file resolver (relative file names of plugins); None: the current folder
+    files: FileResolver | None = None
 
     def __str__(self):
         place = f"{self.source}:{self.line}" if self.line else self.source
@@ -47,13 +50,18 @@ class Where:
         return SceneError(message, self.source, path=self.path, line=self.line)
 
     def child(self, key) -> "Where":
-        return Where(self.source, f"{self.path}[{key!r}]", self.line, self.base_dir)
+        return Where(self.source, f"{self.path}[{key!r}]", self.line, self.files)
+
+    def resolve_file(self, name) -> Path:
+        """A plugin's file name resolved as Mitsuba does (see `resolver.py`)."""
+        return (self.files or FileResolver([Path.cwd()])).resolve(name)
 
 
 class Located(dict):
     """A plugin dict parsed from XML: it knows its element (`where`, `tag`) and each entry's.
 
-    `generated` holds the keys the parser invented for unnamed objects (they are not ids).
+    `generated` holds the keys the parser invented for unnamed objects (they are not ids);
+    `aliases` (a scene's) maps an `<alias as>` id to (the id it names, where).
     """
 
     def __init__(self, where: Where, tag: str | None = None):
@@ -62,6 +70,7 @@ class Located(dict):
         self.tag = tag
         self.entry_where: dict[str, Where] = {}
         self.generated: set[str] = set()
+        self.aliases: dict[str, tuple[str, Where]] = {}
 
 
 def entry_where(d: dict, where: Where, key) -> Where:
@@ -225,8 +234,13 @@ class Properties:
                 raise SceneError(f"'{key}' of the {self.name}: {e}") from None
         return m
 
-    def color(self, key, default=_MISSING, *, nonnegative=True) -> np.ndarray:
-        """An rgb triple from a float, 3 numbers, {'type': 'rgb'} or a constant spectrum."""
+    def color(self, key, default=_MISSING, *, nonnegative=True, mode="reflectance") -> np.ndarray:
+        """An rgb triple from a float, 3 numbers, {'type': 'rgb'} or a spectrum.
+
+        mode: what the colour is, which decides how a spectrum becomes rgb (see `spectra.py`):
+        "reflectance" (albedos and tints), "emission" (radiance, intensity, irradiance) or
+        "unbounded" (eta, k).
+        """
         value = self._take(key)
         if value is _MISSING:
             value = self._missing(key, default)
@@ -235,14 +249,14 @@ class Properties:
             via = object_where(value, self.d, self.where, key)
             target, target_where = self.builder.resolve(value, via)
             where = target_where if target.get("type") in VALUE_TYPES else via
-            value = self._color_dict(key, target, where)
+            value = self._color_dict(key, target, where, mode)
         try:
             rgb = np.array(value, np.float64).reshape(-1)
         except (TypeError, ValueError):
             rgb = np.zeros(0)
         if isinstance(value, (str, bool)) or rgb.size not in (1, 3):
             raise where.error(f"'{key}' must be a colour (a float, 3 numbers, an rgb or a "
-                              f"constant spectrum), got {describe(value)}")
+                              f"spectrum), got {describe(value)}")
         rgb = np.broadcast_to(rgb, (3,)).copy()
         if not np.all(np.isfinite(rgb)):
             raise where.error(f"'{key}' must be finite, got {rgb.tolist()}")
@@ -250,7 +264,7 @@ class Properties:
             raise where.error(f"'{key}' must not be negative, got {rgb.tolist()}")
         return rgb
 
-    def texture(self, key, default=_MISSING):
+    def texture(self, key, default=_MISSING, mode="reflectance"):
         """A texture (`renderer.textures`): a nested texture plugin (`bitmap`, `checkerboard`),
         built through the registry, or a constant colour or float as a `ConstantTexture`."""
         from ..textures import ConstantTexture
@@ -266,28 +280,39 @@ class Properties:
         if value is _MISSING and default is not _MISSING and not is_number(default) \
                 and not isinstance(default, (list, tuple, np.ndarray)):
             return default
-        return ConstantTexture(self.color(key, default))
+        return ConstantTexture(self.color(key, default, mode=mode))
 
-    def _color_dict(self, key, d, where):
+    def _color_dict(self, key, d, where, mode):
         t = d.get("type")
         if t not in VALUE_TYPES:
             problem = type_problem(t, ("texture",)) if kind_of_type(t) in ("texture", "volume") \
-                else f"'{key}' must be an rgb, a float or a constant spectrum, got type '{t}'"
+                else f"'{key}' must be an rgb, a float or a spectrum, got type '{t}'"
             raise where.error(problem)
-        extra = set(d) - {"type", "value"}
-        if t == "spectrum" and "filename" in d:
-            raise where.error(f"'{key}': spectra from files are not supported; give a constant "
-                              "spectrum value or an rgb")
-        if extra:
-            raise where.error(f"'{key}': unexpected entries {sorted(extra)} in the {t} value")
-        if "value" not in d:
-            raise where.error(f"'{key}': the {t} value needs a 'value'")
+        given = set(d) - {"type"}
+        if t == "spectrum" and given == {"filename"}:
+            name = d["filename"]
+            with located(where):
+                wl, values = spectra.read_spd(where.resolve_file(name), name)
+            return spectra.spectrum_to_rgb(wl, values, mode)
+        if given != {"value"}:
+            raise where.error(f"'{key}': the {t} value needs exactly a 'value'"
+                              + (" or a 'filename'" if t == "spectrum" else "")
+                              + f", found {sorted(given)}")
         value = d["value"]
-        if t in ("spectrum", "uniform"):
-            if not is_number(value):
-                raise where.error(f"'{key}': only constant spectra are supported (a single "
-                                  f"value), got {describe(value)}")
-            return float(value)
+        if t in ("spectrum", "uniform") and is_number(value):
+            return spectra.constant_to_rgb(value, mode)
+        if t == "spectrum":
+            try:
+                pairs = np.asarray(value, np.float64).reshape(-1, 2)
+            except (TypeError, ValueError):
+                raise where.error(f"'{key}': a spectrum is one value or wavelength:value pairs, "
+                                  f"got {describe(value)}") from None
+            with located(where):
+                wl, values = spectra.check_pairs(pairs)
+            return spectra.spectrum_to_rgb(wl, values, mode)
+        if t == "uniform":
+            raise where.error(f"'{key}': a uniform spectrum takes one number, got "
+                              f"{describe(value)}")
         return value
 
     def objects(self, kinds):

@@ -1,4 +1,5 @@
-"""Sensors (kind "sensor"), imported here to register them: perspective."""
+"""Sensors (kind "sensor"), imported here to register them: perspective, orthographic."""
+from .orthographic import OrthographicCamera
 from .perspective import FOV_AXES, PerspectiveCamera, horizontal_fov
 
-__all__ = ["FOV_AXES", "PerspectiveCamera", "horizontal_fov"]
+__all__ = ["FOV_AXES", "OrthographicCamera", "PerspectiveCamera", "horizontal_fov"]

@@ -102,23 +102,7 @@ class PerspectiveCamera:
             raise props.at("far_clip").error(f"far_clip ({far:g}) must exceed near_clip "
                                              f"({near:g})")
         props.float("focus_distance", far)          # a pinhole is in focus everywhere
-        film = sampler = None
-        for kind, obj, via in props.plugins(("film", "sampler")):
-            if kind == "film":
-                if film is not None:
-                    raise via.error("the sensor has a second film")
-                film = obj
-            else:
-                if sampler is not None:
-                    raise via.error("the sensor has a second sampler")
-                sampler = obj
-        if film is None:
-            raise props.where.error("the sensor has no film: Mitsuba's default film uses a "
-                                    "gaussian rfilter, which this renderer does not have; add "
-                                    "an hdrfilm with a box rfilter")
-        if sampler is None:
-            from ..samplers import IndependentSampler
-            sampler = IndependentSampler(4)
+        film, sampler = read_film_and_sampler(props)
         return cls(to_world, fov, fov_axis, film.width, film.height, near, far, film, sampler)
 
     def to_mitsuba(self) -> dict:
@@ -194,3 +178,25 @@ def focal_length_fov(props) -> float:
                                              f"got {describe(value)}")
     diagonal = math.hypot(36.0, 24.0)
     return math.degrees(2 * math.atan(diagonal / (2 * float(match.group(1)))))
+
+
+def read_film_and_sampler(props):
+    """A sensor's nested film (required) and sampler (default: independent, 4 spp)."""
+    film = sampler = None
+    for kind, obj, via in props.plugins(("film", "sampler")):
+        if kind == "film":
+            if film is not None:
+                raise via.error("the sensor has a second film")
+            film = obj
+        else:
+            if sampler is not None:
+                raise via.error("the sensor has a second sampler")
+            sampler = obj
+    if film is None:
+        raise props.where.error("the sensor has no film: Mitsuba's default film uses a "
+                                "gaussian rfilter, which this renderer does not have; add "
+                                "an hdrfilm with a box rfilter")
+    if sampler is None:
+        from ..samplers import IndependentSampler
+        sampler = IndependentSampler(4)
+    return film, sampler

@@ -46,7 +46,8 @@ class Shape:
             v, f, n = shape.triangles(props, to_world, flip, what)
             geo.check_mesh(v, f, what)
         if bsdf is None:
-            bsdf = props.builder.default_bsdf()
+            # Mitsuba's default: diffuse 0.5, black on an emitter (a lamp does not reflect)
+            bsdf = props.builder.default_bsdf(black=emitter is not None)
         # texture coordinates: Mitsuba's parameterisation of a built-in shape, evaluated at the
         # object-space hit point, or the file's per-vertex uv
         uv_map = None

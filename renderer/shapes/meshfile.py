@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import warnings
-from pathlib import Path
-
 from ..registry import register
 from ..scene.properties import located
 from . import geometry as geo
@@ -13,7 +11,8 @@ from .base import Shape
 class MeshFile(Shape):
     """A triangle mesh from a file; shared by `obj` and `ply`.
 
-    The file name is resolved against the scene file's folder (a dict: the loader's base_dir).
+    The file name is resolved as Mitsuba does: against the main scene file's folder and its
+    `<path>` folders (a dict: the loader's base_dir), see `renderer/scene/resolver.py`.
     With face_normals the mesh is flat shaded; otherwise the file's vertex normals are used, or,
     when it has none, smooth normals computed as Mitsuba does on the world-space mesh.
     Zero-area triangles are dropped with a warning.
@@ -29,13 +28,16 @@ class MeshFile(Shape):
     def read(cls, props):
         return cls(props.string("filename"), props.bool("face_normals", False))
 
+    def load(self, path, props):
+        """Object-space (vertices, faces, normals or None) from the resolved file `path`."""
+        v, f, n, self.vertex_uv = geo.read_mesh_file(path, props.type, self.filename,
+                                                     self.face_normals, self.flip_tex_coords)
+        return v, f, n
+
     def triangles(self, props, to_world, flip, what):
-        path = Path(self.filename).expanduser()
-        if not path.is_absolute():
-            path = (props.where.base_dir or Path.cwd()) / path
+        path = props.where.resolve_file(self.filename)
         with located(props.at("filename")):
-            v, f, n, self.vertex_uv = geo.read_mesh_file(path, props.type, self.filename,
-                                                         self.face_normals, self.flip_tex_coords)
+            v, f, n = self.load(path, props)
         v, f, n = geo.place(v, f, n, to_world, flip, normals_define_front=n is not None)
         f, dropped = geo.drop_degenerate(v, f)
         if dropped and len(f):

@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from pathlib import Path
-
 from ..registry import register
 from ..scene.properties import located
 from .base import LUMINANCE, Texture
@@ -119,9 +117,8 @@ class Bitmap(Texture):
     @classmethod
     def from_props(cls, props):
         filename = props.string("filename")
-        path = Path(filename).expanduser()
-        if not path.is_absolute():
-            path = (props.where.base_dir or Path.cwd()) / path
+        # resolved as Mitsuba does: the main scene file's folder and its <path> folders
+        path = props.where.resolve_file(filename)
         kwargs = dict(filter_type=props.string("filter_type", "bilinear", choices=FILTERS),
                       wrap_mode=props.string("wrap_mode", "repeat", choices=WRAP_MODES),
                       raw=props.bool("raw", False), to_uv=props.matrix("to_uv"))

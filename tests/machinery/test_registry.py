@@ -38,6 +38,7 @@ OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
 
 #: the properties a plugin needs to load at all
 REQUIRED = {("shape", "obj"): {"filename": "t.obj"}, ("shape", "ply"): {"filename": "t.ply"},
+            ("shape", "serialized"): {"filename": "t.serialized"},
             ("bsdf", "twosided"): {"bsdf": {"type": "diffuse"}}, ("sensor", "perspective"): {"fov": 30},
             ("bsdf", "mask"): {"bsdf": {"type": "diffuse"}},
             ("bsdf", "blendbsdf"): {"weight": 0.5, "a": {"type": "diffuse"}, "b": {"type": "diffuse"}},

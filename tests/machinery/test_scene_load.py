@@ -15,6 +15,7 @@ from renderer.scene.builtin import BUILTIN_SCENES, builtin_path, list_builtins, 
 from renderer.scene.errors import SceneError
 from renderer.samplers import rounded_sample_count
 from renderer.scene.load_dict import load_dict
+from renderer.scene.spectra import spectrum_to_rgb
 from renderer.scene.load_xml import load_file, load_string
 
 CORNELL = builtin_path("cornell-box")
@@ -197,6 +198,21 @@ def test_default_bsdf_is_diffuse_half():
         np.testing.assert_array_equal(m.bsdf.reflectance, [0.5, 0.5, 0.5])
 
 
+def test_default_bsdf_of_an_emitting_shape_is_black_as_in_mitsuba():
+    scene = load_dict({"type": "scene", "sensor": SENSOR,
+                       "lamp": {"type": "rectangle", "emitter": {"type": "area"}}})
+    np.testing.assert_array_equal(scene.meshes[0].bsdf.reflectance, [0, 0, 0])
+
+
+def test_a_constant_spectrum_on_an_emitter_is_a_flat_emission_spectrum():
+    # Mitsuba's rgb variants: v·(1.20479, 0.94829, 0.90892) for radiance, v for a reflectance
+    scene = load_dict({"type": "scene", "sensor": SENSOR,
+                       "lamp": {"type": "rectangle", "emitter": {
+                           "type": "area", "radiance": {"type": "spectrum", "value": 2.0}}}})
+    np.testing.assert_allclose(scene.meshes[0].emitter.radiance, [2.40958, 1.89658, 1.81784],
+                               rtol=1e-6)
+
+
 def test_colour_forms():
     forms = [0.25, [0.25, 0.25, 0.25], {"type": "rgb", "value": [0.25, 0.25, 0.25]},
              {"type": "rgb", "value": 0.25}, {"type": "spectrum", "value": 0.25},
@@ -206,11 +222,17 @@ def test_colour_forms():
                            "s": {"type": "rectangle",
                                  "bsdf": {"type": "diffuse", "reflectance": form}}})
         np.testing.assert_allclose(scene.meshes[0].bsdf.reflectance, 0.25)
-    with pytest.raises(SceneError, match="constant spectra"):
+    pairs = [(400, 0.1), (550, 0.3), (700, 0.2)]
+    scene = load_dict({"type": "scene", "sensor": SENSOR,
+                       "s": {"type": "rectangle", "bsdf": {
+                           "type": "diffuse", "reflectance": {"type": "spectrum", "value": pairs}}}})
+    np.testing.assert_allclose(scene.meshes[0].bsdf.reflectance,
+                               spectrum_to_rgb(*zip(*pairs), "reflectance"))
+    with pytest.raises(SceneError, match="strictly increasing"):
         load_dict({"type": "scene", "sensor": SENSOR,
                    "s": {"type": "rectangle", "bsdf": {
                        "type": "diffuse",
-                       "reflectance": {"type": "spectrum", "value": [(400, 0.1), (700, 0.2)]}}}})
+                       "reflectance": {"type": "spectrum", "value": [(700, 0.1), (400, 0.2)]}}}})
     with pytest.raises(SceneError, match="must not be negative"):
         load_dict({"type": "scene", "sensor": SENSOR,
                    "s": {"type": "rectangle", "bsdf": {"type": "diffuse", "reflectance": -1.0}}})
@@ -350,7 +372,7 @@ def test_includes_and_relative_files(tmp_path):
     (tmp_path / "parts" / "tri.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     (tmp_path / "parts" / "shapes.xml").write_text(
         '<scene version="3.0.0"><shape type="obj" id="tri">'
-        '<string name="filename" value="tri.obj"/></shape>'
+        '<string name="filename" value="parts/tri.obj"/></shape>'
         '<shape type="rectangle"><float name="radius" value="$r"/></shape></scene>')
     main = tmp_path / "main.xml"
     main.write_text(scene_xml('<default name="r" value="1"/>'
@@ -359,11 +381,16 @@ def test_includes_and_relative_files(tmp_path):
         load_file(main)
     # the error in the included file names that file and line
     assert "shapes.xml:1" in str(info.value) and "'radius'" in str(info.value)
-    (tmp_path / "parts" / "shapes.xml").write_text(
-        '<scene version="2.1.0"><shape type="obj" id="tri">'
-        '<string name="filename" value="tri.obj"/></shape></scene>')
+    # as in Mitsuba, a mesh file named in an included file is found from the main file's
+    # folder (and the search paths), not from the included file's folder
+    shapes = ('<scene version="2.1.0"><shape type="obj" id="tri">'
+              '<string name="filename" value="{}"/></shape></scene>')
+    (tmp_path / "parts" / "shapes.xml").write_text(shapes.format("parts/tri.obj"))
     scene = load_file(main)
     assert scene.meshes[0].name == "tri" and scene.meshes[0].surface_area() == pytest.approx(0.5)
+    (tmp_path / "parts" / "shapes.xml").write_text(shapes.format("tri.obj"))
+    with pytest.raises(SceneError, match="tri.obj"):
+        load_file(main)
 
 
 def test_generated_names_are_not_ids():

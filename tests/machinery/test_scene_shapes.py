@@ -281,3 +281,24 @@ def test_degenerate_triangles_in_a_file_are_dropped_with_a_warning(tmp_path):
         m = load_dict({"type": "scene", "sensor": SENSOR,
                        "m": {"type": "obj", "filename": "d.obj"}}, base_dir=tmp_path).meshes[0]
     assert len(m.faces) == 3
+
+
+def test_cylinder_area_and_outward_normals_within_its_tessellation_error():
+    from renderer.shapes.cylinder import CYLINDER_SEGMENTS
+
+    scene = load_dict({"type": "scene", "sensor": SENSOR,
+                       "c": {"type": "cylinder", "p0": [1, 0, 0], "p1": [1, 2, 3], "radius": 0.5}})
+    mesh = scene.meshes[0]
+    length = math.sqrt(13)
+    n = CYLINDER_SEGMENTS
+    exact = 2 * math.pi * 0.5 * length
+    # the inscribed polygon's perimeter is smaller by sin(π/N)/(π/N)
+    assert mesh.surface_area() == pytest.approx(exact * math.sin(math.pi / n) / (math.pi / n),
+                                                rel=1e-6)
+    v, f, normals = mesh.vertices.astype(float), mesh.faces, mesh.normals.astype(float)
+    axis = np.array([0, 2, 3]) / length
+    radial = (v - [1, 0, 0]) - np.outer((v - [1, 0, 0]) @ axis, axis)
+    np.testing.assert_allclose(np.linalg.norm(radial, axis=1), 0.5, rtol=1e-6)
+    np.testing.assert_allclose(normals, radial / 0.5, atol=1e-6)
+    face_n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+    assert np.all((face_n * normals[f[:, 0]]).sum(1) > 0), "faces wound around the outward normal"

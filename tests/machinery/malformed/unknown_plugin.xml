@@ -1,4 +1,4 @@
-<!-- expect: unknown_plugin.xml:6 | <shape type="teapot"> | unknown shape type 'teapot' | cube, disk, obj, ply, rectangle, sphere -->
+<!-- expect: unknown_plugin.xml:6 | <shape type="teapot"> | unknown shape type 'teapot' | cube, cylinder, disk, obj, ply, rectangle, serialized, sphere -->
 <scene version="3.0.0">
   <sensor type="perspective">
     <film type="hdrfilm"><rfilter type="box"/></film>
