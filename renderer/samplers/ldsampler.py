@@ -1,0 +1,57 @@
+"""Mitsuba's `ldsampler`: one (0, 2)-sequence for every dimension, scrambled and shuffled
+(Kollig and Keller 2002).
+
+Every 2D draw takes the first N points of van der Corput × Sobol (a (0, log2 N, 2)-net), XORed
+XORed with a random digital shift, in an order that a per-dimension permutation of the point index
+shuffles; a 1D draw takes van der Corput alone. The shuffle is what keeps dimensions apart:
+without it every bounce would reuse the same point. Inside its stratum each coordinate sits at
+the shift's offset, with no further jitter.
+Mitsuba draws one shift per pixel for all dimensions; then two dimensions of a sample share their
+offset inside the stratum (x − y is a multiple of 1/N), which correlates them below the stratum
+size and biases integrands that depend on both. We draw a shift per pixel *and dimension*.
+Mitsuba rounds N up to a power of two that is also a square (4, 16, 64, 256, …).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..registry import register
+from .base import Sampler, unit
+from .hashing import U32, combine, mix_scalar, permute, to_unit_float
+from .sequences import sobol_second, van_der_corput
+
+
+@register("sampler", "ldsampler")
+class LowDiscrepancySampler(Sampler):
+    """A scrambled and shuffled (0, 2)-sequence in every pair of dimensions.
+
+    Parameters:
+    - sample_count (integer, 4): samples per pixel, rounded up to a power of 4
+    - seed (integer, 0): added to the render's seed
+    """
+
+    name = "ldsampler"
+    rounding_rule = "needs a power of two that is a square (Mitsuba rounds up to 4, 16, 64, 256, …)"
+
+    @classmethod
+    def round_count(cls, n):
+        k = 4
+        while k < n:
+            k *= 4
+        return k
+
+    def prepare(self):
+        idx = np.arange(self.pattern_count, dtype=U32)
+        self.vdc = van_der_corput(idx)
+        self.sobol = sobol_second(idx)
+
+    def sample_1d(self, j, key, d):
+        kd = combine(key, mix_scalar(d, 0x81))
+        i = permute(j, self.pattern_count, kd)
+        return unit(to_unit_float(np.take(self.vdc, i) ^ combine(kd, 0x82)))
+
+    def sample_2d(self, j, key, d):
+        kd = combine(key, mix_scalar(d, 0x81))
+        i = permute(j, self.pattern_count, kd)
+        return unit(np.stack([to_unit_float(np.take(self.vdc, i) ^ combine(kd, 0x83)),
+                              to_unit_float(np.take(self.sobol, i) ^ combine(kd, 0x84))]))

@@ -1,0 +1,84 @@
+"""Mitsuba's `orthogonal` sampler: orthogonal-array Latin hypercubes (Jarosz et al. 2019).
+
+With N = p² points per pixel (p prime), Bose's construction gives p + 1 columns (dimensions)
+whose every *pair* takes each of the p² stratum pairs exactly once: write the shuffled point
+index as i = a0·p + a1, then column t < p is (a0 + t·a1) mod p and column p is a1. Each column
+is refined to N strata with the help of a partner column (the pair (column, partner) is unique
+per point, so the sub-strata inside a stratum are all different), giving 1D stratification into
+N intervals and 2D stratification into p × p cells for every pair of dimensions at once.
+
+Only p + 1 columns are orthogonal; after them we start a new array with a fresh shuffle (Mitsuba
+reuses the columns modulo p, which correlates dimension t with t + p). Each draw, 1D or 2D,
+takes a pair of columns (2c, 2c + 1), so that a 2D draw never straddles two arrays.
+Mitsuba rounds N up to the square of the next prime.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..registry import register
+from .base import Sampler, unit
+from .hashing import combine, mix_scalar, permute
+from .jitter import jitter
+
+
+def is_prime(n: int) -> bool:
+    return n >= 2 and all(n % q for q in range(2, math.isqrt(n) + 1))
+
+
+@register("sampler", "orthogonal")
+class OrthogonalSampler(Sampler):
+    """Orthogonal-array Latin hypercubes: every pair of dimensions stratified at once.
+
+    Parameters:
+    - sample_count (integer, 4): samples per pixel, rounded up to the square of a prime
+    - seed (integer, 0): added to the render's seed
+    - jitter (boolean, true): a uniform position inside each sub-stratum (else its centre)
+    - strength (integer, 2): the array's strength; only 2 is supported
+    """
+
+    name = "orthogonal"
+    defaults = {"jitter": True, "strength": 2}
+    rounding_rule = "needs the square of a prime (Mitsuba rounds up to the next one)"
+
+    @classmethod
+    def round_count(cls, n):
+        p = max(2, math.ceil(math.sqrt(n)))
+        while not is_prime(p):
+            p += 1
+        return p * p
+
+    def prepare(self):
+        if int(self.strength) != 2:
+            raise ValueError(f"the orthogonal sampler supports strength 2 only, got {self.strength}")
+        self.p = math.isqrt(self.pattern_count)
+        self.pairs = (self.p + 1) // 2     # column pairs per array
+
+    def _columns(self, j, key, d):
+        """The point's shuffled index digits and its column pair for draw d."""
+        p = self.p
+        block, c = divmod(d, self.pairs)
+        kb = combine(key, mix_scalar(block, 0x71))
+        i = permute(j, p * p, kb)
+        a0, a1 = i // p, i % p
+        col = lambda t: a1 if t == p else (a0 + t * a1) % p
+        return kb, col, 2 * c
+
+    def _value(self, kb, col, t, partner, j, axis):
+        p = self.p
+        kt = combine(kb, mix_scalar(t, 0x72))
+        stratum = permute(col(t), p, kt).astype(np.float32)
+        sub = permute(col(partner), p, combine(kt, 0x73)).astype(np.float32)
+        return (stratum + (sub + jitter(self.jitter, kt, j, axis)) / np.float32(p)) / np.float32(p)
+
+    def sample_1d(self, j, key, d):
+        kb, col, t = self._columns(j, key, d)
+        return unit(self._value(kb, col, t, t + 1, j, 0))
+
+    def sample_2d(self, j, key, d):
+        kb, col, t = self._columns(j, key, d)
+        # p = 2 has three columns: its only pair is (0, 1); odd p has (p + 1) / 2 full pairs
+        return unit(np.stack([self._value(kb, col, t, t + 1, j, 0),
+                              self._value(kb, col, t + 1, t, j, 1)]))

@@ -1,0 +1,55 @@
+"""Mitsuba's `stratified` sampler: jittered strata, a fresh random order of them per dimension.
+
+With N = r² points per pixel, a 1D draw puts exactly one point in each of the N intervals
+[s/N, (s+1)/N) and a 2D draw one point in each cell of the r × r grid; which point gets which
+stratum is a hash-driven permutation that differs per pixel and dimension (so dimensions are not
+correlated with each other), and the position inside the stratum is uniform (`jitter`, default
+on; without it the centre).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..registry import register
+from .base import Sampler, unit
+from .hashing import combine, mix_scalar, permute
+from .jitter import jitter
+
+
+@register("sampler", "stratified")
+class StratifiedSampler(Sampler):
+    """Jittered strata, one per point, in a random order per pixel and dimension.
+
+    Parameters:
+    - sample_count (integer, 4): samples per pixel, rounded up to a square
+    - seed (integer, 0): added to the render's seed
+    - jitter (boolean, true): a uniform position inside each stratum (else its centre)
+    """
+
+    name = "stratified"
+    defaults = {"jitter": True}
+    rounding_rule = "needs a square sample count (Mitsuba rounds up to the next square)"
+
+    @classmethod
+    def round_count(cls, n):
+        return math.ceil(math.sqrt(n)) ** 2
+
+    def prepare(self):
+        self.resolution = math.isqrt(self.pattern_count)
+
+    def sample_1d(self, j, key, d):
+        n = self.pattern_count
+        kd = combine(key, mix_scalar(d, 0x51))
+        stratum = permute(j, n, kd).astype(np.float32)
+        return unit((stratum + jitter(self.jitter, kd, j, 0)) * np.float32(1 / n))
+
+    def sample_2d(self, j, key, d):
+        r = self.resolution
+        kd = combine(key, mix_scalar(d, 0x52))
+        s = permute(j, r * r, kd)
+        cell = np.stack([s % r, s // r]).astype(np.float32)
+        cell[0] += jitter(self.jitter, kd, j, 0)
+        cell[1] += jitter(self.jitter, kd, j, 1)
+        return unit(cell * np.float32(1 / r))
