@@ -1,8 +1,14 @@
 """The film: per-pixel mean and the variance of that mean (needed by every statistical image test).
 
 Samples arrive as (pixel index, value) batches. With a box filter of radius half a pixel every
-sample belongs to exactly one pixel, so the pixel value is the plain average of its samples and
-its uncertainty is the sample variance divided by the sample count.
+sample belongs to exactly one pixel, so the pixel value is the plain average of its samples and,
+for independent samples, its uncertainty is the sample variance divided by the sample count.
+
+Correlated samples (a stratified or low-discrepancy sampler) make that formula wrong: the samples
+of a pixel are not independent. Such a sampler renders K independent randomisations of its
+pattern per pixel (`replicates` = K, each sample tagged with its randomisation); the K means of a
+pixel are then independent and identically distributed, and the variance of the pixel mean is
+estimated from their spread: Σ_r (m_r − m̄)² / (K (K − 1)) (randomised quasi-Monte Carlo).
 """
 from __future__ import annotations
 
@@ -14,16 +20,22 @@ import numpy as np
 class Film:
     """Running sums for `channels` values per pixel of a width × height image (float64 sums)."""
 
-    def __init__(self, width: int, height: int, channels: int = 3):
+    def __init__(self, width: int, height: int, channels: int = 3, replicates: int = 1):
         self.width, self.height, self.channels = width, height, channels
         n = width * height
         self.sum = np.zeros((channels, n))
         self.sum_sq = np.zeros((channels, n))
         self.count = np.zeros(n)
         self.non_finite = 0
+        self.replicates = int(replicates)
+        if self.replicates > 1:
+            # per randomisation: sums and counts, (K, channels, n) and (K, n)
+            self.rep_sum = np.zeros((self.replicates, channels, n))
+            self.rep_count = np.zeros((self.replicates, n))
 
-    def add(self, pixels: np.ndarray, values: np.ndarray) -> None:
-        """Accumulate samples: pixels (n,) flat indices, values (channels, n).
+    def add(self, pixels: np.ndarray, values: np.ndarray, replicate: np.ndarray | None = None) -> None:
+        """Accumulate samples: pixels (n,) flat indices, values (channels, n), replicate (n,)
+        the randomisation of each sample (needed when the film has replicates > 1).
 
         A run of consecutive distinct pixels is added in place; anything else goes through
         np.bincount (never np.add.at, which is slow).
@@ -33,6 +45,10 @@ class Film:
             # a NaN/Inf sample is a bug upstream; count it, drop its value, and say so at the end
             self.non_finite += int((~finite).sum())
             values = np.where(finite, values, 0)
+        if self.replicates > 1:
+            if replicate is None:
+                raise ValueError("this film keeps randomisations apart: pass each sample's replicate")
+            self._add_replicates(pixels, values, np.asarray(replicate))
         n = self.width * self.height
         if pixels.size and pixels.size <= n and pixels[-1] - pixels[0] == pixels.size - 1 \
                 and pixels[0] >= 0 and pixels[-1] < n:
@@ -50,11 +66,15 @@ class Film:
             self.sum_sq[c] += np.bincount(pixels, weights=v64[c] * v64[c], minlength=n)
 
     def add_sums(self, first_pixel: int, sum_: np.ndarray, sum_sq: np.ndarray, count: np.ndarray,
-                 non_finite: int = 0) -> None:
+                 non_finite: int = 0, rep_sum: np.ndarray | None = None,
+                 rep_count: np.ndarray | None = None) -> None:
         """Add the sums of m consecutive pixels first_pixel, first_pixel + 1, … (wrapping at the
-        end of the image): sum_, sum_sq (channels, m), count (m,) — a chunk's `ChunkSums`."""
+        end of the image): sum_, sum_sq (channels, m), count (m,) — a chunk's `ChunkSums`; with
+        randomisations also rep_sum (K, channels, m) and rep_count (K, m)."""
         n = self.width * self.height
         m = count.size
+        if self.replicates > 1 and rep_sum is None:
+            raise ValueError("this film keeps randomisations apart: the sums need rep_sum")
         # at most two runs: up to the end of the image, then from its start
         head = min(m, n - first_pixel)
         for dst, src in ((slice(first_pixel, first_pixel + head), slice(0, head)),
@@ -62,6 +82,9 @@ class Film:
             self.sum[:, dst] += sum_[:, src]
             self.sum_sq[:, dst] += sum_sq[:, src]
             self.count[dst] += count[src]
+            if self.replicates > 1:
+                self.rep_sum[:, :, dst] += rep_sum[:, :, src]
+                self.rep_count[:, dst] += rep_count[:, src]
         self.non_finite += int(non_finite)
 
     @classmethod
@@ -80,11 +103,30 @@ class Film:
         film.sum_sq = n * m * m + s2 * np.maximum(n - 1, 0)
         return film
 
+    def _add_replicates(self, pixels, values, replicate) -> None:
+        n = self.width * self.height
+        if replicate.size and (replicate == replicate[0]).all():
+            # one randomisation (the usual chunk: samples k·P + p for one k)
+            r = int(replicate[0])
+            self.rep_count[r] += np.bincount(pixels, minlength=n)
+            for c in range(self.channels):
+                self.rep_sum[r, c] += np.bincount(pixels, weights=values[c], minlength=n)
+            return
+        slot = replicate.astype(np.int64) * n + pixels
+        size = self.replicates * n
+        self.rep_count += np.bincount(slot, minlength=size).reshape(self.replicates, n)
+        for c in range(self.channels):
+            self.rep_sum[:, c] += np.bincount(slot, weights=values[c], minlength=size).reshape(
+                self.replicates, n)
+
     def merge(self, other: "Film") -> None:
         self.sum += other.sum
         self.sum_sq += other.sum_sq
         self.count += other.count
         self.non_finite += other.non_finite
+        if self.replicates > 1:
+            self.rep_sum += other.rep_sum
+            self.rep_count += other.rep_count
 
     def mean(self) -> np.ndarray:
         """Per-pixel mean, (height, width, channels) float32."""
@@ -92,12 +134,32 @@ class Film:
         return m.T.reshape(self.height, self.width, self.channels).astype(np.float32)
 
     def variance_of_mean(self) -> np.ndarray:
-        """Unbiased estimate of Var[pixel mean] = s² / N, (height, width, channels) float32."""
+        """Estimate of Var[pixel mean], (height, width, channels) float32.
+
+        One randomisation: s² / N from the samples (unbiased for independent samples). K ≥ 2:
+        from the K randomisation means m_r with weights w_r = N_r / N (equal when every
+        randomisation got the same number of samples): K'/(K' − 1) · Σ_r w_r² (m_r − m̄)², K' the
+        randomisations the pixel has samples of; s² / N where K' < 2.
+        """
+        var = self._sample_variance_of_mean()
+        if self.replicates > 1:
+            total = np.maximum(self.count, 1)
+            mean = self.sum / total
+            has = self.rep_count > 0                                   # (K, n)
+            k = has.sum(0)
+            w = self.rep_count / total                                 # (K, n)
+            m_r = self.rep_sum / np.maximum(self.rep_count, 1)[:, None]  # (K, C, n)
+            spread = (np.square(w)[:, None] * np.square(m_r - mean[None])).sum(0)
+            rqmc = spread * (k / np.maximum(k - 1, 1))[None]
+            var = np.where((k >= 2)[None], rqmc, var)
+        return var.T.reshape(self.height, self.width, self.channels).astype(np.float32)
+
+    def _sample_variance_of_mean(self) -> np.ndarray:
+        """s² / N per pixel, (channels, n) float64."""
         n = np.maximum(self.count, 1)
         mean = self.sum / n
         s2 = np.maximum(self.sum_sq / n - mean * mean, 0) * n / np.maximum(n - 1, 1)
-        var = s2 / n
-        return var.T.reshape(self.height, self.width, self.channels).astype(np.float32)
+        return s2 / n
 
     def warn_non_finite(self, where: str) -> None:
         if self.non_finite:
