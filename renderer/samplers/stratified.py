@@ -42,14 +42,20 @@ class StratifiedSampler(Sampler):
     def sample_1d(self, j, key, d):
         n = self.pattern_count
         kd = combine(key, mix_scalar(d, 0x51))
+        # BEGIN EXERCISE ch03.stratification
+        # point j gets stratum π(j) of the N intervals, and a uniform position inside it
         stratum = permute(j, n, kd).astype(np.float32)
         return unit((stratum + jitter(self.jitter, kd, j, 0)) * np.float32(1 / n))
+        # END EXERCISE
 
     def sample_2d(self, j, key, d):
         r = self.resolution
         kd = combine(key, mix_scalar(d, 0x52))
+        # BEGIN EXERCISE ch03.stratification
+        # point j gets cell π(j) of the r × r grid (column π mod r, row π div r), uniform inside
         s = permute(j, r * r, kd)
         cell = np.stack([s % r, s // r]).astype(np.float32)
         cell[0] += jitter(self.jitter, kd, j, 0)
         cell[1] += jitter(self.jitter, kd, j, 1)
         return unit(cell * np.float32(1 / r))
+        # END EXERCISE
