@@ -48,14 +48,18 @@ def load_builtin(name, **params):
 
 def render(scene, spp: int | None = None, seed: int = 0, integrator=None, threads: int = 2,
            progress: bool = False, backend=None, time_limit: float | None = None, resume=None,
-           chunk: int | None = None, **params) -> RenderResult:
+           chunk: int | None = None, sampler=None, **params) -> RenderResult:
     """Render `scene` and return a `RenderResult` (unpacks as `image, variance`).
 
-    spp: samples per pixel (default: the scene's sampler `sample_count`).
+    spp: samples per pixel (default: the scene's sampler `sample_count`), rounded as the
+    sampler requires. sampler: a name (see `renderer.samplers.sampler_names()`), a `Sampler`,
+    or None for the scene's `<sampler>` (Mitsuba's `independent` when the scene names none).
     integrator: a name (see `renderer.integrators.integrator_names()`), an `Integrator` object,
     or None for the one the scene file asks for. params: integrator settings with Mitsuba's names
     (max_depth, rr_depth, hide_emitters) overriding the scene's.
-    image and variance are (height, width, 3) float32 arrays; variance is that of the pixel mean.
+    image and variance are (height, width, 3) float32 arrays; variance is that of the pixel mean
+    (per-sample for independent samples, from the randomisations for correlated samplers; see
+    `stats["variance"]`).
     backend: where the chunks run (`renderer.engine.ThreadBackend` with `threads` threads by
     default, `ProcessBackend`, `DaskBackend`); the image is the same on all of them, bit for bit.
     time_limit: stop after this many seconds, keeping the chunks done. resume: an earlier
@@ -64,9 +68,11 @@ def render(scene, spp: int | None = None, seed: int = 0, integrator=None, thread
     """
     from .integrators import Integrator, from_scene
     from .engine import CHUNK, render_samples
+    from .samplers import scene_sampler
 
     if not isinstance(integrator, Integrator):
         integrator = from_scene(scene.integrator, integrator, **params)
-    return render_samples(scene, integrator, scene.spp if spp is None else spp, seed=seed,
-                          threads=threads, progress=progress, backend=backend,
-                          time_limit=time_limit, resume=resume, chunk=chunk or CHUNK)
+    return render_samples(scene, integrator, spp, seed=seed, threads=threads,
+                          progress=progress, backend=backend, time_limit=time_limit,
+                          resume=resume, chunk=chunk or CHUNK,
+                          sampler=scene_sampler(scene, sampler, spp))

@@ -4,10 +4,12 @@ A render of `spp` samples per pixel over P pixels draws the camera samples s = 0
 sample s belongs to pixel s mod P, so any run of consecutive samples covers the image evenly.
 A chunk is a half-open range [start, stop) of sample indices, one task for a backend. It is
 traced in wavefronts of at most `CHUNK` samples, cut at multiples of `CHUNK`; a wavefront's random
-numbers come from its own generator, `default_rng(SeedSequence([seed, first sample]))`. The
-samples depend only on the seed and where the wavefronts start, never on which thread, process
-or machine renders them, and no two wavefronts of one image share random numbers because no two
-start at the same sample.
+numbers come from the sampler's stream for its sample indices (renderer/samplers/): the
+independent sampler draws from the wavefront's own generator,
+`default_rng(SeedSequence([seed, first sample]))`, the others hash (seed, pixel, sample,
+dimension). The samples depend only on the seed and where the wavefronts start, never on which
+thread, process or machine renders them, and no two wavefronts of one image share random
+numbers because no two start at the same sample.
 
 `render_chunk` reads nothing but its arguments and returns plain arrays, so that the same
 function runs in a thread, in a worker process or on a Dask worker.
@@ -30,11 +32,12 @@ CHUNK = 1 << 16
 @dataclass
 class RenderJob:
     """What every worker needs, sent to it once: the scene (unbuilt: the BVH is rebuilt on the
-    worker, never pickled), the integrator and the seed."""
+    worker, never pickled), the integrator, the seed and the sampler (None: independent)."""
 
     scene: object
     integrator: object
     seed: int
+    sampler: object = None
 
 
 @dataclass
@@ -46,6 +49,8 @@ class ChunkSums:
     samples per pixel. rays / embree_s: rays traced and seconds inside Embree while rendering
     the chunk (exact when a process renders one chunk at a time); seconds: wall time of the
     chunk on its worker; cpu_s: CPU time of the thread that rendered it.
+    rep_sum (K, channels, m), rep_count (K, m): the same sums per randomisation, when the sampler
+    has K ≥ 2 of them (else None).
     """
 
     start: int
@@ -59,6 +64,8 @@ class ChunkSums:
     embree_s: float = 0.0
     seconds: float = 0.0
     cpu_s: float = 0.0
+    rep_sum: np.ndarray | None = None
+    rep_count: np.ndarray | None = None
 
     @property
     def samples(self) -> int:
@@ -107,15 +114,22 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     m = min(stop - start, n_pixels)
     first = start % n_pixels
     rays0, embree0 = scene.accel.rays_traced, scene.accel.seconds
+    sampler = job.sampler
+    if sampler is None:
+        from ..samplers import IndependentSampler
+        sampler = IndependentSampler(1)
+    K = sampler.randomizations
     # the chunk's own film over its m pixels, indexed from first_pixel
-    film = Film(m, 1, len(integrator.channels))
+    film = Film(m, 1, len(integrator.channels), K)
     for a, b in split_ranges(stop, [(0, start)], wavefront):
-        rng = chunk_rng(job.seed, a)
-        pixels, o, d = cam.pixel_rays(rng, np.arange(a, b) % n_pixels)
-        film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, rng))
+        stream = sampler.stream(np.arange(a, b), n_pixels, job.seed, chunk_rng(job.seed, a))
+        pixels, o, d = cam.pixel_rays(stream, stream.pixel)
+        film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, stream),
+                 stream.replicate)
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
                      scene.accel.rays_traced - rays0, scene.accel.seconds - embree0,
-                     time.perf_counter() - t0, time.thread_time() - cpu0)
+                     time.perf_counter() - t0, time.thread_time() - cpu0,
+                     film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None)
 
 
 def split_ranges(total: int, done=(), chunk: int = CHUNK) -> list[tuple[int, int]]:

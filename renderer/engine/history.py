@@ -52,12 +52,20 @@ def load_partial(path) -> Partial:
     return Partial(Film.from_mean(w, h, image, variance, count), history)
 
 
-def check_resumable(history: dict, scene, integrator) -> None:
-    """ValueError naming the difference when `history` is not a render of this scene and
-    integrator at this resolution."""
+def check_resumable(history: dict, scene, integrator, sampler=None) -> None:
+    """ValueError naming the difference when `history` is not a render of this scene,
+    integrator and sampler at this resolution."""
     cam = scene.camera
+    if sampler is not None and sampler.randomizations > 1:
+        raise ValueError(f"cannot resume a render with {sampler.randomizations} randomisations: "
+                         "the stored image keeps the pixel means, not the sums of each "
+                         "randomisation (render with randomizations = 1 to resume)")
     wanted = {"resolution": [cam.width, cam.height], "integrator": repr(integrator),
               "scene": Path(str(scene.source)).name}
+    if sampler is not None:
+        wanted["sampler"] = sampler.identity()
+        # images from before samplers were recorded were rendered with the independent one
+        history = {"sampler": "independent(seed=0, randomizations=1)", **history}
     for key, value in wanted.items():
         found = history.get(key)
         if key == "scene" and found is not None:

@@ -89,19 +89,31 @@ def _now() -> str:
     return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
-def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
+def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, threads: int = 2,
                    progress: bool = False, backend=None, time_limit: float | None = None,
-                   resume: Partial | None = None, chunk: int = CHUNK) -> RenderResult:
-    """Render `spp` samples per pixel of `scene` with `integrator` (see `renderer.render`).
+                   resume: Partial | None = None, chunk: int = CHUNK,
+                   sampler=None) -> RenderResult:
+    """Render `scene` with `integrator` (see `renderer.render`).
 
+    sampler: a `renderer.samplers.Sampler` (default: independent); spp: samples per pixel,
+    overriding the sampler's count (rounded by the sampler's rule); one of the two is needed.
     backend: a `ThreadBackend` (default, `threads` threads), `ProcessBackend` or `DaskBackend`.
     time_limit: seconds after which no further chunk is waited for. resume: a `Partial` whose
     samples are kept (its seed is used); spp is then the total to reach. chunk: samples per chunk
     (one task of a backend; traced in wavefronts of at most `CHUNK`): the same seed and chunk
     give the same image on every backend.
     """
-    if spp < 1:
-        raise ValueError(f"spp must be at least 1, got {spp}")
+    from ..samplers import IndependentSampler
+
+    if sampler is None:
+        if spp is None:
+            raise ValueError("render_samples needs spp or a sampler")
+        if spp < 1:
+            raise ValueError(f"spp must be at least 1, got {spp}")
+        sampler = IndependentSampler(spp)
+    elif spp is not None and spp != sampler.sample_count:
+        sampler = sampler.with_sample_count(spp)
+    spp = sampler.sample_count
     if time_limit is not None and time_limit <= 0:
         raise ValueError(f"the time limit must be positive, got {time_limit}")
     backend = backend or ThreadBackend(threads)
@@ -113,15 +125,15 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
     if resume is not None:
         from .history import check_resumable
 
-        check_resumable(resume.history, scene, integrator)
+        check_resumable(resume.history, scene, integrator, sampler)
         seed, film = int(resume.history["seed"]), resume.film
         done = [tuple(r) for r in resume.history["done"]]
         runs = list(resume.history.get("runs", []))
     else:
-        film, done, runs = Film(cam.width, cam.height, channels), [], []
+        film, done, runs = Film(cam.width, cam.height, channels, sampler.randomizations), [], []
     before = sum(b - a for a, b in done)
     ranges = split_ranges(total, done, chunk)
-    job = RenderJob(scene, integrator, int(seed))
+    job = RenderJob(scene, integrator, int(seed), sampler)
     bar = None
     if progress and ranges:
         from tqdm import tqdm
@@ -135,7 +147,8 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
 
     def fold(i):
         s = arrived.pop(i)
-        film.add_sums(s.first_pixel, s.sum, s.sum_sq, s.count, s.non_finite)
+        film.add_sums(s.first_pixel, s.sum, s.sum_sq, s.count, s.non_finite, s.rep_sum,
+                      s.rep_count)
         done.append((s.start, s.stop))
 
     stream = backend.run(job, ranges) if ranges else iter(())
@@ -183,7 +196,8 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
                                  f"multiples of {CHUNK} samples",
                "target_samples": int(total), "target_spp": int(spp), "samples": int(samples),
                "spp": samples / n_pixels, "done": done, "scene": str(scene.source),
-               "integrator": repr(integrator), "resolution": [cam.width, cam.height],
+               "integrator": repr(integrator), "sampler": sampler.identity(),
+               "resolution": [cam.width, cam.height],
                "runs": runs}
     workers = backend.workers
     stats = {"time_s": elapsed, "spp": samples / n_pixels, "samples": int(new), "rays": int(rays),
@@ -197,7 +211,11 @@ def render_samples(scene, integrator, spp: int, seed: int = 0, threads: int = 2,
              # worker time inside render_chunk, and the rest of the workers' wall time per
              # chunk: scheduling, sending, merging, waiting (the backend's per-task overhead)
              "busy_s": busy_s, "cpu_s": cpu_s,
-             "overhead_per_chunk_s": (workers * elapsed - busy_s) / len(ranges) if ranges else 0.0}
+             "overhead_per_chunk_s": (workers * elapsed - busy_s) / len(ranges) if ranges else 0.0,
+             "sampler": sampler.name, "randomizations": sampler.randomizations,
+             "variance": ("per-sample" if sampler.randomizations == 1 else
+                          f"from {sampler.randomizations} randomisations"),
+             "honest_variance": sampler.honest_variance}
     result = RenderResult(film.mean(), film.variance_of_mean(), tuple(integrator.channels), stats,
                           history)
     if stopped == "interrupted":

@@ -18,7 +18,7 @@ class AOVIntegrator(Integrator):
     channels = ("albedo.R", "albedo.G", "albedo.B", "nn.X", "nn.Y", "nn.Z", "depth.Y")
     defaults = {}
 
-    def radiance(self, scene, origins, directions, rng):
+    def radiance(self, scene, origins, directions, sampler):
         n = origins.shape[1]
         out = np.zeros((7, n), np.float32)
         hit = scene.accel.intersect(origins, directions)

@@ -43,9 +43,12 @@ class Integrator:
         args = ", ".join(f"{k}={v}" for k, v in self.settings.items())
         return f"{type(self).__name__}({args})"
 
-    def radiance(self, scene, origins: np.ndarray, directions: np.ndarray,
-                 rng: np.random.Generator) -> np.ndarray:
-        """Estimates of L along each camera ray: (len(channels), n) float32."""
+    def radiance(self, scene, origins: np.ndarray, directions: np.ndarray, sampler) -> np.ndarray:
+        """Estimates of L along each camera ray: (len(channels), n) float32.
+
+        sampler: the chunk's sample stream (renderer/samplers/), whose lanes are the n camera
+        samples, or a numpy Generator (independent numbers). Draws name the lanes they are for.
+        """
         raise NotImplementedError
 
 

@@ -18,7 +18,7 @@ class EmissionIntegrator(Integrator):
     chapter = 1
     defaults = {"hide_emitters": False}
 
-    def radiance(self, scene, origins, directions, rng):
+    def radiance(self, scene, origins, directions, sampler):
         n = origins.shape[1]
         L = np.zeros((3, n), np.float32)
         if self.hide_emitters:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..interaction import surface_interaction
+from ..samplers import draw_2d
 from .base import Integrator, continue_rays, sample_hemisphere
 from .dispatch import emitted_radiance
 
@@ -24,7 +25,7 @@ class HemisphereIntegrator(Integrator):
     chapter = 5
     defaults = {"sampling": "cosine", "hide_emitters": False}
 
-    def radiance(self, scene, origins, directions, rng):
+    def radiance(self, scene, origins, directions, sampler):
         n = origins.shape[1]
         L = np.zeros((3, n), np.float32)
         hit = scene.accel.intersect(origins, directions)
@@ -40,7 +41,7 @@ class HemisphereIntegrator(Integrator):
         if not self.hide_emitters:
             L[:, idx] = emitted_radiance(scene, si, wo)
         # one sample of the integral: f·cos/p times the emitted radiance found along ω_i
-        wi, weight, _ = sample_hemisphere(scene, si, wo, rng.random((2, idx.size), np.float32),
+        wi, weight, _ = sample_hemisphere(scene, si, wo, draw_2d(sampler, idx, idx.size),
                                           self.sampling)
         L[:, idx] += weight * _emitted_along(scene, continue_rays(scene, si, wi), wi)
         return L

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..interaction import surface_interaction
+from ..samplers import as_stream, draw_1d_2d
 from .base import Integrator, continue_rays, depth_limit
 from .dispatch import emitter_hits, sample_bsdfs
 from .russian_roulette import russian_roulette
@@ -26,8 +27,9 @@ class PathIntegrator(Integrator):
     chapter = 7
     defaults = {"max_depth": -1, "rr_depth": 5, "rr": "mitsuba", "hide_emitters": False}
 
-    def radiance(self, scene, origins, directions, rng):
+    def radiance(self, scene, origins, directions, sampler):
         n = origins.shape[1]
+        sampler = as_stream(sampler, n)
         L = np.zeros((3, n), np.float32)
         beta = np.ones((3, n), np.float32)
         alive = np.arange(n)          # which camera sample each live path belongs to
@@ -58,11 +60,11 @@ class PathIntegrator(Integrator):
             # END EXERCISE
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
             # BEGIN EXERCISE ch07.iterative-path
-            wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, rng.random((3, alive.size), np.float32))
+            wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, draw_1d_2d(sampler, alive, alive.size))
             beta = beta * weight
             # END EXERCISE
             # --- Russian roulette: survive with q, divide by q to stay unbiased ---
-            survive, beta = russian_roulette(beta, depth, rng, self.rr, self.rr_depth)
+            survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))
             alive, beta = alive[keep], np.take(beta, keep, axis=1)
             d = np.take(wi, keep, axis=1)

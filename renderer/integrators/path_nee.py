@@ -17,6 +17,7 @@ import numpy as np
 from ..accel import shadow_rays
 from ..frame import to_local
 from ..interaction import surface_interaction
+from ..samplers import as_stream, draw_1d_2d
 from ..sampling import balance_heuristic, power_heuristic
 from .base import Integrator, continue_rays, depth_limit
 from .dispatch import emitter_hits, eval_bsdfs, sample_bsdfs
@@ -43,9 +44,10 @@ class NEEPathIntegrator(Integrator):
             return None
         return HEURISTICS[self.heuristic](p_this, p_other).astype(np.float32)
 
-    def radiance(self, scene, origins, directions, rng):
+    def radiance(self, scene, origins, directions, sampler):
         lights = scene.light_sampler(self.light_selection)
         n = origins.shape[1]
+        sampler = as_stream(sampler, n)
         L = np.zeros((3, n), np.float32)
         beta = np.ones((3, n), np.float32)
         alive = np.arange(n)
@@ -82,12 +84,12 @@ class NEEPathIntegrator(Integrator):
             wo_local = to_local(wo, si.s, si.t, si.n)
             # --- next-event estimation: a light sample and a shadow ray ---
             if not lights.empty:
-                self._next_event(scene, lights, si, wo_local, beta, alive, L, rng)
+                self._next_event(scene, lights, si, wo_local, beta, alive, L, sampler)
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
-            wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((3, alive.size), np.float32),
+            wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, draw_1d_2d(sampler, alive, alive.size),
                                                      wo_local=wo_local)
             beta = beta * weight
-            survive, beta = russian_roulette(beta, depth, rng, self.rr, self.rr_depth)
+            survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))
             alive, beta = alive[keep], beta[:, keep]
             prev_p, prev_pdf, prev_delta = si.p[:, keep], pdf[keep], is_delta[keep]
@@ -107,9 +109,10 @@ class NEEPathIntegrator(Integrator):
         # END EXERCISE
         return np.where(prev_delta, np.float32(1), w)
 
-    def _next_event(self, scene, lights, si, wo_local, beta, alive, L, rng):
+    def _next_event(self, scene, lights, si, wo_local, beta, alive, L, sampler):
         """Add β·f·cos·L_e/p_light (times its MIS weight) for one light sample per path."""
-        u = rng.random((3, alive.size), np.float32)
+        # the light (1D: which light and triangle), then the point on it (2D)
+        u = np.concatenate([sampler.next_1d(alive)[None], sampler.next_2d(alive)])
         ls = lights.sample(si.p, u)
         wi_local = to_local(ls.wi, si.s, si.t, si.n)
         f, bsdf_pdf = eval_bsdfs(scene, si, wo_local, wi_local)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..interaction import surface_interaction
+from ..samplers import as_stream, draw_1d_2d
 from .base import HEMISPHERE_STRATEGIES, Integrator, continue_rays, depth_limit, sample_hemisphere
 from .dispatch import emitted_radiance, sample_bsdfs
 from .russian_roulette import russian_roulette
@@ -27,16 +28,19 @@ class RecursivePathIntegrator(Integrator):
     defaults = {"max_depth": 8, "rr_depth": 5, "rr": "none", "sampling": "bsdf",
                 "hide_emitters": False}
 
-    def radiance(self, scene, origins, directions, rng):
+    def radiance(self, scene, origins, directions, sampler):
         if self.sampling not in ("bsdf",) + HEMISPHERE_STRATEGIES:
             raise ValueError(f"sampling '{self.sampling}' is not one of bsdf, "
                              f"{', '.join(HEMISPHERE_STRATEGIES)}")
-        return self.trace(scene, origins, directions, 1, np.ones((3, origins.shape[1]), np.float32), rng)
+        n = origins.shape[1]
+        return self.trace(scene, origins, directions, 1, np.ones((3, n), np.float32),
+                          as_stream(sampler, n), np.arange(n))
 
-    def trace(self, scene, o, d, depth, beta, rng):
+    def trace(self, scene, o, d, depth, beta, sampler, lanes):
         """L arriving along rays (o, d) whose hit will be path vertex number `depth`: (3, n).
 
         beta: (3, n) throughput of the path so far, used only to choose Russian roulette's q.
+        sampler: the sample stream; lanes: (n,) the camera sample each ray belongs to.
         """
         n = o.shape[1]
         L = np.zeros((3, n), np.float32)
@@ -60,19 +64,19 @@ class RecursivePathIntegrator(Integrator):
         if depth >= depth_limit(self.max_depth):
             return L
         # END EXERCISE
-        u = rng.random((3, idx.size), np.float32)
+        u = draw_1d_2d(sampler, lanes[idx], idx.size)
         if self.sampling == "bsdf":
             wi, weight, _, _ = sample_bsdfs(scene, si, wo, u)
         else:
             wi, weight, _ = sample_hemisphere(scene, si, wo, u[1:], self.sampling)
         # Russian roulette: q from the whole throughput, this level divides its own weight by q
-        survive, weight = russian_roulette(weight, depth, rng, self.rr, self.rr_depth,
-                                           throughput=beta[:, idx] * weight)
+        survive, weight = russian_roulette(weight, depth, sampler, self.rr, self.rr_depth,
+                                           throughput=beta[:, idx] * weight, lanes=lanes[idx])
         go = np.flatnonzero(survive & (weight.max(0) > 0))
         # BEGIN EXERCISE ch05.recursive-path
         # L_i(x, ω_i) = L_o(x', −ω_i): the same question one bounce further
         Li = self.trace(scene, continue_rays(scene, si, wi)[:, go], wi[:, go], depth + 1,
-                        beta[:, idx[go]] * weight[:, go], rng)
+                        beta[:, idx[go]] * weight[:, go], sampler, lanes[idx[go]])
         L[:, idx[go]] += weight[:, go] * Li
         # END EXERCISE
         return L

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..samplers import draw_1d
+
 #: the survival rules we offer: Mitsuba's (to match its references), the seed lesson's, and one
 #: whose variance stays bounded (pbrt-v4's)
 RR_MODES = ("mitsuba", "seed", "bounded", "none")
@@ -35,13 +37,15 @@ def survival_probability(beta: np.ndarray, mode: str) -> np.ndarray:
     raise ValueError(f"unknown Russian roulette mode '{mode}'; choose one of {', '.join(RR_MODES)}")
 
 
-def russian_roulette(beta: np.ndarray, depth: int, rng: np.random.Generator, mode: str = "mitsuba",
-                     rr_depth: int = 5, throughput: np.ndarray | None = None):
+def russian_roulette(beta: np.ndarray, depth: int, sampler, mode: str = "mitsuba",
+                     rr_depth: int = 5, throughput: np.ndarray | None = None, lanes=None):
     """Decide which paths survive this bounce.
 
     beta: (3, n) the factor to divide by q — the path throughput after this bounce's BSDF weight
     (iterative form) or this bounce's weight alone (recursive form, which then passes the full
-    `throughput` (3, n) that q is computed from). depth: path vertices so far.
+    `throughput` (3, n) that q is computed from). depth: path vertices so far. sampler: the
+    sample stream (one 1D draw for the lanes `lanes`, the camera samples of the n paths) or a
+    numpy Generator.
     Returns (survive (n,) bool, beta (3, n) with survivors divided by their q).
     Before `rr_depth`, or with mode "none", every path survives unchanged.
     """
@@ -50,7 +54,7 @@ def russian_roulette(beta: np.ndarray, depth: int, rng: np.random.Generator, mod
         return np.ones(n, bool), beta
     q = survival_probability(beta if throughput is None else throughput, mode)
     # BEGIN EXERCISE ch06.russian-roulette
-    survive = rng.random(n, dtype=np.float32) < q
+    survive = draw_1d(sampler, lanes, n) < q
     # divide by the survival probability: keeps the estimator unbiased
     beta = beta / np.where(survive, q, np.float32(1))
     # END EXERCISE

@@ -8,7 +8,7 @@ dimensions and randomisations.
 """
 from __future__ import annotations
 
-from .base import IndependentStream, SampleStream, Sampler, as_stream
+from .base import IndependentStream, SampleStream, Sampler, as_stream, draw_1d, draw_1d_2d, draw_2d
 from .independent import IndependentSampler
 from .ldsampler import LowDiscrepancySampler
 from .multijitter import MultijitterSampler
@@ -24,7 +24,8 @@ BEST = "sobol"
 MITSUBA_DEFAULT = "independent"
 
 __all__ = ["SAMPLERS", "BEST", "MITSUBA_DEFAULT", "Sampler", "SampleStream", "IndependentStream",
-           "as_stream", "make_sampler", "sampler_names", "rounded_sample_count"]
+           "as_stream", "draw_1d", "draw_1d_2d", "draw_2d", "make_sampler", "sampler_names", "scene_sampler",
+           "rounded_sample_count", "IndependentSampler"]
 
 
 def sampler_names():
@@ -42,3 +43,20 @@ def make_sampler(name: str, sample_count: int = 4, **props) -> Sampler:
     if name not in SAMPLERS:
         raise ValueError(f"unknown sampler '{name}'; choose one of {', '.join(sampler_names())}")
     return SAMPLERS[name](sample_count, **props)
+
+
+def scene_sampler(scene, sampler=None, spp: int | None = None, default: str = MITSUBA_DEFAULT) -> Sampler:
+    """The sampler a render of `scene` uses.
+
+    sampler: a name or a `Sampler` (wins), else the scene's own (`scene.camera.sampler`, from
+    its `<sampler>`), else `default` (Mitsuba's `independent` for the library, our best on the
+    command line). spp overrides the sample count (default: the scene's `spp`).
+    """
+    count = spp or scene.spp
+    if isinstance(sampler, Sampler):
+        return sampler if spp is None or spp == sampler.sample_count else sampler.with_sample_count(spp)
+    named = getattr(scene.camera, "sampler", None)
+    if sampler is None and isinstance(named, Sampler):
+        chosen = named
+        return chosen if spp is None or spp == chosen.sample_count else chosen.with_sample_count(spp)
+    return make_sampler(sampler or default, count)

@@ -81,6 +81,13 @@ class IndependentStream:
         self.replicate = replicate
         self.dimension = 0
 
+    def __getattr__(self, name):
+        # an integrator written for a numpy Generator (random, integers, ...) still works: it
+        # draws from the same generator, in call order
+        if name == "rng":
+            raise AttributeError(name)
+        return getattr(self.rng, name)
+
     def next_1d(self, lanes=None) -> np.ndarray:
         self.dimension += 1
         return self.rng.random(self.n if lanes is None else len(lanes), dtype=np.float32)
@@ -131,7 +138,7 @@ class Sampler:
         if K < 1:
             raise ValueError(f"randomizations must be at least 1, got {K}")
         if int(sample_count) < 1:
-            raise ValueError(f"sample_count must be at least 1, got {sample_count}")
+            raise ValueError(f"sample_count (spp) must be at least 1, got {sample_count}")
         self.randomizations = K
         self.requested = int(sample_count)
         # every randomisation gets a full pattern of the size this sampler supports
@@ -182,6 +189,11 @@ class Sampler:
         return (f"{type(self).__name__}(sample_count={self.sample_count}, seed={self.seed}, "
                 f"randomizations={self.randomizations}{extra})")
 
+    def identity(self) -> str:
+        """Everything that decides the numbers except the sample count, e.g. for resuming."""
+        extra = "".join(f", {k}={v}" for k, v in sorted(self.props.items()))
+        return f"{self.name}(seed={self.seed}, randomizations={self.randomizations}{extra})"
+
     @property
     def honest_variance(self) -> bool:
         """Whether the film's variance of the pixel mean is an unbiased estimate for this sampler."""
@@ -203,3 +215,21 @@ class Sampler:
 def unit(x: np.ndarray) -> np.ndarray:
     """float32 values clamped below 1 (stratum + jitter divided by the strata may round to 1)."""
     return np.minimum(x.astype(np.float32, copy=False), ONE_MINUS)
+
+
+def draw_1d(source, lanes, n: int) -> np.ndarray:
+    """One 1D draw for `lanes` (n of them) from a stream or a numpy Generator: (n,) float32."""
+    return as_stream(source, n).next_1d(lanes)
+
+
+def draw_1d_2d(source, lanes, n: int) -> np.ndarray:
+    """A 1D draw (a discrete choice: a lobe, a light) then a 2D draw (a point), stacked: (3, n).
+
+    From a Generator this is exactly `rng.random((3, n), np.float32)` (rows in order)."""
+    s = as_stream(source, n)
+    return np.concatenate([s.next_1d(lanes)[None], s.next_2d(lanes)])
+
+
+def draw_2d(source, lanes, n: int) -> np.ndarray:
+    """One 2D draw for `lanes` (n of them) from a stream or a numpy Generator: (2, n) float32."""
+    return as_stream(source, n).next_2d(lanes)

@@ -60,13 +60,15 @@ def to_unit_float(x: np.ndarray) -> np.ndarray:
 
 
 def reverse_bits(x: np.ndarray) -> np.ndarray:
-    """Reverse the 32 bits of each value (the base-2 radical inverse as a fixed-point number)."""
+    """Reverse the 32 bits of each value (the base-2 radical inverse as a fixed-point number).
+
+    Swap neighbouring bits, pairs and nibbles inside each byte, then reverse the byte order.
+    """
     x = np.asarray(x, U32)
     x = ((x >> U32(1)) & U32(0x55555555)) | ((x & U32(0x55555555)) << U32(1))
     x = ((x >> U32(2)) & U32(0x33333333)) | ((x & U32(0x33333333)) << U32(2))
     x = ((x >> U32(4)) & U32(0x0F0F0F0F)) | ((x & U32(0x0F0F0F0F)) << U32(4))
-    x = ((x >> U32(8)) & U32(0x00FF00FF)) | ((x & U32(0x00FF00FF)) << U32(8))
-    return (x >> U32(16)) | (x << U32(16))
+    return x.byteswap()
 
 
 def _mask_for(n: int) -> int:
@@ -120,32 +122,23 @@ def permute(i: np.ndarray, n: int, key: np.ndarray) -> np.ndarray:
     return ((out.astype(np.uint64) + p_all.astype(np.uint64)) % np.uint64(n)).astype(U32)
 
 
+def scramble_reversed(v: np.ndarray, key) -> np.ndarray:
+    """Burley's hash on bit-reversed values v: each bit flipped by a hash of the bits below it
+    (multiplications carry information only from low bits to high bits)."""
+    key = np.asarray(key, U32)
+    v = v ^ (v * U32(0x3D20ADEA))
+    v = v + key
+    v = v * ((key >> U32(16)) | U32(1))
+    v = v ^ (v * U32(0x05526C56))
+    return v ^ (v * U32(0x53A22864))
+
+
 def owen_scramble(x: np.ndarray, key: np.ndarray) -> np.ndarray:
     """A nested uniform (Owen) scramble of 32-bit fixed-point values x/2^32, one tree per key.
 
     Each bit is flipped by a hash of the bits above it, so every dyadic interval is mapped onto a
     dyadic interval of the same size: nets stay nets, and each point becomes uniform on [0, 1).
     Implemented as Burley's hash ("Practical hash-based Owen scrambling", 2020) on the reversed
-    bits, whose multiplications carry information only from low bits to high bits.
+    bits (`scramble_reversed`).
     """
-    key = np.asarray(key, U32)
-    v = reverse_bits(x)
-    v = v ^ (v * U32(0x3D20ADEA))
-    v = v + key
-    v = v * ((key >> U32(16)) | U32(1))
-    v = v ^ (v * U32(0x05526C56))
-    v = v ^ (v * U32(0x53A22864))
-    return reverse_bits(v)
-
-
-def shuffle_index(j: np.ndarray, bits: int, key: np.ndarray) -> np.ndarray:
-    """A nested scramble of sample indices j < 2^bits: a permutation of [0, 2^bits) per key.
-
-    The index is Owen-scrambled as a fixed-point number, so bit b of the result depends only on
-    bit b and the bits above it. For j < 2^a the bits from a up are zero, so they come out as a
-    constant: the first 2^a indices map onto 2^a indices that differ only in their low a bits,
-    and the first 2^a points of a (0, 2)-sequence taken at them still form a (shifted) net.
-    """
-    if bits == 0:
-        return np.zeros(np.shape(j), U32)
-    return owen_scramble(np.asarray(j, U32), key) & U32((1 << bits) - 1)
+    return reverse_bits(scramble_reversed(reverse_bits(x), key))

@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Sampler, unit
-from .hashing import U32, combine, mix_scalar, owen_scramble, shuffle_index, to_unit_float
-from .sequences import sobol_second, van_der_corput
+from .hashing import U32, combine, mix_scalar, reverse_bits, scramble_reversed, to_unit_float
+from .sequences import sobol_second
 
 
 class SobolSampler(Sampler):
@@ -38,21 +38,32 @@ class SobolSampler(Sampler):
 
     def prepare(self):
         self.bits = max(int(self.pattern_count - 1).bit_length(), 0)
-        idx = np.arange(1 << self.bits, dtype=U32)
-        self.vdc = van_der_corput(idx)
-        self.sobol = sobol_second(idx)
+        k = self.bits
+        # tables indexed by u, the top k bits of the scrambled *reversed* index: the index is
+        # s = reverse_k(u), and each table holds its coordinate bit-reversed (the domain in which
+        # the scramble works), so that a draw needs no bit reversal before the last one
+        u = np.arange(1 << k, dtype=U32)
+        s = reverse_bits(u) >> U32(32 - k) if k else u
+        self.x_rev = s.astype(U32)                      # reverse(van der Corput(s)) = s
+        self.y_rev = reverse_bits(sobol_second(s))
+        self.j_shift = U32(32 - k) if k else None
 
     def _index(self, j, kd):
-        return shuffle_index(j, self.bits, combine(kd, 0x91))
+        """u (m,): the point's shuffled index, as the top bits of a nested scramble of j."""
+        if self.j_shift is None:
+            return np.zeros(j.shape, U32)
+        return scramble_reversed(reverse_bits(j), combine(kd, 0x91)) >> self.j_shift
+
+    def _coordinate(self, table, u, key):
+        return to_unit_float(reverse_bits(scramble_reversed(np.take(table, u), key)))
 
     def sample_1d(self, j, key, d):
         kd = combine(key, mix_scalar(d, 0x90))
-        s = self._index(j, kd)
-        return unit(to_unit_float(owen_scramble(np.take(self.vdc, s), combine(kd, 0x92))))
+        u = self._index(j, kd)
+        return unit(self._coordinate(self.x_rev, u, combine(kd, 0x92)))
 
     def sample_2d(self, j, key, d):
         kd = combine(key, mix_scalar(d, 0x90))
-        s = self._index(j, kd)
-        return unit(np.stack([
-            to_unit_float(owen_scramble(np.take(self.vdc, s), combine(kd, 0x93))),
-            to_unit_float(owen_scramble(np.take(self.sobol, s), combine(kd, 0x94)))]))
+        u = self._index(j, kd)
+        return unit(np.stack([self._coordinate(self.x_rev, u, combine(kd, 0x93)),
+                              self._coordinate(self.y_rev, u, combine(kd, 0x94))]))

@@ -45,7 +45,8 @@ class PerspectiveCamera:
     to_world: (4, 4) camera-to-world matrix (columns: left, up, forward, position).
     fov: field of view in degrees along `fov_axis`; width, height: film size in pixels.
     near_clip: rays start this far along the view axis, as Mitsuba's `near_clip` (its `mint`).
-    `film` (an hdrfilm) and `sampler` (its sample count) are the nested plugins it was loaded
+    `film` (an hdrfilm) and `sampler` (a `renderer.samplers.Sampler`, or None when the scene
+    names none) are the nested plugins it was loaded
     with. Difference from Mitsuba: no principal point offset, no crop window.
 
     Parameters:
@@ -57,7 +58,8 @@ class PerspectiveCamera:
     - far_clip (float, 10000): must exceed near_clip
     - focus_distance (float, far_clip): accepted (a pinhole is in focus everywhere)
     - film (nested film): required (an hdrfilm with an rfilter)
-    - sampler (nested sampler, independent 4 spp): the samples per pixel
+    - sampler (nested sampler, independent 4 spp): which numbers each sample gets (Mitsuba's
+      samplers; see renderer/samplers/)
     """
 
     def __init__(self, to_world, fov=39.3077, fov_axis="x", width=256, height=256,
@@ -142,15 +144,18 @@ class PerspectiveCamera:
         o = self.to_world[:3, 3:4].astype(f32) + d * (f32(self.near_clip) / inv_len)
         return o, d
 
-    def pixel_rays(self, rng: np.random.Generator, pixels: np.ndarray | None = None):
+    def pixel_rays(self, sampler, pixels: np.ndarray | None = None):
         """One box-filtered camera ray per pixel.
 
-        pixels: flat pixel indices (n,) (row-major, row 0 on top); all pixels when None.
-        Returns (pixels (n,), origins (3, n), directions (3, n)); the sample is uniform in the pixel.
+        sampler: the chunk's sample stream (its first 2D draw is the position in the pixel), or
+        a numpy Generator. pixels: flat pixel indices (n,) (row-major, row 0 on top); all pixels
+        when None. Returns (pixels (n,), origins (3, n), directions (3, n)).
         """
+        from ..samplers import as_stream
+
         if pixels is None:
             pixels = np.arange(self.width * self.height)
-        u = rng.random((2, pixels.size), dtype=np.float32)
+        u = as_stream(sampler, pixels.size).next_2d()
         film = np.empty((2, pixels.size), np.float32)
         grid = self._grid
         if grid is None:
@@ -196,7 +201,6 @@ def read_film_and_sampler(props):
         raise props.where.error("the sensor has no film: Mitsuba's default film uses a "
                                 "gaussian rfilter, which this renderer does not have; add "
                                 "an hdrfilm with a box rfilter")
-    if sampler is None:
-        from ..samplers import IndependentSampler
-        sampler = IndependentSampler(4)
+    # a sensor without a sampler keeps None: the scene names none (4 samples per pixel,
+    # Mitsuba's independent sampler in the library, our best on the command line)
     return film, sampler
