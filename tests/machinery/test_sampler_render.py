@@ -1,0 +1,78 @@
+"""Samplers inside a render: what the engine hands the camera and the integrators.
+
+- `independent` draws exactly what the chunk's Generator gave before samplers existed (the
+  camera's 2D draw, then each integrator's draws in order): images are unchanged bit for bit;
+- with a stateless sampler a sample's numbers follow its global index: cutting the image into
+  other chunks (so lanes are compacted and reordered differently) gives the same image;
+- a render reports which sampler and which variance estimate it used; spp is rounded by the
+  sampler's rule.
+"""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer.engine import CHUNK
+from renderer.film import Film
+from renderer.integrators import make_integrator
+from renderer.samplers import make_sampler
+
+from .test_render import _scene
+
+
+@pytest.mark.parametrize("integrator", ["path_mis", "path", "path_recursive", "hemisphere"])
+def test_independent_sampler_draws_what_the_chunk_generator_gives(integrator):
+    scene = _scene(16)
+    spp, seed = 3, 4
+    result = renderer.render(scene, spp=spp, seed=seed, integrator=integrator, threads=1,
+                             sampler="independent")
+    # the render as the engine did it before samplers: one Generator per chunk, used directly
+    cam = scene.camera
+    n_pixels = cam.width * cam.height
+    total = n_pixels * spp
+    film = Film(cam.width, cam.height, 3)
+    integ = make_integrator(integrator)
+    for chunk in range(-(-total // CHUNK)):
+        rng = np.random.default_rng(np.random.SeedSequence([seed, chunk]))
+        pixels = np.arange(chunk * CHUNK, min((chunk + 1) * CHUNK, total)) % n_pixels
+        pixels, o, d = cam.pixel_rays(rng, pixels)
+        film.add(pixels, integ.radiance(scene, o, d, rng))
+    np.testing.assert_array_equal(result.image, film.mean())
+    np.testing.assert_array_equal(result.variance, film.variance_of_mean())
+
+
+@pytest.mark.parametrize("name", ["sobol", "stratified", "orthogonal"])
+def test_chunking_does_not_change_a_stateless_samplers_image(name, monkeypatch):
+    scene = _scene(16)
+    sampler = make_sampler(name, 16 if name != "orthogonal" else 25, randomizations=1)
+    whole = renderer.render(scene, seed=3, integrator="path_mis", threads=1, sampler=sampler)
+    monkeypatch.setattr("renderer.engine.CHUNK", 333)      # chunks that straddle pixels and samples
+    cut = renderer.render(scene, seed=3, integrator="path_mis", threads=2, sampler=sampler)
+    # only the order of the float64 sums differs
+    np.testing.assert_allclose(cut.image, whole.image, rtol=1e-6, atol=1e-7)
+
+
+def test_independent_sampler_depends_on_the_chunks(monkeypatch):
+    """The contrast: independent numbers follow the chunk's Generator, so chunks matter."""
+    scene = _scene(16)
+    whole = renderer.render(scene, spp=4, seed=3, integrator="path_mis", threads=1)
+    monkeypatch.setattr("renderer.engine.CHUNK", 333)
+    cut = renderer.render(scene, spp=4, seed=3, integrator="path_mis", threads=1)
+    assert not np.allclose(cut.image, whole.image, rtol=1e-6, atol=1e-7)
+
+
+def test_render_reports_its_sampler_and_rounds_spp():
+    scene = _scene(8)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        r = renderer.render(scene, spp=20, integrator="path_mis", sampler="stratified")
+    assert r.stats["spp"] == 25 and r.stats["sampler"] == "stratified"
+    assert any("25 samples per pixel instead of 20" in str(w.message) for w in caught)
+    assert r.stats["variance"] == "per-sample" and not r.stats["honest_variance"]
+    s = renderer.render(scene, spp=16, integrator="path_mis", sampler="sobol")
+    assert s.stats["variance"] == "from 4 randomisations" and s.stats["honest_variance"]
+    i = renderer.render(scene, spp=4, integrator="path_mis")
+    assert i.stats["sampler"] == "independent" and i.stats["honest_variance"]
