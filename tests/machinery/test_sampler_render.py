@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.engine import CHUNK
+from renderer.engine.chunks import CHUNK, chunk_rng, split_ranges
 from renderer.film import Film
 from renderer.integrators import make_integrator
 from renderer.samplers import make_sampler
@@ -35,32 +35,31 @@ def test_independent_sampler_draws_what_the_chunk_generator_gives(integrator):
     total = n_pixels * spp
     film = Film(cam.width, cam.height, 3)
     integ = make_integrator(integrator)
-    for chunk in range(-(-total // CHUNK)):
-        rng = np.random.default_rng(np.random.SeedSequence([seed, chunk]))
-        pixels = np.arange(chunk * CHUNK, min((chunk + 1) * CHUNK, total)) % n_pixels
-        pixels, o, d = cam.pixel_rays(rng, pixels)
+    for a, b in split_ranges(total, [], CHUNK):
+        rng = chunk_rng(seed, a)
+        pixels, o, d = cam.pixel_rays(rng, np.arange(a, b) % n_pixels)
         film.add(pixels, integ.radiance(scene, o, d, rng))
     np.testing.assert_array_equal(result.image, film.mean())
     np.testing.assert_array_equal(result.variance, film.variance_of_mean())
 
 
 @pytest.mark.parametrize("name", ["sobol", "stratified", "orthogonal"])
-def test_chunking_does_not_change_a_stateless_samplers_image(name, monkeypatch):
+def test_chunking_does_not_change_a_stateless_samplers_image(name):
     scene = _scene(16)
     sampler = make_sampler(name, 16 if name != "orthogonal" else 25, randomizations=1)
     whole = renderer.render(scene, seed=3, integrator="path_mis", threads=1, sampler=sampler)
-    monkeypatch.setattr("renderer.engine.CHUNK", 333)      # chunks that straddle pixels and samples
-    cut = renderer.render(scene, seed=3, integrator="path_mis", threads=2, sampler=sampler)
+    # chunks (and so wavefronts) that straddle pixels and samples
+    cut = renderer.render(scene, seed=3, integrator="path_mis", threads=2, sampler=sampler,
+                          chunk=333)
     # only the order of the float64 sums differs
     np.testing.assert_allclose(cut.image, whole.image, rtol=1e-6, atol=1e-7)
 
 
-def test_independent_sampler_depends_on_the_chunks(monkeypatch):
+def test_independent_sampler_depends_on_the_chunks():
     """The contrast: independent numbers follow the chunk's Generator, so chunks matter."""
     scene = _scene(16)
     whole = renderer.render(scene, spp=4, seed=3, integrator="path_mis", threads=1)
-    monkeypatch.setattr("renderer.engine.CHUNK", 333)
-    cut = renderer.render(scene, spp=4, seed=3, integrator="path_mis", threads=1)
+    cut = renderer.render(scene, spp=4, seed=3, integrator="path_mis", threads=1, chunk=333)
     assert not np.allclose(cut.image, whole.image, rtol=1e-6, atol=1e-7)
 
 
