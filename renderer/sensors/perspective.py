@@ -46,8 +46,8 @@ class PerspectiveCamera:
     fov: field of view in degrees along `fov_axis`; width, height: film size in pixels.
     near_clip: rays start this far along the view axis, as Mitsuba's `near_clip` (its `mint`).
     `film` (an hdrfilm) and `sampler` (a `renderer.samplers.Sampler`, or None when the scene
-    names none) are the nested plugins it was loaded
-    with. Difference from Mitsuba: no principal point offset, no crop window.
+    names none) are the nested plugins it was loaded with. Difference from Mitsuba: no
+    principal point offset, no crop window.
 
     Parameters:
     - to_world (transform, identity): camera to world, without scale (as in Mitsuba)

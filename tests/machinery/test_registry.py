@@ -95,10 +95,8 @@ def test_plugin_keeps_the_contract(kind, name, tmp_path):
     from renderer.imageio import write_exr
     write_exr(tmp_path / "t.exr", np.ones((4, 8, 3), np.float32))
     plugin = {"type": name, **REQUIRED.get((kind, name), {}), "not_a_parameter": 1}
-    with pytest.warns() if name in ("stratified", "multijitter", "ldsampler", "orthogonal") \
-            else _nothing():
-        with pytest.raises(SceneError, match="unknown property 'not_a_parameter'") as info:
-            load_dict(_scene_with(kind, plugin), base_dir=tmp_path)
+    with pytest.raises(SceneError, match="unknown property 'not_a_parameter'") as info:
+        load_dict(_scene_with(kind, plugin), base_dir=tmp_path)
     takes = re.search(r"it takes: (.*)$", str(info.value)).group(1).split(", ")
     read = {t for t in takes if not t.startswith("nested ")}
     nested = {k for k, v in documented.items() if v.startswith("nested")}
@@ -109,14 +107,6 @@ def test_plugin_keeps_the_contract(kind, name, tmp_path):
     if not others:
         missing = set(documented) - nested - read
         assert not missing, f"{cls.__name__} documents {missing} but does not read them"
-
-
-class _nothing:
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
 
 
 def test_renderer_plugins_lists_every_mitsuba_type_with_what_we_read(capsys):

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 import textwrap
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -349,12 +351,15 @@ def test_sensor_errors():
     ("stratified", 10, 16), ("stratified", 64, 64), ("multijitter", 10, 12),
     ("multijitter", 33, 35), ("ldsampler", 5, 16), ("ldsampler", 100, 256),
     ("orthogonal", 10, 25), ("orthogonal", 64, 121)])
-def test_other_samplers_become_independent_with_mitsubas_count(sampler, n, expect):
+def test_other_samplers_are_loaded_with_mitsubas_count(sampler, n, expect):
     assert rounded_sample_count(sampler, n) == expect
-    with pytest.warns(UserWarning, match="independent sampler"):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         scene = load_dict({"type": "scene", "sensor": {
             **SENSOR, "sampler": {"type": sampler, "sample_count": n}}})
-    assert scene.spp == expect
+    assert scene.spp == expect and scene.camera.sampler.name == sampler
+    rounded = [w for w in caught if f"{expect} samples per pixel instead of {n}" in str(w.message)]
+    assert len(rounded) == (n != expect), [str(w.message) for w in caught]
 
 
 def test_integrator_types():
