@@ -34,9 +34,11 @@ __all__ = ["COLUMNS", "run_bench", "time_to_reach", "crossing_report", "format_t
            "plot_bench", "raw_embree", "add_subparsers"]
 
 #: the columns of the table and of the CSV file, in order
-COLUMNS = ("curve", "renderer", "integrator", "variant", "spp", "time_s", "samples_per_s",
-           "rays_per_s", "rmse", "relmse", "ssim", "rmse_masked", "efficiency")
+COLUMNS = ("curve", "renderer", "integrator", "variant", "sampler", "spp", "time_s",
+           "samples_per_s", "rays_per_s", "rmse", "relmse", "ssim", "rmse_masked", "efficiency")
 DEFAULT_LADDER = (1, 4, 16, 64, 256)
+#: the samplers Mitsuba has (ours also has `sobol`, compared with Mitsuba's `independent`)
+MITSUBA_SAMPLERS = ("independent", "stratified", "multijitter", "orthogonal", "ldsampler")
 
 
 def _errors(image, reference, mask) -> dict:
@@ -47,34 +49,50 @@ def _errors(image, reference, mask) -> dict:
 
 
 class _Ours:
-    def __init__(self, scene, integrator: str, threads: int, seed: int, backend=None):
+    def __init__(self, scene, integrator: str, threads: int, seed: int, backend=None,
+                 sampler: str | None = None):
         self.scene, self.integrator, self.threads, self.seed = scene, integrator, threads, seed
-        self.backend = backend
-        self.curve = f"ours {integrator}"
+        self.backend, self.sampler = backend, sampler
+        self.curve = f"ours {integrator}" + (f" {sampler}" if sampler else "")
 
     def run(self, spp: int):
-        import renderer
+        import warnings
 
+        import renderer
+        from .samplers import make_sampler
+
+        sampler = None
+        if self.sampler:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")            # Mitsuba's rounding, said in the table
+                # one randomisation: the same estimator as Mitsuba's (the bench needs no variance)
+                sampler = make_sampler(self.sampler, spp, randomizations=1)
         t0 = time.perf_counter()
-        result = renderer.render(self.scene, spp=spp, seed=self.seed + spp,
+        result = renderer.render(self.scene, spp=None if sampler else spp, seed=self.seed + spp,
                                  integrator=self.integrator, threads=self.threads,
-                                 backend=self.backend)
+                                 backend=self.backend, sampler=sampler)
         wall = time.perf_counter() - t0
+        self.spp = int(result.stats["spp"])
         return result.image, wall, result.stats.get("rays", float("nan"))
 
     def row(self):
-        return {"renderer": "ours", "integrator": self.integrator, "variant": "numpy+embree"}
+        return {"renderer": "ours", "integrator": self.integrator, "variant": "numpy+embree",
+                "sampler": self.sampler or "scene's"}
 
 
 class _Mitsuba:
-    def __init__(self, scene, variant: str, threads: int, seed: int, workdir: str):
+    def __init__(self, scene, variant: str, threads: int, seed: int, workdir: str,
+                 sampler: str | None = None):
         from .reference import mitsuba as mt
 
-        self.variant, self.seed = variant, seed
+        self.variant, self.seed, self.sampler = variant, seed, sampler
         self.mi = mt.import_mitsuba(variant, threads=threads)
         self.integrator = mt.integrator_to_mitsuba(scene.integrator)
-        self.mi_scene = self.mi.load_dict(mt.scene_to_mitsuba(scene, workdir))
-        self.curve = f"mitsuba {variant}"
+        d = mt.scene_to_mitsuba(scene, workdir)
+        if sampler:
+            d["sensor"]["sampler"] = {"type": sampler, "sample_count": 4}
+        self.mi_scene = self.mi.load_dict(d)
+        self.curve = f"mitsuba {variant}" + (f" {sampler}" if sampler else "")
 
     def run(self, spp: int):
         self.mi.set_variant(self.variant)
@@ -82,20 +100,25 @@ class _Mitsuba:
         image = np.array(self.mi.render(self.mi_scene, spp=spp, seed=self.seed + spp),
                          dtype=np.float32)[..., :3]
         wall = time.perf_counter() - t0
+        # Mitsuba rounds the count for its stratified samplers, as ours does
+        self.spp = int(self.mi_scene.sensors()[0].sampler().sample_count())
         return image, wall, float("nan")
 
     def row(self):
         return {"renderer": "mitsuba", "integrator": self.integrator["type"],
-                "variant": self.variant}
+                "variant": self.variant, "sampler": self.sampler or "independent"}
 
 
 def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAULT_LADDER,
               mitsuba_variants=(), threads: int = 2, seed: int = 0, log=None,
-              backend=None) -> list[dict]:
+              backend=None, samplers=()) -> list[dict]:
     """Render `scene` at every spp of `ladder` with each runner and measure it against `reference`.
 
     integrators: our integrator names; mitsuba_variants: Mitsuba variants to run as well.
     backend: where our renders run (`renderer.engine`; default `threads` threads).
+    samplers: sampler names; each integrator and each Mitsuba variant then runs once per
+    sampler (Mitsuba with the same sampler type; ours only for `sobol`, which Mitsuba lacks).
+    The spp column is what was rendered after the sampler's rounding.
     Runners alternate at every rung (ours, then each Mitsuba variant). Returns one dict per
     render with the keys of `COLUMNS`.
     """
@@ -110,16 +133,19 @@ def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAUL
     mask = metrics.edge_mask(reference)
     rows = []
     with tempfile.TemporaryDirectory(prefix="renderer-bench-") as tmp:
-        runners = [_Ours(scene, name, threads, seed, backend) for name in integrators]
-        runners += [_Mitsuba(scene, v, threads, seed, f"{tmp}/{v}") for v in mitsuba_variants]
+        chosen = list(samplers) or [None]
+        runners = [_Ours(scene, name, threads, seed, backend, s) for s in chosen
+                   for name in integrators]
+        runners += [_Mitsuba(scene, v, threads, seed, f"{tmp}/{v}-{s}", s) for s in chosen
+                    for v in mitsuba_variants if s is None or s in MITSUBA_SAMPLERS]
         for runner in runners:
             runner.run(1)                     # warm-up: BVH build, JIT compilation
         for spp in ladder:
             for runner in runners:
                 image, wall, rays = runner.run(int(spp))
-                samples = cam.width * cam.height * int(spp)
+                samples = cam.width * cam.height * runner.spp
                 err = _errors(image, reference, mask)
-                row = {"curve": runner.curve, **runner.row(), "spp": int(spp), "time_s": wall,
+                row = {"curve": runner.curve, **runner.row(), "spp": runner.spp, "time_s": wall,
                        "samples_per_s": samples / wall, "rays_per_s": rays / wall,
                        **{k: v for k, v in err.items() if not k.startswith("_")},
                        "efficiency": 1.0 / (err["_mse"] * wall) if err["_mse"] > 0 else math.inf}
@@ -168,18 +194,31 @@ def _curves(rows) -> dict[str, tuple[list, list]]:
     return out
 
 
+def _comparable(sampler_a, sampler_b) -> bool:
+    """Our curve with `sampler_a` is compared with a Mitsuba curve with `sampler_b` when they
+    use the same sampler, or ours uses `sobol` and Mitsuba its default (rows without a sampler
+    column compare with everything)."""
+    if sampler_a is None or sampler_b is None:
+        return True
+    return sampler_a == sampler_b or (sampler_a == "sobol" and sampler_b == "independent")
+
+
 def crossing_report(rows, fixed=(0.01,)) -> list[str]:
-    """Lines "time to reach RMSE X: ours / Mitsuba" for every pair of (our curve, Mitsuba curve).
+    """Lines "time to reach RMSE X: ours / Mitsuba" for every comparable pair of (our curve,
+    Mitsuba curve) (`_comparable`: the same sampler, or our sobol against Mitsuba's default).
 
     X is the lowest RMSE both curves reach (within both ranges), and each of `fixed` that both
     reach.
     """
     curves = _curves(rows)
+    sampler = {r["curve"]: r.get("sampler") for r in rows}
     ours = [c for c in curves if c.startswith("ours")]
     theirs = [c for c in curves if c.startswith("mitsuba")]
     lines = []
     for a in ours:
         for b in theirs:
+            if not _comparable(sampler[a], sampler[b]):
+                continue
             ta, ea = curves[a]
             tb, eb = curves[b]
             low = max(min(ea), min(eb))
@@ -384,6 +423,14 @@ def cmd_bench(args) -> int:
               f"{', '.join(integrator_names())}", file=sys.stderr)
         return 2
     ladder = _ladder(args.spp_ladder)
+    from .samplers import sampler_names
+
+    samplers = [x.strip() for x in (args.samplers or "").split(",") if x.strip()]
+    unknown = sorted(set(samplers) - set(sampler_names()))
+    if unknown:
+        print(f"error: unknown sampler {', '.join(unknown)}; choose from "
+              f"{', '.join(sampler_names())}", file=sys.stderr)
+        return 2
     scene, ref_image, ref_variance, ref_note = _bench_reference(args)
     variants = []
     if args.mitsuba:
@@ -403,7 +450,8 @@ def cmd_bench(args) -> int:
           f"{backend.describe()}; reference {ref_note}, rms σ {sigma:.3g}")
     try:
         rows = run_bench(scene, ref_image, integrators, ladder, variants, threads=args.threads,
-                         seed=args.seed, log=None if args.quiet else print, backend=backend)
+                         seed=args.seed, log=None if args.quiet else print, backend=backend,
+                         samplers=samplers)
     finally:
         backend.close()
     print(format_table(rows))
@@ -455,6 +503,10 @@ def add_subparsers(sub) -> None:
                    help="comma-separated samples per pixel (default 1,4,16,64,256)")
     p.add_argument("--mitsuba", action="store_true",
                    help="also render with Mitsuba scalar_rgb and llvm_ad_rgb, alternating")
+    p.add_argument("--samplers", metavar="NAMES",
+                   help="comma-separated samplers (e.g. independent,stratified,sobol): every "
+                        "renderer runs once per sampler, Mitsuba with the same type (default: "
+                        "the scene's)")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--processes", type=int, metavar="N",
                    help="run our renders on N worker processes instead of threads")

@@ -113,6 +113,7 @@ def cmd_render(args) -> int:
     scene = load_scene(args.scene, _parse_defines(args.define))
     partial = load_partial(args.resume) if args.resume else None
     spp = args.spp or (partial.history["target_spp"] if partial else scene.spp)
+    sampler, said = choose_sampler(scene, args.sampler, spp, args.randomizations)
     if partial and partial.history["samples"] >= spp * scene.camera.width * scene.camera.height \
             and exr == Path(args.resume):
         print(f"{exr} already holds {partial.history['spp']:.4g} spp; nothing to render "
@@ -127,7 +128,8 @@ def cmd_render(args) -> int:
         tried.append(integrator)
         return renderer.render(scene, spp=spp, seed=args.seed, integrator=integrator,
                                progress=not args.quiet, backend=backend,
-                               time_limit=args.time_limit, resume=partial, chunk=args.chunk)
+                               time_limit=args.time_limit, resume=partial, chunk=args.chunk,
+                               sampler=sampler)
 
     try:
         result = _student_render(scene, args, render)
@@ -148,11 +150,33 @@ def cmd_render(args) -> int:
     print(f"{exr} and {png}: {scene.camera.width}x{scene.camera.height}, {h['spp']:.4g} spp, "
           f"{tried[-1].name}, {s['time_s']:.2f} s, {s['samples_per_s'] / 1e6:.2f} M samples/s, "
           f"{s['rays_per_s'] / 1e6:.2f} M rays/s ({s['backend']})")
+    print(f"sampler: {said}; variance of the pixel mean: {s['variance']}"
+          + ("" if s["honest_variance"] else " (the samples are correlated: this overstates or "
+             "misstates the error; --randomizations 4 gives an honest one)"))
     if not result.complete:
         print(f"{note}: {h['samples']} of {h['target_samples']} samples are in {exr} "
               f"({h['spp']:.4g} of {h['target_spp']} spp); continue with "
               f"`renderer render {args.scene} --resume {exr}`", file=sys.stderr)
     return status
+
+
+def choose_sampler(scene, name, spp, randomizations):
+    """The sampler of a command-line render and how to say which: --sampler, else the scene's
+    `<sampler>`, else our best (a scene that names none gets it, and the CLI says so)."""
+    from renderer.samplers import BEST, make_sampler
+
+    named = scene.camera.sampler
+    if name:
+        why = "from --sampler"
+    elif named is not None:
+        name, why = named.name, "the scene's <sampler>"
+    else:
+        name, why = BEST, "the scene names none, so ours by default; --sampler NAME to choose"
+    props = dict(named.props, seed=named.seed) if named is not None and named.name == name else {}
+    sampler = make_sampler(name, spp, randomizations=randomizations, **props)
+    K = sampler.randomizations
+    count = f"{sampler.sample_count} spp" + (f" in {K} randomisations" if K > 1 else "")
+    return sampler, f"{name}, {count} ({why})"
 
 
 def cmd_scenes(args) -> int:
@@ -168,6 +192,7 @@ def build_parser() -> argparse.ArgumentParser:
     from renderer.engine import CHUNK
     from renderer.integrators import ALIASES, integrator_names
     from renderer.tonemap import TONEMAPS
+    from renderer.samplers import sampler_names
 
     parser = argparse.ArgumentParser(prog="renderer", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version",
@@ -183,6 +208,13 @@ def build_parser() -> argparse.ArgumentParser:
                         "Mitsuba's path tracer)")
     p.add_argument("--spp", type=int, help="samples per pixel (default: the scene's sample_count)")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--sampler", choices=sampler_names(),
+                   help="which numbers each sample gets (default: the scene's <sampler>, or "
+                        "sobol, ours, when it names none)")
+    p.add_argument("--randomizations", type=int, metavar="K",
+                   help="K independent randomisations per pixel, from whose spread the variance "
+                        "of a correlated sampler's pixel mean is estimated (default: 4 for "
+                        "sobol, 1 for Mitsuba's samplers, as Mitsuba renders them)")
     p.add_argument("--max-depth", type=int, help="Mitsuba's max_depth (-1: unlimited)")
     p.add_argument("--rr-depth", type=int, help="depth at which Russian roulette starts")
     p.add_argument("--threads", type=int, default=2)

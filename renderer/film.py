@@ -103,6 +103,15 @@ class Film:
         film.sum_sq = n * m * m + s2 * np.maximum(n - 1, 0)
         return film
 
+    def restore_randomisations(self, means: np.ndarray, counts: np.ndarray) -> None:
+        """Rebuild the per-randomisation sums of a stored image: means (K, height, width,
+        channels), counts (K, height·width) samples of each randomisation per pixel."""
+        K = means.shape[0]
+        self.replicates = K
+        self.rep_count = counts.astype(np.float64)
+        self.rep_sum = means.reshape(K, -1, self.channels).transpose(0, 2, 1).astype(
+            np.float64) * self.rep_count[:, None]
+
     def _add_replicates(self, pixels, values, replicate) -> None:
         n = self.width * self.height
         if replicate.size and (replicate == replicate[0]).all():
@@ -127,6 +136,14 @@ class Film:
         if self.replicates > 1:
             self.rep_sum += other.rep_sum
             self.rep_count += other.rep_count
+
+    def randomisation_means(self) -> np.ndarray | None:
+        """(K, height, width, channels) float32: each randomisation's pixel mean (None for K = 1)."""
+        if self.replicates == 1:
+            return None
+        m = self.rep_sum / np.maximum(self.rep_count, 1)[:, None]
+        return m.transpose(0, 2, 1).reshape(self.replicates, self.height, self.width,
+                                            self.channels).astype(np.float32)
 
     def mean(self) -> np.ndarray:
         """Per-pixel mean, (height, width, channels) float32."""

@@ -12,11 +12,15 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
 from ..film import Film
 from .chunks import samples_per_pixel
 from .render import Partial
 
 HEADER_KEY = "renderer.history"
+#: the EXR layers randomisation0, randomisation1, … hold a correlated sampler's K pixel means
+RANDOMISATION_LAYER = "randomisation"
 
 
 def header_for(history: dict) -> dict:
@@ -41,7 +45,7 @@ def load_partial(path) -> Partial:
         int(history["seed"])
     except (ValueError, KeyError, TypeError) as exc:
         raise ImageError(f"{path}: its render history is unreadable ({exc})") from None
-    image, variance = read_exr(path)
+    image, variance, layers = read_exr(path, with_layers=True)
     if variance is None:
         raise ImageError(f"{path}: has no variance layer, so its samples cannot be continued "
                          "(AOV images cannot be resumed)")
@@ -49,17 +53,32 @@ def load_partial(path) -> Partial:
         raise ImageError(f"{path}: image is {image.shape[1]}x{image.shape[0]} but its history "
                          f"says {w}x{h}")
     count = samples_per_pixel(done, w * h)
-    return Partial(Film.from_mean(w, h, image, variance, count), history)
+    film = Film.from_mean(w, h, image, variance, count)
+    K = int(history.get("randomizations", 1))
+    if K > 1:
+        names = [f"{RANDOMISATION_LAYER}{r}" for r in range(K)]
+        if not all(n in layers for n in names):
+            raise ImageError(f"{path}: its history says {K} randomisations but the layers "
+                             f"{', '.join(names)} are not all there")
+        film.restore_randomisations(np.stack([layers[n] for n in names]),
+                                    randomisation_counts(done, w * h, K))
+    return Partial(film, history)
+
+
+def randomisation_counts(done, n_pixels: int, K: int) -> np.ndarray:
+    """(K, P) samples of each randomisation per pixel in the sample ranges `done` (sample s is
+    sample s div P of pixel s mod P, which belongs to randomisation (s div P) mod K)."""
+    count = np.zeros(K * n_pixels, np.int64)
+    for a, b in done:
+        s = np.arange(a, b)
+        count += np.bincount(((s // n_pixels) % K) * n_pixels + s % n_pixels, minlength=K * n_pixels)
+    return count.reshape(K, n_pixels)
 
 
 def check_resumable(history: dict, scene, integrator, sampler=None) -> None:
     """ValueError naming the difference when `history` is not a render of this scene,
     integrator and sampler at this resolution."""
     cam = scene.camera
-    if sampler is not None and sampler.randomizations > 1:
-        raise ValueError(f"cannot resume a render with {sampler.randomizations} randomisations: "
-                         "the stored image keeps the pixel means, not the sums of each "
-                         "randomisation (render with randomizations = 1 to resume)")
     wanted = {"resolution": [cam.width, cam.height], "integrator": repr(integrator),
               "scene": Path(str(scene.source)).name}
     if sampler is not None:

@@ -29,7 +29,9 @@ from .threads import ThreadBackend
 class RenderResult:
     """image: (H, W, C) float32 per-pixel mean; variance: (H, W, C) float32 variance of that mean;
     channels: the names of the C channels; stats: timing and throughput figures; history: what
-    the image holds (seed, sample ranges done, one entry per run), stored in its EXR header.
+    the image holds (seed, sample ranges done, one entry per run), stored in its EXR header;
+    randomisations: (K, H, W, C) float32 the pixel mean of each of a sampler's K ≥ 2
+    randomisations (None for one), stored as layers so that such a render can be resumed.
     """
 
     image: np.ndarray
@@ -37,6 +39,7 @@ class RenderResult:
     channels: tuple
     stats: dict = field(default_factory=dict)
     history: dict = field(default_factory=dict)
+    randomisations: np.ndarray | None = None
 
     def __iter__(self):
         # so that `image, variance = render(...)` works
@@ -216,8 +219,9 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
              "variance": ("per-sample" if sampler.randomizations == 1 else
                           f"from {sampler.randomizations} randomisations"),
              "honest_variance": sampler.honest_variance}
+    history["randomizations"] = sampler.randomizations
     result = RenderResult(film.mean(), film.variance_of_mean(), tuple(integrator.channels), stats,
-                          history)
+                          history, film.randomisation_means())
     if stopped == "interrupted":
         raise RenderInterrupted(result)
     if lost is not None:

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..imageio import ImageError, write_exr, write_png
-from .history import header_for
+from .history import RANDOMISATION_LAYER, header_for
 
 
 def check_destination(exr: Path) -> None:
@@ -36,7 +36,10 @@ def check_destination(exr: Path) -> None:
 def _layers(result):
     """(image (H, W, 3), variance or None, {name: layer}) as the EXR stores them."""
     if result.channels[:3] == ("R", "G", "B"):
-        return result.image, result.variance, {}
+        reps = getattr(result, "randomisations", None)
+        # a correlated sampler's K randomisation means: what a resumed render needs
+        layers = {} if reps is None else {f"{RANDOMISATION_LAYER}{r}": m for r, m in enumerate(reps)}
+        return result.image, result.variance, layers
     # AOVs: the first three channels become R, G, B, all of them are kept as named layers
     names = dict.fromkeys(c.split(".")[0] for c in result.channels)
     layers = {name: np.squeeze(result.layer(name)) for name in names}

@@ -75,3 +75,48 @@ def test_render_reports_its_sampler_and_rounds_spp():
     assert s.stats["variance"] == "from 4 randomisations" and s.stats["honest_variance"]
     i = renderer.render(scene, spp=4, integrator="path_mis")
     assert i.stats["sampler"] == "independent" and i.stats["honest_variance"]
+
+
+class _StopAfter:
+    """A thread backend that delivers the first `n` chunks and then acts as if Ctrl-C came."""
+
+    def __init__(self, n):
+        from renderer.engine import ThreadBackend
+
+        self.inner, self.n = ThreadBackend(1), n
+        self.workers, self.shares_scene = self.inner.workers, self.inner.shares_scene
+
+    def describe(self):
+        return self.inner.describe()
+
+    def run(self, job, ranges):
+        delivered = 0
+        for item in self.inner.run(job, ranges):
+            if item is not None:
+                if delivered == self.n:
+                    raise KeyboardInterrupt
+                delivered += 1
+            yield item
+
+    def close(self):
+        self.inner.close()
+
+
+def test_a_render_with_randomisations_resumes_from_its_image(tmp_path):
+    from renderer.engine import RenderInterrupted
+    from renderer.engine.history import load_partial
+    from renderer.engine.save import save_render
+
+    scene = _scene(16)
+    sampler = make_sampler("sobol", 16, randomizations=4)
+    whole = renderer.render(scene, seed=5, integrator="path_mis", sampler=sampler, chunk=1024)
+    with pytest.raises(RenderInterrupted) as stop:
+        renderer.render(scene, seed=5, integrator="path_mis", sampler=sampler, chunk=1024,
+                        backend=_StopAfter(1))
+    assert stop.value.result.history["samples"] == 1024
+    exr, _ = save_render(stop.value.result, tmp_path / "part.exr")
+    resumed = renderer.render(scene, integrator="path_mis", sampler=sampler, chunk=1024,
+                              resume=load_partial(exr))
+    assert resumed.complete
+    np.testing.assert_allclose(resumed.image, whole.image, rtol=1e-5, atol=1e-7)
+    np.testing.assert_allclose(resumed.variance, whole.variance, rtol=1e-4, atol=1e-9)
