@@ -53,7 +53,7 @@ def rejection_rate(sampler, trials: int = 100, width: int = 32, alpha: float = 0
     """(rejections among `trials` pairs, one-sided binomial p-value of that count at α)."""
     from scipy import stats
 
-    from ..metrics import image_z_test
+    from ..verify.metrics import image_z_test
 
     rejected = 0
     for t in range(trials):

@@ -19,7 +19,7 @@ import pytest
 from renderer.film import Film
 from renderer.samplers import make_sampler
 from renderer.samplers.calibration import render_test_image, rejection_rate
-from renderer.stats import sidak, two_estimate_test
+from renderer.verify import sidak, two_estimate_test
 
 pytestmark = pytest.mark.chapter(3)
 

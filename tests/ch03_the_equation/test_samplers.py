@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from renderer.samplers import SAMPLERS, make_sampler
-from renderer.stats import chi2_from_counts, sidak
+from renderer.verify import chi2_from_counts, sidak
 
 pytestmark = pytest.mark.chapter(3)
 

@@ -2,7 +2,7 @@
 
 With K = 4 randomisations per pixel the variance layer is estimated from the spread of the four
 means (the samples of a correlated sampler are not independent), and the statistical image test
-(`renderer.metrics.image_z_test`) judges our render against the 8192-spp reference at
+(`renderer.verify.metrics.image_z_test`) judges our render against the 8192-spp reference at
 α = 0.01, Šidák-corrected over the samplers. A sampler whose numbers were not uniform, or whose
 dimensions were correlated with each other, would bias the image and fail here.
 """
@@ -16,7 +16,7 @@ import renderer
 from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
 from renderer.samplers import make_sampler
-from renderer.stats import sidak
+from renderer.verify import sidak
 
 SAMPLERS = ["sobol", "stratified", pytest.param("multijitter", marks=pytest.mark.slow),
             pytest.param("orthogonal", marks=pytest.mark.slow),
