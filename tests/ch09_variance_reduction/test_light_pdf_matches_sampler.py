@@ -103,7 +103,9 @@ def test_light_directions_follow_the_summed_light_densities(scene, selection, po
 #: delta ones tested elsewhere (spot: its falloff in test_lights.py), and envmap, whose (u, v)
 #: sampler is χ²-tested against its density, with the solid-angle Jacobian, in
 #: tests/materials/test_envmap.py (not yet through the light sampler here)
-COVERED_EMITTERS = {"area", "constant", "point", "spot", "envmap"}
+#: directional is a delta in direction: its one direction and irradiance are checked against
+#: the closed form ρ/π·E·cos in tests/machinery/test_new_plugin_types.py
+COVERED_EMITTERS = {"area", "constant", "point", "spot", "envmap", "directional"}
 
 
 def test_every_registered_emitter_is_covered():
