@@ -22,7 +22,8 @@ def test_spp_zero_and_negative_are_errors_before_anything_renders(capsys, tmp_pa
         assert f"--spp must be at least 1, got {spp}" in err
     assert not list(tmp_path.iterdir())
     scene = renderer.load_builtin("cornell-box", res=8)
-    with pytest.raises(ValueError, match="spp must be at least 1, got 0"):
+    # the sampler refuses it first: "sample_count (spp) must be at least 1, got 0"
+    with pytest.raises(ValueError, match=r"spp\)? must be at least 1, got 0"):
         renderer.render(scene, spp=0)
 
 
