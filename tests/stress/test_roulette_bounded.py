@@ -24,7 +24,7 @@ def test_bounded_rule_roulettes_only_below_one():
 def test_bounded_survivors_keep_throughput_at_most_one():
     rng = np.random.default_rng(7)
     beta = rng.uniform(0, 1, (3, 100_000)).astype(np.float32)
-    survive, out = russian_roulette(beta, depth=10, rng=rng, mode="bounded", rr_depth=5)
+    survive, out = russian_roulette(beta, depth=10, sampler=rng, mode="bounded", rr_depth=5)
     assert np.all(out[:, survive].max(0) <= 1 + 1e-6)
     # E[β_out · 1_survive] = β: the division by q keeps the estimator unbiased
     mean = (out * survive).mean(1)
