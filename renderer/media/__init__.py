@@ -1,0 +1,5 @@
+"""Participating media (chapter 8): what fills the space between surfaces."""
+from .base import Medium, DistanceSample
+from .homogeneous import Homogeneous
+
+__all__ = ["Medium", "DistanceSample", "Homogeneous"]

@@ -1,0 +1,54 @@
+"""The interface every participating medium implements (chapter 8).
+
+A medium is described by its coefficients per unit length, each RGB `(3,)`:
+σ_a (absorption), σ_s (scattering) and σ_t = σ_a + σ_s (extinction); the albedo σ_s/σ_t is the
+share of the extinguished light that is scattered rather than absorbed. Along a ray segment of
+length t light keeps the fraction T(t) = exp(−∫₀ᵗ σ_t) (the transmittance).
+
+Free-flight sampling follows Mitsuba's volpath in RGB: each camera path picks one colour channel c
+(uniformly, once) and samples distances with that channel's σ_t[c]; the throughput is then
+multiplied by the full RGB integrand over the channel's density (spectral tracking). For a grey
+σ_t every channel agrees and the weights reduce to the albedo per scattering event.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class DistanceSample:
+    """The free-flight sample of n rays inside one medium.
+
+    t: (n,) float32 distance to the sampled collision (the surface distance where there is none);
+    scattered: (n,) bool, a real scattering event happens at t before the surface;
+    weight: (3, n) float32, the factor the path throughput is multiplied by: T(t)·σ_s(t)/p(t) at a
+    collision, T(t_surface)/P(no collision) otherwise.
+    """
+
+    t: np.ndarray
+    scattered: np.ndarray
+    weight: np.ndarray
+
+
+class Medium:
+    """Base class. `phase` is its phase function; `sample_emitters` enables NEE from inside it."""
+
+    phase = None
+    sample_emitters = True
+    is_homogeneous = True
+
+    def sample_distance(self, origins: np.ndarray, directions: np.ndarray, t_max: np.ndarray,
+                        channel: np.ndarray, rng: np.random.Generator) -> DistanceSample:
+        """Free-flight sampling along rays (3, n) up to the surface at t_max (n,) (inf on a miss),
+        with per-ray colour channels (n,) in {0, 1, 2}."""
+        raise NotImplementedError(f"{type(self).__name__}.sample_distance")
+
+    def transmittance(self, origins: np.ndarray, directions: np.ndarray, t: np.ndarray,
+                      channel: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """An unbiased estimate of T over the segments [0, t] (n,) of the rays: (3, n) float32."""
+        raise NotImplementedError(f"{type(self).__name__}.transmittance")
+
+    def to_mitsuba(self) -> dict:
+        raise NotImplementedError(f"{type(self).__name__}.to_mitsuba")

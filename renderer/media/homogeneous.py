@@ -1,0 +1,94 @@
+"""Mitsuba's `homogeneous` medium: constant coefficients everywhere (chapter 8).
+
+Free flight in a homogeneous medium has the exponential density p(t) = σ exp(−σ t), sampled by
+inverting its CDF, t = −ln(1 − u)/σ; the probability of flying past a surface at distance d is
+P(t ≥ d) = exp(−σ d). With σ = σ_t[c] of the path's channel c, the one-sample estimator of
+
+    L(x, ω) = ∫₀ᵈ T(t) σ_s L_s(x_t) dt + T(d) L(x_d)
+
+multiplies the throughput by T(t) σ_s / p(t) at a collision and by T(d) / P(t ≥ d) otherwise.
+Transmittance is known in closed form, T(d) = exp(−σ_t d), and shadow rays use it directly.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..phase import Isotropic
+from .base import DistanceSample, Medium
+
+
+def _rgb(value, name: str) -> np.ndarray:
+    v = np.asarray(value, np.float64).reshape(-1)
+    if v.size not in (1, 3) or not np.all(np.isfinite(v)) or np.any(v < 0):
+        raise ValueError(f"{name} must be a non-negative finite number or rgb triple, got {value!r}")
+    return np.broadcast_to(v, (3,)).astype(np.float32)
+
+
+class Homogeneous(Medium):
+    """sigma_t: extinction per unit length (rgb or grey, default 1); albedo: σ_s/σ_t in [0, 1]
+    (default 0.75); scale multiplies σ_t (default 1); phase: its phase function (default
+    isotropic); sample_emitters: NEE from inside the medium (default true). As in Mitsuba,
+    σ_s = scale·σ_t·albedo."""
+
+    is_homogeneous = True
+
+    def __init__(self, sigma_t=1.0, albedo=0.75, scale=1.0, phase=None, sample_emitters=True):
+        scale = float(scale)
+        if not np.isfinite(scale) or scale < 0:
+            raise ValueError(f"scale must be a non-negative finite number, got {scale}")
+        self.albedo = _rgb(albedo, "albedo")
+        if np.any(self.albedo > 1):
+            raise ValueError(f"albedo must lie in [0, 1] per channel, got {self.albedo.tolist()}")
+        self.sigma_t_unscaled = _rgb(sigma_t, "sigma_t")
+        self.scale = scale
+        self.sigma_t = (self.sigma_t_unscaled * np.float32(scale)).astype(np.float32)
+        self.sigma_s = (self.sigma_t * self.albedo).astype(np.float32)
+        self.phase = phase if phase is not None else Isotropic()
+        self.sample_emitters = bool(sample_emitters)
+
+    def __repr__(self):
+        return (f"Homogeneous(sigma_t={self.sigma_t.tolist()}, albedo={self.albedo.tolist()}, "
+                f"phase={self.phase!r})")
+
+    @property
+    def has_spectral_extinction(self) -> bool:
+        return bool(np.ptp(self.sigma_t) > 0)
+
+    def sample_distance(self, origins, directions, t_max, channel, rng):
+        u = rng.random(np.asarray(t_max).shape[0], dtype=np.float32)
+        return self.sample_distance_u(t_max, channel, u)
+
+    def sample_distance_u(self, t_max: np.ndarray, channel: np.ndarray, u: np.ndarray) -> DistanceSample:
+        """`sample_distance` from given uniform numbers u (n,) in [0, 1)."""
+        t_max = np.asarray(t_max, np.float32)
+        sigma = self.sigma_t[:, None]
+        sigma_c = self.sigma_t[np.asarray(channel)].astype(np.float64)
+        # u = 0 would give t = 0/0 in a channel with σ_t = 0: such a channel never collides
+        u = np.maximum(np.asarray(u, np.float32), np.float32(2.0 ** -24))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            # BEGIN EXERCISE ch08.free-flight
+            # invert the exponential CDF of the chosen channel: t = −ln(1 − u)/σ_t[c]
+            t = -np.log1p(-u.astype(np.float64)) / sigma_c
+            scattered = t < t_max
+            t = np.where(scattered, t, t_max)
+            # T(t)/T_c(t) as one exponential, exp(−(σ_t − σ_t[c]) t): exactly 1 for a grey medium
+            # and no 0/0 where both transmittances underflow
+            ratio = np.exp(-np.where(sigma == sigma_c, 0, (sigma - sigma_c) * t))
+            # collision: T σ_s / (σ_t[c] T_c); no collision: T / T_c
+            weight = np.where(scattered, ratio * self.sigma_s[:, None] / sigma_c, ratio)
+            # END EXERCISE
+        weight = np.where(np.isfinite(weight), weight, 0)
+        return DistanceSample(t.astype(np.float32), scattered, weight.astype(np.float32))
+
+    def transmittance(self, origins, directions, t, channel=None, rng=None):
+        # BEGIN EXERCISE ch08.transmittance
+        # Beer–Lambert: T = exp(−σ_t t) per channel
+        T = np.exp(-self.sigma_t[:, None] * np.asarray(t, np.float32)[None, :])
+        # END EXERCISE
+        return T.astype(np.float32)
+
+    def to_mitsuba(self) -> dict:
+        d = {"type": "homogeneous", "sigma_t": {"type": "rgb", "value": self.sigma_t_unscaled.tolist()},
+             "albedo": {"type": "rgb", "value": self.albedo.tolist()}, "scale": self.scale,
+             "sample_emitters": self.sample_emitters, "phase": self.phase.to_mitsuba()}
+        return d

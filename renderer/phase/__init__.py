@@ -1,0 +1,6 @@
+"""Phase functions (chapter 8): how a medium redirects the light it scatters."""
+from .base import PhaseFunction, PhaseSample
+from .hg import HenyeyGreenstein
+from .isotropic import Isotropic
+
+__all__ = ["PhaseFunction", "PhaseSample", "Isotropic", "HenyeyGreenstein"]
