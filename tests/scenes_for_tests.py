@@ -297,6 +297,20 @@ def cornell_box(res=16, spp=64):
     }, source="<small Cornell box>")
 
 
+def footprint_rays(scene, order):
+    """Camera rays (o, d) (3, H·W·order²) through an order × order Gauss–Legendre rule inside
+    each pixel (film coordinates, the box filter), with the rule's weights (order²,)."""
+    cam = scene.camera
+    g, w = np.polynomial.legendre.leggauss(order)
+    g, w = 0.5 * (g + 1), 0.5 * w
+    cols, rows = np.meshgrid(np.arange(cam.width), np.arange(cam.height))
+    gx, gy = np.meshgrid(g, g)
+    sx = (cols[..., None] + gx.ravel()) / cam.width
+    sy = (rows[..., None] + gy.ravel()) / cam.height
+    o, d = cam.generate_rays(np.stack([sx.ravel(), sy.ravel()]).astype(np.float64))
+    return o.astype(float), d.astype(float), np.outer(w, w).ravel()
+
+
 # --------------------------------------------------------------------------------------------
 # pixel averages: the estimate the tests compare
 # --------------------------------------------------------------------------------------------

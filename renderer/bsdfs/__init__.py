@@ -10,6 +10,7 @@ from .conductor import Conductor
 from .dielectric import Dielectric
 from .diffuse import Diffuse
 from .microfacet import MicrofacetDistribution
+from .null import Null
 from .roughconductor import RoughConductor
 from .twosided import TwoSided
 from .plastic import Plastic
@@ -20,4 +21,4 @@ from .mask import Mask
 
 __all__ = ["BSDF", "BSDFSample", "BSDFFlags", "Conductor", "Diffuse", "TwoSided"]
 __all__ += ["Dielectric", "MicrofacetDistribution", "RoughConductor", "Plastic", "RoughPlastic",
-            "RoughDielectric", "BlendBSDF", "Mask"]
+            "RoughDielectric", "BlendBSDF", "Mask", "Null"]

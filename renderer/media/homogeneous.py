@@ -88,7 +88,9 @@ class Homogeneous(Medium):
         return T.astype(np.float32)
 
     def to_mitsuba(self) -> dict:
-        d = {"type": "homogeneous", "sigma_t": {"type": "rgb", "value": self.sigma_t_unscaled.tolist()},
-             "albedo": {"type": "rgb", "value": self.albedo.tolist()}, "scale": self.scale,
-             "sample_emitters": self.sample_emitters, "phase": self.phase.to_mitsuba()}
-        return d
+        def value(rgb):
+            # a grey value as a float: Mitsuba bounds rgb values to [0, 1], floats it does not
+            return float(rgb[0]) if np.ptp(rgb) == 0 else {"type": "rgb", "value": rgb.tolist()}
+        return {"type": "homogeneous", "sigma_t": value(self.sigma_t_unscaled),
+                "albedo": value(self.albedo), "scale": self.scale,
+                "sample_emitters": self.sample_emitters, "phase": self.phase.to_mitsuba()}

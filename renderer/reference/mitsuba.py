@@ -213,6 +213,16 @@ def scene_to_mitsuba(scene, workdir, spp: int = 16, integrator: dict | None = No
     d = {"type": "scene",
          "integrator": integrator or integrator_to_mitsuba(scene.integrator),
          "sensor": sensor}
+    # participating media: defined once at the top level, referred to by the shapes and sensor
+    cam = scene.camera
+    media = {}
+    for medium in [getattr(cam, "medium", None)] + [m for mesh in scene.meshes
+                                                    for m in (mesh.interior, mesh.exterior)]:
+        if medium is not None and id(medium) not in media:
+            media[id(medium)] = f"medium_{len(media):03d}"
+            d[media[id(medium)]] = medium.to_mitsuba()
+    if getattr(cam, "medium", None) is not None:
+        d["sensor"]["medium"] = {"type": "ref", "id": media[id(cam.medium)]}
     for i, mesh in enumerate(scene.meshes):
         path = workdir / f"mesh_{i:03d}.ply"
         textured = bool(mesh.bsdf.flags & BSDFFlags.SPATIALLY_VARYING)
@@ -222,6 +232,10 @@ def scene_to_mitsuba(scene, workdir, spp: int = 16, integrator: dict | None = No
                  "bsdf": mesh.bsdf.to_mitsuba()}
         if mesh.emitter is not None:
             shape["emitter"] = mesh.emitter.to_mitsuba()
+        for side in ("interior", "exterior"):
+            medium = getattr(mesh, side)
+            if medium is not None:
+                shape[side] = {"type": "ref", "id": media[id(medium)]}
         d[f"shape_{i:03d}"] = shape
     if scene.environment is not None:
         d["environment"] = scene.environment.to_mitsuba()

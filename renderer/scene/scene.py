@@ -36,6 +36,9 @@ class Mesh:
     emitter: AreaEmitter | None = None
     uv: np.ndarray | None = None
     uv_map: tuple | None = None
+    #: participating media inside (behind the front face) and outside; None is vacuum
+    interior: object | None = None
+    exterior: object | None = None
 
     def __post_init__(self):
         self.vertices = np.ascontiguousarray(self.vertices, np.float32).reshape(-1, 3)
@@ -86,6 +89,7 @@ class SceneFeatures:
     has_delta_bsdf: bool = False
     has_glossy_bsdf: bool = False
     has_media: bool = False
+    has_null_bsdf: bool = False
     emitters_visible: bool = False
 
     @property
@@ -197,6 +201,7 @@ class Scene:
         self.tri_emitter = np.concatenate(emi)
         self.tri_area = (0.5 * np.linalg.norm(np.concatenate([np.cross(x, y) for x, y in zip(e1, e2)]),
                                               axis=1)).astype(np.float32)
+        self._media_arrays()
         self.all_vertices = np.concatenate(vertices).astype(np.float32)
         self.all_faces = np.concatenate(faces).astype(np.int32)
         lo, hi = self.all_vertices.min(0), self.all_vertices.max(0)
@@ -235,6 +240,38 @@ class Scene:
             start += count
         self.tri_uv0, self.tri_uv1, self.tri_uv2 = (
             np.ascontiguousarray(np.concatenate(c).T, np.float32) for c in corners)
+    def _media_arrays(self):
+        """Participating media (chapter 8): `media` lists every medium once; `tri_interior` and
+        `tri_exterior` (T,) int32 index into it (−1: vacuum); `camera_medium` is the index of the
+        medium the camera sits in; `material_null` (materials,) marks the null BSDFs."""
+        media, index = [], {}
+
+        def medium_id(medium):
+            if medium is None:
+                return -1
+            if id(medium) not in index:
+                index[id(medium)] = len(media)
+                media.append(medium)
+            return index[id(medium)]
+
+        interior, exterior = [], []
+        for mesh in self.meshes:
+            interior.append(np.full(len(mesh.faces), medium_id(mesh.interior), np.int32))
+            exterior.append(np.full(len(mesh.faces), medium_id(mesh.exterior), np.int32))
+        self.camera_medium = medium_id(getattr(self.camera, "medium", None))
+        self.media = media
+        self.tri_interior = np.concatenate(interior)
+        self.tri_exterior = np.concatenate(exterior)
+        self.tri_transition = (self.tri_interior >= 0) | (self.tri_exterior >= 0)
+        self.material_null = np.array([bool(b.flags & BSDFFlags.NULL) for b in self.bsdfs], bool)
+
+    def target_medium(self, prim: np.ndarray, direction: np.ndarray, current: np.ndarray) -> np.ndarray:
+        """The medium (m,) a ray enters leaving triangles `prim` (m,) along `direction` (3, m):
+        the exterior one when it leaves through the front face (dot(d, n_g) > 0), else the
+        interior one; `current` (m,) where the triangle's shape bounds no medium."""
+        front = (np.take(self.tri_ng, prim, axis=1) * direction).sum(0) > 0
+        target = np.where(front, self.tri_exterior[prim], self.tri_interior[prim])
+        return np.where(self.tri_transition[prim], target, current).astype(np.int32)
 
     def _features(self) -> SceneFeatures:
         flags = BSDFFlags.NONE
@@ -247,7 +284,8 @@ class Scene:
             has_environment=self.environment is not None,
             has_delta_bsdf=bool(flags & BSDFFlags.DELTA),
             has_glossy_bsdf=bool(flags & BSDFFlags.GLOSSY),
-            has_media=False,
+            has_media=len(self.media) > 0,
+            has_null_bsdf=bool(self.material_null.any()),
             emitters_visible=len(self.area_emitters) > 0 or self.environment is not None,
         )
 

@@ -39,8 +39,8 @@ from renderer.scene import transform as tf
 from renderer.verify import sidak, two_estimate_test, z_test_estimate
 
 from scenes_for_tests import (agree_with_each_other, cornell_box, cube_coverage, cube_under_sky,
-                              diffuse, facing, failures, mirror_to_emitter, pixel_average, quadrants,
-                              rgb, sensor, summary)
+                              diffuse, facing, failures, footprint_rays, mirror_to_emitter,
+                              pixel_average, quadrants, rgb, sensor, summary)
 
 pytestmark = pytest.mark.chapter(9)
 
@@ -113,20 +113,6 @@ def spot_falloff(axis, cutoff_deg, beam_deg):
         ramp = (cutoff_deg - angle) / (cutoff_deg - beam_deg)
         return np.where(angle <= beam_deg, 1.0, np.where(angle < cutoff_deg, ramp, 0.0))
     return s
-
-
-def footprint_rays(scene, order):
-    """Camera rays (o, d) (3, H·W·order²) through an order × order Gauss–Legendre rule inside
-    each pixel (film coordinates, the box filter), with the rule's weights (order²,)."""
-    cam = scene.camera
-    g, w = np.polynomial.legendre.leggauss(order)
-    g, w = 0.5 * (g + 1), 0.5 * w
-    cols, rows = np.meshgrid(np.arange(cam.width), np.arange(cam.height))
-    gx, gy = np.meshgrid(g, g)
-    sx = (cols[..., None] + gx.ravel()) / cam.width
-    sy = (rows[..., None] + gy.ravel()) / cam.height
-    o, d = cam.generate_rays(np.stack([sx.ravel(), sy.ravel()]).astype(np.float64))
-    return o.astype(float), d.astype(float), np.outer(w, w).ravel()
 
 
 def footprint_points(scene, order):

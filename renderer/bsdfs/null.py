@@ -1,0 +1,43 @@
+"""Mitsuba's `null`: a surface that is not there for light (chapter 8).
+
+A null BSDF marks the boundary of a participating medium without changing anything about the
+light crossing it: it continues in the same direction (wi = −wo) with weight 1. `volpath` does not
+count such a crossing as a path vertex (no depth, no NEE, no MIS bookkeeping) and lets shadow rays
+through it; the surface integrators treat it as a delta lobe that transmits everything.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import BSDF, BSDFFlags, BSDFSample
+
+
+class Null(BSDF):
+    """Passes all light straight through: f is a delta in the direction −wo, of weight 1."""
+
+    flags = BSDFFlags.NULL
+
+    def __repr__(self):
+        return "Null()"
+
+    @property
+    def is_delta(self) -> bool:
+        return True
+
+    def eval(self, wo, wi):
+        return np.zeros((3, np.asarray(wo).shape[1]), np.float32)
+
+    def pdf(self, wo, wi):
+        return np.zeros(np.asarray(wo).shape[1], np.float32)
+
+    def sample(self, wo, u):
+        wo = np.asarray(wo, np.float32)
+        n = wo.shape[1]
+        return BSDFSample(-wo, np.ones((3, n), np.float32), np.zeros(n, np.float32), np.ones(n, bool))
+
+    def null_transmission(self, n: int) -> np.ndarray:
+        """What a shadow ray keeps crossing it: 1, (3, n)."""
+        return np.ones((3, n), np.float32)
+
+    def to_mitsuba(self) -> dict:
+        return {"type": "null"}

@@ -1,0 +1,319 @@
+"""Chapter 8: the volumetric path tracer (Mitsuba's `volpath`).
+
+The radiative transfer equation is the rendering equation with the empty space between surfaces
+filled in: along a ray from x in direction ω with the next surface at distance d,
+
+    L(x, −ω) = ∫₀ᵈ T(t) [σ_s ∫ p(ω, ω') L(x_t, ω') dω'] dt + T(d) L_surface(x_d, −ω),
+
+T(t) = exp(−∫₀ᵗ σ_t) the transmittance. One sample of it picks a free-flight distance t (the
+medium's `sample_distance`): a collision before the surface is a scattering vertex, where the
+phase function plays the BSDF's part (NEE toward a light, then a new direction from the phase
+function); otherwise the path reaches the surface and continues as in the surface path tracer.
+
+Media are attached to shapes (`interior`, `exterior`); a ray crossing a shape that bounds a medium
+enters the exterior medium when it leaves through the front face and the interior one otherwise.
+Boundaries with a `null` BSDF are not path vertices: the ray goes on unchanged, the depth, the MIS
+state and the NEE are untouched, and shadow rays pass through them (multiplying the transmittance
+of every medium they cross). Every real medium collision and every non-null surface counts one
+vertex toward `max_depth`, as in Mitsuba. Emission found by a phase- or BSDF-sampled ray is
+weighted against NEE with the power heuristic, densities per steradian.
+
+A scene without media or null surfaces is exactly a surface scene: `volpath` then runs the surface
+path tracer (`path_mis`) and none of the medium code.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..accel import shadow_rays, spawn_origin
+from ..frame import to_local
+from ..interaction import SurfaceInteraction, surface_interaction
+from ..sampling import power_heuristic
+from .base import depth_limit, emitter_hits, sample_bsdfs
+from .path_nee import MISPathIntegrator, eval_bsdfs
+from .russian_roulette import russian_roulette
+
+#: shadow rays stop after this many null crossings (a light behind more boundaries is not seen)
+MAX_NULL_CROSSINGS = 64
+#: how far a shadow ray toward the environment may go
+_FAR = np.float32(3.0e38)
+
+
+def take_interaction(si: SurfaceInteraction, idx: np.ndarray) -> SurfaceInteraction:
+    """The hits idx (k,) of a SurfaceInteraction."""
+    return SurfaceInteraction(*(np.take(a, idx, axis=-1) for a in (
+        si.p, si.ng, si.n, si.s, si.t, si.prim, si.material, si.emitter, si.distance)))
+
+
+class VolPathIntegrator(MISPathIntegrator):
+    """Volumetric path tracer with NEE and MIS through media and null boundaries (Mitsuba's volpath).
+
+    Settings as Mitsuba's: max_depth, rr_depth, hide_emitters (and our path tracer's rr and
+    light_selection). In RGB, each camera path picks one colour channel uniformly for its
+    free-flight distances (spectral tracking); a grey medium is unaffected by the choice.
+    """
+
+    name = "volpath"
+    chapter = 8
+
+    def radiance(self, scene, origins, directions, rng):
+        features = scene.build().features
+        if not (features.has_media or features.has_null_bsdf):
+            # nothing but surfaces: the RTE is the rendering equation, volpath is path_mis
+            return super().radiance(scene, origins, directions, rng)
+        return self.volumetric_radiance(scene, origins, directions, rng)
+
+    # -------------------------------------------------------------------------------------------
+    def volumetric_radiance(self, scene, origins, directions, rng):
+        """The volumetric loop, (3, n) radiance estimates along camera rays (3, n)."""
+        scene.build()
+        lights = scene.light_sampler(self.light_selection)
+        n = origins.shape[1]
+        L = np.zeros((3, n), np.float32)
+        # the colour channel of each camera path's free-flight distances, drawn once
+        channel = np.minimum((rng.random(n) * 3).astype(np.int64), 2)
+        state = _Paths(alive=np.arange(n), o=origins, d=directions, beta=np.ones((3, n), np.float32),
+                       medium=np.full(n, scene.camera_medium, np.int32), depth=np.zeros(n, np.int64),
+                       prev_p=origins.copy(), prev_pdf=np.zeros(n, np.float32),
+                       prev_delta=np.ones(n, bool))
+        max_depth = depth_limit(self.max_depth)
+        while state.alive.size:
+            hit = scene.accel.intersect(state.o, state.d)
+            t_surface = np.where(hit.valid, hit.t, np.float32(np.inf)).astype(np.float32)
+            scattered, t = self._free_flight(scene, state, t_surface, channel, rng)
+            in_medium = np.flatnonzero(scattered)
+            at_surface = np.flatnonzero(~scattered)
+            parts = []
+            if in_medium.size:
+                parts.append(self._medium_vertices(scene, lights, state.subset(in_medium),
+                                                   t[in_medium], channel, max_depth, L, rng))
+            if at_surface.size:
+                parts.append(self._surface_events(scene, lights, state.subset(at_surface), hit,
+                                                  at_surface, channel, max_depth, L, rng))
+            state = _Paths.concatenate([p for p in parts if p is not None])
+        return L
+
+    # -------------------------------------------------------------------------------------------
+    def _free_flight(self, scene, state, t_surface, channel, rng):
+        """Sample a distance in each path's medium: (scattered (k,), t (k,)); β takes the weights."""
+        k = state.alive.size
+        scattered = np.zeros(k, bool)
+        t = t_surface.copy()
+        for index, medium in enumerate(scene.media):
+            on = np.flatnonzero(state.medium == index)
+            if on.size == 0:
+                continue
+            ds = medium.sample_distance(state.o[:, on], state.d[:, on], t_surface[on],
+                                        channel[state.alive[on]], rng)
+            state.beta[:, on] *= ds.weight
+            scattered[on], t[on] = ds.scattered, ds.t
+        return scattered, t
+
+    def _medium_vertices(self, scene, lights, s, t, channel, max_depth, L, rng):
+        """Real collisions at distance t (k,): a vertex with NEE through the phase function, then
+        a new direction sampled from it. Returns the surviving paths."""
+        depth = s.depth + 1
+        keep = np.flatnonzero(depth < max_depth)
+        s, t = s.subset(keep), t[keep]
+        s.depth = depth[keep]
+        if s.alive.size == 0:
+            return None
+        p = (s.o + s.d * t).astype(np.float32)
+        wo = -s.d
+        new_d = np.empty_like(s.d)
+        for index in np.unique(s.medium):
+            medium = scene.media[index]
+            on = np.flatnonzero(s.medium == index)
+            phase = medium.phase
+            # --- NEE from the medium point: phase value times the attenuated light sample ---
+            if medium.sample_emitters and not lights.empty:
+                self._direct_light(scene, lights, p[:, on], None, s.medium[on],
+                                   lambda wi, on=on: (phase.eval(wo[:, on], wi),) * 2,
+                                   s.beta[:, on], s.alive[on], channel, L, rng)
+            # --- a new direction from the phase function: β *= p/pdf ---
+            ps = phase.sample(wo[:, on], rng.random((2, on.size), dtype=np.float32))
+            s.beta[:, on] *= ps.weight
+            new_d[:, on] = ps.wi
+            s.prev_pdf[on] = ps.pdf
+            # emission found after a vertex without NEE keeps its full weight
+            s.prev_delta[on] = not medium.sample_emitters
+        s.o, s.d, s.prev_p = p, new_d, p.copy()
+        return self._roulette(s, rng)
+
+    def _surface_events(self, scene, lights, s, hit, idx, channel, max_depth, L, rng):
+        """Paths that reached the surface (or escaped): emission, then a null crossing or a
+        surface vertex. Returns the surviving paths."""
+        show = ~(self.hide_emitters & (s.depth == 0))
+        # --- escaped: the environment, weighted against NEE's environment samples ---
+        valid = hit.valid[idx]
+        miss = np.flatnonzero(~valid & show)
+        if scene.environment is not None and miss.size:
+            w = self._emission_weight(s.prev_delta[miss], s.prev_pdf[miss], lights.pdf_environment(miss.size))
+            L[:, s.alive[miss]] += w * s.beta[:, miss] * scene.environment.eval(s.d[:, miss])
+        on_surface = np.flatnonzero(valid)
+        s, idx = s.subset(on_surface), idx[on_surface]
+        if s.alive.size == 0:
+            return None
+        si = surface_interaction(scene, hit.prim[idx], hit.u[idx], hit.v[idx], hit.t[idx])
+        wo = -s.d
+        # --- L_e at the hit, weighted against NEE's density for the same point ---
+        if scene.area_emitters:
+            lit, Le = emitter_hits(scene, si, wo)
+            lit_shown = lit[show[on_surface][lit]]
+            if lit_shown.size:
+                Le = Le[:, show[on_surface][lit]]
+                p_light = lights.pdf_area_hit(np.take(s.prev_p, lit_shown, axis=1),
+                                              np.take(si.p, lit_shown, axis=1),
+                                              np.take(si.n, lit_shown, axis=1), si.emitter[lit_shown])
+                w = self._emission_weight(s.prev_delta[lit_shown], s.prev_pdf[lit_shown], p_light)
+                L[:, s.alive[lit_shown]] += w * s.beta[:, lit_shown] * Le
+        is_null = scene.material_null[si.material]
+        parts = []
+        # --- null boundaries: cross without a vertex, into the medium on the other side ---
+        crossing = np.flatnonzero(is_null)
+        if crossing.size:
+            c = s.subset(crossing)
+            prim = si.prim[crossing]
+            # BEGIN EXERCISE ch08.null-boundary
+            # the ray goes on unchanged from the far side; depth and the MIS state stay as they were
+            c.o = spawn_origin(si.p[:, crossing], si.ng[:, crossing], c.d, scene.accel.epsilon)
+            c.medium = scene.target_medium(prim, c.d, c.medium)
+            # END EXERCISE
+            parts.append(c)
+        # --- real surfaces: a path vertex, as in the surface path tracer ---
+        real = np.flatnonzero(~is_null)
+        if real.size:
+            v = self._surface_vertices(scene, lights, s.subset(real), take_interaction(si, real),
+                                       channel, max_depth, L, rng)
+            if v is not None:
+                parts.append(v)
+        return _Paths.concatenate(parts) if parts else None
+
+    def _surface_vertices(self, scene, lights, s, si, channel, max_depth, L, rng):
+        depth = s.depth + 1
+        keep = np.flatnonzero(depth < max_depth)
+        if keep.size == 0:
+            return None
+        s, si = s.subset(keep), take_interaction(si, keep)
+        s.depth = depth[keep]
+        wo = -s.d
+        wo_local = to_local(wo, si.s, si.t, si.n)
+        if not lights.empty:
+            def bsdf_term(wi):
+                wi_local = to_local(wi, si.s, si.t, si.n)
+                f, pdf = eval_bsdfs(scene, si, wo_local, wi_local)
+                return f * np.abs(wi_local[2]), pdf
+            self._direct_light(scene, lights, si.p, si, s.medium, bsdf_term, s.beta, s.alive,
+                               channel, L, rng)
+        wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((2, s.alive.size), np.float32))
+        s.beta = s.beta * weight
+        s.o = spawn_origin(si.p, si.ng, wi, scene.accel.epsilon)
+        s.d = wi
+        s.medium = scene.target_medium(si.prim, wi, s.medium)
+        s.prev_p, s.prev_pdf, s.prev_delta = si.p.copy(), pdf, is_delta
+        return self._roulette(s, rng)
+
+    def _roulette(self, s, rng):
+        """Russian roulette from rr_depth on (per path: null crossings do not advance depth)."""
+        late = np.flatnonzero(s.depth >= self.rr_depth)
+        survive = np.ones(s.alive.size, bool)
+        if late.size:
+            survive[late], s.beta[:, late] = russian_roulette(s.beta[:, late], self.rr_depth, rng,
+                                                              self.rr, self.rr_depth)
+        return s.subset(np.flatnonzero(survive & (s.beta.max(0) > 0)))
+
+    # -------------------------------------------------------------------------------------------
+    def _direct_light(self, scene, lights, x, si, medium, scatter_term, beta, alive, channel, L, rng):
+        """NEE at points x (3, m): one light sample, weighted by `scatter_term(wi)` = (f·|cos| or
+        the phase value (3|1, m), the density of sampling wi the other way (m,)), by MIS and by
+        the transmittance along the shadow ray through media and null boundaries.
+        si: the surface interaction, or None at medium points (no offset, no normal)."""
+        ls = lights.sample(x, rng.random((3, x.shape[1]), dtype=np.float32))
+        value, other_pdf = scatter_term(ls.wi)
+        w = np.where(ls.is_delta, np.float32(1), power_heuristic(ls.pdf, other_pdf))
+        contrib = beta * value * ls.radiance_over_pdf * w
+        useful = np.flatnonzero(contrib.max(0) > 0)
+        if useful.size == 0:
+            return
+        wi, dist = np.take(ls.wi, useful, axis=1), ls.distance[useful]
+        if si is None:
+            origin, direction = np.take(x, useful, axis=1), wi
+            t_max = np.where(np.isfinite(dist), dist * np.float32(1 - 1e-4), _FAR).astype(np.float32)
+            start = medium[useful]
+        else:
+            origin, direction, t_max = shadow_rays(np.take(si.p, useful, axis=1), np.take(si.ng, useful, axis=1),
+                                                   wi, dist, scene.accel.epsilon)
+            # a shadow ray leaving a medium boundary starts in the medium on the side it leaves to
+            start = scene.target_medium(si.prim[useful], direction, medium[useful])
+        # BEGIN EXERCISE ch08.nee-medium
+        # the light arrives attenuated by every medium the shadow ray crosses
+        T = self.shadow_transmittance(scene, origin, direction, t_max, start, channel[alive[useful]], rng)
+        L[:, alive[useful]] += contrib[:, useful] * T
+        # END EXERCISE
+
+    @staticmethod
+    def shadow_transmittance(scene, origin, direction, t_max, medium, channel, rng):
+        """T (3, m) along shadow rays from origin (3, m) along direction up to t_max (m,) starting
+        in `medium` (m,): 0 where a surface that is not null blocks the ray, else the product of
+        the media's transmittances over the segments between null boundaries."""
+        m = origin.shape[1]
+        T = np.ones((3, m), np.float32)
+        active = np.arange(m)
+        o, d, t_max, medium = origin, direction, t_max.astype(np.float32), medium.copy()
+        for _ in range(MAX_NULL_CROSSINGS):
+            hit = scene.accel.intersect(o, d)
+            stops = hit.valid & (hit.t < t_max)
+            segment = np.where(stops, hit.t, t_max)
+            for index in np.unique(medium[medium >= 0]):
+                on = np.flatnonzero(medium == index)
+                T[:, active[on]] *= scene.media[index].transmittance(o[:, on], d[:, on], segment[on],
+                                                                    channel[on], rng)
+            at = np.flatnonzero(stops)
+            if at.size == 0:
+                return T
+            prim = hit.prim[at]
+            null = scene.material_null[scene.tri_material[prim]]
+            T[:, active[at[~null]]] = 0
+            cross = at[null]
+            if cross.size == 0:
+                return T
+            prim, dc = prim[null], d[:, cross]
+            p = o[:, cross] + dc * hit.t[cross]
+            ng = np.take(scene.tri_ng, prim, axis=1)
+            o = spawn_origin(p, ng, dc, scene.accel.epsilon)
+            d = dc
+            t_max = np.maximum(t_max[cross] - hit.t[cross], 0)
+            medium = scene.target_medium(prim, dc, medium[cross])
+            active = active[cross]
+            channel = channel[cross]
+        T[:, active] = 0
+        return T
+
+
+class _Paths:
+    """The state of k live paths: camera-sample index, ray, throughput β, the medium the ray is in,
+    path vertices so far, and the previous scattering vertex with the density of the direction
+    sampled there (for MIS) and whether it was a delta event (or the camera)."""
+
+    FIELDS = ("alive", "o", "d", "beta", "medium", "depth", "prev_p", "prev_pdf", "prev_delta")
+
+    def __init__(self, **fields):
+        for name in self.FIELDS:
+            setattr(self, name, fields[name])
+
+    def subset(self, idx: np.ndarray) -> "_Paths":
+        return _Paths(**{name: np.take(getattr(self, name), idx, axis=-1) for name in self.FIELDS})
+
+    @staticmethod
+    def concatenate(parts) -> "_Paths":
+        parts = [p for p in parts if p is not None]
+        if not parts:
+            return _Paths(alive=np.zeros(0, np.int64), o=np.zeros((3, 0), np.float32),
+                          d=np.zeros((3, 0), np.float32), beta=np.zeros((3, 0), np.float32),
+                          medium=np.zeros(0, np.int32), depth=np.zeros(0, np.int64),
+                          prev_p=np.zeros((3, 0), np.float32), prev_pdf=np.zeros(0, np.float32),
+                          prev_delta=np.zeros(0, bool))
+        if len(parts) == 1:
+            return parts[0]
+        return _Paths(**{name: np.concatenate([getattr(p, name) for p in parts], axis=-1)
+                         for name in _Paths.FIELDS})

@@ -1,0 +1,120 @@
+"""Mitsuba's `heterogeneous` medium: σ_t and the albedo vary in space (chapter 8).
+
+σ_t(x) = scale·sigma_t(x), read from a volume (a `gridvolume` or a `constvolume`); the albedo
+is a volume too. Neither free flight nor transmittance has a closed form any more, so both are
+estimated with **null collisions**: pad the medium with a fictitious "null" medium up to a
+constant majorant μ ≥ σ_t(x) (here μ = scale·max(grid), as Mitsuba), sample tentative collisions
+at rate μ (exact, it is homogeneous), and at each one decide what happened.
+
+- Delta tracking (free flight): a tentative collision at x is real with probability σ_t[c](x)/μ
+  (c the path's channel), and the walk goes on otherwise. Weights, integrand over probability:
+  σ_s(x)/σ_t[c](x) for a real collision, σ_n(x)/(μ − σ_t[c](x)) for a null one (σ_n = μ − σ_t);
+  both are 1 or the albedo for a grey σ_t. Unbiased: the tentative collisions see the majorant's
+  exact transmittance, and each is split by its own probabilities.
+- Ratio tracking (transmittance): walk the same tentative collisions to the end of the segment
+  and multiply 1 − σ_t(x_i)/μ at each. E[T̂] = exp(−∫σ_t): the number of collisions is Poisson
+  and each factor is the probability that a real collision did not happen there.
+Outside the volume's bounding box σ_t = 0: collisions happen only inside it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..phase import Isotropic
+from .base import DistanceSample, Medium
+
+#: tentative collisions per ray before a walk is stopped (a guard, never reached in practice)
+MAX_STEPS = 100_000
+
+
+class Heterogeneous(Medium):
+    """sigma_t, albedo: volumes (`renderer.volumes`); scale multiplies σ_t; phase (default
+    isotropic); sample_emitters (default true)."""
+
+    is_homogeneous = False
+
+    def __init__(self, sigma_t, albedo, scale=1.0, phase=None, sample_emitters=True):
+        self.sigma_t_volume, self.albedo_volume = sigma_t, albedo
+        self.scale = float(scale)
+        if not np.isfinite(self.scale) or self.scale < 0:
+            raise ValueError(f"scale must be a non-negative finite number, got {scale}")
+        self.majorant = np.float32(self.scale * max(sigma_t.max(), 0.0))
+        self.phase = phase if phase is not None else Isotropic()
+        self.sample_emitters = bool(sample_emitters)
+
+    def __repr__(self):
+        return (f"Heterogeneous(sigma_t={self.sigma_t_volume!r}, albedo={self.albedo_volume!r}, "
+                f"scale={self.scale:g}, majorant={float(self.majorant):g})")
+
+    def coefficients(self, p: np.ndarray):
+        """σ_t (3, n) and σ_s (3, n) at world points p (3, n)."""
+        n = p.shape[1]
+        sigma_t = np.broadcast_to(self.scale * self.sigma_t_volume.eval(p), (3, n))
+        albedo = np.broadcast_to(self.albedo_volume.eval(p), (3, n))
+        return sigma_t.astype(np.float32), (sigma_t * albedo).astype(np.float32)
+
+    def _interval(self, o, d, t_max):
+        t0, t1 = self.sigma_t_volume.ray_interval(o, d)
+        return t0, np.minimum(t1, t_max)
+
+    def sample_distance(self, origins, directions, t_max, channel, rng):
+        n = origins.shape[1]
+        t_max = np.asarray(t_max, np.float32)
+        weight = np.ones((3, n), np.float32)
+        scattered = np.zeros(n, bool)
+        t_out = t_max.copy()
+        mu = float(self.majorant)
+        start, end = self._interval(origins, directions, t_max)
+        active = np.flatnonzero((start < end) & (mu > 0))
+        t = start[active].astype(np.float64)
+        for _ in range(MAX_STEPS):
+            if active.size == 0:
+                break
+            t = t - np.log1p(-rng.random(active.size)) / mu
+            inside = t < end[active]
+            active, t = active[inside], t[inside]
+            if active.size == 0:
+                break
+            x = origins[:, active] + directions[:, active] * t.astype(np.float32)
+            sigma_t, sigma_s = self.coefficients(x)
+            c = channel[active]
+            sigma_c = sigma_t[c, np.arange(active.size)]
+            real = rng.random(active.size) * mu < sigma_c
+            # real collision: σ_s / σ_t[c]; null collision: σ_n / (μ − σ_t[c]), per channel
+            with np.errstate(divide="ignore", invalid="ignore"):
+                w_real = sigma_s / sigma_c
+                w_null = (mu - sigma_t) / (mu - sigma_c)
+            w = np.where(real, w_real, w_null)
+            weight[:, active] *= np.where(np.isfinite(w), w, 0)
+            hit = np.flatnonzero(real)
+            scattered[active[hit]] = True
+            t_out[active[hit]] = t[hit]
+            active, t = active[~real], t[~real]
+        return DistanceSample(t_out.astype(np.float32), scattered, weight.astype(np.float32))
+
+    def transmittance(self, origins, directions, t, channel=None, rng=None):
+        """Ratio tracking over [0, t] (n,): an unbiased estimate of T per channel, (3, n)."""
+        n = origins.shape[1]
+        T = np.ones((3, n), np.float32)
+        mu = float(self.majorant)
+        start, end = self._interval(origins, directions, np.asarray(t, np.float32))
+        active = np.flatnonzero((start < end) & (mu > 0))
+        s = start[active].astype(np.float64)
+        for _ in range(MAX_STEPS):
+            if active.size == 0:
+                break
+            s = s - np.log1p(-rng.random(active.size)) / mu
+            inside = s < end[active]
+            active, s = active[inside], s[inside]
+            if active.size == 0:
+                break
+            x = origins[:, active] + directions[:, active] * s.astype(np.float32)
+            sigma_t, _ = self.coefficients(x)
+            # the probability that this tentative collision was a null one
+            T[:, active] *= (1 - sigma_t / np.float32(mu))
+        return T
+
+    def to_mitsuba(self) -> dict:
+        return {"type": "heterogeneous", "sigma_t": self.sigma_t_volume.to_mitsuba(),
+                "albedo": self.albedo_volume.to_mitsuba(), "scale": self.scale,
+                "sample_emitters": self.sample_emitters, "phase": self.phase.to_mitsuba()}

@@ -1,0 +1,138 @@
+"""Chapter 8: heterogeneous media — grid volumes, delta tracking and ratio tracking.
+
+- `.vol` files: what `write_vol` writes, `read_vol` reads back (Mitsuba's layout, x fastest);
+  broken headers are refused with the file named;
+- trilinear lookup reproduces a linear ramp between the voxel centres exactly, and `nearest`
+  returns the voxel values;
+- ratio tracking in a constant medium with a majorant μ > σ: E[T̂] = exp(−σd) and
+  E[T̂²] = exp(−d(2σ − σ²/μ)) (z-tests of both moments);
+- ratio tracking through a linear ramp σ(x) = a + b·x of a grid: E[T̂] = exp(−(a + b/2)·ℓ)
+  (clamping at the outer half-voxels adds and removes the same b h²/2, so the closed form holds);
+- delta tracking: the probability of flying through is the transmittance (constant and ramp),
+  collision weights are the albedo, and the distances of real collisions in a constant medium
+  follow σ exp(−σt) (KS), whatever the majorant.
+α = 0.01 for the file, Šidák-corrected over its M statistical tests; fixed seeds.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from renderer.media import Heterogeneous
+from renderer.scene import transform as tf
+from renderer.stats import sidak, z_test_mean
+from renderer.volumes import ConstVolume, GridVolume, read_vol, write_vol
+
+pytestmark = pytest.mark.chapter(8)
+
+ALPHA = 0.01
+# ratio tracking: 2 moments + ramp; delta tracking: pass (constant, ramp) + KS
+M = 3 + 3
+N = 100_000
+
+
+def rays(n, origin, direction):
+    o = np.tile(np.asarray(origin, np.float32)[:, None], (1, n))
+    d = np.tile(np.asarray(direction, np.float32)[:, None], (1, n))
+    return o, d
+
+
+def test_vol_file_round_trip(tmp_path):
+    grid = np.random.default_rng(0).random((3, 4, 5, 3)).astype(np.float32)
+    path = tmp_path / "g.vol"
+    write_vol(path, grid)
+    data = path.read_bytes()
+    assert data[:3] == b"VOL" and data[3] == 3
+    assert np.frombuffer(data, "<i4", 5, 4).tolist() == [1, 5, 4, 3, 3]
+    # value of channel c of voxel (x, y, z) at ((z·yres + y)·xres + x)·channels + c
+    x, y, z, c = 4, 1, 2, 1
+    assert np.frombuffer(data, "<f4", 1, 48 + 4 * (((z * 4 + y) * 5 + x) * 3 + c))[0] == grid[z, y, x, c]
+    np.testing.assert_array_equal(read_vol(path), grid)
+    (tmp_path / "bad.vol").write_bytes(b"VOX" + bytes(60))
+    with pytest.raises(ValueError, match="bad.vol"):
+        read_vol(tmp_path / "bad.vol")
+    path.write_bytes(data[:100])
+    with pytest.raises(ValueError, match="truncated"):
+        read_vol(path)
+
+
+def ramp_volume(a, b, res=8, filter_type="trilinear", to_world=None):
+    """σ at voxel centre (i + ½)/res along x is a + b·(i + ½)/res, constant in y and z."""
+    x = (np.arange(res) + 0.5) / res
+    grid = np.broadcast_to((a + b * x)[None, None, :, None], (4, 4, res, 1)).copy()
+    return GridVolume(grid, to_world=to_world, filter_type=filter_type)
+
+
+def test_trilinear_is_exact_for_a_ramp_and_nearest_picks_voxels():
+    vol = ramp_volume(0.5, 2.0)
+    x = np.linspace(0.5 / 8, 1 - 0.5 / 8, 50)
+    p = np.stack([x, np.full_like(x, 0.3), np.full_like(x, 0.7)])
+    np.testing.assert_allclose(vol.eval(p)[0], 0.5 + 2.0 * x, rtol=1e-5)
+    near = ramp_volume(0.5, 2.0, filter_type="nearest")
+    np.testing.assert_allclose(near.eval(np.array([[0.3], [0.5], [0.5]]))[0], 0.5 + 2.0 * 2.5 / 8, rtol=1e-6)
+    # clamp: beyond the outermost centres the edge value
+    np.testing.assert_allclose(vol.eval(np.array([[0.01], [0.5], [0.5]]))[0], 0.5 + 2.0 * 0.5 / 8, rtol=1e-6)
+
+
+def constant_medium(sigma, albedo, majorant):
+    m = Heterogeneous(ConstVolume(sigma), ConstVolume(albedo))
+    m.majorant = np.float32(majorant)         # pad with null collisions up to μ
+    return m
+
+
+@pytest.mark.item("ch08.transmittance")
+def test_ratio_tracking_moments_in_a_constant_medium():
+    sigma, mu, d = 1.0, 2.5, 1.2
+    m = constant_medium(sigma, 0.5, mu)
+    o, dirs = rays(N, [0, 0, 0], [0, 0, 1])
+    T = m.transmittance(o, dirs, np.full(N, d, np.float32), rng=np.random.default_rng(1))[0].astype(float)
+    r1 = z_test_mean(T, np.exp(-sigma * d), alpha=ALPHA, m=M)
+    r2 = z_test_mean(T * T, np.exp(-d * (2 * sigma - sigma ** 2 / mu)), alpha=ALPHA, m=M)
+    assert r1.passed, f"E[T] vs exp(−σd): {r1.message}"
+    assert r2.passed, f"E[T²] vs exp(−d(2σ − σ²/μ)): {r2.message}"
+
+
+@pytest.mark.item("ch08.transmittance")
+def test_ratio_tracking_through_a_ramp():
+    a, b, scale = 0.4, 1.6, 1.5
+    length = 2.0
+    # the unit cube stretched to length 2 along x and moved to start at x = −1
+    vol = ramp_volume(a, b, to_world=tf.translate([-1, -0.5, -0.5]) @ tf.scale([length, 1, 1]))
+    m = Heterogeneous(vol, ConstVolume(0.8), scale=scale)
+    o, dirs = rays(N, [-3, 0, 0], [1, 0, 0])
+    T = m.transmittance(o, dirs, np.full(N, 10, np.float32), rng=np.random.default_rng(2))[0].astype(float)
+    expected = np.exp(-scale * (a + b / 2) * length)
+    r = z_test_mean(T, expected, alpha=ALPHA, m=M)
+    assert r.passed, f"ratio tracking through a ramp vs exp(−∫σ) = {expected:.5f}: {r.message}"
+
+
+@pytest.mark.item("ch08.free-flight")
+def test_delta_tracking_in_a_constant_medium():
+    sigma, albedo, mu, d = 1.3, 0.6, 3.0, 1.0
+    m = constant_medium(sigma, albedo, mu)
+    o, dirs = rays(N, [0, 0, 0], [0, 0, 1])
+    s = m.sample_distance(o, dirs, np.full(N, d, np.float32), np.zeros(N, np.int64), np.random.default_rng(3))
+    r = z_test_mean((~s.scattered).astype(float), np.exp(-sigma * d), alpha=ALPHA, m=M)
+    assert r.passed, f"P(flying through) vs exp(−σd): {r.message}"
+    np.testing.assert_allclose(s.weight[:, s.scattered], albedo, rtol=1e-5)
+    np.testing.assert_allclose(s.weight[:, ~s.scattered], 1, rtol=1e-5)
+    # real collisions are distributed as σ exp(−σt) conditioned on t < d
+    t = s.t[s.scattered].astype(float)
+    cdf = lambda x: (1 - np.exp(-sigma * x)) / (1 - np.exp(-sigma * d))
+    p = sps.kstest(t, cdf).pvalue
+    assert p >= sidak(ALPHA, M), f"KS of the delta-tracking collision distances: p = {p:.3g}"
+
+
+@pytest.mark.item("ch08.free-flight")
+def test_delta_tracking_through_a_ramp():
+    a, b = 0.2, 2.0
+    vol = ramp_volume(a, b, to_world=tf.translate([-0.5, -0.5, -0.5]))
+    m = Heterogeneous(vol, ConstVolume(1.0))
+    o, dirs = rays(N, [-2, 0, 0], [1, 0, 0])
+    s = m.sample_distance(o, dirs, np.full(N, 5, np.float32), np.zeros(N, np.int64), np.random.default_rng(4))
+    expected = np.exp(-(a + b / 2))
+    r = z_test_mean((~s.scattered).astype(float), expected, alpha=ALPHA, m=M)
+    assert r.passed, f"P(flying through the ramp) vs exp(−∫σ) = {expected:.5f}: {r.message}"
+    inside = s.t[s.scattered]
+    assert inside.min() >= 1.5 - 1e-5 and inside.max() <= 2.5 + 1e-5, "collisions outside the grid's box"
