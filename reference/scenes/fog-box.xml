@@ -4,6 +4,8 @@
     Henyey-Greenstein, a coloured albedo) with a null boundary, standing on a diffuse floor in
     front of a diffuse wall and lit by a square area light from above. Paths cross the fog's
     boundary without a bounce, scatter inside it, and take their light samples through it.
+    The box floats 0.1 above the floor: a null face coplanar with the floor would make the
+    medium a ray is in depend on which of the two coincident triangles the ray query reports.
 -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
@@ -43,7 +45,7 @@
         <transform name="to_world">
             <scale value="0.8"/>
             <rotate y="1" angle="30"/>
-            <translate y="0.8"/>
+            <translate y="0.9"/>
         </transform>
         <bsdf type="null"/>
         <ref name="interior" id="fog"/>

@@ -154,8 +154,9 @@ def furnace(sample_emitters, max_depth=-1, rr_depth=5, spp=64):
 @pytest.mark.item("ch08.null-boundary")
 def test_volumetric_furnace_has_zero_variance():
     """Albedo 1, grey σ_t, no NEE, no roulette: every path carries β = 1 until it leaves the
-    sphere and sees the sky, so every sample is exactly L."""
-    result = renderer.render(furnace(sample_emitters=False, rr_depth=100_000), seed=3)
+    sphere and sees the sky, so every sample is exactly L. (max_depth 1000 instead of −1: no
+    path in this sphere comes near it, and a broken boundary cannot trap a path forever.)"""
+    result = renderer.render(furnace(sample_emitters=False, max_depth=1000, rr_depth=100_000), seed=3)
     np.testing.assert_allclose(result.image, SKY, rtol=1e-6, err_msg="the furnace is not exactly L")
     np.testing.assert_array_equal(result.variance, 0)
 
@@ -269,3 +270,33 @@ def test_hidden_emitter_stays_hidden_behind_a_null_boundary():
     np.testing.assert_array_equal(result.image, 0)
     shown = renderer.render(scene, seed=11)
     np.testing.assert_allclose(shown.image, BACKLIGHT, rtol=1e-6)
+
+
+# --------------------------------------------------------------------------------------------
+# stress: extreme coefficients and phase functions
+# --------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("sigma", [1e-6, 1e4])
+def test_stress_extreme_extinction_in_a_slab(sigma):
+    """σ_t = 1e-6 lets the backlight through (a collision is a one-in-a-million event) and
+    σ_t = 1e4 blocks it (T = e^−10⁴ = 0): both images are exact, finite, without warnings."""
+    scene = backlit({"slab": slab(1.0, medium(sigma, 0.0))}, spp=16, fov=5)
+    result = renderer.render(scene, seed=12)
+    assert result.stats["non_finite_samples"] == 0
+    expected = BACKLIGHT * np.exp(-sigma)
+    mean, var = pixel_average(result)
+    # a Bernoulli estimator: each sample is L or 0; with T = 1 − 1e-6 almost surely all are L
+    assert np.all(np.isfinite(result.image))
+    assert abs(mean[0] - expected) <= 6 * np.sqrt(var[0]) + 1e-6 * BACKLIGHT, (mean, expected)
+
+
+@pytest.mark.parametrize("g", [-0.999, 0.999])
+def test_stress_sharp_phase_functions_keep_the_furnace_exact(g):
+    fog = medium(20.0, 1.0, sample_emitters=False, phase={"type": "hg", "g": g})
+    scene = renderer.load_dict({
+        "type": "scene", "integrator": {"type": "volpath", "max_depth": 20_000, "rr_depth": 100_000},
+        "sensor": sensor([0, 0, 3], [0, 0, 0], [0, 1, 0], 30, 6, spp=4),
+        "ball": {"type": "sphere", "radius": 1.0, "bsdf": {"type": "null"}, "interior": fog},
+        "sky": {"type": "constant", "radiance": rgb(SKY)}})
+    result = renderer.render(scene, seed=13)
+    np.testing.assert_allclose(result.image, SKY, rtol=1e-6)
