@@ -1,0 +1,30 @@
+"""Chapter 8 against Mitsuba 3: our `volpath` on the committed fog-box reference.
+
+The reference (reference/fog-box.exr) is Mitsuba's volpath at 4096 spp on exactly the scene our
+loader reads from reference/scenes/fog-box.xml: a box of forward-scattering HG fog with a
+coloured albedo inside a null boundary, on a diffuse floor under an area light, unlimited depth.
+We render it at 64 spp and run the per-pixel image z-test (`renderer.metrics.image_z_test`)
+against the reference's mean and variance, α = 0.01 for this file's one test.
+"""
+from __future__ import annotations
+
+import pytest
+
+import renderer
+from renderer.compare import assert_images_agree
+from renderer.reference import load_reference
+
+ALPHA = 0.01
+
+
+@pytest.mark.chapter(8)
+@pytest.mark.item("ch08.nee-medium")
+@pytest.mark.item("ch08.null-boundary")
+def test_volpath_matches_mitsuba_fog_box(request):
+    ref = load_reference("fog-box")
+    scene = ref.scene()
+    assert (scene.camera.width, scene.camera.height) == tuple(ref.entry["resolution"])
+    result = renderer.render(scene, spp=64, seed=21, integrator="volpath")
+    r = assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                            name=request.node.name, alpha=ALPHA, request=request)
+    print(f"fog box vs Mitsuba volpath: {r.message}")
