@@ -81,6 +81,8 @@ class BSDFSample:
     eta: (n,) float32 or None, the relative index of refraction η_far/η_near of the crossing
       (1 for reflections; None means 1 everywhere). Mitsuba's Russian roulette uses β·η²: the
       1/η² that refraction puts into the weight is not a loss of energy.
+    is_null: (n,) bool or None, true where the null lobe was chosen (wi = −wo: light passing an
+      index-matched interface, as thindielectric's transmission); None: no such lobe.
     """
 
     wi: np.ndarray
@@ -88,6 +90,7 @@ class BSDFSample:
     pdf: np.ndarray
     is_delta: np.ndarray
     eta: np.ndarray | None = None
+    is_null: np.ndarray | None = None
 
 
 class BSDF:

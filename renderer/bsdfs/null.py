@@ -33,11 +33,12 @@ class Null(BSDF):
     def sample(self, wo, u):
         wo = np.asarray(wo, np.float32)
         n = wo.shape[1]
-        return BSDFSample(-wo, np.ones((3, n), np.float32), np.zeros(n, np.float32), np.ones(n, bool))
+        return BSDFSample(-wo, np.ones((3, n), np.float32), np.zeros(n, np.float32), np.ones(n, bool),
+                          np.ones(n, bool))
 
-    def null_transmission(self, n: int) -> np.ndarray:
-        """What a shadow ray keeps crossing it: 1, (3, n)."""
-        return np.ones((3, n), np.float32)
+    def null_transmission(self, wo) -> np.ndarray:
+        """What a shadow ray keeps crossing it along −wo (3, n) (local): 1, (3, n)."""
+        return np.ones((3, np.asarray(wo).shape[1]), np.float32)
 
     def to_mitsuba(self) -> dict:
         return {"type": "null"}

@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..accel import shadow_rays, spawn_origin
-from ..frame import to_local
+from ..frame import to_local, to_world
 from ..interaction import SurfaceInteraction, surface_interaction
 from ..sampling import power_heuristic
 from .base import depth_limit, emitter_hits, sample_bsdfs
@@ -167,7 +167,13 @@ class VolPathIntegrator(MISPathIntegrator):
                                               np.take(si.n, lit_shown, axis=1), si.emitter[lit_shown])
                 w = self._emission_weight(s.prev_delta[lit_shown], s.prev_pdf[lit_shown], p_light)
                 L[:, s.alive[lit_shown]] += w * s.beta[:, lit_shown] * Le
-        is_null = scene.material_null[si.material]
+        is_null = scene.material_pure_null[si.material]
+        presampled = None
+        partly_null = np.flatnonzero(scene.material_null[si.material] & ~is_null)
+        if partly_null.size:
+            # a BSDF with a null lobe among others (thindielectric): its sample decides whether
+            # this is a crossing (the null lobe, β takes its weight) or a real vertex
+            is_null, presampled = self._choose_null_lobes(scene, s, si, partly_null, is_null, rng)
         parts = []
         # --- null boundaries: cross without a vertex, into the medium on the other side ---
         crossing = np.flatnonzero(is_null)
@@ -183,19 +189,48 @@ class VolPathIntegrator(MISPathIntegrator):
         # --- real surfaces: a path vertex, as in the surface path tracer ---
         real = np.flatnonzero(~is_null)
         if real.size:
+            pre = None if presampled is None else tuple(np.take(a, real, axis=-1) for a in presampled)
             v = self._surface_vertices(scene, lights, s.subset(real), take_interaction(si, real),
-                                       channel, max_depth, L, rng)
+                                       channel, max_depth, L, rng, pre)
             if v is not None:
                 parts.append(v)
         return _Paths.concatenate(parts) if parts else None
 
-    def _surface_vertices(self, scene, lights, s, si, channel, max_depth, L, rng):
+    def _choose_null_lobes(self, scene, s, si, partly_null, is_null, rng):
+        """Sample the BSDFs of the hits `partly_null` (k,): where the null lobe is chosen the
+        hit becomes a crossing (β *= its weight); elsewhere the sample is kept for the vertex.
+        Returns (is_null (m,), the samples (wi_world, weight, pdf, is_delta) for every hit,
+        meaningful at the partly-null ones)."""
+        m = si.prim.size
+        wi = np.zeros((3, m), np.float32)
+        weight = np.zeros((3, m), np.float32)
+        pdf = np.zeros(m, np.float32)
+        delta = np.zeros(m, bool)
+        chosen_null = is_null.copy()
+        wo = -s.d
+        sub = take_interaction(si, partly_null)
+        u = rng.random((2, partly_null.size), dtype=np.float32)
+        wo_local = to_local(wo[:, partly_null], sub.s, sub.t, sub.n)
+        for index in np.unique(sub.material):
+            on = np.flatnonzero(sub.material == index)
+            smp = scene.bsdfs[index].sample(wo_local[:, on], u[:, on])
+            at = partly_null[on]
+            wi[:, at] = to_world(smp.wi, sub.s[:, on], sub.t[:, on], sub.n[:, on])
+            weight[:, at], pdf[at], delta[at] = smp.weight, smp.pdf, smp.is_delta
+            chosen_null[at] = smp.is_null
+        crossing = partly_null[chosen_null[partly_null]]
+        s.beta[:, crossing] *= weight[:, crossing]
+        return chosen_null, (wi, weight, pdf, delta)
+
+    def _surface_vertices(self, scene, lights, s, si, channel, max_depth, L, rng, presampled=None):
         depth = s.depth + 1
         keep = np.flatnonzero(depth < max_depth)
         if keep.size == 0:
             return None
         s, si = s.subset(keep), take_interaction(si, keep)
         s.depth = depth[keep]
+        if presampled is not None:
+            presampled = tuple(np.take(a, keep, axis=-1) for a in presampled)
         wo = -s.d
         wo_local = to_local(wo, si.s, si.t, si.n)
         if not lights.empty:
@@ -206,6 +241,11 @@ class VolPathIntegrator(MISPathIntegrator):
             self._direct_light(scene, lights, si.p, si, s.medium, bsdf_term, s.beta, s.alive,
                                channel, L, rng)
         wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((2, s.alive.size), np.float32))
+        if presampled is not None:
+            # the hits whose BSDF was sampled already, to choose between its null and other lobes
+            done = scene.material_null[si.material]
+            for a, b in zip((wi, weight, pdf, is_delta), presampled):
+                a[..., done] = b[..., done]
         s.beta = s.beta * weight
         s.o = spawn_origin(si.p, si.ng, wi, scene.accel.epsilon)
         s.d = wi
@@ -272,12 +312,21 @@ class VolPathIntegrator(MISPathIntegrator):
             if at.size == 0:
                 return T
             prim = hit.prim[at]
-            null = scene.material_null[scene.tri_material[prim]]
+            material = scene.tri_material[prim]
+            null = scene.material_null[material]
             T[:, active[at[~null]]] = 0
             cross = at[null]
             if cross.size == 0:
                 return T
-            prim, dc = prim[null], d[:, cross]
+            prim, dc, material = prim[null], d[:, cross], material[null]
+            partly = np.flatnonzero(~scene.material_pure_null[material])
+            if partly.size:
+                # what the null lobe lets through (thindielectric: 1 − R' at this angle)
+                take = lambda a: np.take(a, prim[partly], axis=1)
+                wo_local = to_local(-dc[:, partly], take(scene.tri_s), take(scene.tri_t), take(scene.tri_ng))
+                for index in np.unique(material[partly]):
+                    on = np.flatnonzero(material[partly] == index)
+                    T[:, active[cross[partly[on]]]] *= scene.bsdfs[index].null_transmission(wo_local[:, on])
             p = o[:, cross] + dc * hit.t[cross]
             ng = np.take(scene.tri_ng, prim, axis=1)
             o = spawn_origin(p, ng, dc, scene.accel.epsilon)

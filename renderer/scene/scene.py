@@ -243,7 +243,8 @@ class Scene:
     def _media_arrays(self):
         """Participating media (chapter 8): `media` lists every medium once; `tri_interior` and
         `tri_exterior` (T,) int32 index into it (−1: vacuum); `camera_medium` is the index of the
-        medium the camera sits in; `material_null` (materials,) marks the null BSDFs."""
+        medium the camera sits in; `material_null` (materials,) marks the BSDFs with a null lobe
+        (`null`, `thindielectric`), which shadow rays pass."""
         media, index = [], {}
 
         def medium_id(medium):
@@ -264,6 +265,8 @@ class Scene:
         self.tri_exterior = np.concatenate(exterior)
         self.tri_transition = (self.tri_interior >= 0) | (self.tri_exterior >= 0)
         self.material_null = np.array([bool(b.flags & BSDFFlags.NULL) for b in self.bsdfs], bool)
+        #: materials that are nothing but a null lobe (no sampling needed to cross them)
+        self.material_pure_null = np.array([b.flags == BSDFFlags.NULL for b in self.bsdfs], bool)
 
     def target_medium(self, prim: np.ndarray, direction: np.ndarray, current: np.ndarray) -> np.ndarray:
         """The medium (m,) a ray enters leaving triangles `prim` (m,) along `direction` (3, m):

@@ -75,11 +75,12 @@ BACKLIGHT = 2.0
 
 
 def backlit(shapes, spp, max_depth=-1, res=RES, fov=20, origin=(0, 0, 4)):
-    """The camera looks down −z at a constant backlight (30 × 30 at z = −3, facing +z)."""
+    """The camera looks down −z at a constant backlight (30 × 30 at z = −3, facing +z, black:
+    it reflects nothing back)."""
     d = {"type": "scene", "integrator": {"type": "volpath", "max_depth": max_depth},
          "sensor": sensor(list(origin), [0, 0, 0], [0, 1, 0], fov, res, spp=spp),
          "backlight": {"type": "rectangle", "to_world": tf.translate([0, 0, -3]) @ tf.scale([30, 30, 1]),
-                       "emitter": {"type": "area", "radiance": rgb(BACKLIGHT)}}}
+                       "bsdf": diffuse(0.0), "emitter": {"type": "area", "radiance": rgb(BACKLIGHT)}}}
     d.update(shapes)
     return renderer.load_dict(d)
 
