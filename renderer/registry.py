@@ -40,7 +40,8 @@ KINDS = ("shape", "bsdf", "emitter", "sensor", "film", "rfilter", "sampler", "in
 #: the packages whose __init__ imports (and so registers) the plugins of one or more kinds;
 #: a new kind's package is added here
 PLUGIN_PACKAGES = ("renderer.shapes", "renderer.bsdfs", "renderer.emitters", "renderer.sensors",
-                   "renderer.films", "renderer.samplers", "renderer.integrators", "renderer.textures")
+                   "renderer.films", "renderer.samplers", "renderer.integrators", "renderer.textures",
+                   "renderer.media", "renderer.phase", "renderer.volumes")
 
 _REGISTRY: dict[str, dict[str, type]] = {kind: {} for kind in KINDS}
 _loaded = False

@@ -12,6 +12,7 @@ from .diffuse import Diffuse
 from .microfacet import MicrofacetDistribution
 from .null import Null
 from .roughconductor import RoughConductor
+from .thindielectric import ThinDielectric
 from .twosided import TwoSided
 from .plastic import Plastic
 from .roughplastic import RoughPlastic
@@ -21,4 +22,4 @@ from .mask import Mask
 
 __all__ = ["BSDF", "BSDFSample", "BSDFFlags", "Conductor", "Diffuse", "TwoSided"]
 __all__ += ["Dielectric", "MicrofacetDistribution", "RoughConductor", "Plastic", "RoughPlastic",
-            "RoughDielectric", "BlendBSDF", "Mask", "Null"]
+            "RoughDielectric", "BlendBSDF", "Mask", "Null", "ThinDielectric"]

@@ -9,11 +9,21 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..registry import register
 from .base import BSDF, BSDFFlags, BSDFSample
 
 
+@register("bsdf", "null")
 class Null(BSDF):
-    """Passes all light straight through: f is a delta in the direction −wo, of weight 1."""
+    """Mitsuba's `null`: passes all light straight through (a delta in the direction −wo, of
+    weight 1); the boundary of a participating medium.
+
+    Parameters: none
+    """
+
+    @classmethod
+    def from_props(cls, props):
+        return cls()
 
     flags = BSDFFlags.NULL
 

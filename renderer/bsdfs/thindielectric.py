@@ -11,14 +11,29 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..registry import register
 from .base import BSDF, BSDFFlags, BSDFSample
-from .dielectric import _rgb, lookup_ior
+from .dielectric import Dielectric, _rgb, lookup_ior
 from .fresnel import fresnel_dielectric
 
 
+@register("bsdf", "thindielectric")
 class ThinDielectric(BSDF):
-    """int_ior / ext_ior as `dielectric` (defaults bk7 / air); specular_reflectance and
-    specular_transmittance tint the two lobes."""
+    """Mitsuba's `thindielectric`: a thin glass sheet, mirror reflection R' = 2R/(1 + R) and a
+    null (undeflected) transmission 1 − R'.
+
+    Parameters:
+    - int_ior (float or string, bk7): index of refraction of the sheet
+    - ext_ior (float or string, air): index of refraction around it
+    - specular_reflectance (color, 1): tint of the reflection
+    - specular_transmittance (color, 1): tint of the transmission
+    """
+
+    @classmethod
+    def from_props(cls, props):
+        # the same properties as dielectric, read the same way
+        d = Dielectric.from_props(props)
+        return cls(d.int_ior, d.ext_ior, d.specular_reflectance, d.specular_transmittance)
 
     flags = BSDFFlags.DELTA | BSDFFlags.NULL
 

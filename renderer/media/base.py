@@ -52,3 +52,37 @@ class Medium:
 
     def to_mitsuba(self) -> dict:
         raise NotImplementedError(f"{type(self).__name__}.to_mitsuba")
+
+
+# -- what homogeneous and heterogeneous media read the same way --------------------------------
+
+def checked_color(props, key, default, upper=None):
+    """A colour property; with `upper`, an rgb (not a float) must not exceed it per channel."""
+    value = props.raw(key)
+    rgb = props.color(key, default)
+    given_rgb = isinstance(value, (list, tuple)) or (isinstance(value, dict) and
+                                                     props.builder.resolve(value, props.at(key))[0].get("type") == "rgb")
+    if upper is not None and given_rgb and np.any(rgb > upper):
+        raise props.at(key).error(
+            f"an rgb '{key}' must lie in [0, {upper:g}] per channel, got {rgb.tolist()} (as in "
+            "Mitsuba's rgb variants); give a float, or put the magnitude in 'scale'")
+    return rgb
+
+
+def medium_coefficients(props):
+    """sigma_t (rgb in [0, 1], a float unbounded) and albedo (in [0, 1]) of a homogeneous medium."""
+    sigma_t = checked_color(props, "sigma_t", 1.0, upper=1.0)
+    albedo = props.color("albedo", 0.75)
+    if np.any(albedo > 1):
+        raise props.at("albedo").error(f"'albedo' must lie in [0, 1] per channel, got {albedo.tolist()}")
+    return sigma_t, albedo
+
+
+def nested_phase(props):
+    """The medium's nested phase function (isotropic when there is none)."""
+    from ..phase import Isotropic
+
+    phases = props.plugins(("phase",))
+    if len(phases) > 1:
+        raise phases[1][2].error("the medium has a second phase function")
+    return phases[0][1] if phases else Isotropic()

@@ -21,15 +21,46 @@ from __future__ import annotations
 import numpy as np
 
 from ..phase import Isotropic
-from .base import DistanceSample, Medium
+from ..registry import register
+from ..volumes import ConstVolume
+from .base import DistanceSample, Medium, checked_color, nested_phase
 
 #: tentative collisions per ray before a walk is stopped (a guard, never reached in practice)
 MAX_STEPS = 100_000
 
 
+def volume_property(props, key, default, upper=None):
+    """A property that is a volume (nested or a ref) or a constant (a float or an rgb)."""
+    value = props.raw(key)
+    if isinstance(value, dict) and value.get("type") not in ("rgb", "spectrum", "uniform", "ref"):
+        return props.plugin(key, ("volume",))
+    if isinstance(value, dict) and value.get("type") == "ref":
+        target = props.builder.resolve(value, props.at(key))[0]
+        if target.get("type") not in ("rgb", "spectrum", "uniform"):
+            return props.plugin(key, ("volume",))
+    return ConstVolume(checked_color(props, key, default, upper))
+
+
+@register("medium", "heterogeneous")
 class Heterogeneous(Medium):
-    """sigma_t, albedo: volumes (`renderer.volumes`); scale multiplies σ_t; phase (default
-    isotropic); sample_emitters (default true)."""
+    """Mitsuba's `heterogeneous`: σ_t and the albedo read from volumes; delta tracking for free
+    flights, ratio tracking for shadow rays, one majorant scale·max(sigma_t).
+
+    Parameters:
+    - sigma_t (volume or color, 1): extinction per unit length, a gridvolume or constvolume
+    - albedo (volume or color, 0.75): σ_s/σ_t in [0, 1]
+    - scale (float, 1): multiplies sigma_t
+    - sample_emitters (bool, true): next-event estimation from inside the medium
+    - phase (nested phase, isotropic): its phase function
+    """
+
+    @classmethod
+    def from_props(cls, props):
+        sigma_t = volume_property(props, "sigma_t", 1.0, upper=1.0)
+        albedo = volume_property(props, "albedo", 0.75, upper=1.0)
+        scale = props.float("scale", 1.0, nonnegative=True)
+        sample_emitters = props.bool("sample_emitters", True)
+        return cls(sigma_t, albedo, scale, nested_phase(props), sample_emitters)
 
     is_homogeneous = False
 

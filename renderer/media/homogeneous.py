@@ -14,7 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..phase import Isotropic
-from .base import DistanceSample, Medium
+from ..registry import register
+from .base import DistanceSample, Medium, medium_coefficients, nested_phase
 
 
 def _rgb(value, name: str) -> np.ndarray:
@@ -24,11 +25,18 @@ def _rgb(value, name: str) -> np.ndarray:
     return np.broadcast_to(v, (3,)).astype(np.float32)
 
 
+@register("medium", "homogeneous")
 class Homogeneous(Medium):
-    """sigma_t: extinction per unit length (rgb or grey, default 1); albedo: σ_s/σ_t in [0, 1]
-    (default 0.75); scale multiplies σ_t (default 1); phase: its phase function (default
-    isotropic); sample_emitters: NEE from inside the medium (default true). As in Mitsuba,
-    σ_s = scale·σ_t·albedo."""
+    """Mitsuba's `homogeneous`: the same coefficients everywhere; σ_s = scale·σ_t·albedo.
+
+    Parameters:
+    - sigma_t (color, 1): extinction per unit length; an rgb must lie in [0, 1] per channel (as
+      in Mitsuba's rgb variants), a float is unbounded; use scale for large values
+    - albedo (color, 0.75): σ_s/σ_t in [0, 1] per channel
+    - scale (float, 1): multiplies sigma_t
+    - sample_emitters (bool, true): next-event estimation from inside the medium
+    - phase (nested phase, isotropic): its phase function
+    """
 
     is_homogeneous = True
 
@@ -49,6 +57,13 @@ class Homogeneous(Medium):
     def __repr__(self):
         return (f"Homogeneous(sigma_t={self.sigma_t.tolist()}, albedo={self.albedo.tolist()}, "
                 f"phase={self.phase!r})")
+
+    @classmethod
+    def from_props(cls, props):
+        sigma_t, albedo = medium_coefficients(props)
+        scale = props.float("scale", 1.0, nonnegative=True)
+        sample_emitters = props.bool("sample_emitters", True)
+        return cls(sigma_t, albedo, scale, nested_phase(props), sample_emitters)
 
     @property
     def has_spectral_extinction(self) -> bool:

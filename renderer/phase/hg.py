@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..registry import register
 from .base import PhaseFunction, PhaseSample, around_forward, scattering_cosine
 
 _INV_FOUR_PI = np.float32(0.25 / np.pi)
@@ -42,8 +43,20 @@ def sample_hg_cosine(g: float, xi: np.ndarray) -> np.ndarray:
     return np.clip(cos_theta, -1, 1)
 
 
+@register("phase", "hg")
 class HenyeyGreenstein(PhaseFunction):
-    """HG with asymmetry g, |g| < 1 (Mitsuba's default 0.8)."""
+    """Mitsuba's `hg`: Henyey–Greenstein with asymmetry g; g > 0 scatters forward.
+
+    Parameters:
+    - g (float, 0.8): the mean cosine of the scattering angle, strictly between -1 and 1
+    """
+
+    @classmethod
+    def from_props(cls, props):
+        g = props.float("g", 0.8)
+        if not -1 < g < 1:
+            raise props.at("g").error(f"the hg asymmetry 'g' must lie strictly between -1 and 1, got {g:g}")
+        return cls(g)
 
     def __init__(self, g: float = 0.8):
         g = float(g)

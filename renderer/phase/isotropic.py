@@ -3,14 +3,23 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..registry import register
 from ..sampling import uniform_sphere
 from .base import PhaseFunction, PhaseSample
 
 _INV_FOUR_PI = np.float32(0.25 / np.pi)
 
 
+@register("phase", "isotropic")
 class Isotropic(PhaseFunction):
-    """p(wo, wi) = 1/(4π) per steradian for every pair of directions."""
+    """Mitsuba's `isotropic`: p(wo, wi) = 1/(4π) per steradian for every pair of directions.
+
+    Parameters: none
+    """
+
+    @classmethod
+    def from_props(cls, props):
+        return cls()
 
     def __repr__(self):
         return "Isotropic()"

@@ -155,7 +155,8 @@ class Builder:
             ow = object_where(value, root, where, key)
             if value.get("type") == "ref":
                 raise ow.error("a ref cannot stand at the top level of a scene")
-            kind = self.kind_of(value, ow, ("shape", "bsdf", "emitter", "sensor", "integrator"),
+            kind = self.kind_of(value, ow, ("shape", "bsdf", "emitter", "sensor", "integrator",
+                                            "medium", "phase", "volume"),
                                 context="at the top level of a scene (it belongs inside "
                                         "another plugin)")
             if kind == "emitter" and getattr(registry.plugin_class("emitter", value["type"]),

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import spectra
 from . import transform as tf
-from .catalogue import kind_of_type, type_problem
+from .catalogue import a_kind, kind_of_type, type_problem
 from .errors import SceneError
 from .resolver import FileResolver
 
@@ -331,6 +331,21 @@ class Properties:
             kind = self.builder.kind_of(obj, where, kinds, via, f"inside the {self.name}")
             found.append((obj, where, via, kind))
         return found
+
+    def plugin(self, key, kinds):
+        """The nested plugin named `key` (a nested plugin or a ref), which must be one of
+        `kinds`, built through the registry; None when the property is absent. For plugins
+        whose role is their key, as a shape's `interior` and `exterior` media."""
+        value = self._take(key)
+        if value is _MISSING:
+            return None
+        if not isinstance(value, dict) or value.get("type") in VALUE_TYPES:
+            raise self.at(key).error(f"'{key}' must be {' or '.join(a_kind(k) for k in kinds)} "
+                                     f"(a nested plugin or a ref to one), got {describe(value)}")
+        via = object_where(value, self.d, self.where, key)
+        obj, where = self.builder.resolve(value, via)
+        kind = self.builder.kind_of(obj, where, kinds, via, f"as '{key}' of the {self.name}")
+        return self.builder.build_object(obj, where, kind)
 
     def plugins(self, kinds) -> list[tuple[str, object, Where]]:
         """The nested plugins of `kinds`, built (through the registry): (kind, object, via).

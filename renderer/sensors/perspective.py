@@ -60,6 +60,7 @@ class PerspectiveCamera:
     - film (nested film): required (an hdrfilm with an rfilter)
     - sampler (nested sampler, independent 4 spp): which numbers each sample gets (Mitsuba's
       samplers; see renderer/samplers/)
+    - medium (nested medium, vacuum): the participating medium the camera sits in
     """
 
     def __init__(self, to_world, fov=39.3077, fov_axis="x", width=256, height=256,

@@ -26,6 +26,9 @@ class Shape:
         to_world = props.matrix("to_world")
         flip = props.bool("flip_normals", False)
         shape = cls.read(props)
+        # participating media on either side (chapter 8): a nested medium or a ref, None = vacuum
+        interior = props.plugin("interior", ("medium",))
+        exterior = props.plugin("exterior", ("medium",))
         bsdf = emitter = None
         for kind, obj, via in props.plugins(("bsdf", "emitter")):
             if kind == "bsdf":
@@ -53,7 +56,8 @@ class Shape:
         uv_map = None
         if shape.uv_name is not None:
             uv_map = (UV_MAPS[shape.uv_name], np.linalg.inv(shape.object_to_world(to_world)))
-        return Mesh(name, v, f, bsdf, n, emitter, uv=getattr(shape, "vertex_uv", None), uv_map=uv_map)
+        return Mesh(name, v, f, bsdf, n, emitter, uv=getattr(shape, "vertex_uv", None), uv_map=uv_map,
+                    interior=interior, exterior=exterior)
 
     @classmethod
     def read(cls, props) -> "Shape":

@@ -15,6 +15,8 @@ class Cube(Shape):
     - flip_normals (boolean, false): the inside becomes the front
     - bsdf (nested bsdf, diffuse 0.5): its material
     - emitter (nested emitter): an area emitter
+    - interior (nested medium, vacuum): the participating medium behind the front faces
+    - exterior (nested medium, vacuum): the participating medium in front of them
     """
 
     object_triangles = staticmethod(geo.cube)

@@ -20,6 +20,8 @@ class Disk(Shape):
     - segments (integer, 256): triangles in the fan
     - bsdf (nested bsdf, diffuse 0.5): its material
     - emitter (nested emitter): an area emitter
+    - interior (nested medium, vacuum): the participating medium behind the front faces
+    - exterior (nested medium, vacuum): the participating medium in front of them
     """
 
     uv_name = "disk"

@@ -62,6 +62,8 @@ class ObjMesh(MeshFile):
     - flip_normals (boolean, false): the back becomes the front
     - bsdf (nested bsdf, diffuse 0.5): its material
     - emitter (nested emitter): an area emitter
+    - interior (nested medium, vacuum): the participating medium behind the front faces
+    - exterior (nested medium, vacuum): the participating medium in front of them
     """
 
     @classmethod
@@ -82,4 +84,6 @@ class PlyMesh(MeshFile):
     - flip_normals (boolean, false): the back becomes the front
     - bsdf (nested bsdf, diffuse 0.5): its material
     - emitter (nested emitter): an area emitter
+    - interior (nested medium, vacuum): the participating medium behind the front faces
+    - exterior (nested medium, vacuum): the participating medium in front of them
     """

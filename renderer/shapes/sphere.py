@@ -27,6 +27,8 @@ class Sphere(Shape):
     - segments (integer, 128): longitudes (and half as many latitude bands)
     - bsdf (nested bsdf, diffuse 0.5): its material
     - emitter (nested emitter): an area emitter
+    - interior (nested medium, vacuum): the participating medium behind the front faces
+    - exterior (nested medium, vacuum): the participating medium in front of them
     """
 
     uv_name = "sphere"

@@ -3,11 +3,24 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..registry import register
 from .base import Volume
 
 
+@register("volume", "constvolume")
 class ConstVolume(Volume):
-    """value: a float or rgb, everywhere in space."""
+    """Mitsuba's `constvolume`: one value everywhere in space.
+
+    Parameters:
+    - value (color, 1): the value, a float or an rgb
+    """
+
+    @classmethod
+    def from_props(cls, props):
+        value = props.raw("value")
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return cls(float(value))
+        return cls(props.color("value", 1.0))
 
     def __init__(self, value=1.0):
         v = np.asarray(value, np.float32).reshape(-1)

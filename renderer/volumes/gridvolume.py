@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..registry import register
 from .base import Volume
 
 FILTERS = ("trilinear", "nearest")
@@ -58,9 +59,36 @@ def write_vol(path, grid: np.ndarray, bbox=((0, 0, 0), (1, 1, 1))) -> None:
     Path(path).write_bytes(header + g.astype("<f4").tobytes())
 
 
+@register("volume", "gridvolume")
 class GridVolume(Volume):
-    """grid: (zres, yres, xres, channels) values; to_world: (4, 4) placement of the unit cube;
-    filter_type: 'trilinear' (default) or 'nearest'; wrap_mode: 'clamp'."""
+    """Mitsuba's `gridvolume`: values on a voxel grid from a `.vol` file, filling the unit cube
+    placed by to_world. In memory: grid (zres, yres, xres, channels).
+
+    Parameters:
+    - filename (string, required): the .vol file (relative to the scene file)
+    - filter_type (string, trilinear): trilinear or nearest
+    - wrap_mode (string, clamp): clamp (repeat and mirror are not supported)
+    - to_world (transform, identity): where the unit cube goes
+    """
+
+    @classmethod
+    def from_props(cls, props):
+        from pathlib import Path as _Path
+
+        from ..scene.properties import located
+        filename = props.string("filename")
+        filter_type = props.string("filter_type", "trilinear", FILTERS)
+        wrap_mode = props.string("wrap_mode", "clamp", WRAP_MODES)
+        to_world = props.matrix("to_world")
+        path = _Path(filename).expanduser()
+        if not path.is_absolute():
+            path = (props.where.base_dir or _Path.cwd()) / path
+        try:
+            grid = read_vol(path)
+        except (OSError, ValueError) as e:
+            raise props.at("filename").error(f"cannot read the grid volume: {e}") from None
+        with located(props.where):
+            return cls(grid, to_world, filter_type, wrap_mode, filename=path)
 
     def __init__(self, grid, to_world=None, filter_type="trilinear", wrap_mode="clamp", filename=None):
         g = np.asarray(grid, np.float32)

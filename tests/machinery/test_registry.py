@@ -42,7 +42,8 @@ REQUIRED = {("shape", "obj"): {"filename": "t.obj"}, ("shape", "ply"): {"filenam
             ("bsdf", "twosided"): {"bsdf": {"type": "diffuse"}}, ("sensor", "perspective"): {"fov": 30},
             ("bsdf", "mask"): {"bsdf": {"type": "diffuse"}},
             ("bsdf", "blendbsdf"): {"weight": 0.5, "a": {"type": "diffuse"}, "b": {"type": "diffuse"}},
-            ("texture", "bitmap"): {"filename": "t.png"}, ("emitter", "envmap"): {"filename": "t.exr"}}
+            ("texture", "bitmap"): {"filename": "t.png"}, ("emitter", "envmap"): {"filename": "t.exr"},
+            ("volume", "gridvolume"): {"filename": "t.vol"}}
 
 
 def _scene_with(kind: str, plugin: dict) -> dict:
@@ -66,6 +67,12 @@ def _scene_with(kind: str, plugin: dict) -> dict:
         scene["sensor"] = {**SENSOR, "sampler": plugin}
     elif kind == "texture":
         scene["s"] = {"type": "rectangle", "bsdf": {"type": "diffuse", "reflectance": plugin}}
+    elif kind == "medium":
+        scene["s"] = {"type": "cube", "bsdf": {"type": "null"}, "interior": plugin}
+    elif kind == "phase":
+        scene["s"] = {"type": "cube", "interior": {"type": "homogeneous", "phase": plugin}}
+    elif kind == "volume":
+        scene["s"] = {"type": "cube", "interior": {"type": "heterogeneous", "sigma_t": plugin}}
     return scene
 
 
@@ -84,7 +91,8 @@ def test_the_registry_holds_the_mitsuba_types_we_load():
 def test_plugin_keeps_the_contract(kind, name, tmp_path):
     cls = registry.plugin_class(kind, name)
     documented = {p[0]: p[1] for p in registry.parameters(cls)}
-    assert documented, f"{cls.__name__} documents no parameters"
+    assert documented or "Parameters: none" in (cls.__doc__ or ""), \
+        f"{cls.__name__} documents no parameters (write 'Parameters: none' if it has none)"
     assert callable(getattr(cls, "from_props", None))
     if kind != "shape":
         assert callable(getattr(cls, "to_mitsuba", None))
@@ -94,11 +102,13 @@ def test_plugin_keeps_the_contract(kind, name, tmp_path):
     io.imsave(tmp_path / "t.png", np.zeros((2, 2, 3), np.uint8), check_contrast=False)
     from renderer.imageio import write_exr
     write_exr(tmp_path / "t.exr", np.ones((4, 8, 3), np.float32))
+    from renderer.volumes import write_vol
+    write_vol(tmp_path / "t.vol", [[[[1.0]]]])
     plugin = {"type": name, **REQUIRED.get((kind, name), {}), "not_a_parameter": 1}
     with pytest.raises(SceneError, match="unknown property 'not_a_parameter'") as info:
         load_dict(_scene_with(kind, plugin), base_dir=tmp_path)
     takes = re.search(r"it takes: (.*)$", str(info.value)).group(1).split(", ")
-    read = {t for t in takes if not t.startswith("nested ")}
+    read = {t for t in takes if not t.startswith("nested ")} - {"nothing"}
     nested = {k for k, v in documented.items() if v.startswith("nested")}
     undocumented = read - set(documented)
     assert not undocumented, f"{cls.__name__} reads undocumented properties {undocumented}"
