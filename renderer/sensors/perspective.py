@@ -167,8 +167,7 @@ class PerspectiveCamera:
                                  (flat // self.width).astype(np.float32))
         film[0] = (np.take(grid[0], pixels) + u[0]) * np.float32(1 / self.width)
         film[1] = (np.take(grid[1], pixels) + u[1]) * np.float32(1 / self.height)
-        o, d = self.generate_rays(film)
-        return pixels, o, d
+        return film
 
 
 def focal_length_fov(props) -> float:
