@@ -12,17 +12,17 @@ from .hemisphere import HemisphereIntegrator
 from .path import PathIntegrator
 from .path_nee import MISPathIntegrator, NEEPathIntegrator
 from .path_recursive import RecursivePathIntegrator
-from .volpath import VolPathIntegrator
+from .volpath import VolPathIntegrator, VolPathMISIntegrator
 
 INTEGRATORS = {cls.name: cls for cls in (EmissionIntegrator, AOVIntegrator, DepthIntegrator,
                                          HemisphereIntegrator, DirectIntegrator,
                                          RecursivePathIntegrator, PathIntegrator,
                                          NEEPathIntegrator, MISPathIntegrator,
-                                         VolPathIntegrator)}
+                                         VolPathIntegrator, VolPathMISIntegrator)}
 
 #: how Mitsuba's integrator types map onto ours: the same names (`path` is Mitsuba's path
 #: tracer, NEE with MIS, in both); the chapter 7 tracer without NEE is `path_bsdf`
-MITSUBA_TYPES = {"path": "path", "aov": "aov", "depth": "depth", "direct": "direct", "volpath": "volpath"}
+MITSUBA_TYPES = {"path": "path", "aov": "aov", "depth": "depth", "direct": "direct", "volpath": "volpath", "volpathmis": "volpathmis"}
 
 #: older names still accepted: `path_mis` was Mitsuba's `path` before it took that name
 ALIASES = {"path_mis": "path"}

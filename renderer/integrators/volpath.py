@@ -55,6 +55,8 @@ class VolPathIntegrator(MISPathIntegrator):
 
     name = "volpath"
     chapter = 8
+    #: spectral MIS over the colour channels' free-flight densities (volpathmis)
+    spectral_mis = False
 
     def radiance(self, scene, origins, directions, rng):
         features = scene.build().features
@@ -103,8 +105,11 @@ class VolPathIntegrator(MISPathIntegrator):
             on = np.flatnonzero(state.medium == index)
             if on.size == 0:
                 continue
-            ds = medium.sample_distance(state.o[:, on], state.d[:, on], t_surface[on],
-                                        channel[state.alive[on]], rng)
+            if self.spectral_mis and hasattr(medium, "sample_distance_mis"):
+                ds = medium.sample_distance_mis(state.o[:, on], state.d[:, on], t_surface[on], rng)
+            else:
+                ds = medium.sample_distance(state.o[:, on], state.d[:, on], t_surface[on],
+                                            channel[state.alive[on]], rng)
             state.beta[:, on] *= ds.weight
             scattered[on], t[on] = ds.scattered, ds.t
         return scattered, t
@@ -366,3 +371,17 @@ class _Paths:
             return parts[0]
         return _Paths(**{name: np.concatenate([getattr(p, name) for p in parts], axis=-1)
                          for name in _Paths.FIELDS})
+
+
+class VolPathMISIntegrator(VolPathIntegrator):
+    """Mitsuba's `volpathmis`: volpath with spectral MIS for media whose σ_t differs per channel.
+
+    Each free flight in a homogeneous medium picks its channel anew and divides by the mixture of
+    the three channels' densities (`Homogeneous.sample_distance_mis`), so a channel with a much
+    smaller or larger σ_t than the one that drew the distance no longer gets an exploding or
+    vanishing weight. (Mitsuba combines the channels over the whole path; both are unbiased, and
+    so they agree in expectation.) Heterogeneous media keep the path's channel.
+    """
+
+    name = "volpathmis"
+    spectral_mis = True

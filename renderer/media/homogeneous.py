@@ -95,6 +95,30 @@ class Homogeneous(Medium):
         weight = np.where(np.isfinite(weight), weight, 0)
         return DistanceSample(t.astype(np.float32), scattered, weight.astype(np.float32))
 
+    def sample_distance_mis(self, origins, directions, t_max, rng) -> DistanceSample:
+        """Free flight with spectral MIS (volpathmis): a channel c uniform per flight, t drawn
+        with σ_t[c], and the integrand divided by the mixture density (1/3)·Σ_k p_k(t) of the
+        three channels' strategies (one-sample MIS, balance heuristic). Unbiased per channel for
+        any σ_t; where the channels differ a lot no channel's weight explodes, as the
+        single-channel weights T/T_c do."""
+        t_max = np.asarray(t_max, np.float32)
+        n = t_max.shape[0]
+        channel = np.minimum((rng.random(n) * 3).astype(np.int64), 2)
+        u = np.maximum(rng.random(n, dtype=np.float32), np.float32(2.0 ** -24))
+        sigma = self.sigma_t[:, None].astype(np.float64)
+        sigma_c = self.sigma_t[channel].astype(np.float64)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            t = -np.log1p(-u.astype(np.float64)) / sigma_c
+            scattered = t < t_max
+            t = np.where(scattered, t, t_max)
+            # every transmittance relative to the largest one, exp(−σ_min t): exponents ≤ 0
+            sigma_min = sigma.min()
+            rel = np.exp(-np.where(sigma == sigma_min, 0, (sigma - sigma_min) * t))     # (3, n)
+            mixture = np.where(scattered, (sigma * rel).mean(0), rel.mean(0))
+            weight = np.where(scattered, rel * self.sigma_s[:, None], rel) / mixture
+        weight = np.where(np.isfinite(weight), weight, 0)
+        return DistanceSample(t.astype(np.float32), scattered, weight.astype(np.float32))
+
     def transmittance(self, origins, directions, t, channel=None, rng=None):
         # BEGIN EXERCISE ch08.transmittance
         # Beer–Lambert: T = exp(−σ_t t) per channel

@@ -41,9 +41,9 @@ pytestmark = pytest.mark.chapter(8)
 
 ALPHA = 0.01
 # quadrant × channel z-tests: slab grey (12) + rgb (12), sphere (12), furnace with NEE (12),
-# single scattering (12), point light in fog (12), forced volumetric loop vs path_mis (12);
-# the furnace's negative control (1)
-M = 7 * 12 + 1
+# single scattering (12), chromatic single scattering with volpath and volpathmis (24), point
+# light in fog (12), forced volumetric loop vs path_mis (12); the furnace's negative control (1)
+M = 9 * 12 + 1
 RES = 12
 
 
@@ -206,6 +206,27 @@ def test_single_scattering_from_a_slab():
     expected = np.vectorize(lambda mu: single_scattering_slab(mu, tau, albedo, SKY))(centre_mu)
     check(renderer.render(scene, seed=6), np.repeat(expected[..., None], 3, 2),
           "single scattering from a slab, τ = 1, α = 0.5")
+
+
+@pytest.mark.item("ch08.free-flight")
+@pytest.mark.parametrize("integrator", ["volpath", "volpathmis"])
+def test_single_scattering_in_a_chromatic_slab(integrator):
+    """σ_t differs 10× between the channels (τ = 0.15, 0.5, 1.5): volpath's one channel per path
+    and volpathmis' spectral MIS must both give each channel its own closed form."""
+    sigma, scale, thickness, albedo = [0.1, 0.33, 1.0], 3.0, 0.5, 0.5
+    scene = renderer.load_dict({
+        "type": "scene", "integrator": {"type": integrator, "max_depth": 2},
+        "sensor": sensor([0, 0, 5], [0, 0, 0], [0, 1, 0], 2, RES, spp=256),
+        "slab": slab(thickness, medium(sigma, albedo, scale=scale), half_width=30.0),
+        "sky": {"type": "constant", "radiance": rgb(SKY)}})
+    cam = scene.camera
+    _, d, _ = footprint_rays(scene, 2)
+    centre_mu = np.abs(d[2]).reshape(cam.height, cam.width, -1).mean(-1)
+    expected = np.stack([np.vectorize(lambda mu, t=tau: single_scattering_slab(mu, t, albedo, SKY))(centre_mu)
+                         for tau in np.array(sigma) * scale * thickness], axis=-1)
+    result = renderer.render(scene, seed=14)
+    check(result, expected, f"chromatic single scattering, {integrator}")
+    print(f"  {integrator}: mean variance of the pixel means per channel {result.variance.mean((0, 1))}")
 
 
 # --------------------------------------------------------------------------------------------
