@@ -45,8 +45,9 @@ def test_free_flight_density(sigma):
     s = draw(Homogeneous(sigma_t=sigma, albedo=0.5), np.inf, N, seed=int(10 * sigma))
     assert s.scattered.all(), "in an unbounded medium every flight ends in a collision"
     r = z_test_mean(s.t, 1 / sigma, alpha=ALPHA, m=M)
-    assert r.passed, f"mean free path for σ = {sigma}: {r.message}"
     p = sps.kstest(s.t.astype(np.float64), sps.expon(scale=1 / sigma).cdf).pvalue
+    print(f"free flight σ = {sigma}: mean {r.message}; KS p = {p:.3g}")
+    assert r.passed, f"mean free path for σ = {sigma}: {r.message}"
     assert p >= sidak(ALPHA, M), f"σ = {sigma}: KS test of the free-flight distances: p = {p:.3g}"
 
 
@@ -58,6 +59,7 @@ def test_beer_lambert_probability_of_passing(sigma, d):
     expected = np.exp(-sigma * d)
     # a Bernoulli estimator of T: variance T(1 − T) per sample
     r = z_test_mean(passed, expected, alpha=ALPHA, m=M)
+    print(f"slab σd = {sigma * d}: {r.message}")
     assert r.passed, f"P(no collision in a slab of σd = {sigma * d}) vs exp(−σd) = {expected:.7f}: {r.message}"
     np.testing.assert_array_equal(s.t[~s.scattered], np.float32(d))
 
@@ -71,8 +73,10 @@ def test_spectral_tracking_is_unbiased_per_channel():
     for c in range(3):
         T = np.exp(-sigma_t[c] * d)
         r = z_test_mean(escape[c], T, alpha=ALPHA, m=M)
+        print(f"spectral tracking channel {c} escape: {r.message}")
         assert r.passed, f"channel {c}: mean escape weight vs T = {T:.5f}: {r.message}"
         r = z_test_mean(collide[c], albedo * (1 - T), alpha=ALPHA, m=M)
+        print(f"spectral tracking channel {c} collision: {r.message}")
         assert r.passed, f"channel {c}: mean collision weight vs α(1 − T) = {albedo * (1 - T):.5f}: {r.message}"
 
 

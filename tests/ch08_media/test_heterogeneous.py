@@ -89,6 +89,7 @@ def test_ratio_tracking_moments_in_a_constant_medium():
     T = m.transmittance(o, dirs, np.full(N, d, np.float32), rng=np.random.default_rng(1))[0].astype(float)
     r1 = z_test_mean(T, np.exp(-sigma * d), alpha=ALPHA, m=M)
     r2 = z_test_mean(T * T, np.exp(-d * (2 * sigma - sigma ** 2 / mu)), alpha=ALPHA, m=M)
+    print(f"ratio tracking E[T]: {r1.message}; E[T²]: {r2.message}")
     assert r1.passed, f"E[T] vs exp(−σd): {r1.message}"
     assert r2.passed, f"E[T²] vs exp(−d(2σ − σ²/μ)): {r2.message}"
 
@@ -104,6 +105,7 @@ def test_ratio_tracking_through_a_ramp():
     T = m.transmittance(o, dirs, np.full(N, 10, np.float32), rng=np.random.default_rng(2))[0].astype(float)
     expected = np.exp(-scale * (a + b / 2) * length)
     r = z_test_mean(T, expected, alpha=ALPHA, m=M)
+    print(f"ratio tracking through a ramp: {r.message}")
     assert r.passed, f"ratio tracking through a ramp vs exp(−∫σ) = {expected:.5f}: {r.message}"
 
 
@@ -114,6 +116,7 @@ def test_delta_tracking_in_a_constant_medium():
     o, dirs = rays(N, [0, 0, 0], [0, 0, 1])
     s = m.sample_distance(o, dirs, np.full(N, d, np.float32), np.zeros(N, np.int64), np.random.default_rng(3))
     r = z_test_mean((~s.scattered).astype(float), np.exp(-sigma * d), alpha=ALPHA, m=M)
+    print(f"delta tracking, constant: {r.message}")
     assert r.passed, f"P(flying through) vs exp(−σd): {r.message}"
     np.testing.assert_allclose(s.weight[:, s.scattered], albedo, rtol=1e-5)
     np.testing.assert_allclose(s.weight[:, ~s.scattered], 1, rtol=1e-5)
@@ -121,6 +124,7 @@ def test_delta_tracking_in_a_constant_medium():
     t = s.t[s.scattered].astype(float)
     cdf = lambda x: (1 - np.exp(-sigma * x)) / (1 - np.exp(-sigma * d))
     p = sps.kstest(t, cdf).pvalue
+    print(f"delta tracking KS p = {p:.3g}")
     assert p >= sidak(ALPHA, M), f"KS of the delta-tracking collision distances: p = {p:.3g}"
 
 
@@ -133,6 +137,7 @@ def test_delta_tracking_through_a_ramp():
     s = m.sample_distance(o, dirs, np.full(N, 5, np.float32), np.zeros(N, np.int64), np.random.default_rng(4))
     expected = np.exp(-(a + b / 2))
     r = z_test_mean((~s.scattered).astype(float), expected, alpha=ALPHA, m=M)
+    print(f"delta tracking through a ramp: {r.message}")
     assert r.passed, f"P(flying through the ramp) vs exp(−∫σ) = {expected:.5f}: {r.message}"
     inside = s.t[s.scattered]
     assert inside.min() >= 1.5 - 1e-5 and inside.max() <= 2.5 + 1e-5, "collisions outside the grid's box"

@@ -61,6 +61,7 @@ def sampler(phase):
 def test_isotropic_chi2():
     r = chi2_sphere(sampler(Isotropic()), lambda w: np.full(w.shape[1], 1 / (4 * np.pi)), n=N,
                     res=(101, 50), seed=11, alpha=ALPHA, m=M)
+    print(f"isotropic χ²: {r.message}")
     assert r.passed, r.message
 
 
@@ -69,6 +70,7 @@ def test_isotropic_chi2():
 def test_hg_chi2(g):
     r = chi2_sphere(sampler(HenyeyGreenstein(g)), lambda w: hg_density(g, scatter_cosine(w)), n=N,
                     res=(101, 50), seed=int(100 * g) + 200, alpha=ALPHA, m=M)
+    print(f"hg g = {g} χ²: {r.message}")
     assert r.passed, f"hg g = {g}: {r.message}"
 
 
@@ -85,6 +87,7 @@ def test_hg_moments(g):
     mu, _ = sampled_cosines(g, 200_000, seed=int(1000 * g) + 5000)
     r1 = z_test_mean(mu, g, alpha=ALPHA, m=M)
     r2 = z_test_mean(mu * mu, (1 + 2 * g * g) / 3, alpha=ALPHA, m=M)
+    print(f"hg g = {g} E[cos]: {r1.message}; E[cos²]: {r2.message}")
     assert r1.passed, f"g = {g}, E[cos θ]: {r1.message}"
     assert r2.passed, f"g = {g}, E[cos² θ]: {r2.message}"
 
@@ -95,6 +98,7 @@ def test_hg_cosine_distribution_ks(g):
     mu, _ = sampled_cosines(g, 200_000, seed=int(1000 * g) + 9000)
     p = sps.kstest(mu, lambda x: hg_cdf(g, np.clip(x, -1, 1))).pvalue
     a = sidak(ALPHA, M)
+    print(f"hg g = {g} KS p = {p:.3g} (α = {a:.3g})")
     assert p >= a, f"g = {g}: KS test of cos θ against the HG CDF: p = {p:.3g} < {a:.3g}"
 
 

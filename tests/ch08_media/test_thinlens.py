@@ -91,6 +91,7 @@ def test_lens_samples_are_uniform_on_the_aperture():
     inside = lambda p: (p[0] ** 2 + p[1] ** 2 <= RADIUS ** 2) / (np.pi * RADIUS ** 2)
     r = chi2_planar(lambda u: cam.lens_points(u), inside, domain=((-RADIUS, RADIUS), (-RADIUS, RADIUS)),
                     n=1_000_000, res=(32, 32), seed=41, alpha=ALPHA, m=M, quad=(16, 2))
+    print(f"lens χ²: {r.message}")
     assert r.passed, r.message
 
 
