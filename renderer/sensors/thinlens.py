@@ -77,7 +77,7 @@ class ThinLensCamera(PerspectiveCamera):
             pixels = np.arange(self.width * self.height)
         u = rng.random((2, pixels.size), dtype=np.float32)
         lens_u = rng.random((2, pixels.size), dtype=np.float32)
-        o, d = self.lens_rays(self.film_positions(pixels, u), lens_u)
+        o, d = self.lens_rays(self.film_positions(pixels, u, rng), lens_u)
         return pixels, o, d
 
     def lens_rays(self, film_xy: np.ndarray, lens_u: np.ndarray):
