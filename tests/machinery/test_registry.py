@@ -43,7 +43,8 @@ REQUIRED = {("shape", "obj"): {"filename": "t.obj"}, ("shape", "ply"): {"filenam
             ("bsdf", "mask"): {"bsdf": {"type": "diffuse"}},
             ("bsdf", "blendbsdf"): {"weight": 0.5, "a": {"type": "diffuse"}, "b": {"type": "diffuse"}},
             ("texture", "bitmap"): {"filename": "t.png"}, ("emitter", "envmap"): {"filename": "t.exr"},
-            ("volume", "gridvolume"): {"filename": "t.vol"}}
+            ("volume", "gridvolume"): {"filename": "t.vol"},
+            ("sensor", "thinlens"): {"fov": 30, "aperture_radius": 0.1}}
 
 
 def _scene_with(kind: str, plugin: dict) -> dict:

@@ -333,8 +333,8 @@ def test_sensor_errors():
                           ({"fov": 200}, "between 0 and 180"),
                           ({"near_clip": 10.0, "far_clip": 1.0}, "must exceed"),
                           ({"film": {"type": "hdrfilm"}}, "no rfilter"),
-                          ({"film": {"type": "hdrfilm", "rfilter": {"type": "gaussian"}}},
-                           "only the box filter"),
+                          ({"film": {"type": "hdrfilm", "rfilter": {"type": "mitchell"}}},
+                           "rfilter 'mitchell' is not supported"),
                           ({"film": {"type": "hdrfilm", "rfilter": {"type": "box", "radius": 1.0}}},
                            "radius 0.5")]:
         with pytest.raises(SceneError, match=needle):

@@ -58,7 +58,7 @@ except SceneError as e:
     sys.exit(2)
 """
 
-SAMPLE = ["unknown_plugin.xml", "malformed.xml", "gaussian_filter.xml"]
+SAMPLE = ["unknown_plugin.xml", "malformed.xml", "unsupported_filter.xml"]
 
 
 @pytest.mark.parametrize("name", SAMPLE)
