@@ -34,13 +34,13 @@ class Null(BSDF):
     def is_delta(self) -> bool:
         return True
 
-    def eval(self, wo, wi):
+    def eval(self, wo, wi, hit=None):
         return np.zeros((3, np.asarray(wo).shape[1]), np.float32)
 
-    def pdf(self, wo, wi):
+    def pdf(self, wo, wi, hit=None):
         return np.zeros(np.asarray(wo).shape[1], np.float32)
 
-    def sample(self, wo, u):
+    def sample(self, wo, u, u_lobe=None, hit=None):
         wo = np.asarray(wo, np.float32)
         n = wo.shape[1]
         return BSDFSample(-wo, np.ones((3, n), np.float32), np.zeros(n, np.float32), np.ones(n, bool),

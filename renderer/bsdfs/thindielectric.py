@@ -61,16 +61,18 @@ class ThinDielectric(BSDF):
         # the sum over the internal reflections, R + T²R (1 + R² + R⁴ + …) = 2R/(1 + R)
         return (2 * R / (1 + R)).astype(np.float32)
 
-    def eval(self, wo, wi):
+    def eval(self, wo, wi, hit=None):
         return np.zeros((3, np.asarray(wo).shape[1]), np.float32)
 
-    def pdf(self, wo, wi):
+    def pdf(self, wo, wi, hit=None):
         return np.zeros(np.asarray(wo).shape[1], np.float32)
 
-    def sample(self, wo, u):
+    def sample(self, wo, u, u_lobe=None, hit=None):
         wo = np.asarray(wo, np.float32)
         n = wo.shape[1]
-        reflected = np.asarray(u)[0] < self.reflectance(wo[2])
+        # the lobe: mirror with probability R', the null pass otherwise
+        choice = np.asarray(u)[0] if u_lobe is None else np.asarray(u_lobe)
+        reflected = choice < self.reflectance(wo[2])
         mirrored = np.stack([-wo[0], -wo[1], wo[2]])
         wi = np.where(reflected, mirrored, -wo).astype(np.float32)
         # each lobe chosen with its own share: the weight is the tint alone

@@ -29,7 +29,7 @@ from ..accel import shadow_rays, spawn_origin
 from ..frame import to_local, to_world
 from ..interaction import SurfaceInteraction, surface_interaction
 from ..sampling import power_heuristic
-from .base import depth_limit, emitter_hits, sample_bsdfs
+from .base import depth_limit, emitter_hits, hit_attributes, sample_bsdfs
 from .path_nee import MISPathIntegrator, eval_bsdfs
 from .russian_roulette import russian_roulette
 
@@ -40,9 +40,13 @@ _FAR = np.float32(3.0e38)
 
 
 def take_interaction(si: SurfaceInteraction, idx: np.ndarray) -> SurfaceInteraction:
-    """The hits idx (k,) of a SurfaceInteraction."""
-    return SurfaceInteraction(*(np.take(a, idx, axis=-1) for a in (
+    """The hits idx (k,) of a SurfaceInteraction (with its uv, when it carries one)."""
+    out = SurfaceInteraction(*(np.take(a, idx, axis=-1) for a in (
         si.p, si.ng, si.n, si.s, si.t, si.prim, si.material, si.emitter, si.distance)))
+    uv = getattr(si, "uv", None)
+    if uv is not None:
+        out.uv = np.take(uv, idx, axis=-1)
+    return out
 
 
 class VolPathIntegrator(MISPathIntegrator):
@@ -214,15 +218,17 @@ class VolPathIntegrator(MISPathIntegrator):
         chosen_null = is_null.copy()
         wo = -s.d
         sub = take_interaction(si, partly_null)
-        u = rng.random((2, partly_null.size), dtype=np.float32)
+        u = rng.random((3, partly_null.size), dtype=np.float32)
         wo_local = to_local(wo[:, partly_null], sub.s, sub.t, sub.n)
         for index in np.unique(sub.material):
             on = np.flatnonzero(sub.material == index)
-            smp = scene.bsdfs[index].sample(wo_local[:, on], u[:, on])
+            smp = scene.bsdfs[index].sample(wo_local[:, on], u[1:3, on], u[0, on], hit_attributes(sub, on))
             at = partly_null[on]
             wi[:, at] = to_world(smp.wi, sub.s[:, on], sub.t[:, on], sub.n[:, on])
             weight[:, at], pdf[at], delta[at] = smp.weight, smp.pdf, smp.is_delta
-            chosen_null[at] = smp.is_null
+            # a BSDF that does not say which lobe it chose passed through where wi = −wo exactly
+            chosen_null[at] = smp.is_null if smp.is_null is not None else \
+                np.all(smp.wi == -wo_local[:, on], axis=0)
         crossing = partly_null[chosen_null[partly_null]]
         s.beta[:, crossing] *= weight[:, crossing]
         return chosen_null, (wi, weight, pdf, delta)
@@ -245,7 +251,7 @@ class VolPathIntegrator(MISPathIntegrator):
                 return f * np.abs(wi_local[2]), pdf
             self._direct_light(scene, lights, si.p, si, s.medium, bsdf_term, s.beta, s.alive,
                                channel, L, rng)
-        wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((2, s.alive.size), np.float32))
+        wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((3, s.alive.size), np.float32))
         if presampled is not None:
             # the hits whose BSDF was sampled already, to choose between its null and other lobes
             done = scene.material_null[si.material]
@@ -331,7 +337,9 @@ class VolPathIntegrator(MISPathIntegrator):
                 wo_local = to_local(-dc[:, partly], take(scene.tri_s), take(scene.tri_t), take(scene.tri_ng))
                 for index in np.unique(material[partly]):
                     on = np.flatnonzero(material[partly] == index)
-                    T[:, active[cross[partly[on]]]] *= scene.bsdfs[index].null_transmission(wo_local[:, on])
+                    through = getattr(scene.bsdfs[index], "null_transmission", None)
+                    # a BSDF that cannot say what its null lobe lets through blocks the ray
+                    T[:, active[cross[partly[on]]]] *= 0 if through is None else through(wo_local[:, on])
             p = o[:, cross] + dc * hit.t[cross]
             ng = np.take(scene.tri_ng, prim, axis=1)
             o = spawn_origin(p, ng, dc, scene.accel.epsilon)
