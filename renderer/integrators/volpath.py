@@ -25,7 +25,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..accel import shadow_rays, spawn_origin
+from dataclasses import fields
+
+from ..accel import barycentric_error, shadow_rays, spawn_origin
 from ..frame import to_local, to_world
 from ..interaction import SurfaceInteraction, surface_interaction
 from ..sampling import power_heuristic
@@ -35,14 +37,11 @@ from .russian_roulette import russian_roulette
 
 #: shadow rays stop after this many null crossings (a light behind more boundaries is not seen)
 MAX_NULL_CROSSINGS = 64
-#: how far a shadow ray toward the environment may go
-_FAR = np.float32(3.0e38)
 
 
 def take_interaction(si: SurfaceInteraction, idx: np.ndarray) -> SurfaceInteraction:
     """The hits idx (k,) of a SurfaceInteraction (with its uv, when it carries one)."""
-    out = SurfaceInteraction(*(np.take(a, idx, axis=-1) for a in (
-        si.p, si.ng, si.n, si.s, si.t, si.prim, si.material, si.emitter, si.distance)))
+    out = SurfaceInteraction(**{f.name: np.take(getattr(si, f.name), idx, axis=-1) for f in fields(si)})
     uv = getattr(si, "uv", None)
     if uv is not None:
         out.uv = np.take(uv, idx, axis=-1)
@@ -191,7 +190,7 @@ class VolPathIntegrator(MISPathIntegrator):
             prim = si.prim[crossing]
             # BEGIN EXERCISE ch08.null-boundary
             # the ray goes on unchanged from the far side; depth and the MIS state stay as they were
-            c.o = spawn_origin(si.p[:, crossing], si.ng[:, crossing], c.d, scene.accel.epsilon)
+            c.o = spawn_origin(si.p[:, crossing], si.ng[:, crossing], c.d, si.p_error[:, crossing])
             c.medium = scene.target_medium(prim, c.d, c.medium)
             # END EXERCISE
             parts.append(c)
@@ -258,7 +257,7 @@ class VolPathIntegrator(MISPathIntegrator):
             for a, b in zip((wi, weight, pdf, is_delta), presampled):
                 a[..., done] = b[..., done]
         s.beta = s.beta * weight
-        s.o = spawn_origin(si.p, si.ng, wi, scene.accel.epsilon)
+        s.o = spawn_origin(si.p, si.ng, wi, si.p_error)
         s.d = wi
         s.medium = scene.target_medium(si.prim, wi, s.medium)
         s.prev_p, s.prev_pdf, s.prev_delta = si.p.copy(), pdf, is_delta
@@ -286,14 +285,17 @@ class VolPathIntegrator(MISPathIntegrator):
         useful = np.flatnonzero(contrib.max(0) > 0)
         if useful.size == 0:
             return
-        wi, dist = np.take(ls.wi, useful, axis=1), ls.distance[useful]
+        take = lambda a: np.take(a, useful, axis=1)
+        wi, dist = take(ls.wi), ls.distance[useful]
         if si is None:
-            origin, direction = np.take(x, useful, axis=1), wi
-            t_max = np.where(np.isfinite(dist), dist * np.float32(1 - 1e-4), _FAR).astype(np.float32)
+            # a medium point is on no surface: no offset at its end (normal and error 0)
+            zero = np.zeros_like(wi)
+            origin, direction, t_max = shadow_rays(take(x), zero, zero, wi, dist, take(ls.point),
+                                                   take(ls.ng), take(ls.point_error))
             start = medium[useful]
         else:
-            origin, direction, t_max = shadow_rays(np.take(si.p, useful, axis=1), np.take(si.ng, useful, axis=1),
-                                                   wi, dist, scene.accel.epsilon)
+            origin, direction, t_max = shadow_rays(take(si.p), take(si.ng), take(si.p_error), wi, dist,
+                                                   take(ls.point), take(ls.ng), take(ls.point_error))
             # a shadow ray leaving a medium boundary starts in the medium on the side it leaves to
             start = scene.target_medium(si.prim[useful], direction, medium[useful])
         # BEGIN EXERCISE ch08.nee-medium
@@ -340,9 +342,12 @@ class VolPathIntegrator(MISPathIntegrator):
                     through = getattr(scene.bsdfs[index], "null_transmission", None)
                     # a BSDF that cannot say what its null lobe lets through blocks the ray
                     T[:, active[cross[partly[on]]]] *= 0 if through is None else through(wo_local[:, on])
-            p = o[:, cross] + dc * hit.t[cross]
-            ng = np.take(scene.tri_ng, prim, axis=1)
-            o = spawn_origin(p, ng, dc, scene.accel.epsilon)
+            # the crossing point from its barycentrics, with its error bound for the offset
+            tri = lambda a: np.take(a, prim, axis=1)
+            u, v = hit.u[cross], hit.v[cross]
+            p = tri(scene.tri_p0) + tri(scene.tri_e1) * u + tri(scene.tri_e2) * v
+            p_error = barycentric_error(tri(scene.tri_p0), tri(scene.tri_e1), tri(scene.tri_e2), u, v)
+            o = spawn_origin(p, tri(scene.tri_ng), dc, p_error)
             d = dc
             t_max = np.maximum(t_max[cross] - hit.t[cross], 0)
             medium = scene.target_medium(prim, dc, medium[cross])
