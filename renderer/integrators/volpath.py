@@ -31,8 +31,9 @@ from ..accel import barycentric_error, shadow_rays, spawn_origin
 from ..frame import to_local, to_world
 from ..interaction import SurfaceInteraction, surface_interaction
 from ..sampling import power_heuristic
-from .base import depth_limit, emitter_hits, hit_attributes, sample_bsdfs
-from .path_nee import MISPathIntegrator, eval_bsdfs
+from .base import depth_limit
+from .dispatch import emitter_hits, eval_bsdfs, hit_attributes, sample_bsdfs
+from .path_nee import MISPathIntegrator
 from .russian_roulette import russian_roulette
 
 #: shadow rays stop after this many null crossings (a light behind more boundaries is not seen)
@@ -156,7 +157,7 @@ class VolPathIntegrator(MISPathIntegrator):
         valid = hit.valid[idx]
         miss = np.flatnonzero(~valid & show)
         if scene.environment is not None and miss.size:
-            w = self._emission_weight(s.prev_delta[miss], s.prev_pdf[miss], lights.pdf_environment(miss.size))
+            w = self._emission_weight(s.prev_delta[miss], s.prev_pdf[miss], lights.pdf_environment(s.d[:, miss]))
             L[:, s.alive[miss]] += w * s.beta[:, miss] * scene.environment.eval(s.d[:, miss])
         on_surface = np.flatnonzero(valid)
         s, idx = s.subset(on_surface), idx[on_surface]

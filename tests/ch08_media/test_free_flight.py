@@ -19,7 +19,7 @@ import pytest
 from scipy import stats as sps
 
 from renderer.media import Homogeneous
-from renderer.stats import sidak, z_test_mean
+from renderer.verify import sidak, z_test_mean
 
 pytestmark = pytest.mark.chapter(8)
 

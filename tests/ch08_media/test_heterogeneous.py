@@ -21,7 +21,7 @@ from scipy import stats as sps
 
 from renderer.media import Heterogeneous
 from renderer.scene import transform as tf
-from renderer.stats import sidak, z_test_mean
+from renderer.verify import sidak, z_test_mean
 from renderer.volumes import ConstVolume, GridVolume, read_vol, write_vol
 
 pytestmark = pytest.mark.chapter(8)

@@ -17,7 +17,7 @@ import pytest
 from scipy import integrate, stats as sps
 
 from renderer.phase import HenyeyGreenstein, Isotropic
-from renderer.stats import chi2_sphere, sidak, z_test_mean
+from renderer.verify import chi2_sphere, sidak, z_test_mean
 
 pytestmark = pytest.mark.chapter(8)
 

@@ -17,7 +17,7 @@ from scipy import integrate
 import renderer
 from renderer.films import GaussianFilter, TentFilter
 from renderer.scene import transform as tf
-from renderer.stats import chi2_planar, z_test_estimate
+from renderer.verify import chi2_planar, z_test_estimate
 
 from scenes_for_tests import failures, pixel_average, rgb, summary
 

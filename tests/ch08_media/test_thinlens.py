@@ -21,7 +21,7 @@ from scipy import integrate
 
 from renderer.scene import transform as tf
 from renderer.scene.errors import SceneError
-from renderer.stats import chi2_planar, z_test_estimate
+from renderer.verify import chi2_planar, z_test_estimate
 
 from scenes_for_tests import failures, pixel_average, rgb, summary
 

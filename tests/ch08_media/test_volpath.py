@@ -31,7 +31,7 @@ from scipy import integrate, special
 import renderer
 from renderer.integrators.volpath import VolPathIntegrator
 from renderer.scene import transform as tf
-from renderer.stats import sidak, z_test_estimate
+from renderer.verify import sidak, z_test_estimate
 
 from scenes_for_tests import (agree_with_closed_form, agree_with_each_other, cornell_box, diffuse,
                               failures, footprint_rays, pixel_average, quadrants, rgb, sensor,

@@ -15,7 +15,7 @@ import pytest
 import renderer
 from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
-from renderer.stats import sidak
+from renderer.verify import sidak
 
 ALPHA = sidak(0.01, 2)
 
