@@ -42,7 +42,12 @@ MAX_NULL_CROSSINGS = 64
 
 def take_interaction(si: SurfaceInteraction, idx: np.ndarray) -> SurfaceInteraction:
     """The hits idx (k,) of a SurfaceInteraction (with its uv, when it carries one)."""
-    out = SurfaceInteraction(**{f.name: np.take(getattr(si, f.name), idx, axis=-1) for f in fields(si)})
+    m = si.prim.size
+
+    def pick(a):
+        # per-hit arrays are cut; anything else (None, shared tables) is kept as it is
+        return np.take(a, idx, axis=-1) if isinstance(a, np.ndarray) and a.ndim and a.shape[-1] == m else a
+    out = SurfaceInteraction(**{f.name: pick(getattr(si, f.name)) for f in fields(si)})
     uv = getattr(si, "uv", None)
     if uv is not None:
         out.uv = np.take(uv, idx, axis=-1)
