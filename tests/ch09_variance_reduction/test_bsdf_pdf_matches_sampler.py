@@ -129,7 +129,7 @@ def test_bsdf_pdf_is_the_density_of_its_sampler(name, view):
 
 #: registered BSDF types with only delta lobes: `pdf` is 0 by definition; their lobe choice is
 #: tested in test_bsdf_dielectric.py and chapter 4's mirror tests
-DELTA_ONLY = {"conductor", "dielectric"}
+DELTA_ONLY = {"conductor", "dielectric", "null", "thindielectric"}
 
 
 def test_every_registered_bsdf_is_in_the_catalogue():
