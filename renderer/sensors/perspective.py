@@ -188,8 +188,13 @@ def focal_length_fov(props) -> float:
 def read_film_and_sampler(props):
     """A sensor's nested film (required) and sampler (default: independent, 4 spp)."""
     film = sampler = None
-    for kind, obj, via in props.plugins(("film", "sampler")):
-        if kind == "film":
+    props.sensor_medium = None
+    for kind, obj, via in props.plugins(("film", "sampler", "medium")):
+        if kind == "medium":
+            if props.sensor_medium is not None:
+                raise via.error("the sensor has a second medium")
+            props.sensor_medium = obj
+        elif kind == "film":
             if film is not None:
                 raise via.error("the sensor has a second film")
             film = obj
