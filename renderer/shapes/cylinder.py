@@ -48,6 +48,8 @@ class Cylinder(Shape):
     - segments (integer, 256): quads around the tube
     - bsdf (nested bsdf, diffuse 0.5): its material
     - emitter (nested emitter): an area emitter
+    - interior (nested medium, vacuum): the participating medium behind the front faces
+    - exterior (nested medium, vacuum): the participating medium in front of them
     """
 
     def __init__(self, p0=(0.0, 0.0, 0.0), p1=(0.0, 0.0, 1.0), radius: float = 1.0,

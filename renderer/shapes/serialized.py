@@ -100,6 +100,8 @@ class SerializedMesh(MeshFile):
     - flip_normals (boolean, false): the back becomes the front
     - bsdf (nested bsdf, diffuse 0.5): its material
     - emitter (nested emitter): an area emitter
+    - interior (nested medium, vacuum): the participating medium behind the front faces
+    - exterior (nested medium, vacuum): the participating medium in front of them
     """
 
     def __init__(self, filename: str, shape_index: int = 0, face_normals: bool = False):

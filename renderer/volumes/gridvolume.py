@@ -73,16 +73,12 @@ class GridVolume(Volume):
 
     @classmethod
     def from_props(cls, props):
-        from pathlib import Path as _Path
-
         from ..scene.properties import located
         filename = props.string("filename")
         filter_type = props.string("filter_type", "trilinear", FILTERS)
         wrap_mode = props.string("wrap_mode", "clamp", WRAP_MODES)
         to_world = props.matrix("to_world")
-        path = _Path(filename).expanduser()
-        if not path.is_absolute():
-            path = (props.where.base_dir or _Path.cwd()) / path
+        path = props.where.resolve_file(filename)
         try:
             grid = read_vol(path)
         except (OSError, ValueError) as e:
