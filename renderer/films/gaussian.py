@@ -10,8 +10,8 @@ from .separable import SeparableFilter
 @register("rfilter", "gaussian")
 class GaussianFilter(SeparableFilter):
     """f(x) = max(0, exp(−x²/(2σ²)) − exp(−r²/(2σ²))) per axis with r = 4σ, as Mitsuba's
-    gaussian; sampled exactly (a normal proposal, accepted with probability f/exp(−x²/(2σ²))),
-    never splatted: see films/separable.py.
+    gaussian; sampled by its inverse
+    distribution, never splatted: see films/separable.py.
 
     Parameters:
     - stddev (float, 0.5): σ in pixels; the filter is cut off at 4σ
@@ -35,11 +35,3 @@ class GaussianFilter(SeparableFilter):
     def eval(self, x):
         x = np.asarray(x, np.float64)
         return np.maximum(0.0, np.exp(-x * x / (2 * self.stddev ** 2)) - self.bias)
-
-    def propose(self, rng, n):
-        return rng.normal(0.0, self.stddev, n)
-
-    def accept_probability(self, x):
-        # the window: subtract the value at the radius, nothing beyond it
-        g = np.exp(-x * x / (2 * self.stddev ** 2))
-        return np.where(np.abs(x) < self.radius, (g - self.bias) / g, 0.0)

@@ -20,40 +20,42 @@ import numpy as np
 MAX_ROUNDS = 200
 
 
+#: points of the tabulated cumulative distribution over [−radius, radius]
+TABLE = 8193
+
+
 class SeparableFilter:
-    """Base class: `radius` in pixels, `eval(x)` the 1-D profile (x in pixels), and
-    `propose(rng, n)` offsets from a density that dominates the profile, with
-    `accept_probability(x)` turning them into samples of the profile itself."""
+    """Base class: `radius` in pixels and `eval(x)` the 1-D profile (x in pixels). Offsets are
+    drawn by inverting the profile's cumulative distribution, tabulated on TABLE points
+    (piecewise linear: the density is exact to the table's spacing, radius/4096 pixel)."""
 
     radius = 0.5
 
     def eval(self, x: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
-    def propose(self, rng: np.random.Generator, n: int) -> np.ndarray:
-        raise NotImplementedError
+    def _table(self):
+        table = getattr(self, "_cdf_table", None)
+        if table is None:
+            x = np.linspace(-self.radius, self.radius, TABLE)
+            f = self.eval(x)
+            cdf = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(x))])
+            table = self._cdf_table = (x, cdf / cdf[-1])
+        return table
 
-    def accept_probability(self, x: np.ndarray) -> np.ndarray:
-        return np.ones_like(x)
+    def sample_offsets(self, u: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+        """Offsets (n,) float64 from the pixel centre with density ∝ f(x) on [lo, hi] (n,) (the
+        part of the support inside the film), from uniform numbers u (n,)."""
+        x, cdf = self._table()
+        a = np.interp(lo, x, cdf)
+        b = np.interp(hi, x, cdf)
+        return np.interp(a + np.asarray(u, np.float64) * (b - a), cdf, x)
 
-    def sample_offsets(self, rng: np.random.Generator, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-        """Offsets (n,) float64 from the pixel centre with density ∝ f(x) on [lo, hi] (n,)
-        (the part of the filter's support inside the film), by rejection."""
-        n = lo.shape[0]
-        out = np.zeros(n)
-        todo = np.arange(n)
-        for _ in range(MAX_ROUNDS):
-            if todo.size == 0:
-                return out
-            x = self.propose(rng, todo.size)
-            ok = (x >= lo[todo]) & (x <= hi[todo]) & (rng.random(todo.size) < self.accept_probability(x))
-            out[todo[ok]] = x[ok]
-            todo = todo[~ok]
-        raise RuntimeError(f"{type(self).__name__}: filter sampling did not converge")
-
-    def film_positions(self, rng, columns: np.ndarray, rows: np.ndarray, width: int, height: int):
-        """Film positions (2, n) float32 in [0, 1]² for pixels at (columns, rows) (n,)."""
+    def film_positions(self, u: np.ndarray, columns: np.ndarray, rows: np.ndarray, width: int,
+                       height: int):
+        """Film positions (2, n) float32 in [0, 1]² for pixels at (columns, rows) (n,), from the
+        sample's uniform numbers u (2, n)."""
         cx, cy = columns + 0.5, rows + 0.5
-        x = cx + self.sample_offsets(rng, -cx, width - cx)
-        y = cy + self.sample_offsets(rng, -cy, height - cy)
+        x = cx + self.sample_offsets(u[0], -cx, width - cx)
+        y = cy + self.sample_offsets(u[1], -cy, height - cy)
         return np.stack([x / width, y / height]).astype(np.float32)

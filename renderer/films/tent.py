@@ -9,8 +9,8 @@ from .separable import SeparableFilter
 
 @register("rfilter", "tent")
 class TentFilter(SeparableFilter):
-    """A separable triangle of radius r pixels, as Mitsuba's tent; sampled exactly (the
-    difference of two uniform numbers is triangular), never splatted: see films/separable.py.
+    """A separable triangle of radius r pixels, as Mitsuba's tent; sampled by its inverse
+    distribution, never splatted: see films/separable.py.
 
     Parameters:
     - radius (float, 1): half the base of the triangle, in pixels
@@ -31,7 +31,3 @@ class TentFilter(SeparableFilter):
 
     def eval(self, x):
         return np.maximum(0.0, 1.0 - np.abs(x) / self.radius)
-
-    def propose(self, rng, n):
-        # u₁ − u₂ has the triangular density 1 − |x| on [−1, 1]
-        return self.radius * (rng.random(n) - rng.random(n))

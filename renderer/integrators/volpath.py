@@ -275,7 +275,8 @@ class VolPathIntegrator(MISPathIntegrator):
         survive = np.ones(s.alive.size, bool)
         if late.size:
             survive[late], s.beta[:, late] = russian_roulette(s.beta[:, late], self.rr_depth, rng,
-                                                              self.rr, self.rr_depth)
+                                                              self.rr, self.rr_depth,
+                                                              lanes=s.alive[late])
         return s.subset(np.flatnonzero(survive & (s.beta.max(0) > 0)))
 
     # -------------------------------------------------------------------------------------------

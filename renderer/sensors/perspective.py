@@ -106,7 +106,10 @@ class PerspectiveCamera:
                                              f"({near:g})")
         props.float("focus_distance", far)          # a pinhole is in focus everywhere
         film, sampler = read_film_and_sampler(props)
-        return cls(to_world, fov, fov_axis, film.width, film.height, near, far, film, sampler)
+        camera = cls(to_world, fov, fov_axis, film.width, film.height, near, far, film, sampler)
+        # the participating medium the camera sits in (chapter 8), None for vacuum
+        camera.medium = props.sensor_medium
+        return camera
 
     def to_mitsuba(self) -> dict:
         d = {"type": "perspective", "to_world": transform(self.to_world),
@@ -157,6 +160,17 @@ class PerspectiveCamera:
         if pixels is None:
             pixels = np.arange(self.width * self.height)
         u = as_stream(sampler, pixels.size).next_2d()
+        o, d = self.generate_rays(self.film_positions(pixels, u))
+        return pixels, o, d
+
+    def film_positions(self, pixels: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Film positions (2, n) float32 in [0, 1]² of the samples u (2, n) of pixels (n,):
+        uniform inside the pixel for the box filter, from the filter's own density around the
+        pixel centre for the tent and gaussian filters (films/separable.py)."""
+        rfilter = getattr(self.film, "rfilter", None)
+        if hasattr(rfilter, "film_positions"):
+            return rfilter.film_positions(u, pixels % self.width, pixels // self.width,
+                                          self.width, self.height)
         film = np.empty((2, pixels.size), np.float32)
         grid = self._grid
         if grid is None:

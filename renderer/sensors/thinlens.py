@@ -72,12 +72,16 @@ class ThinLensCamera(PerspectiveCamera):
         return (p * np.float32(self.aperture_radius)).astype(np.float32)
         # END EXERCISE
 
-    def pixel_rays(self, rng, pixels=None):
+    def pixel_rays(self, sampler, pixels=None):
+        from ..samplers import as_stream
+
         if pixels is None:
             pixels = np.arange(self.width * self.height)
-        u = rng.random((2, pixels.size), dtype=np.float32)
-        lens_u = rng.random((2, pixels.size), dtype=np.float32)
-        o, d = self.lens_rays(self.film_positions(pixels, u, rng), lens_u)
+        stream = as_stream(sampler, pixels.size)
+        # the film position first (as the pinhole), then the point on the lens
+        u = stream.next_2d()
+        lens_u = stream.next_2d()
+        o, d = self.lens_rays(self.film_positions(pixels, u), lens_u)
         return pixels, o, d
 
     def lens_rays(self, film_xy: np.ndarray, lens_u: np.ndarray):

@@ -17,7 +17,7 @@ from scipy import integrate
 import renderer
 from renderer.films import GaussianFilter, TentFilter
 from renderer.scene import transform as tf
-from renderer.verify import chi2_planar, z_test_estimate
+from renderer.verify import chi2_planar, sidak, z_test_estimate
 
 from scenes_for_tests import failures, pixel_average, rgb, summary
 
@@ -37,8 +37,7 @@ def profile_integral(f, lo, hi):
 
 def offsets_sampler(f, column, row, width=RES, height=RES):
     def sample(u):
-        rng = np.random.default_rng(int(u[0, 0] * 2 ** 31))
-        film = f.film_positions(rng, np.full(u.shape[1], column), np.full(u.shape[1], row), width, height)
+        film = f.film_positions(u, np.full(u.shape[1], column), np.full(u.shape[1], row), width, height)
         return np.stack([film[0] * width - (column + 0.5), film[1] * height - (row + 0.5)])
     return sample
 
@@ -98,8 +97,11 @@ def test_half_plane_edge_through_the_filter(rfilter):
         mask[:, col] = True
         mean, var = pixel_average(result, mask)
         if var[0] == 0:
-            assert value in (0.0, L) or abs(mean[0] - value) < 1e-6, (col, mean[0], value)
-            assert abs(mean[0] - value) < 1e-6, (col, mean[0], value)
+            # every sample of the column saw the same thing (all dark or all lit): likely enough
+            # when the lit share q is tiny (or tiny for the dark side), P = (1 − q)^n
+            n = RES * 256
+            q = value / L if mean[0] == 0 else 1 - value / L
+            assert (1 - q) ** n >= sidak(ALPHA, M), (col, mean[0], value)
             continue
         tests.append(z_test_estimate((mean[0], var[0]), value, alpha=ALPHA, m=M))
     assert not failures(tests), failures(tests)
