@@ -87,11 +87,13 @@ def hit_attributes(si, rays=ALL):
     return HitAttributes(uv[:, rays])
 
 
-def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None):
+def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None, eta_squared=None):
     """Sample each hit's BSDF, one group of same-kind materials at a time (`Scene.bsdf_groups`).
 
     u: (3, m) uniform numbers: u[0] chooses the lobe, u[1:3] the direction. wo_local: wo already
-    in the local frame, when the caller has it (it is not computed again).
+    in the local frame, when the caller has it (it is not computed again). eta_squared: (m,)
+    float32 or None; when given, each path's running product of η² (for Russian roulette) is
+    multiplied in place by the η² of the sampled crossing (1 for reflections).
     Returns (wi_world (3, m), weight (3, m) = f·|cos|/pdf, pdf (m,) per steradian, is_delta (m,)).
     """
     m = si.prim.size
@@ -102,6 +104,8 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None):
     is_delta = np.zeros(m, bool)
     for rays, bsdf in each_group(scene.bsdf_groups, si.material):
         s = bsdf.sample(wo[:, rays], u[1:3, rays], u[0, rays], hit_attributes(si, rays))
+        if eta_squared is not None and s.eta is not None:
+            eta_squared[rays] *= np.square(s.eta)
         if rays is ALL:
             return to_world(s.wi, si.s, si.t, si.n), s.weight, s.pdf, s.is_delta
         wi[:, rays], weight[:, rays], pdf[rays], is_delta[rays] = s.wi, s.weight, s.pdf, s.is_delta

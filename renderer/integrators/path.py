@@ -32,6 +32,7 @@ class PathIntegrator(Integrator):
         sampler = as_stream(sampler, n)
         L = np.zeros((3, n), np.float32)
         beta = np.ones((3, n), np.float32)
+        eta_squared = np.ones(n, np.float32)   # Π η² over the refractions, for the roulette
         alive = np.arange(n)          # which camera sample each live path belongs to
         o, d = origins, directions
         max_depth = depth_limit(self.max_depth)
@@ -46,6 +47,7 @@ class PathIntegrator(Integrator):
             # END EXERCISE
             keep = np.flatnonzero(hit.valid)
             alive, beta, d = alive[keep], np.take(beta, keep, axis=1), np.take(d, keep, axis=1)
+            eta_squared = eta_squared[keep]
             si = surface_interaction(scene, hit.prim[keep], hit.u[keep], hit.v[keep], hit.t[keep])
             wo = -d
             # BEGIN EXERCISE ch07.iterative-path
@@ -60,13 +62,15 @@ class PathIntegrator(Integrator):
             # END EXERCISE
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
             # BEGIN EXERCISE ch07.iterative-path
-            wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, draw_1d_2d(sampler, alive, alive.size))
+            wi, weight, pdf, _ = sample_bsdfs(scene, si, wo, draw_1d_2d(sampler, alive, alive.size),
+                                              eta_squared=eta_squared)
             beta = beta * weight
             # END EXERCISE
-            # --- Russian roulette: survive with q, divide by q to stay unbiased ---
-            survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive)
+            # --- Russian roulette: survive with q (from β·η²), divide by q to stay unbiased ---
+            survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive,
+                                             eta_squared=eta_squared)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))
-            alive, beta = alive[keep], np.take(beta, keep, axis=1)
+            alive, beta, eta_squared = alive[keep], np.take(beta, keep, axis=1), eta_squared[keep]
             d = np.take(wi, keep, axis=1)
             o = np.take(continue_rays(scene, si, wi), keep, axis=1)
         return L

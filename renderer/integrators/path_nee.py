@@ -50,6 +50,7 @@ class NEEPathIntegrator(Integrator):
         sampler = as_stream(sampler, n)
         L = np.zeros((3, n), np.float32)
         beta = np.ones((3, n), np.float32)
+        eta_squared = np.ones(n, np.float32)  # Π η² over the refractions, for the roulette
         alive = np.arange(n)
         o, d = origins, directions
         prev_p = origins.copy()               # previous vertex, for the MIS density of hits
@@ -67,6 +68,7 @@ class NEEPathIntegrator(Integrator):
                 L[:, alive[miss]] += w * beta[:, miss] * scene.environment.eval(d[:, miss])
             keep = np.flatnonzero(hit.valid)
             alive, beta, d = alive[keep], beta[:, keep], d[:, keep]
+            eta_squared = eta_squared[keep]
             prev_p, prev_pdf, prev_delta = prev_p[:, keep], prev_pdf[keep], prev_delta[keep]
             si = surface_interaction(scene, hit.prim[keep], hit.u[keep], hit.v[keep], hit.t[keep])
             wo = -d
@@ -87,11 +89,12 @@ class NEEPathIntegrator(Integrator):
                 self._next_event(scene, lights, si, wo_local, beta, alive, L, sampler)
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
             wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, draw_1d_2d(sampler, alive, alive.size),
-                                                     wo_local=wo_local)
+                                                     wo_local=wo_local, eta_squared=eta_squared)
             beta = beta * weight
-            survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive)
+            survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive,
+                                             eta_squared=eta_squared)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))
-            alive, beta = alive[keep], beta[:, keep]
+            alive, beta, eta_squared = alive[keep], beta[:, keep], eta_squared[keep]
             prev_p, prev_pdf, prev_delta = si.p[:, keep], pdf[keep], is_delta[keep]
             d = wi[:, keep]
             o = continue_rays(scene, si, wi)[:, keep]

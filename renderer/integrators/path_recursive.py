@@ -34,13 +34,14 @@ class RecursivePathIntegrator(Integrator):
                              f"{', '.join(HEMISPHERE_STRATEGIES)}")
         n = origins.shape[1]
         return self.trace(scene, origins, directions, 1, np.ones((3, n), np.float32),
-                          as_stream(sampler, n), np.arange(n))
+                          as_stream(sampler, n), np.arange(n), np.ones(n, np.float32))
 
-    def trace(self, scene, o, d, depth, beta, sampler, lanes):
+    def trace(self, scene, o, d, depth, beta, sampler, lanes, eta_squared):
         """L arriving along rays (o, d) whose hit will be path vertex number `depth`: (3, n).
 
         beta: (3, n) throughput of the path so far, used only to choose Russian roulette's q.
         sampler: the sample stream; lanes: (n,) the camera sample each ray belongs to.
+        eta_squared: (n,) Π η² over the path's refractions so far (roulette looks at β·η²).
         """
         n = o.shape[1]
         L = np.zeros((3, n), np.float32)
@@ -65,18 +66,20 @@ class RecursivePathIntegrator(Integrator):
             return L
         # END EXERCISE
         u = draw_1d_2d(sampler, lanes[idx], idx.size)
+        eta_squared = eta_squared[idx]
         if self.sampling == "bsdf":
-            wi, weight, _, _ = sample_bsdfs(scene, si, wo, u)
+            wi, weight, _, _ = sample_bsdfs(scene, si, wo, u, eta_squared=eta_squared)
         else:
             wi, weight, _ = sample_hemisphere(scene, si, wo, u[1:], self.sampling)
         # Russian roulette: q from the whole throughput, this level divides its own weight by q
         survive, weight = russian_roulette(weight, depth, sampler, self.rr, self.rr_depth,
-                                           throughput=beta[:, idx] * weight, lanes=lanes[idx])
+                                           throughput=beta[:, idx] * weight, lanes=lanes[idx],
+                                           eta_squared=eta_squared)
         go = np.flatnonzero(survive & (weight.max(0) > 0))
         # BEGIN EXERCISE ch05.recursive-path
         # L_i(x, ω_i) = L_o(x', −ω_i): the same question one bounce further
         Li = self.trace(scene, continue_rays(scene, si, wi)[:, go], wi[:, go], depth + 1,
-                        beta[:, idx[go]] * weight[:, go], sampler, lanes[idx[go]])
+                        beta[:, idx[go]] * weight[:, go], sampler, lanes[idx[go]], eta_squared[go])
         L[:, idx[go]] += weight[:, go] * Li
         # END EXERCISE
         return L

@@ -169,3 +169,49 @@ def test_roulette_is_unbiased_when_glass_lifts_the_throughput_above_one(integrat
     r = z_test_estimate((mean[0], var[0]), furnace_radiance(a, Le, -1), alpha=ALPHA, m=M)
     print(f"glass furnace, {integrator}, rr {mode}, seed {seed}: {r.message}")
     assert r.passed, f"{integrator} with rr = {mode} in the glass furnace: {r.message}"
+
+
+# -- the roulette looks at β·η² (Mitsuba's rule): refraction's 1/η² is not a loss of energy ---
+@pytest.mark.item("ch06.russian-roulette")
+@pytest.mark.parametrize("mode, peak, eta_squared, q", [
+    ("mitsuba", 0.3, 2.25, 0.675), ("mitsuba", 0.5, 2.25, 0.95), ("mitsuba", 0.9, 1 / 2.25, 0.4),
+    ("seed", 0.01, 2.25, 0.05), ("bounded", 0.44, 2.25, 0.99)])
+def test_survival_probability_uses_the_throughput_times_eta_squared(mode, peak, eta_squared, q):
+    beta = throughputs(peak, 4)
+    got = survival_probability(beta, mode, np.full(4, eta_squared, np.float32))
+    np.testing.assert_allclose(got, q, rtol=1e-6)
+
+
+def recorded_eta_squared(monkeypatch, module, integrator):
+    """Render the glass furnace with roulette from the first vertex and record the η² products
+    the tracer hands to `russian_roulette` (one array per call)."""
+    import importlib
+
+    mod = importlib.import_module(module)
+    seen = []
+    real = mod.russian_roulette
+
+    def spy(*args, eta_squared=None, **kw):
+        seen.append(None if eta_squared is None else eta_squared.copy())
+        return real(*args, eta_squared=eta_squared, **kw)
+
+    monkeypatch.setattr(mod, "russian_roulette", spy)
+    renderer.render(glass_furnace(res=6, spp=4), seed=3, integrator=integrator, max_depth=12,
+                    rr="mitsuba", rr_depth=1)
+    return seen
+
+
+@pytest.mark.item("ch06.russian-roulette")
+@pytest.mark.parametrize("integrator, module", [
+    ("path_bsdf", "renderer.integrators.path"), ("path", "renderer.integrators.path_nee"),
+    ("path_recursive", "renderer.integrators.path_recursive")])
+def test_tracers_accumulate_eta_squared_through_the_glass(monkeypatch, integrator, module):
+    """A path in the glass furnace is outside (η² = 1) or inside the sphere (η² = 1.5² = 2.25):
+    the product over its refractions must be exactly one of these, and both must occur."""
+    seen = recorded_eta_squared(monkeypatch, module, integrator)
+    assert seen and all(e is not None for e in seen), f"{integrator} does not pass eta_squared"
+    values = np.concatenate(seen)
+    inside = np.isclose(values, 2.25, rtol=1e-6)
+    outside = np.isclose(values, 1.0, rtol=1e-6)
+    assert (inside | outside).all(), f"η² products {np.unique(values)} (expected 1 and 2.25)"
+    assert inside.any() and outside.any(), f"η² products {np.unique(values)}"
