@@ -16,6 +16,7 @@ import pytest
 
 import renderer
 from renderer.integrators import from_scene, make_integrator
+from renderer.registry import registered
 
 HAVE_MITSUBA = importlib.util.find_spec("mitsuba") is not None
 
@@ -82,6 +83,14 @@ def test_sensor_film_and_sampler_defaults():
     assert scene.spp == 4, "the independent sampler's default sample_count is 4"
 
 
+@pytest.mark.parametrize("name", sorted(registered("sampler")))
+def test_every_sampler_defaults_to_four_samples(name):
+    """A `<sampler type="...">` without sample_count: Mitsuba's 4 for every sampler (the
+    sensor's own default sampler above does not read the sampler plugin's default)."""
+    scene = load({**SENSOR, "sampler": {"type": name}})
+    assert scene.spp == 4, f"the {name} sampler's default sample_count is 4, got {scene.spp}"
+
+
 def test_bsdf_defaults():
     scene = load(
         plain={"type": "rectangle"},
@@ -131,6 +140,8 @@ def test_the_pinned_values_are_mitsubas(mi):
     assert list(sensor.film().size()) == [768, 576]
     assert sensor.near_clip() == pytest.approx(0.01) and sensor.far_clip() == pytest.approx(10000.0)
     assert sensor.sampler().sample_count() == 4
+    for name in registered("sampler"):
+        assert mi.load_dict({"type": name}).sample_count() == 4, name
     params = mi.traverse(mi.load_dict({"type": "diffuse"}))
     assert params["reflectance.value"] == pytest.approx(0.5)
     params = mi.traverse(mi.load_dict({"type": "dielectric"}))

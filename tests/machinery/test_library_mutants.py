@@ -37,6 +37,26 @@ def test_library_mutants_are_well_formed():
     assert covered == set(PARTS), f"parts without library mutants: {sorted(set(PARTS) - covered)}"
 
 
+def test_every_find_string_still_plants_its_bug():
+    """Each mutant's `find` text occurs exactly once in today's file and the mutated file parses.
+
+    A refactor that moves the code a mutant targets silently turns the mutant into a no-op
+    ("missing" when the set runs, which only the slow run shows): this test makes it visible in
+    the default run, naming the mutant and what to do."""
+    stale = []
+    for m in load_library_mutants(ROOT):
+        mutated, why = locate(ROOT, m)
+        if mutated is None:
+            stale.append(f"  {m.id} ({m.source.relative_to(ROOT).as_posix()}): {why}")
+    assert not stale, (
+        "library mutants whose code moved (the bug they name is no longer planted):\n"
+        + "\n".join(stale)
+        + "\nIf your change moved or rewrote this code, retarget the mutant: set `file`/`find` to "
+          "today's text of the same logic and `replace` to the same bug written against it, then "
+          "check that it is still caught with `renderer course mutants --library --mutant ID`. "
+          "If the code is gone, replace the mutant by one for the code that took its place.")
+
+
 def test_a_survivor_needs_a_reason(tmp_path):
     folder = tmp_path / "tests" / "mutants"
     folder.mkdir(parents=True)

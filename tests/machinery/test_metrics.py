@@ -191,6 +191,20 @@ def test_default_alpha_rejects_correct_images_rarely():
     assert_not_above(counts["any"], 0.01)
 
 
+def test_fewer_failing_pixels_than_expected_is_no_evidence_of_a_bug():
+    """The count part is one-sided: a conservative variance (a reference's floor, an estimate
+    compared with the expected image itself) leaves fewer pixels beyond |z| > z_crit than
+    n_tested·alpha_pixel, often none. That is a passing image, not a suspicious one."""
+    rng = np.random.default_rng(11)
+    mu = _truth(128, 128)
+    a, va = _gaussian_estimate(mu, 32, rng)
+    for b, vb, what in ((a, va, "the image against itself"),
+                        (mu + 0.25 * (a - mu), 4 * va, "an image whose variance is 4x overestimated")):
+        r = metrics.image_z_test(a, va, b, vb, alpha=0.01)
+        assert r.n_expected > 10 and r.n_fail < r.n_expected, (what, r.n_fail, r.n_expected)
+        assert r.passed and r.count_p > 0.5, f"{what}: {r.message}"
+
+
 # ---------------------------------------------------------------------------------------------
 # rules for special pixels
 # ---------------------------------------------------------------------------------------------

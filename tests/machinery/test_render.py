@@ -62,6 +62,34 @@ def test_film_mean_and_variance_of_the_mean():
                                [a.var(ddof=1) / a.size, b.var(ddof=1) / b.size], rtol=1e-5)
 
 
+def test_film_sums_match_a_direct_count_for_every_kind_of_batch():
+    """Whatever the batch (a consecutive run, a shuffled subset smaller than the film, repeated
+    pixels, one pixel), each pixel's mean and variance are those of the samples sent to it, and
+    flat pixel index row·width + column lands at image[row, column] on a non-square film."""
+    rng = np.random.default_rng(4)
+    width, height = 5, 3
+    n = width * height
+    film = Film(width, height, channels=2)
+    batches = [np.arange(n), np.arange(4, 11), rng.permutation(n)[:9], rng.permutation(n)[:n - 2],
+               np.r_[7, 3, 8, 9], np.full(6, 12), np.array([0, 2, 1]), np.arange(n)[::-1],
+               rng.integers(0, n, 40)]
+    sent = [[] for _ in range(n)]
+    for pixels in batches:
+        values = rng.exponential(1.0, (2, pixels.size)).astype(np.float32)
+        values[1] += pixels      # the second channel says which pixel the sample belongs to
+        film.add(pixels, values)
+        for i, p in enumerate(pixels):
+            sent[p].append(values[:, i].astype(np.float64))
+    mean, var = film.mean(), film.variance_of_mean()
+    assert mean.shape == var.shape == (height, width, 2)
+    for p in range(n):
+        row, col = divmod(p, width)
+        s = np.array(sent[p])
+        np.testing.assert_allclose(mean[row, col], s.mean(0), rtol=1e-5, err_msg=f"pixel {p}")
+        np.testing.assert_allclose(var[row, col], s.var(0, ddof=1) / len(s), rtol=1e-4, atol=1e-9,
+                                   err_msg=f"pixel {p}")
+
+
 def test_render_variance_predicts_the_spread_between_seeds():
     """Var[pixel mean] from one render matches the spread of pixel means across renders.
 

@@ -229,6 +229,18 @@ def test_welch_false_alarm_rate_is_alpha():
     assert_calibrated(results)
 
 
+def test_welch_false_alarm_rate_is_alpha_for_small_unequal_samples():
+    # three noisy samples against forty precise ones: the difference's variance is almost all
+    # from the three, so t has about 2 degrees of freedom (Welch–Satterthwaite), not 41; with
+    # 41 (the pooled test's n_a + n_b − 2) the 5 % test rejects about three times too often
+    results = []
+    for k in range(RUNS):
+        rng = np.random.default_rng([606, k])
+        results.append(stats.two_sample_test(rng.normal(2.0, 4.0, size=3),
+                                             rng.normal(2.0, 0.2, size=40), alpha=ALPHA_RUN))
+    assert_calibrated(results)
+
+
 # --- power: small mistakes are rejected -----------------------------------------------------
 
 def test_chi2_rejects_density_five_percent_low_on_half_the_sphere():
