@@ -209,7 +209,8 @@ def write_png(path, image: np.ndarray, exposure: float = 0.0, srgb: bool = True)
         img = to_srgb8(img, exposure) if srgb else np.round(np.clip(img, 0, 1) * 255).astype(np.uint8)
     if img.ndim == 2:
         img = np.repeat(img[..., None], 3, -1)
-    from skimage.io import imsave
+    # Pillow directly: scikit-image's imsave would import scipy (about a second) for one PNG
+    from PIL import Image
 
     with atomic_path(path) as tmp:
-        imsave(tmp, img, check_contrast=False)
+        Image.fromarray(np.ascontiguousarray(img)).save(tmp, format="PNG")

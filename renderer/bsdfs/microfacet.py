@@ -41,7 +41,10 @@ from __future__ import annotations
 import copy
 
 import numpy as np
-from scipy import special
+
+from ..lazy import lazy_module
+
+special = lazy_module("scipy.special")
 
 __all__ = ["MicrofacetDistribution", "ALPHA_MIN"]
 

@@ -28,8 +28,8 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-from scipy import special
 
+from ..lazy import lazy_module
 from ..registry import register
 from ..sampling import _concentric_polar, cosine_hemisphere
 from ..scene.properties import located
@@ -37,6 +37,8 @@ from .base import BSDF, BSDFFlags, BSDFSample, hit_uv
 from .fresnel import fresnel_dielectric
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
 from .plastic import CoatedBase
+
+special = lazy_module("scipy.special")
 
 #: cosines at which the transmittance is tabulated
 TABLE_SIZE = 64

@@ -14,9 +14,11 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from scipy import stats as _sps
 
+from ..lazy import lazy_module
 from .stats import StatResult, _compare, sidak
+
+_sps = lazy_module("scipy.stats")
 
 __all__ = ["Chi2Result", "chi2_from_counts", "chi2_sphere", "chi2_planar", "plot_chi2"]
 

@@ -19,11 +19,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import ndimage
-from scipy import stats as _sps
 
 from ..imageio import linear_to_srgb
+from ..lazy import lazy_module
 from .stats import sidak
+
+ndimage = lazy_module("scipy.ndimage")
+_sps = lazy_module("scipy.stats")
 
 __all__ = ["RELMSE_EPSILON", "EDGE_RATIO", "EXACT_RTOL", "EXACT_ATOL", "FLOOR_WINDOW",
            "MIN_NOISY_FRACTION", "rmse", "mse", "relmse", "ssim", "edge_mask", "rmse_masked",

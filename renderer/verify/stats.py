@@ -27,7 +27,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats as _sps
+
+from ..lazy import lazy_module
+
+_sps = lazy_module("scipy.stats")
 
 __all__ = [
     "sidak", "StatResult",
