@@ -92,6 +92,9 @@ class Accel:
         self.rays_traced = 0
         # seconds spent inside Embree, summed over threads: the engine reports its share
         self.seconds = 0.0
+        # the same two counts for the calling thread alone: a chunk reads its own, exact even
+        # when other threads of the process trace rays meanwhile
+        self._per_thread = threading.local()
         # Embree builds the BVH on the first query: do it now, on one thread, before any pool
         self._scene.run(np.zeros((1, 3), np.float32), np.array([[0, 0, 1]], np.float32))
 
@@ -102,7 +105,15 @@ class Accel:
         with self._lock:
             self.rays_traced += o.shape[0]
             self.seconds += elapsed
+        mine = self._per_thread
+        mine.rays = getattr(mine, "rays", 0) + o.shape[0]
+        mine.seconds = getattr(mine, "seconds", 0.0) + elapsed
         return result
+
+    def thread_counts(self) -> tuple[int, float]:
+        """(rays traced, seconds inside Embree) by the calling thread so far."""
+        mine = self._per_thread
+        return getattr(mine, "rays", 0), getattr(mine, "seconds", 0.0)
 
     def intersect(self, origins: np.ndarray, directions: np.ndarray) -> Hit:
         """Closest hit along each ray; directions should be unit length so t is a distance."""

@@ -371,13 +371,13 @@ def _ladder(text: str) -> list[int]:
     return values
 
 
-def _bench_reference(args):
+def _bench_reference(args, backend=None):
     """(scene, reference image, its variance, a note) for `renderer bench SCENE`.
 
     SCENE is a committed reference (its scene file and parameters, its image), or a built-in
     scene or a Mitsuba XML file: then the reference is rendered now by Mitsuba from the very
     scene we loaded (`--reference-spp` samples per pixel in 16 chunks, as `reference build`
-    does), since no committed image exists for it.
+    does, on `backend` when it is processes or Dask), since no committed image exists for it.
     """
     from .cli import _parse_defines, load_scene
     from .reference import load_reference, reference_names
@@ -392,22 +392,24 @@ def _bench_reference(args):
                 f"{ref.entry['spp']} spp {ref.entry['mitsuba']['variant']} (committed)")
     scene = load_scene(args.scene, params)
     try:
-        variant, _, note = mt.choose_variant("auto")
+        variant, libllvm, note = mt.choose_variant("auto")
     except mt.MitsubaUnavailable as exc:
         raise ValueError(f"{args.scene} has no committed reference (committed: "
                          f"{', '.join(reference_names()) or 'none'}) and Mitsuba cannot render "
                          f"one now: {exc}") from None
-    import tempfile
+    from .engine import ThreadBackend
+    from .reference.chunk_job import make_job, mitsuba_threads, render_chunks_on
 
     print(f"{args.scene}: no committed reference; Mitsuba {variant} renders one now from the "
           f"same scene ({args.reference_spp} spp, {note})")
-    mi = mt.import_mitsuba(variant)
+    mt.import_mitsuba(variant)
     chunks = 16
-    with tempfile.TemporaryDirectory(prefix="renderer-bench-") as tmp:
-        mi_scene = mi.load_dict(mt.scene_to_mitsuba(scene, tmp,
-                                                    spp=max(1, args.reference_spp // chunks)))
-        result = mt.render_chunks(mi, mi_scene, args.reference_spp, chunks, seed=10_000,
-                                  progress=not args.quiet, desc=f"reference {args.scene}")
+    if backend is None or backend.name == "threads":
+        backend = ThreadBackend(1)     # one Mitsuba render at a time, on its own threads
+    job = make_job(scene, max(1, -(-args.reference_spp // chunks)), variant, libllvm,
+                   mitsuba_threads(backend))
+    result = render_chunks_on(backend, job, args.reference_spp, chunks, seed=10_000,
+                              progress=not args.quiet, desc=f"reference {args.scene}")
     return scene, result.mean, result.variance, f"{result.spp} spp {result.variant} (just now)"
 
 
@@ -431,21 +433,26 @@ def cmd_bench(args) -> int:
         print(f"error: unknown sampler {', '.join(unknown)}; choose from "
               f"{', '.join(sampler_names())}", file=sys.stderr)
         return 2
-    scene, ref_image, ref_variance, ref_note = _bench_reference(args)
+    from .engine import make_backend
+
+    backend = make_backend(args.threads, args.processes, args.cluster)
+    try:
+        scene, ref_image, ref_variance, ref_note = _bench_reference(args, backend)
+    except BaseException:
+        backend.close()
+        raise
     variants = []
     if args.mitsuba:
         try:
             best, _, note = mt.choose_variant("auto")
         except mt.MitsubaUnavailable as exc:
+            backend.close()
             print(f"error: --mitsuba: {exc}", file=sys.stderr)
             return 2
         variants = ["scalar_rgb"] + (["llvm_ad_rgb"] if best == "llvm_ad_rgb" else [])
         print(f"Mitsuba {mt.mitsuba_version()}: {', '.join(variants)} ({note})")
-    from .engine import make_backend
-
     cam = scene.camera
     sigma = float(np.sqrt(np.mean(ref_variance)))
-    backend = make_backend(args.threads, args.processes, args.cluster)
     print(f"bench {args.scene}: {cam.width}x{cam.height}, ladder {ladder} spp, "
           f"{backend.describe()}; reference {ref_note}, rms σ {sigma:.3g}")
     try:

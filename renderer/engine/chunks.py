@@ -27,6 +27,9 @@ from ..film import Film
 #: camera samples per chunk (and per wavefront, the batch one numpy call shades): large enough
 #: that numpy's per-call overhead is small, small enough that a wavefront's arrays stay in memory
 CHUNK = 1 << 16
+#: chunks per group of the reduction: a Dask worker adds a group's chunk sums before they travel
+#: to the client, which then receives one film per group instead of one per chunk
+GROUP = 8
 
 
 @dataclass
@@ -51,6 +54,8 @@ class ChunkSums:
     chunk on its worker; cpu_s: CPU time of the thread that rendered it.
     rep_sum (K, channels, m), rep_count (K, m): the same sums per randomisation, when the sampler
     has K ≥ 2 of them (else None).
+    parts: the sample ranges summed, when they are not the one range [start, stop) (the sum of
+    a group of chunks with gaps between them, `reduce_chunks`); None otherwise.
     """
 
     start: int
@@ -66,17 +71,23 @@ class ChunkSums:
     cpu_s: float = 0.0
     rep_sum: np.ndarray | None = None
     rep_count: np.ndarray | None = None
+    parts: list | None = None
+
+    @property
+    def ranges(self) -> list[tuple[int, int]]:
+        """The sample ranges these sums hold."""
+        return list(self.parts) if self.parts is not None else [(self.start, self.stop)]
 
     @property
     def samples(self) -> int:
-        return self.stop - self.start
+        return sum(b - a for a, b in self.ranges)
 
     def __getstate__(self):
         # what travels back from a worker: a chunk with at most one sample per pixel (the usual
         # case) sends only its float32 values, 12 bytes a sample instead of 56; the sums are
         # rebuilt exactly (the sum is 0 + float64(v), the sum of squares float64(v)²)
         state = dict(self.__dict__)
-        if self.samples <= self.count.size:
+        if self.parts is None and self.samples <= self.count.size:
             state["sum"] = self.sum.astype(np.float32)
             del state["sum_sq"], state["count"]
         return state
@@ -113,7 +124,8 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     n_pixels = cam.width * cam.height
     m = min(stop - start, n_pixels)
     first = start % n_pixels
-    rays0, embree0 = scene.accel.rays_traced, scene.accel.seconds
+    # this thread's own counts: other chunks may be traced by other threads of the process
+    rays0, embree0 = scene.accel.thread_counts()
     sampler = job.sampler
     if sampler is None:
         from ..samplers import IndependentSampler
@@ -126,10 +138,47 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
         pixels, o, d = cam.pixel_rays(stream, stream.pixel)
         film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, stream),
                  stream.replicate)
+    rays1, embree1 = scene.accel.thread_counts()
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
-                     scene.accel.rays_traced - rays0, scene.accel.seconds - embree0,
+                     rays1 - rays0, embree1 - embree0,
                      time.perf_counter() - t0, time.thread_time() - cpu0,
                      film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None)
+
+
+def group_chunks(n_chunks: int, fan_in: int = GROUP) -> list[range]:
+    """The chunk indices 0 … n_chunks − 1 in consecutive groups of `fan_in`: the fixed shape of
+    the reduction (`reduce_chunks` within a group, then the groups in order)."""
+    if fan_in < 1:
+        raise ValueError(f"the group size must be at least 1 chunk, got {fan_in}")
+    return [range(g, min(g + fan_in, n_chunks)) for g in range(0, n_chunks, fan_in)]
+
+
+def reduce_chunks(chunks: list[ChunkSums], n_pixels: int) -> ChunkSums:
+    """The film sums of a group of chunks, added in the order given (chunk order).
+
+    The float64 sums are associated as ((c0 + c1) + c2) + …, whatever adds them: a worker
+    next to the chunks or the render loop, so that the image is the same bit for bit. The
+    result covers the pixels the chunks touch: the window of one run of consecutive samples
+    [start, stop), or the whole image when the group has gaps (after a resume).
+    """
+    if len(chunks) == 1:
+        return chunks[0]
+    ranges = [r for c in chunks for r in c.ranges]
+    contiguous = all(ranges[k][1] == ranges[k + 1][0] for k in range(len(ranges) - 1))
+    start, stop = ranges[0][0], ranges[-1][1]
+    m = min(stop - start, n_pixels) if contiguous else n_pixels
+    first = start % n_pixels if contiguous else 0
+    c0 = chunks[0]
+    K = 1 if c0.rep_sum is None else c0.rep_sum.shape[0]
+    film = Film(m, 1, c0.sum.shape[0], K)
+    for c in chunks:
+        film.add_sums((c.first_pixel - first) % n_pixels, c.sum, c.sum_sq, c.count, c.non_finite,
+                      c.rep_sum, c.rep_count)
+    return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
+                     sum(c.rays for c in chunks), sum(c.embree_s for c in chunks),
+                     sum(c.seconds for c in chunks), sum(c.cpu_s for c in chunks),
+                     film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None,
+                     None if contiguous else ranges)
 
 
 def split_ranges(total: int, done=(), chunk: int = CHUNK) -> list[tuple[int, int]]:

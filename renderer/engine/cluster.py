@@ -18,7 +18,7 @@ import signal
 import threading
 import uuid
 
-from .chunks import render_chunk
+from .chunks import reduce_chunks, render_chunk
 
 INSTALL_HINT = ("--cluster needs Dask distributed, an optional extra: "
                 "pip install -e \".[cluster]\" (or pip install \"dask[distributed]\")")
@@ -32,8 +32,47 @@ class SchedulerLost(RuntimeError):
     """The connection to the Dask scheduler broke during a render."""
 
 
-def _render_on_worker(job, start: int, stop: int):
-    return render_chunk(job, start, stop)
+_prepared = False
+
+
+def _prepare_worker() -> None:
+    """Undo, once per worker process, the allocator setting a Dask nanny starts workers with.
+
+    The nanny sets MALLOC_TRIM_THRESHOLD_ (65536) so that freed memory goes back to the system
+    at once; setting it also turns off glibc's adaptive mmap threshold, and every array above
+    128 KiB — each wavefront allocates hundreds of them — is then mapped and unmapped afresh,
+    page faults and all: about twice the CPU time per sample. Arrays up to 32 MiB come from
+    the heap again, and freed memory is returned above 128 MiB of slack.
+    """
+    global _prepared
+    if _prepared:
+        return
+    _prepared = True
+    import ctypes
+    import ctypes.util
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        mallopt = libc.mallopt
+    except (OSError, AttributeError):  # not glibc: its allocator has no such setting
+        return
+    m_trim_threshold, m_mmap_threshold = -1, -3
+    mallopt(m_mmap_threshold, 32 << 20)
+    mallopt(m_trim_threshold, 128 << 20)
+
+
+def _on_worker(task, job, *args):
+    """`task(job, *args)` on a Dask worker (a chunk of ours, or a Mitsuba chunk)."""
+    _prepare_worker()
+    return task(job, *args)
+
+
+def _reduce_on_worker(n_pixels: int, *chunks):
+    """The sums of a group of chunks, added on the worker that holds most of them."""
+    return reduce_chunks(list(chunks), n_pixels)
 
 
 def _distributed():
@@ -75,7 +114,6 @@ class DaskBackend:
     """A Dask client: on a scheduler at `address`, or on a local cluster ('local:N')."""
 
     name = "dask"
-    shares_scene = False
 
     def __init__(self, address: str, connect_timeout: float = 10.0):
         kind, n = parse_cluster(address)
@@ -114,45 +152,131 @@ class DaskBackend:
         where = "a local cluster" if self.cluster is not None else self.address
         return f"Dask, {self.workers} worker{'s' * (self.workers != 1)} on {where}"
 
-    def run(self, job, ranges, tick: float = 0.25):
-        """Yield (index into ranges, ChunkSums) as chunks finish, or None every `tick` seconds
-        while none does. Closing the generator cancels the chunks still queued."""
+    def _submit_all(self, job, ranges, task, groups=None, n_pixels=None):
+        """Scatter the job to every worker once, submit a task per range (and a reduction per
+        group): ({chunk future: index}, {group future: index})."""
         distributed = _distributed()
         client = self.client
         token = uuid.uuid4().hex[:12]
-        futures = {}
         self._count_workers()
         try:
+            job_future = client.scatter(job, broadcast=True, hash=False)
+            chunks = {client.submit(_on_worker, task, job_future, a, b, pure=False,
+                                    key=f"renderer-chunk-{token}-{a}"): i
+                      for i, (a, b) in enumerate(ranges)}
+            order = sorted(chunks, key=chunks.get)
+            reductions = {}
+            for g, members in enumerate(groups or ()):
+                if len(members) > 1:
+                    f = client.submit(_reduce_on_worker, n_pixels, *[order[i] for i in members],
+                                      pure=False, key=f"renderer-group-{token}-{g}")
+                    reductions[f] = g
+        except (OSError, distributed.TimeoutError, distributed.CancelledError) as exc:
+            raise SchedulerLost(f"lost the Dask scheduler at {self.address}: {exc}") from None
+        return chunks, reductions
+
+    def _finished(self, pending, tick):
+        """The futures of `pending` done within `tick` seconds (an empty set if none)."""
+        distributed = _distributed()
+        try:
+            return distributed.wait(pending, timeout=tick, return_when="FIRST_COMPLETED").done
+        except distributed.TimeoutError:
+            return set()
+        except (OSError, distributed.CancelledError) as exc:
+            # the client cancels every future when it loses the scheduler
+            raise SchedulerLost(f"lost the Dask scheduler at {self.address} "
+                                f"({type(exc).__name__})") from None
+
+    def _results(self, futures):
+        distributed = _distributed()
+        try:
+            return self.client.gather(list(futures))
+        except (OSError, distributed.CancelledError) as exc:
+            raise SchedulerLost(f"lost the Dask scheduler at {self.address} "
+                                f"({type(exc).__name__})") from None
+
+    def _cancel(self, futures) -> None:
+        if futures and self.client.status == "running":
             try:
-                job_future = client.scatter(job, broadcast=True, hash=False)
-                for i, (a, b) in enumerate(ranges):
-                    f = client.submit(_render_on_worker, job_future, a, b, pure=False,
-                                      key=f"renderer-chunk-{token}-{a}")
-                    futures[f] = i
-            except (OSError, distributed.TimeoutError, distributed.CancelledError) as exc:
-                raise SchedulerLost(f"lost the Dask scheduler at {self.address}: {exc}") from None
-            pending = set(futures)
+                self.client.cancel(list(futures))
+            except Exception:  # the scheduler went away meanwhile; nothing left to cancel
+                pass
+
+    def run(self, job, ranges, tick: float = 0.25, task=render_chunk):
+        """Yield (index into ranges, task(job, a, b)) as tasks finish, or None every `tick`
+        seconds while none does. Closing the generator cancels the tasks still queued."""
+        futures, _ = self._submit_all(job, ranges, task)
+        pending = set(futures)
+        try:
             while pending:
-                try:
-                    done = distributed.wait(pending, timeout=tick, return_when="FIRST_COMPLETED").done
-                    sums = {f: f.result() for f in done}
-                except distributed.TimeoutError:
+                done = self._finished(pending, tick)
+                if not done:
                     yield None
                     continue
-                except (OSError, distributed.CancelledError) as exc:
-                    # the client cancels every future when it loses the scheduler
-                    raise SchedulerLost(f"lost the Dask scheduler at {self.address} "
-                                        f"({type(exc).__name__})") from None
+                ordered = sorted(done, key=futures.get)
+                values = self._results(ordered)
                 pending -= done
-                for f in sorted(done, key=futures.get):
+                for f, value in zip(ordered, values):
                     f.release()
-                    yield futures[f], sums[f]
+                    yield futures[f], value
         finally:
-            if futures and client.status == "running":
-                try:
-                    client.cancel(list(futures))
-                except Exception:  # the scheduler went away meanwhile; nothing left to cancel
-                    pass
+            self._cancel(futures)
+
+    def run_grouped(self, job, ranges, groups, tick: float = 0.25):
+        """Render the chunks and reduce each group of them on the workers (`reduce_chunks`).
+
+        Yields ("chunk", i, None) when chunk i is done on a worker (its sums stay there),
+        ("group", g, ChunkSums) when group g's sums are in (a group of one chunk comes back as
+        ("chunk", i, sums)), and None every `tick` seconds while nothing finishes. The client
+        thus receives one film per group: its ingress falls by up to the group size.
+        """
+        n_pixels = job.scene.camera.width * job.scene.camera.height
+        chunks, reductions = self._submit_all(job, ranges, render_chunk, groups, n_pixels)
+        single = {i for members in groups if len(members) == 1 for i in members}
+        order = sorted(chunks, key=chunks.get)
+        # chunk futures whose sums wait on the workers for the rest of their group
+        self._held = {f: i for f, i in chunks.items() if i not in single}
+        pending = set(chunks) | set(reductions)
+        try:
+            while pending:
+                done = self._finished(pending, tick)
+                if not done:
+                    yield None
+                    continue
+                pending -= done
+                for f in sorted((f for f in done if f in chunks), key=chunks.get):
+                    if chunks[f] in single:
+                        value = self._results([f])[0]
+                        f.release()
+                        yield "chunk", chunks[f], value
+                    else:
+                        yield "chunk", chunks[f], None
+                finished = sorted((f for f in done if f in reductions), key=reductions.get)
+                for f, value in zip(finished, self._results(finished) if finished else ()):
+                    g = reductions[f]
+                    for i in groups[g]:
+                        self._held.pop(order[i], None)
+                    f.release()
+                    yield "group", g, value
+        finally:
+            # a render that stops early keeps the chunks finished on the workers (`salvage`)
+            self._held = {f: i for f, i in self._held.items() if f.status == "finished"}
+            self._cancel([f for f in list(chunks) + list(reductions) if f not in self._held])
+
+    def salvage(self):
+        """After a render stopped early: (i, ChunkSums) of the chunks that finished on the
+        workers but whose group did not, fetched from them."""
+        held, self._held = getattr(self, "_held", {}), {}
+        done = sorted(held, key=held.get)
+        if not done or self.client.status != "running":
+            return []
+        try:
+            values = self.client.gather(done)
+        except Exception:  # a worker went away with them meanwhile: those chunks are lost
+            return []
+        finally:
+            self._cancel(done)
+        return list(zip((held[f] for f in done), values))
 
     def close(self) -> None:
         client = getattr(self, "client", None)

@@ -23,8 +23,8 @@ def _init_worker(job_bytes: bytes) -> None:
     _job = pickle.loads(job_bytes)
 
 
-def _render(start: int, stop: int):
-    return render_chunk(_job, start, stop)
+def _render(task, start: int, stop: int):
+    return task(_job, start, stop)
 
 
 def _stop_workers(pool) -> None:
@@ -43,7 +43,6 @@ class ProcessBackend:
     """`processes` spawned worker processes, one chunk at a time each."""
 
     name = "processes"
-    shares_scene = False
 
     def __init__(self, processes: int = 2):
         if processes < 1:
@@ -53,12 +52,13 @@ class ProcessBackend:
     def describe(self) -> str:
         return f"{self.workers} process{'es' * (self.workers != 1)}"
 
-    def run(self, job, ranges, tick: float = 0.25):
-        """Yield (index into ranges, ChunkSums) as chunks finish, or None every `tick` seconds."""
+    def run(self, job, ranges, tick: float = 0.25, task=render_chunk):
+        """Yield (index into ranges, task(job, a, b)) — by default a chunk's `ChunkSums` — as
+        tasks finish, or None every `tick` seconds."""
         pool = ProcessPoolExecutor(min(self.workers, len(ranges)) or 1,
                                    mp_context=multiprocessing.get_context("spawn"),
                                    initializer=_init_worker, initargs=(pickle.dumps(job),))
-        futures = {pool.submit(_render, a, b): i for i, (a, b) in enumerate(ranges)}
+        futures = {pool.submit(_render, task, a, b): i for i, (a, b) in enumerate(ranges)}
         pending = set(futures)
         try:
             while pending:

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..film import Film
-from .chunks import CHUNK, RenderJob, merge_ranges, split_ranges
+from .chunks import CHUNK, GROUP, RenderJob, group_chunks, merge_ranges, reduce_chunks, split_ranges
 from .cluster import SchedulerLost
 from .threads import ThreadBackend
 
@@ -92,10 +92,22 @@ def _now() -> str:
     return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
+def _items(backend, job, ranges, groups):
+    """("chunk", i, ChunkSums or None) and ("group", g, ChunkSums) as a backend finishes them,
+    None while nothing finishes: a backend that reduces groups on its workers (`run_grouped`)
+    reports its chunks without their sums, and then each group's sums."""
+    grouped = getattr(backend, "run_grouped", None)
+    if grouped is not None:
+        yield from grouped(job, ranges, groups)
+        return
+    for item in backend.run(job, ranges):
+        yield None if item is None else ("chunk", item[0], item[1])
+
+
 def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, threads: int = 2,
                    progress: bool = False, backend=None, time_limit: float | None = None,
                    resume: Partial | None = None, chunk: int = CHUNK,
-                   sampler=None) -> RenderResult:
+                   sampler=None, group: int = GROUP) -> RenderResult:
     """Render `scene` with `integrator` (see `renderer.render`).
 
     sampler: a `renderer.samplers.Sampler` (default: independent); spp: samples per pixel,
@@ -104,7 +116,9 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
     time_limit: seconds after which no further chunk is waited for. resume: a `Partial` whose
     samples are kept (its seed is used); spp is then the total to reach. chunk: samples per chunk
     (one task of a backend; traced in wavefronts of at most `CHUNK`): the same seed and chunk
-    give the same image on every backend.
+    give the same image on every backend. group: chunks per group of the reduction (the sums of
+    a group are added first, on a Dask worker, then the groups in order); the same seed, chunk
+    and group give the same image on every backend.
     """
     from ..samplers import IndependentSampler
 
@@ -142,35 +156,51 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
         from tqdm import tqdm
         bar = tqdm(total=sum(b - a for a, b in ranges), unit="spl", unit_scale=True,
                    desc=f"{integrator.name}", leave=False)
-    rays0, embree0 = scene.accel.rays_traced, scene.accel.seconds
-    arrived, merged, stopped, lost = {}, 0, "complete", None
+    groups = group_chunks(len(ranges), group)
+    group_of = {i: g for g, members in enumerate(groups) for i in members}
+    # chunk sums waiting for the rest of their group, and group sums waiting for their turn
+    waiting, reduced, merged, stopped, lost = {}, {}, 0, "complete", None
     rays = embree_s = busy_s = cpu_s = 0.0
     t0 = time.perf_counter()
     deadline = None if time_limit is None else t0 + time_limit
 
-    def fold(i):
-        s = arrived.pop(i)
+    def fold(s):
         film.add_sums(s.first_pixel, s.sum, s.sum_sq, s.count, s.non_finite, s.rep_sum,
                       s.rep_count)
-        done.append((s.start, s.stop))
+        done.extend(s.ranges)
 
-    stream = backend.run(job, ranges) if ranges else iter(())
+    def account(s):
+        nonlocal rays, embree_s, busy_s, cpu_s
+        rays += s.rays
+        embree_s += s.embree_s
+        busy_s += s.seconds
+        cpu_s += s.cpu_s
+
+    stream = _items(backend, job, ranges, groups) if ranges else iter(())
     try:
         for item in stream:
             if item is not None:
-                i, sums = item
-                arrived[i] = sums
-                rays += sums.rays
-                embree_s += sums.embree_s
-                busy_s += sums.seconds
-                cpu_s += sums.cpu_s
-                if bar is not None:
-                    bar.update(sums.samples)
-                # merge in chunk order: the sums are added in the same order on every backend
-                while merged in arrived:
-                    fold(merged)
+                kind, k, sums = item
+                if kind == "chunk":
+                    if bar is not None:
+                        bar.update(ranges[k][1] - ranges[k][0])
+                    if sums is not None:
+                        # a chunk that came back whole: its group is reduced here, in chunk order
+                        account(sums)
+                        g = group_of[k]
+                        waiting.setdefault(g, {})[k] = sums
+                        if len(waiting[g]) == len(groups[g]):
+                            parts = waiting.pop(g)
+                            reduced[g] = reduce_chunks([parts[i] for i in groups[g]], n_pixels)
+                else:
+                    # a group reduced on the workers
+                    account(sums)
+                    reduced[k] = sums
+                # merge in group order: the sums are added in the same order on every backend
+                while merged in reduced:
+                    fold(reduced.pop(merged))
                     merged += 1
-            if deadline is not None and time.perf_counter() >= deadline and merged < len(ranges):
+            if deadline is not None and time.perf_counter() >= deadline and merged < len(groups):
                 stopped = "time limit"
                 break
     except KeyboardInterrupt:
@@ -182,12 +212,18 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
             stream.close()
         if bar is not None:
             bar.close()
-    # chunks that came back out of order before a stop are done too
-    for i in sorted(arrived):
-        fold(i)
+    # what came back before a stop is done too: groups out of turn, then the chunks of groups
+    # that did not finish (and those a backend still holds for them)
+    for g in sorted(reduced):
+        fold(reduced[g])
+    if stopped != "complete" and lost is None and hasattr(backend, "salvage"):
+        for i, sums in backend.salvage():
+            account(sums)
+            waiting.setdefault(group_of[i], {})[i] = sums
+    for g in sorted(waiting):
+        for i in sorted(waiting[g]):
+            fold(waiting[g][i])
     elapsed = time.perf_counter() - t0
-    if backend.shares_scene:
-        rays, embree_s = scene.accel.rays_traced - rays0, scene.accel.seconds - embree0
     film.warn_non_finite(f"render of {scene.source} with {integrator.name}")
     done = merge_ranges(done)
     samples = sum(b - a for a, b in done)

@@ -16,8 +16,6 @@ class ThreadBackend:
     """`threads` daemon threads sharing the caller's scene (one BVH in memory)."""
 
     name = "threads"
-    #: chunks run on the caller's own scene object, so its ray counters see every chunk
-    shares_scene = True
 
     def __init__(self, threads: int = 2):
         if threads < 1:
@@ -27,9 +25,10 @@ class ThreadBackend:
     def describe(self) -> str:
         return f"{self.workers} thread{'s' * (self.workers != 1)}"
 
-    def run(self, job, ranges, tick: float = 0.25):
-        """Yield (index into ranges, ChunkSums) as chunks finish, or None every `tick` seconds
-        while none does. Closing the generator stops the threads after their current chunk."""
+    def run(self, job, ranges, tick: float = 0.25, task=render_chunk):
+        """Yield (index into ranges, task(job, a, b)) — by default a chunk's `ChunkSums` — as
+        tasks finish, or None every `tick` seconds while none does. Closing the generator stops
+        the threads after their current task."""
         todo = queue.SimpleQueue()
         for i in range(len(ranges)):
             todo.put(i)
@@ -43,7 +42,7 @@ class ThreadBackend:
                 except queue.Empty:
                     return
                 try:
-                    results.put((i, render_chunk(job, *ranges[i]), None))
+                    results.put((i, task(job, *ranges[i]), None))
                 except BaseException as exc:  # handed to the caller, who raises it
                     results.put((i, None, exc))
                     return

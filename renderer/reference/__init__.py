@@ -20,7 +20,6 @@ import datetime
 import hashlib
 import os
 import sys
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -95,11 +94,16 @@ def _seed_for(name: str) -> int:
 
 def build_reference(definition: mf.Definition, folder=None, spp: int | None = None,
                     variant: str = "auto", chunks: int = DEFAULT_CHUNKS, seed: int | None = None,
-                    progress: bool = True, log=print) -> dict:
+                    progress: bool = True, log=print, backend=None) -> dict:
     """Render `definition` with Mitsuba, write NAME.exr / NAME.png, and return its manifest entry.
 
-    The caller stores the entry (`build` on the command line updates manifest.json).
+    backend: where the Mitsuba chunks render (a `renderer.engine` backend; default: here, one
+    chunk at a time on Mitsuba's own threads); the reference is the same bit for bit. The
+    caller stores the entry (`build` on the command line updates manifest.json).
     """
+    from ..engine import ThreadBackend
+    from .chunk_job import make_job, mitsuba_threads, render_chunks_on
+
     import renderer
     from ..imageio import write_exr, write_png
     from ..verify.metrics import image_z_test, rmse
@@ -114,7 +118,8 @@ def build_reference(definition: mf.Definition, folder=None, spp: int | None = No
     chosen, libllvm, note = mt.choose_variant(variant)
     log(f"{definition.name}: {scene_file.name} {definition.params or ''} -> Mitsuba "
         f"{mt.mitsuba_version()} {chosen} ({note})")
-    mi = mt.import_mitsuba(chosen)
+    mt.import_mitsuba(chosen)
+    backend = backend or ThreadBackend(1)
     per_chunk = max(1, -(-spp // chunks))
     base_seed = _seed_for(definition.name) if seed is None else int(seed)
     # finished chunks are kept on disk until the reference is written: an interrupted build
@@ -128,11 +133,12 @@ def build_reference(definition: mf.Definition, folder=None, spp: int | None = No
     if kept:
         log(f"{definition.name}: resuming, {kept} of {chunks} chunks already done "
             f"(in {store.path})")
-    with tempfile.TemporaryDirectory(prefix="renderer-ref-") as tmp:
-        scene_dict = mt.scene_to_mitsuba(scene, tmp, spp=per_chunk)
-        mi_scene = mi.load_dict(scene_dict)
-        result = mt.render_chunks(mi, mi_scene, per_chunk * chunks, chunks, base_seed,
-                                  progress=progress, desc=definition.name, store=store)
+    # the export (scene dict and meshes) goes to each worker once, which loads it once
+    job = make_job(scene, per_chunk, chosen, libllvm, mitsuba_threads(backend))
+    if backend.name != "threads":
+        log(f"{definition.name}: chunks on {backend.describe()}")
+    result = render_chunks_on(backend, job, per_chunk * chunks, chunks, base_seed,
+                              progress=progress, desc=definition.name, store=store)
     halves = image_z_test(result.half_mean[0], result.half_variance[0], result.half_mean[1],
                           result.half_variance[1])
     noise = {
@@ -163,7 +169,7 @@ def build_reference(definition: mf.Definition, folder=None, spp: int | None = No
         "seeds": {"first": result.seeds[0], "last": result.seeds[-1], "step": 1},
         "halves": [[result.seeds[0], result.seeds[chunks // 2 - 1]],
                    [result.seeds[chunks // 2], result.seeds[-1]]],
-        "integrator": scene_dict["integrator"],
+        "integrator": job.scene_dict["integrator"],
         "mitsuba": {"version": mt.mitsuba_version(), "variant": result.variant,
                     "libllvm": os.path.basename(libllvm) if libllvm else None},
         "render_time_s": round(result.time_s, 2),
@@ -235,27 +241,40 @@ def _definitions_for(args, folder: Path) -> list[mf.Definition]:
 
 
 def cmd_build(args) -> int:
+    from ..engine import ClusterUnavailable, SchedulerLost, make_backend
+
     folder = Path(args.dir) if args.dir else mf.default_dir()
     folder.mkdir(parents=True, exist_ok=True)
+    backend = None
     try:
         todo = _definitions_for(args, folder)
         if not todo:
             print(f"error: nothing to build: {folder / mf.DEFINITIONS} lists no references",
                   file=sys.stderr)
             return 2
+        # Mitsuba renders one chunk at a time here on all cores: one thread drives it
+        backend = make_backend(1, args.processes, args.cluster)
         for definition in todo:
             entry = build_reference(definition, folder, spp=args.spp, variant=args.variant,
-                                    chunks=args.chunks, seed=args.seed, progress=not args.quiet)
+                                    chunks=args.chunks, seed=args.seed, progress=not args.quiet,
+                                    backend=backend)
             entries = mf.load_manifest(folder)
             entries[definition.name] = entry
             mf.save_manifest(folder, entries)
-    except MitsubaUnavailable as exc:
+    except (MitsubaUnavailable, ClusterUnavailable) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("interrupted: the chunks finished so far are kept; run the same command again "
               "to continue from them", file=sys.stderr)
         return 130
+    except SchedulerLost as exc:
+        print(f"error: {exc}; the chunks finished so far are kept: run the same command again "
+              "to continue from them", file=sys.stderr)
+        return 1
+    finally:
+        if backend is not None:
+            backend.close()
     total = sum(f.stat().st_size for f in folder.glob("*") if f.is_file())
     print(f"{folder}: {total / 1e6:.1f} MB in all")
     return 0
@@ -315,6 +334,12 @@ def add_subparsers(sub) -> None:
     b.add_argument("-D", dest="define", action="append", metavar="NAME=VALUE",
                    help="override a <default> parameter of the scene file")
     b.add_argument("--dir", help="the reference folder (default: reference/ in the repository)")
+    b.add_argument("--processes", type=int, metavar="N",
+                   help="render the chunks on N worker processes of this machine")
+    b.add_argument("--cluster", metavar="ADDRESS",
+                   help="render the chunks on a Dask cluster: tcp://HOST:8786 (a running "
+                        "scheduler) or local:N (N local worker processes); needs the `cluster` "
+                        "extra, and Mitsuba on every worker")
     b.add_argument("--quiet", action="store_true", help="no progress bar")
     b.set_defaults(func=cmd_build)
 

@@ -313,6 +313,13 @@ def render_chunks(mi, mi_scene, spp: int, chunks: int = 32, seed: int = 0,
     elapsed = time.perf_counter() - t0
     if bar is not None:
         bar.close()
+    return assemble_chunks(images, seeds, per, elapsed, mi.variant())
+
+
+def assemble_chunks(images: list, seeds: list, per: int, elapsed: float,
+                    variant: str) -> ChunkedRender:
+    """The `ChunkedRender` of the chunk images, given in seed order."""
+    chunks = len(seeds)
     stack = np.stack(images).astype(np.float64)
     if not np.isfinite(stack).all():
         raise RuntimeError(f"Mitsuba produced {int((~np.isfinite(stack)).sum())} NaN/Inf values")
@@ -320,4 +327,4 @@ def render_chunks(mi, mi_scene, spp: int, chunks: int = 32, seed: int = 0,
     half = chunks // 2
     halves = [_mean_and_variance(stack[:half]), _mean_and_variance(stack[half:])]
     return ChunkedRender(mean, var, [h[0] for h in halves], [h[1] for h in halves], seeds, per,
-                         elapsed, mi.variant())
+                         elapsed, variant)

@@ -1,13 +1,18 @@
-"""Rendering on a real Dask cluster of worker processes (no mocks): the same image as threads,
-bit for bit; a worker killed mid-render changes nothing; a lost scheduler is a clear error that
-keeps the chunks done, and the render resumes from them.
+"""Rendering and reference builds on a real Dask cluster of worker processes (no mocks): the
+same image as threads, bit for bit, with the chunk sums reduced on the workers; a reference
+build gives the local build's reference and resumes from its chunks; a worker killed
+mid-render changes nothing; a lost scheduler is a clear error that keeps the chunks done, and
+the render resumes from them.
 
-The local cluster is started once for the module (a few seconds); the lost-scheduler test runs
-its own `dask scheduler` and `dask worker` processes on 127.0.0.1.
+The local cluster of two workers is started once for the module (a few seconds); the quick
+tests run by default, the others are marked slow. The lost-scheduler test runs its own
+`dask scheduler` and `dask worker` processes on 127.0.0.1.
 """
 from __future__ import annotations
 
+import importlib.util
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -23,11 +28,13 @@ from renderer.engine import RenderLost, ThreadBackend, render_samples
 from renderer.engine.history import load_partial
 from renderer.engine.save import save_render
 from renderer.integrators import make_integrator
+from renderer.integrators.base import Integrator
 
 distributed = pytest.importorskip("distributed", reason="the `cluster` extra (Dask) is not installed")
 from renderer.engine import DaskBackend  # noqa: E402
 
-pytestmark = pytest.mark.slow
+HAVE_MITSUBA = importlib.util.find_spec("mitsuba") is not None
+FOLDER = Path(__file__).resolve().parents[2] / "reference"
 
 
 @pytest.fixture(scope="module")
@@ -42,11 +49,12 @@ def _box():
 
 
 class _Interrupting:
-    """A backend that does `act()` once, when the first chunk comes back, then carries on."""
+    """A backend that does `act()` once, when the first chunk is done (or, with
+    `on_group`, when the first group's sums come back), then carries on."""
 
-    def __init__(self, inner, act):
-        self.inner, self.act = inner, act
-        self.name, self.shares_scene, self.acted = inner.name, inner.shares_scene, False
+    def __init__(self, inner, act, on_group=False):
+        self.inner, self.act, self.on_group = inner, act, on_group
+        self.name, self.acted = inner.name, False
 
     @property
     def workers(self):
@@ -55,12 +63,27 @@ class _Interrupting:
     def describe(self):
         return self.inner.describe()
 
-    def run(self, job, ranges, tick=0.25):
-        for item in self.inner.run(job, ranges, tick):
-            if item is not None and not self.acted:
+    def run_grouped(self, job, ranges, groups, tick=0.25):
+        for item in self.inner.run_grouped(job, ranges, groups, tick):
+            if item is not None and not self.acted and (item[0] == "group" or not self.on_group):
                 self.acted = True
                 self.act()
             yield item
+
+    def salvage(self):
+        return self.inner.salvage()
+
+
+class _WideRange(Integrator):
+    """Values ±1e17 beside 1 and 3: float64 sums that depend on the order of their terms even
+    after the mean is rounded to float32."""
+
+    name = "wide-range-test"
+    defaults = {}
+
+    def radiance(self, scene, origins, directions, rng):
+        values = np.array([1e17, -1e17, 1.0, 3.0], np.float32)
+        return values[rng.integers(0, 4, (3, origins.shape[1]))]
 
 
 def test_dask_gives_the_image_of_threads_bit_for_bit(local_cluster):
@@ -73,6 +96,117 @@ def test_dask_gives_the_image_of_threads_bit_for_bit(local_cluster):
     assert dask.stats["rays"] == local.stats["rays"]
 
 
+def test_the_workers_reduce_groups_in_chunk_order(local_cluster):
+    """Order-sensitive sums, 13 chunks in groups of 4 (and a last group of 1), reduced on the
+    workers: the image of threads, which reduce the same groups in the render loop."""
+    import cloudpickle
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    scene = renderer.load_builtin("cornell-box", res=8)
+    for group in (4, 1):
+        local = render_samples(scene, _WideRange(), spp=64, seed=2, chunk=317, group=group,
+                               backend=ThreadBackend(3))
+        dask = render_samples(scene, _WideRange(), spp=64, seed=2, chunk=317, group=group,
+                              backend=local_cluster)
+        assert dask.stats["chunks"] == 13 and dask.complete
+        np.testing.assert_array_equal(local.image, dask.image)
+        np.testing.assert_array_equal(local.variance, dask.variance)
+
+
+def test_an_interrupted_dask_render_keeps_the_chunks_of_unfinished_groups(local_cluster):
+    """Ctrl-C before any group of 8 is reduced: the chunks finished on the workers still come
+    back, and the partial image holds them."""
+    from renderer.engine import RenderInterrupted
+
+    def ctrl_c():
+        raise KeyboardInterrupt
+
+    scene, integrator = _box(), make_integrator("path")
+    with pytest.raises(RenderInterrupted) as stop:
+        render_samples(scene, integrator, spp=16, seed=4, chunk=1024, group=8,
+                       backend=_Interrupting(local_cluster, ctrl_c))
+    history = stop.value.result.history
+    assert 1024 <= history["samples"] < history["target_samples"]
+    assert history["runs"][-1]["stopped"] == "interrupted"
+
+
+def _reference_folder(path: Path) -> Path:
+    (path / "scenes").mkdir(parents=True)
+    shutil.copy(FOLDER / "scenes" / "furnace-box.xml", path / "scenes" / "furnace-box.xml")
+    (path / "references.toml").write_text(
+        '[mini-furnace]\nscene = "scenes/furnace-box.xml"\nparams = { res = 8 }\nspp = 32\n')
+    return path
+
+
+@pytest.mark.mitsuba
+@pytest.mark.skipif(not HAVE_MITSUBA, reason="Mitsuba 3 is not installed (the `reference` extra)")
+def test_a_reference_built_on_dask_is_the_local_one_and_resumes(tmp_path, local_cluster):
+    """The reference built on two Dask workers (the export sent to each once) is the local
+    build's, bit for bit; interrupted after 5 of 16 chunks it keeps them, and the next build on
+    the cluster renders only the other 11."""
+    from renderer.reference import build_reference
+    from renderer.reference import manifest as mf
+    from renderer.reference.partial import ChunkStore
+
+    from renderer.imageio import read_exr
+
+    whole, broken = (_reference_folder(tmp_path / name) for name in ("whole", "broken"))
+
+    def build(folder, backend):
+        definition = mf.load_definitions(folder)["mini-furnace"]
+        return build_reference(definition, folder, variant="scalar_rgb", chunks=16,
+                               progress=False, log=lambda *a: None, backend=backend)
+
+    build(whole, ThreadBackend(1))
+    saved = []
+    real_save = ChunkStore.save
+
+    def save_then_ctrl_c(self, seed, image):
+        real_save(self, seed, image)
+        saved.append(seed)
+        if len(saved) == 5:
+            raise KeyboardInterrupt
+
+    ChunkStore.save = save_then_ctrl_c
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            build(broken, local_cluster)
+    finally:
+        ChunkStore.save = real_save
+    partial = broken / ".partial-mini-furnace"
+    assert len(list(partial.glob("seed-*.npy"))) == 5
+    saved.clear()
+    ChunkStore.save = lambda self, seed, image: (saved.append(seed), real_save(self, seed, image))
+    try:
+        build(broken, local_cluster)
+    finally:
+        ChunkStore.save = real_save
+    assert len(saved) == 11 and not partial.exists()
+    a, va = read_exr(whole / "mini-furnace.exr")
+    b, vb = read_exr(broken / "mini-furnace.exr")
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(va, vb)
+
+
+@pytest.mark.slow
+def test_a_multithreaded_worker_counts_its_rays_exactly():
+    """Two chunks at a time in one worker process share its scene: each counts its own rays."""
+    cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True,
+                                       dashboard_address=None)
+    backend = DaskBackend(cluster.scheduler_address)
+    try:
+        scene, integrator = _box(), make_integrator("path")
+        dask = render_samples(scene, integrator, spp=8, seed=6, chunk=1024, backend=backend)
+        local = render_samples(scene, integrator, spp=8, seed=6, chunk=1024,
+                               backend=ThreadBackend(1))
+        np.testing.assert_array_equal(local.image, dask.image)
+        assert dask.stats["rays"] == local.stats["rays"]
+    finally:
+        backend.close()
+        cluster.close()
+
+
+@pytest.mark.slow
 def test_a_worker_killed_mid_render_changes_nothing(local_cluster):
     client = local_cluster.client
     pids = client.run(os.getpid)
@@ -98,6 +232,7 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+@pytest.mark.slow
 def test_a_lost_scheduler_keeps_the_chunks_done_and_the_render_resumes(tmp_path):
     bin_dir = Path(sys.executable).parent
     port = _free_port()
@@ -120,9 +255,12 @@ def test_a_lost_scheduler_keeps_the_chunks_done_and_the_render_resumes(tmp_path)
         remote = DaskBackend(address)
         remote.client.wait_for_workers(1, timeout=60)
         scene, integrator = _box(), make_integrator("path_bsdf")
-        backend = _Interrupting(remote, scheduler.kill)
+        # the sums of a group that is still being reduced are on the workers, out of reach
+        # once the scheduler is gone: the groups that came back are what is kept
+        backend = _Interrupting(remote, scheduler.kill, on_group=True)
         with pytest.raises(RenderLost, match="lost the Dask scheduler") as lost:
-            render_samples(scene, integrator, spp=16, seed=7, chunk=1024, backend=backend)
+            render_samples(scene, integrator, spp=16, seed=7, chunk=1024, group=4,
+                           backend=backend)
         remote.close()
     finally:
         for p in (scheduler, worker):

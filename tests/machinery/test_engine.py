@@ -14,7 +14,8 @@ import pytest
 
 import renderer
 from renderer.engine import ProcessBackend, RenderJob, ThreadBackend, render_chunk, render_samples
-from renderer.engine.chunks import merge_ranges, samples_per_pixel, split_ranges
+from renderer.engine.chunks import (group_chunks, merge_ranges, reduce_chunks, samples_per_pixel,
+                                   split_ranges)
 from renderer.film import Film
 from renderer.integrators import make_integrator
 from renderer.integrators.base import Integrator
@@ -148,3 +149,40 @@ def test_backend_arguments():
         ProcessBackend(0)
     with pytest.raises(ValueError, match="chunk"):
         split_ranges(10, chunk=0)
+
+
+def test_a_group_of_chunks_reduces_to_the_sums_of_its_samples():
+    """A contiguous group is the chunk of its whole range (and travels as compactly); a group
+    with gaps covers the whole image and keeps its ranges."""
+    job = RenderJob(_box(8), _WideRangeSlowly(), seed=4)
+    P = 64
+    parts = [render_chunk(job, a, b) for a, b in ((10, 40), (40, 60), (60, 130))]
+    group = reduce_chunks(parts, P)
+    direct = Film(P, 1)
+    for c in parts:
+        direct.add_sums(c.first_pixel, c.sum, c.sum_sq, c.count)
+    assert (group.start, group.stop, group.first_pixel, group.parts) == (10, 130, 10, None)
+    assert group.count.size == P and group.samples == 120
+    for name in ("sum", "sum_sq", "count"):
+        rolled = np.roll(getattr(direct, name), -10, axis=-1)
+        np.testing.assert_array_equal(getattr(group, name), rolled)
+    small = reduce_chunks(parts[:2], P)
+    assert small.count.size == 50 and len(pickle.dumps(small)) < 16 * 50 + 1000
+    back = pickle.loads(pickle.dumps(small))
+    np.testing.assert_array_equal(back.sum_sq, small.sum_sq)
+    gaps = reduce_chunks([parts[0], parts[2]], P)
+    assert gaps.ranges == [(10, 40), (60, 130)] and gaps.samples == 100
+    assert gaps.first_pixel == 0 and gaps.count.sum() == 100
+    assert group_chunks(13, 4) == [range(0, 4), range(4, 8), range(8, 12), range(12, 13)]
+
+
+def test_each_chunk_counts_its_own_rays_while_other_threads_trace():
+    """Three threads trace chunks of one scene at once: the chunks' own ray counts add up to
+    the scene's total, none counts another's rays."""
+    scene = _box(16)
+    result = render_samples(scene, make_integrator("path"), spp=16, seed=3, chunk=256,
+                            backend=ThreadBackend(3))
+    scene.build()
+    job = RenderJob(scene, make_integrator("path"), seed=3)
+    alone = sum(render_chunk(job, a, b).rays for a, b in split_ranges(16 * 256, chunk=256))
+    assert result.stats["rays"] == alone

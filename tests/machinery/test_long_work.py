@@ -227,3 +227,12 @@ def test_ctrl_c_on_the_command_line_writes_the_partial_image_and_exits_130(tmp_p
     assert "Traceback" not in err and "interrupted" in err and "--resume" in err
     h = load_partial(out).history
     assert 0 < h["samples"] < h["target_samples"] and h["runs"][0]["stopped"] == "interrupted"
+
+
+def test_reference_build_on_a_cluster_without_dask_says_how_to_install(monkeypatch, capsys,
+                                                                       tmp_path):
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed → ImportError
+    assert main(["reference", "build", "cornell-box", "--cluster", "local:2", "--quiet",
+                 "--dir", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "pip install" in err and "cluster" in err and "Traceback" not in err

@@ -84,7 +84,7 @@ class _StopAfter:
         from renderer.engine import ThreadBackend
 
         self.inner, self.n = ThreadBackend(1), n
-        self.workers, self.shares_scene = self.inner.workers, self.inner.shares_scene
+        self.workers = self.inner.workers
 
     def describe(self):
         return self.inner.describe()
