@@ -48,7 +48,8 @@ def load_builtin(name, **params):
 
 def render(scene, spp: int | None = None, seed: int = 0, integrator=None, threads: int = 2,
            progress: bool = False, backend=None, time_limit: float | None = None, resume=None,
-           chunk: int | None = None, sampler=None, **params) -> RenderResult:
+           chunk: int | None = None, sampler=None, group: int | None = None,
+           **params) -> RenderResult:
     """Render `scene` and return a `RenderResult` (unpacks as `image, variance`).
 
     spp: samples per pixel (default: the scene's sampler `sample_count`), rounded as the
@@ -64,15 +65,17 @@ def render(scene, spp: int | None = None, seed: int = 0, integrator=None, thread
     default, `ProcessBackend`, `DaskBackend`); the image is the same on all of them, bit for bit.
     time_limit: stop after this many seconds, keeping the chunks done. resume: an earlier
     partial render (`renderer.engine.history.load_partial(path)`) to continue up to `spp`.
-    chunk: camera samples per task (default `renderer.engine.CHUNK`).
+    chunk: camera samples per task (default `renderer.engine.CHUNK`). group: chunks whose sums
+    are added together before they are merged (on a Dask worker; default
+    `renderer.engine.GROUP`).
     """
     from .integrators import Integrator, from_scene
-    from .engine import CHUNK, render_samples
+    from .engine import CHUNK, GROUP, render_samples
     from .samplers import scene_sampler
 
     if not isinstance(integrator, Integrator):
         integrator = from_scene(scene.integrator, integrator, **params)
     return render_samples(scene, integrator, spp, seed=seed, threads=threads,
                           progress=progress, backend=backend, time_limit=time_limit,
-                          resume=resume, chunk=chunk or CHUNK,
+                          resume=resume, chunk=chunk or CHUNK, group=group or GROUP,
                           sampler=scene_sampler(scene, sampler, spp))

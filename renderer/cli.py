@@ -129,7 +129,7 @@ def cmd_render(args) -> int:
         return renderer.render(scene, spp=spp, seed=args.seed, integrator=integrator,
                                progress=not args.quiet, backend=backend,
                                time_limit=args.time_limit, resume=partial, chunk=args.chunk,
-                               sampler=sampler)
+                               sampler=sampler, group=args.group)
 
     try:
         result = _student_render(scene, args, render)
@@ -189,7 +189,7 @@ def cmd_scenes(args) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     import renderer
-    from renderer.engine import CHUNK
+    from renderer.engine import CHUNK, GROUP
     from renderer.integrators import ALIASES, integrator_names
     from renderer.tonemap import TONEMAPS
     from renderer.samplers import sampler_names
@@ -226,6 +226,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--chunk", type=int, default=CHUNK, metavar="SAMPLES",
                    help=f"camera samples per task (default {CHUNK}; larger tasks cost a cluster "
                         "less scheduling); the same seed and chunk give the same image anywhere")
+    p.add_argument("--group", type=int, default=GROUP, metavar="CHUNKS",
+                   help=f"chunks whose film sums a Dask worker adds up before they travel "
+                        f"(default {GROUP}): the client receives one film per group")
     p.add_argument("--time-limit", type=float, metavar="SECONDS",
                    help="stop after SECONDS and write the samples done (resumable)")
     p.add_argument("--resume", metavar="PARTIAL.exr",

@@ -4,13 +4,13 @@ that merges chunk sums in chunk order (`render.py`) and the history of a stored 
 lets a render stop and resume (`history.py`)."""
 from __future__ import annotations
 
-from .chunks import CHUNK, ChunkSums, RenderJob, render_chunk
+from .chunks import CHUNK, GROUP, ChunkSums, RenderJob, render_chunk
 from .cluster import ClusterUnavailable, DaskBackend, SchedulerLost
 from .processes import ProcessBackend
 from .render import Partial, RenderInterrupted, RenderLost, RenderResult, render_samples
 from .threads import ThreadBackend
 
-__all__ = ["CHUNK", "ChunkSums", "RenderJob", "render_chunk", "render_samples", "RenderResult",
+__all__ = ["CHUNK", "GROUP", "ChunkSums", "RenderJob", "render_chunk", "render_samples", "RenderResult",
            "RenderInterrupted", "RenderLost", "Partial", "ThreadBackend", "ProcessBackend",
            "DaskBackend", "ClusterUnavailable", "SchedulerLost", "make_backend"]
 
