@@ -1,12 +1,17 @@
 """Chapter 8 against Mitsuba 3: our `volpath` on the committed fog-box and cloud references.
 
-The reference (reference/fog-box.exr) is Mitsuba's volpath at 4096 spp on exactly the scene our
+The reference (reference/fog-box.exr) is Mitsuba's volpath at 2048 spp on exactly the scene our
 loader reads from reference/scenes/fog-box.xml: a box of forward-scattering HG fog with a
 coloured albedo inside a null boundary, on a diffuse floor under an area light, unlimited depth.
-We render it at 64 spp and run the per-pixel image z-test (`renderer.metrics.image_z_test`)
+We render it at 64 spp and run the per-pixel image z-test (`renderer.verify.image_z_test`)
 against the reference's mean and variance. The cloud (reference/cloud.exr, Mitsuba volpath at
-2048 spp) is a heterogeneous medium from a 16³ `.vol` grid: delta tracking for free flights and
-ratio tracking for shadow rays on both sides. α = 0.01 for the file, Šidák over its two tests.
+1024 spp) is a heterogeneous medium from a 16³ `.vol` grid: delta tracking for free flights and
+ratio tracking for shadow rays on both sides. α = 0.01 for the file, Šidák over its tests.
+
+A reference is rendered from the scene our loader built, so it goes stale when the loader's
+reading of the file changes: both were rebuilt when an emitter without a bsdf became black (as
+in Mitsuba) instead of grey; the grey light under-side had made the old ones 0.4 % brighter,
+which the image sums saw at 2–5 σ.
 """
 from __future__ import annotations
 
@@ -23,10 +28,6 @@ ALPHA = sidak(0.01, 2)
 @pytest.mark.chapter(8)
 @pytest.mark.item("ch08.nee-medium")
 @pytest.mark.item("ch08.null-boundary")
-@pytest.mark.xfail(strict=False, reason=(
-    "open finding: passed (p = 0.92) before the rebase onto the emitter interface, the error-bound "
-    "shadow rays and the sample streams; since then the image sums read 2-5 sigma dark "
-    "(z -2.0/-3.4/-5.2), undiagnosed. The closed-form media tests in tests/ch08_media pass."))
 def test_volpath_matches_mitsuba_fog_box(request):
     ref = load_reference("fog-box")
     scene = ref.scene()
