@@ -78,4 +78,9 @@ class Mask(BSDF):
         weight = np.where(passes, np.float32(1), s.weight).astype(np.float32)
         pdf = np.where(passes, 0, a * s.pdf).astype(np.float32)
         eta[passes] = 1
-        return BSDFSample(wi, weight, pdf, passes | s.is_delta, eta)
+        return BSDFSample(wi, weight, pdf, passes | s.is_delta, eta, is_null=passes)
+
+    def null_transmission(self, wo, hit=None) -> np.ndarray:
+        """What a shadow ray keeps crossing the mask along −wo (volpath): 1 − a, (3, n)."""
+        n = np.asarray(wo).shape[1]
+        return np.broadcast_to(1 - self._a(hit, n), (3, n)).astype(np.float32)

@@ -46,7 +46,7 @@ class Null(BSDF):
         return BSDFSample(-wo, np.ones((3, n), np.float32), np.zeros(n, np.float32), np.ones(n, bool),
                           np.ones(n, bool))
 
-    def null_transmission(self, wo) -> np.ndarray:
+    def null_transmission(self, wo, hit=None) -> np.ndarray:
         """What a shadow ray keeps crossing it along −wo (3, n) (local): 1, (3, n)."""
         return np.ones((3, np.asarray(wo).shape[1]), np.float32)
 

@@ -80,7 +80,7 @@ class ThinDielectric(BSDF):
                           self.specular_transmittance[:, None]).astype(np.float32)
         return BSDFSample(wi, weight, np.zeros(n, np.float32), np.ones(n, bool), ~reflected)
 
-    def null_transmission(self, wo) -> np.ndarray:
+    def null_transmission(self, wo, hit=None) -> np.ndarray:
         """What a shadow ray keeps crossing the sheet along −wo: (1 − R')·tint, (3, n)."""
         T = 1 - self.reflectance(np.asarray(wo, np.float32)[2])
         return (self.specular_transmittance[:, None] * T).astype(np.float32)

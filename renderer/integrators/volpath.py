@@ -30,6 +30,7 @@ from dataclasses import fields
 from ..accel import barycentric_error, shadow_rays, spawn_origin
 from ..frame import to_local, to_world
 from ..interaction import SurfaceInteraction, surface_interaction
+from ..samplers import as_stream
 from ..sampling import power_heuristic
 from .base import depth_limit
 from .dispatch import emitter_hits, eval_bsdfs, hit_attributes, sample_bsdfs
@@ -54,6 +55,52 @@ def take_interaction(si: SurfaceInteraction, idx: np.ndarray) -> SurfaceInteract
     return out
 
 
+class _StepStream:
+    """The sample stream as one step of the volumetric loop draws from it.
+
+    Every step has a block of BLOCK dimensions, each with one use: the free flight (FLIGHT), the
+    choice between a BSDF's null and other lobes (LOBE: 1D + 2D), the light sample (LIGHT: 1D
+    + 2D), the new direction (DIRECTION: the BSDF's 1D + 2D or the phase function's 2D) and
+    Russian roulette (ROULETTE). Paths in different media, at medium points and on surfaces are
+    disjoint lanes, so they share the block: the dimension a number comes from says what it is
+    for and does not depend on what the other paths of the wavefront did (a stateless sampler
+    gives the same image for any chunking). Draws whose count is random (delta tracking and
+    ratio tracking in heterogeneous media) go after the block, each after everything drawn so
+    far in the step, so that no lane ever reuses a dimension.
+    """
+
+    FLIGHT, LOBE, LIGHT, DIRECTION, ROULETTE, BLOCK = 0, 1, 3, 5, 7, 8
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.base = stream.dimension
+        self.top = self.base + self.BLOCK
+
+    def at(self, offset: int) -> "_StepStream":
+        """Draw next from the block's dimension `offset`."""
+        self.stream.dimension = self.base + offset
+        return self
+
+    def variable(self) -> "_StepStream":
+        """Draw next after everything drawn so far in this step (a random number of draws)."""
+        self.stream.dimension = self.top
+        return self
+
+    def next_1d(self, lanes=None):
+        u = self.stream.next_1d(lanes)
+        self.top = max(self.top, self.stream.dimension)
+        return u
+
+    def next_2d(self, lanes=None):
+        u = self.stream.next_2d(lanes)
+        self.top = max(self.top, self.stream.dimension)
+        return u
+
+    def finish(self) -> None:
+        """The next step starts after this one's block and its variable draws."""
+        self.stream.dimension = self.top
+
+
 class VolPathIntegrator(MISPathIntegrator):
     """Volumetric path tracer with NEE and MIS through media and null boundaries (Mitsuba's volpath).
 
@@ -67,45 +114,55 @@ class VolPathIntegrator(MISPathIntegrator):
     #: spectral MIS over the colour channels' free-flight densities (volpathmis)
     spectral_mis = False
 
-    def radiance(self, scene, origins, directions, rng):
+    def radiance(self, scene, origins, directions, sampler):
         features = scene.build().features
         if not (features.has_media or features.has_null_bsdf):
             # nothing but surfaces: the RTE is the rendering equation, volpath is path_mis
-            return super().radiance(scene, origins, directions, rng)
-        return self.volumetric_radiance(scene, origins, directions, rng)
+            return super().radiance(scene, origins, directions, sampler)
+        return self.volumetric_radiance(scene, origins, directions, sampler)
 
     # -------------------------------------------------------------------------------------------
-    def volumetric_radiance(self, scene, origins, directions, rng):
-        """The volumetric loop, (3, n) radiance estimates along camera rays (3, n)."""
+    def volumetric_radiance(self, scene, origins, directions, sampler):
+        """The volumetric loop, (3, n) radiance estimates along camera rays (3, n).
+
+        sampler: the sample stream of the n camera samples (or a numpy Generator). Every number
+        is drawn from it for the lanes of the paths that use it (`_Paths.alive`), in a fixed
+        order per step: the flight's distance (1D, 2D per tentative collision in a
+        heterogeneous medium); at a medium vertex the light (1D + 2D), the phase direction
+        (2D); at a surface the lobe where a BSDF has a null one (1D + 2D), the light (1D + 2D),
+        the BSDF (1D + 2D); ratio tracking on shadow rays (1D per step); roulette (1D)."""
         scene.build()
         lights = scene.light_sampler(self.light_selection)
         n = origins.shape[1]
+        stream = as_stream(sampler, n)
         L = np.zeros((3, n), np.float32)
         # the colour channel of each camera path's free-flight distances, drawn once
-        channel = np.minimum((rng.random(n) * 3).astype(np.int64), 2)
+        channel = np.minimum((stream.next_1d(np.arange(n)) * 3).astype(np.int64), 2)
         state = _Paths(alive=np.arange(n), o=origins, d=directions, beta=np.ones((3, n), np.float32),
                        medium=np.full(n, scene.camera_medium, np.int32), depth=np.zeros(n, np.int64),
                        prev_p=origins.copy(), prev_pdf=np.zeros(n, np.float32),
                        prev_delta=np.ones(n, bool))
         max_depth = depth_limit(self.max_depth)
         while state.alive.size:
+            step = _StepStream(stream)
             hit = scene.accel.intersect(state.o, state.d)
             t_surface = np.where(hit.valid, hit.t, np.float32(np.inf)).astype(np.float32)
-            scattered, t = self._free_flight(scene, state, t_surface, channel, rng)
+            scattered, t = self._free_flight(scene, state, t_surface, channel, step)
             in_medium = np.flatnonzero(scattered)
             at_surface = np.flatnonzero(~scattered)
             parts = []
             if in_medium.size:
                 parts.append(self._medium_vertices(scene, lights, state.subset(in_medium),
-                                                   t[in_medium], channel, max_depth, L, rng))
+                                                   t[in_medium], channel, max_depth, L, step))
             if at_surface.size:
                 parts.append(self._surface_events(scene, lights, state.subset(at_surface), hit,
-                                                  at_surface, channel, max_depth, L, rng))
+                                                  at_surface, channel, max_depth, L, step))
+            step.finish()
             state = _Paths.concatenate([p for p in parts if p is not None])
         return L
 
     # -------------------------------------------------------------------------------------------
-    def _free_flight(self, scene, state, t_surface, channel, rng):
+    def _free_flight(self, scene, state, t_surface, channel, stream):
         """Sample a distance in each path's medium: (scattered (k,), t (k,)); β takes the weights."""
         k = state.alive.size
         scattered = np.zeros(k, bool)
@@ -114,16 +171,19 @@ class VolPathIntegrator(MISPathIntegrator):
             on = np.flatnonzero(state.medium == index)
             if on.size == 0:
                 continue
+            # a homogeneous flight is one draw; delta tracking draws until it stops
+            stream.at(stream.FLIGHT) if medium.is_homogeneous else stream.variable()
             if self.spectral_mis and hasattr(medium, "sample_distance_mis"):
-                ds = medium.sample_distance_mis(state.o[:, on], state.d[:, on], t_surface[on], rng)
+                ds = medium.sample_distance_mis(state.o[:, on], state.d[:, on], t_surface[on], stream,
+                                                state.alive[on])
             else:
                 ds = medium.sample_distance(state.o[:, on], state.d[:, on], t_surface[on],
-                                            channel[state.alive[on]], rng)
+                                            channel[state.alive[on]], stream, state.alive[on])
             state.beta[:, on] *= ds.weight
             scattered[on], t[on] = ds.scattered, ds.t
         return scattered, t
 
-    def _medium_vertices(self, scene, lights, s, t, channel, max_depth, L, rng):
+    def _medium_vertices(self, scene, lights, s, t, channel, max_depth, L, stream):
         """Real collisions at distance t (k,): a vertex with NEE through the phase function, then
         a new direction sampled from it. Returns the surviving paths."""
         depth = s.depth + 1
@@ -143,18 +203,18 @@ class VolPathIntegrator(MISPathIntegrator):
             if medium.sample_emitters and not lights.empty:
                 self._direct_light(scene, lights, p[:, on], None, s.medium[on],
                                    lambda wi, on=on: (phase.eval(wo[:, on], wi),) * 2,
-                                   s.beta[:, on], s.alive[on], channel, L, rng)
+                                   s.beta[:, on], s.alive[on], channel, L, stream)
             # --- a new direction from the phase function: β *= p/pdf ---
-            ps = phase.sample(wo[:, on], rng.random((2, on.size), dtype=np.float32))
+            ps = phase.sample(wo[:, on], stream.at(stream.DIRECTION).next_2d(s.alive[on]))
             s.beta[:, on] *= ps.weight
             new_d[:, on] = ps.wi
             s.prev_pdf[on] = ps.pdf
             # emission found after a vertex without NEE keeps its full weight
             s.prev_delta[on] = not medium.sample_emitters
         s.o, s.d, s.prev_p = p, new_d, p.copy()
-        return self._roulette(s, rng)
+        return self._roulette(s, stream)
 
-    def _surface_events(self, scene, lights, s, hit, idx, channel, max_depth, L, rng):
+    def _surface_events(self, scene, lights, s, hit, idx, channel, max_depth, L, stream):
         """Paths that reached the surface (or escaped): emission, then a null crossing or a
         surface vertex. Returns the surviving paths."""
         show = ~(self.hide_emitters & (s.depth == 0))
@@ -187,7 +247,7 @@ class VolPathIntegrator(MISPathIntegrator):
         if partly_null.size:
             # a BSDF with a null lobe among others (thindielectric): its sample decides whether
             # this is a crossing (the null lobe, β takes its weight) or a real vertex
-            is_null, presampled = self._choose_null_lobes(scene, s, si, partly_null, is_null, rng)
+            is_null, presampled = self._choose_null_lobes(scene, s, si, partly_null, is_null, stream)
         parts = []
         # --- null boundaries: cross without a vertex, into the medium on the other side ---
         crossing = np.flatnonzero(is_null)
@@ -205,12 +265,12 @@ class VolPathIntegrator(MISPathIntegrator):
         if real.size:
             pre = None if presampled is None else tuple(np.take(a, real, axis=-1) for a in presampled)
             v = self._surface_vertices(scene, lights, s.subset(real), take_interaction(si, real),
-                                       channel, max_depth, L, rng, pre)
+                                       channel, max_depth, L, stream, pre)
             if v is not None:
                 parts.append(v)
         return _Paths.concatenate(parts) if parts else None
 
-    def _choose_null_lobes(self, scene, s, si, partly_null, is_null, rng):
+    def _choose_null_lobes(self, scene, s, si, partly_null, is_null, stream):
         """Sample the BSDFs of the hits `partly_null` (k,): where the null lobe is chosen the
         hit becomes a crossing (β *= its weight); elsewhere the sample is kept for the vertex.
         Returns (is_null (m,), the samples (wi_world, weight, pdf, is_delta) for every hit,
@@ -223,7 +283,9 @@ class VolPathIntegrator(MISPathIntegrator):
         chosen_null = is_null.copy()
         wo = -s.d
         sub = take_interaction(si, partly_null)
-        u = rng.random((3, partly_null.size), dtype=np.float32)
+        lanes = s.alive[partly_null]
+        stream.at(stream.LOBE)
+        u = np.concatenate([stream.next_1d(lanes)[None], stream.next_2d(lanes)])
         wo_local = to_local(wo[:, partly_null], sub.s, sub.t, sub.n)
         for index in np.unique(sub.material):
             on = np.flatnonzero(sub.material == index)
@@ -238,7 +300,7 @@ class VolPathIntegrator(MISPathIntegrator):
         s.beta[:, crossing] *= weight[:, crossing]
         return chosen_null, (wi, weight, pdf, delta)
 
-    def _surface_vertices(self, scene, lights, s, si, channel, max_depth, L, rng, presampled=None):
+    def _surface_vertices(self, scene, lights, s, si, channel, max_depth, L, stream, presampled=None):
         depth = s.depth + 1
         keep = np.flatnonzero(depth < max_depth)
         if keep.size == 0:
@@ -255,8 +317,10 @@ class VolPathIntegrator(MISPathIntegrator):
                 f, pdf = eval_bsdfs(scene, si, wo_local, wi_local)
                 return f * np.abs(wi_local[2]), pdf
             self._direct_light(scene, lights, si.p, si, s.medium, bsdf_term, s.beta, s.alive,
-                               channel, L, rng)
-        wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, rng.random((3, s.alive.size), np.float32))
+                               channel, L, stream)
+        stream.at(stream.DIRECTION)
+        u = np.concatenate([stream.next_1d(s.alive)[None], stream.next_2d(s.alive)])
+        wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, u)
         if presampled is not None:
             # the hits whose BSDF was sampled already, to choose between its null and other lobes
             done = scene.material_null[si.material]
@@ -267,25 +331,28 @@ class VolPathIntegrator(MISPathIntegrator):
         s.d = wi
         s.medium = scene.target_medium(si.prim, wi, s.medium)
         s.prev_p, s.prev_pdf, s.prev_delta = si.p.copy(), pdf, is_delta
-        return self._roulette(s, rng)
+        return self._roulette(s, stream)
 
-    def _roulette(self, s, rng):
+    def _roulette(self, s, stream):
         """Russian roulette from rr_depth on (per path: null crossings do not advance depth)."""
         late = np.flatnonzero(s.depth >= self.rr_depth)
         survive = np.ones(s.alive.size, bool)
         if late.size:
-            survive[late], s.beta[:, late] = russian_roulette(s.beta[:, late], self.rr_depth, rng,
+            survive[late], s.beta[:, late] = russian_roulette(s.beta[:, late], self.rr_depth,
+                                                              stream.at(stream.ROULETTE),
                                                               self.rr, self.rr_depth,
                                                               lanes=s.alive[late])
         return s.subset(np.flatnonzero(survive & (s.beta.max(0) > 0)))
 
     # -------------------------------------------------------------------------------------------
-    def _direct_light(self, scene, lights, x, si, medium, scatter_term, beta, alive, channel, L, rng):
+    def _direct_light(self, scene, lights, x, si, medium, scatter_term, beta, alive, channel, L, stream):
         """NEE at points x (3, m): one light sample, weighted by `scatter_term(wi)` = (f·|cos| or
         the phase value (3|1, m), the density of sampling wi the other way (m,)), by MIS and by
         the transmittance along the shadow ray through media and null boundaries.
         si: the surface interaction, or None at medium points (no offset, no normal)."""
-        ls = lights.sample(x, rng.random((3, x.shape[1]), dtype=np.float32))
+        # the light (1D: which light and triangle), then the point on it (2D)
+        stream.at(stream.LIGHT)
+        ls = lights.sample(x, np.concatenate([stream.next_1d(alive)[None], stream.next_2d(alive)]))
         value, other_pdf = scatter_term(ls.wi)
         w = np.where(ls.is_delta, np.float32(1), power_heuristic(ls.pdf, other_pdf))
         contrib = beta * value * ls.radiance_over_pdf * w
@@ -307,18 +374,21 @@ class VolPathIntegrator(MISPathIntegrator):
             start = scene.target_medium(si.prim[useful], direction, medium[useful])
         # BEGIN EXERCISE ch08.nee-medium
         # the light arrives attenuated by every medium the shadow ray crosses
-        T = self.shadow_transmittance(scene, origin, direction, t_max, start, channel[alive[useful]], rng)
+        T = self.shadow_transmittance(scene, origin, direction, t_max, start, channel[alive[useful]],
+                                      stream.variable(), alive[useful])
         L[:, alive[useful]] += contrib[:, useful] * T
         # END EXERCISE
 
     @staticmethod
-    def shadow_transmittance(scene, origin, direction, t_max, medium, channel, rng):
+    def shadow_transmittance(scene, origin, direction, t_max, medium, channel, sampler, lanes=None):
         """T (3, m) along shadow rays from origin (3, m) along direction up to t_max (m,) starting
         in `medium` (m,): 0 where a surface that is not null blocks the ray, else the product of
-        the media's transmittances over the segments between null boundaries."""
+        the media's transmittances over the segments between null boundaries. sampler, lanes
+        (m,): the stream and the camera samples of the rays, for ratio tracking."""
         m = origin.shape[1]
         T = np.ones((3, m), np.float32)
         active = np.arange(m)
+        lanes = active if lanes is None else np.asarray(lanes)
         o, d, t_max, medium = origin, direction, t_max.astype(np.float32), medium.copy()
         for _ in range(MAX_NULL_CROSSINGS):
             hit = scene.accel.intersect(o, d)
@@ -327,7 +397,8 @@ class VolPathIntegrator(MISPathIntegrator):
             for index in np.unique(medium[medium >= 0]):
                 on = np.flatnonzero(medium == index)
                 T[:, active[on]] *= scene.media[index].transmittance(o[:, on], d[:, on], segment[on],
-                                                                    channel[on], rng)
+                                                                    channel[on], sampler,
+                                                                    lanes[active[on]])
             at = np.flatnonzero(stops)
             if at.size == 0:
                 return T
@@ -344,11 +415,17 @@ class VolPathIntegrator(MISPathIntegrator):
                 # what the null lobe lets through (thindielectric: 1 − R' at this angle)
                 take = lambda a: np.take(a, prim[partly], axis=1)
                 wo_local = to_local(-dc[:, partly], take(scene.tri_s), take(scene.tri_t), take(scene.tri_ng))
+                # a textured BSDF (a mask's opacity map) reads the crossing's uv
+                at_partly = cross[partly]
+                hit_si = surface_interaction(scene, hit.prim[at_partly], hit.u[at_partly],
+                                             hit.v[at_partly], hit.t[at_partly]) if scene.needs_uv else None
                 for index in np.unique(material[partly]):
                     on = np.flatnonzero(material[partly] == index)
                     through = getattr(scene.bsdfs[index], "null_transmission", None)
+                    attributes = None if hit_si is None else hit_attributes(hit_si, on)
                     # a BSDF that cannot say what its null lobe lets through blocks the ray
-                    T[:, active[cross[partly[on]]]] *= 0 if through is None else through(wo_local[:, on])
+                    T[:, active[at_partly[on]]] *= 0 if through is None else \
+                        through(wo_local[:, on], attributes)
             # the crossing point from its barycentrics, with its error bound for the offset
             tri = lambda a: np.take(a, prim, axis=1)
             u, v = hit.u[cross], hit.v[cross]

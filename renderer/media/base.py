@@ -40,14 +40,16 @@ class Medium:
     is_homogeneous = True
 
     def sample_distance(self, origins: np.ndarray, directions: np.ndarray, t_max: np.ndarray,
-                        channel: np.ndarray, rng: np.random.Generator) -> DistanceSample:
+                        channel: np.ndarray, sampler, lanes=None) -> DistanceSample:
         """Free-flight sampling along rays (3, n) up to the surface at t_max (n,) (inf on a miss),
-        with per-ray colour channels (n,) in {0, 1, 2}."""
+        with per-ray colour channels (n,) in {0, 1, 2}. sampler: the sample stream (or a numpy
+        Generator), drawn for `lanes` (n,), the camera samples of the rays (None: all of them)."""
         raise NotImplementedError(f"{type(self).__name__}.sample_distance")
 
     def transmittance(self, origins: np.ndarray, directions: np.ndarray, t: np.ndarray,
-                      channel: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """An unbiased estimate of T over the segments [0, t] (n,) of the rays: (3, n) float32."""
+                      channel: np.ndarray, sampler=None, lanes=None) -> np.ndarray:
+        """An unbiased estimate of T over the segments [0, t] (n,) of the rays: (3, n) float32
+        (sampler and lanes as for `sample_distance`; a closed form draws nothing)."""
         raise NotImplementedError(f"{type(self).__name__}.transmittance")
 
     def to_mitsuba(self) -> dict:

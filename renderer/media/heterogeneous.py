@@ -22,6 +22,7 @@ import numpy as np
 
 from ..phase import Isotropic
 from ..registry import register
+from ..samplers import draw_1d, draw_2d
 from ..volumes import ConstVolume
 from .base import DistanceSample, Medium, checked_color, nested_phase
 
@@ -88,7 +89,7 @@ class Heterogeneous(Medium):
         t0, t1 = self.sigma_t_volume.ray_interval(o, d)
         return t0, np.minimum(t1, t_max)
 
-    def sample_distance(self, origins, directions, t_max, channel, rng):
+    def sample_distance(self, origins, directions, t_max, channel, sampler, lanes=None):
         n = origins.shape[1]
         t_max = np.asarray(t_max, np.float32)
         weight = np.ones((3, n), np.float32)
@@ -98,19 +99,22 @@ class Heterogeneous(Medium):
         start, end = self._interval(origins, directions, t_max)
         active = np.flatnonzero((start < end) & (mu > 0))
         t = start[active].astype(np.float64)
+        lanes = np.arange(n) if lanes is None else np.asarray(lanes)
         for _ in range(MAX_STEPS):
             if active.size == 0:
                 break
-            t = t - np.log1p(-rng.random(active.size)) / mu
+            # one 2D draw per tentative collision: its distance, then real or null
+            u = draw_2d(sampler, lanes[active], active.size)
+            t = t - np.log1p(-u[0].astype(np.float64)) / mu
             inside = t < end[active]
-            active, t = active[inside], t[inside]
+            active, t, u = active[inside], t[inside], u[:, inside]
             if active.size == 0:
                 break
             x = origins[:, active] + directions[:, active] * t.astype(np.float32)
             sigma_t, sigma_s = self.coefficients(x)
             c = channel[active]
             sigma_c = sigma_t[c, np.arange(active.size)]
-            real = rng.random(active.size) * mu < sigma_c
+            real = u[1] * mu < sigma_c
             # real collision: σ_s / σ_t[c]; null collision: σ_n / (μ − σ_t[c]), per channel
             with np.errstate(divide="ignore", invalid="ignore"):
                 w_real = sigma_s / sigma_c
@@ -123,7 +127,7 @@ class Heterogeneous(Medium):
             active, t = active[~real], t[~real]
         return DistanceSample(t_out.astype(np.float32), scattered, weight.astype(np.float32))
 
-    def transmittance(self, origins, directions, t, channel=None, rng=None):
+    def transmittance(self, origins, directions, t, channel=None, sampler=None, lanes=None):
         """Ratio tracking over [0, t] (n,): an unbiased estimate of T per channel, (3, n)."""
         n = origins.shape[1]
         T = np.ones((3, n), np.float32)
@@ -131,10 +135,11 @@ class Heterogeneous(Medium):
         start, end = self._interval(origins, directions, np.asarray(t, np.float32))
         active = np.flatnonzero((start < end) & (mu > 0))
         s = start[active].astype(np.float64)
+        lanes = np.arange(n) if lanes is None else np.asarray(lanes)
         for _ in range(MAX_STEPS):
             if active.size == 0:
                 break
-            s = s - np.log1p(-rng.random(active.size)) / mu
+            s = s - np.log1p(-draw_1d(sampler, lanes[active], active.size).astype(np.float64)) / mu
             inside = s < end[active]
             active, s = active[inside], s[inside]
             if active.size == 0:

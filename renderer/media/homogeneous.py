@@ -15,6 +15,7 @@ import numpy as np
 
 from ..phase import Isotropic
 from ..registry import register
+from ..samplers import draw_1d, draw_2d
 from .base import DistanceSample, Medium, medium_coefficients, nested_phase
 
 
@@ -69,8 +70,8 @@ class Homogeneous(Medium):
     def has_spectral_extinction(self) -> bool:
         return bool(np.ptp(self.sigma_t) > 0)
 
-    def sample_distance(self, origins, directions, t_max, channel, rng):
-        u = rng.random(np.asarray(t_max).shape[0], dtype=np.float32)
+    def sample_distance(self, origins, directions, t_max, channel, sampler, lanes=None):
+        u = draw_1d(sampler, lanes, np.asarray(t_max).shape[0])
         return self.sample_distance_u(t_max, channel, u)
 
     def sample_distance_u(self, t_max: np.ndarray, channel: np.ndarray, u: np.ndarray) -> DistanceSample:
@@ -95,7 +96,7 @@ class Homogeneous(Medium):
         weight = np.where(np.isfinite(weight), weight, 0)
         return DistanceSample(t.astype(np.float32), scattered, weight.astype(np.float32))
 
-    def sample_distance_mis(self, origins, directions, t_max, rng) -> DistanceSample:
+    def sample_distance_mis(self, origins, directions, t_max, sampler, lanes=None) -> DistanceSample:
         """Free flight with spectral MIS (volpathmis): a channel c uniform per flight, t drawn
         with σ_t[c], and the integrand divided by the mixture density (1/3)·Σ_k p_k(t) of the
         three channels' strategies (one-sample MIS, balance heuristic). Unbiased per channel for
@@ -103,8 +104,10 @@ class Homogeneous(Medium):
         single-channel weights T/T_c do."""
         t_max = np.asarray(t_max, np.float32)
         n = t_max.shape[0]
-        channel = np.minimum((rng.random(n) * 3).astype(np.int64), 2)
-        u = np.maximum(rng.random(n, dtype=np.float32), np.float32(2.0 ** -24))
+        # one 2D draw: the channel of this flight, then its distance
+        u_channel, u = draw_2d(sampler, lanes, n)
+        channel = np.minimum((u_channel * 3).astype(np.int64), 2)
+        u = np.maximum(u, np.float32(2.0 ** -24))
         sigma = self.sigma_t[:, None].astype(np.float64)
         sigma_c = self.sigma_t[channel].astype(np.float64)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -119,7 +122,7 @@ class Homogeneous(Medium):
         weight = np.where(np.isfinite(weight), weight, 0)
         return DistanceSample(t.astype(np.float32), scattered, weight.astype(np.float32))
 
-    def transmittance(self, origins, directions, t, channel=None, rng=None):
+    def transmittance(self, origins, directions, t, channel=None, sampler=None, lanes=None):
         # BEGIN EXERCISE ch08.transmittance
         # Beer–Lambert: T = exp(−σ_t t) per channel
         T = np.exp(-self.sigma_t[:, None] * np.asarray(t, np.float32)[None, :])

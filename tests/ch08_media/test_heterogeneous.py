@@ -86,7 +86,7 @@ def test_ratio_tracking_moments_in_a_constant_medium():
     sigma, mu, d = 1.0, 2.5, 1.2
     m = constant_medium(sigma, 0.5, mu)
     o, dirs = rays(N, [0, 0, 0], [0, 0, 1])
-    T = m.transmittance(o, dirs, np.full(N, d, np.float32), rng=np.random.default_rng(1))[0].astype(float)
+    T = m.transmittance(o, dirs, np.full(N, d, np.float32), sampler=np.random.default_rng(1))[0].astype(float)
     r1 = z_test_mean(T, np.exp(-sigma * d), alpha=ALPHA, m=M)
     r2 = z_test_mean(T * T, np.exp(-d * (2 * sigma - sigma ** 2 / mu)), alpha=ALPHA, m=M)
     print(f"ratio tracking E[T]: {r1.message}; E[T²]: {r2.message}")
@@ -102,7 +102,7 @@ def test_ratio_tracking_through_a_ramp():
     vol = ramp_volume(a, b, to_world=tf.translate([-1, -0.5, -0.5]) @ tf.scale([length, 1, 1]))
     m = Heterogeneous(vol, ConstVolume(0.8), scale=scale)
     o, dirs = rays(N, [-3, 0, 0], [1, 0, 0])
-    T = m.transmittance(o, dirs, np.full(N, 10, np.float32), rng=np.random.default_rng(2))[0].astype(float)
+    T = m.transmittance(o, dirs, np.full(N, 10, np.float32), sampler=np.random.default_rng(2))[0].astype(float)
     expected = np.exp(-scale * (a + b / 2) * length)
     r = z_test_mean(T, expected, alpha=ALPHA, m=M)
     print(f"ratio tracking through a ramp: {r.message}")

@@ -30,6 +30,7 @@ from scipy import integrate, special
 
 import renderer
 from renderer.integrators.volpath import VolPathIntegrator
+from renderer.samplers import make_sampler
 from renderer.scene import transform as tf
 from renderer.verify import sidak, z_test_estimate
 
@@ -42,8 +43,9 @@ pytestmark = pytest.mark.chapter(8)
 ALPHA = 0.01
 # quadrant × channel z-tests: slab grey (12) + rgb (12), sphere (12), furnace with NEE (12),
 # single scattering (12), chromatic single scattering with volpath and volpathmis (24), point
-# light in fog (12), forced volumetric loop vs path_mis (12); the furnace's negative control (1)
-M = 9 * 12 + 1
+# light in fog (12), forced volumetric loop vs path_mis (12), the furnace with NEE on a stateless
+# sampler with volpath and volpathmis (24); the furnace's negative control (1)
+M = 11 * 12 + 1
 RES = 12
 
 
@@ -141,14 +143,14 @@ def test_disc_average_of_the_absorbing_sphere_formula():
 SKY = 1.5
 
 
-def furnace(sample_emitters, max_depth=-1, rr_depth=5, spp=64):
+def furnace(sample_emitters, max_depth=-1, rr_depth=5, spp=64, integrator="volpath", **shapes):
     fog = medium(2.0, 1.0, sample_emitters=sample_emitters, phase={"type": "hg", "g": 0.6})
     return renderer.load_dict({
         "type": "scene",
-        "integrator": {"type": "volpath", "max_depth": max_depth, "rr_depth": rr_depth},
+        "integrator": {"type": integrator, "max_depth": max_depth, "rr_depth": rr_depth},
         "sensor": sensor([0, 0, 3], [0, 0, 0], [0, 1, 0], 45, RES, spp=spp),
         "ball": {"type": "sphere", "radius": 1.0, "bsdf": {"type": "null"}, "interior": fog},
-        "sky": {"type": "constant", "radiance": rgb(SKY)}})
+        "sky": {"type": "constant", "radiance": rgb(SKY)}, **shapes})
 
 
 @pytest.mark.item("ch08.free-flight")
@@ -166,6 +168,32 @@ def test_volumetric_furnace_has_zero_variance():
 def test_volumetric_furnace_with_nee_and_roulette():
     scene = furnace(sample_emitters=True)
     check(renderer.render(scene, seed=4), np.full((RES, RES, 3), SKY), "furnace with NEE, MIS, RR")
+
+
+@pytest.mark.item("ch08.nee-medium")
+@pytest.mark.parametrize("integrator", ["volpath", "volpathmis"])
+def test_volpath_draws_every_number_from_the_sample_stream(integrator):
+    """volpath and volpathmis take every number from the stream's dimensions (next_1d /
+    next_2d for the paths' lanes): with Owen-scrambled Sobol points (8 randomisations, so the
+    film's variance is honest for correlated samples) the furnace with NEE, MIS and roulette is
+    still L. A stateless stream has nothing else to draw from, so a draw outside it fails."""
+    scene = furnace(sample_emitters=True, integrator=integrator)
+    result = renderer.render(scene, seed=15, sampler=make_sampler("sobol", 64, randomizations=8))
+    check(result, np.full((RES, RES, 3), SKY), f"furnace with NEE, MIS, RR on sobol, {integrator}")
+
+
+def test_stateless_sampler_gives_the_same_image_for_any_chunking():
+    """Each draw of a volpath step has its own dimension, whichever branch (medium point,
+    surface, null crossing, thindielectric lobe choice) the path is in: with a stateless
+    sampler the image does not depend on how the samples are cut into wavefronts."""
+    pane = {"type": "rectangle", "to_world": tf.translate([0, 0, 1.5]) @ tf.scale([0.6, 0.6, 1]),
+            "bsdf": {"type": "thindielectric"}}
+    floor = {"type": "rectangle", "to_world": tf.translate([0, -1.2, 0]) @ tf.rotate([1, 0, 0], -90)
+             @ tf.scale([3, 3, 1]), "bsdf": diffuse(0.5)}
+    scene = furnace(sample_emitters=True, rr_depth=2, spp=8, pane=pane, floor=floor)
+    images = [renderer.render(scene, seed=16, sampler=make_sampler("sobol", 8), chunk=chunk).image
+              for chunk in (RES * RES * 8, 250)]
+    np.testing.assert_array_equal(images[0], images[1])
 
 
 def test_volumetric_furnace_negative_control():
