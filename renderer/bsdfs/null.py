@@ -44,7 +44,7 @@ class Null(BSDF):
         wo = np.asarray(wo, np.float32)
         n = wo.shape[1]
         return BSDFSample(-wo, np.ones((3, n), np.float32), np.zeros(n, np.float32), np.ones(n, bool),
-                          np.ones(n, bool))
+                          is_null=np.ones(n, bool))
 
     def null_transmission(self, wo, hit=None) -> np.ndarray:
         """What a shadow ray keeps crossing it along −wo (3, n) (local): 1, (3, n)."""

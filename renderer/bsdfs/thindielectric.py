@@ -78,7 +78,8 @@ class ThinDielectric(BSDF):
         # each lobe chosen with its own share: the weight is the tint alone
         weight = np.where(reflected, self.specular_reflectance[:, None],
                           self.specular_transmittance[:, None]).astype(np.float32)
-        return BSDFSample(wi, weight, np.zeros(n, np.float32), np.ones(n, bool), ~reflected)
+        # no refraction either way: η = 1 (eta None), the pass-through is the null lobe
+        return BSDFSample(wi, weight, np.zeros(n, np.float32), np.ones(n, bool), is_null=~reflected)
 
     def null_transmission(self, wo, hit=None) -> np.ndarray:
         """What a shadow ray keeps crossing the sheet along −wo: (1 − R')·tint, (3, n)."""

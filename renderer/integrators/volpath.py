@@ -141,7 +141,7 @@ class VolPathIntegrator(MISPathIntegrator):
         state = _Paths(alive=np.arange(n), o=origins, d=directions, beta=np.ones((3, n), np.float32),
                        medium=np.full(n, scene.camera_medium, np.int32), depth=np.zeros(n, np.int64),
                        prev_p=origins.copy(), prev_pdf=np.zeros(n, np.float32),
-                       prev_delta=np.ones(n, bool))
+                       prev_delta=np.ones(n, bool), eta2=np.ones(n, np.float32))
         max_depth = depth_limit(self.max_depth)
         while state.alive.size:
             step = _StepStream(stream)
@@ -280,6 +280,7 @@ class VolPathIntegrator(MISPathIntegrator):
         weight = np.zeros((3, m), np.float32)
         pdf = np.zeros(m, np.float32)
         delta = np.zeros(m, bool)
+        eta2 = np.ones(m, np.float32)
         chosen_null = is_null.copy()
         wo = -s.d
         sub = take_interaction(si, partly_null)
@@ -293,12 +294,14 @@ class VolPathIntegrator(MISPathIntegrator):
             at = partly_null[on]
             wi[:, at] = to_world(smp.wi, sub.s[:, on], sub.t[:, on], sub.n[:, on])
             weight[:, at], pdf[at], delta[at] = smp.weight, smp.pdf, smp.is_delta
+            if smp.eta is not None:
+                eta2[at] = np.square(smp.eta)
             # a BSDF that does not say which lobe it chose passed through where wi = −wo exactly
             chosen_null[at] = smp.is_null if smp.is_null is not None else \
                 np.all(smp.wi == -wo_local[:, on], axis=0)
         crossing = partly_null[chosen_null[partly_null]]
         s.beta[:, crossing] *= weight[:, crossing]
-        return chosen_null, (wi, weight, pdf, delta)
+        return chosen_null, (wi, weight, pdf, delta, eta2)
 
     def _surface_vertices(self, scene, lights, s, si, channel, max_depth, L, stream, presampled=None):
         depth = s.depth + 1
@@ -320,13 +323,16 @@ class VolPathIntegrator(MISPathIntegrator):
                                channel, L, stream)
         stream.at(stream.DIRECTION)
         u = np.concatenate([stream.next_1d(s.alive)[None], stream.next_2d(s.alive)])
-        wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, u)
+        # η² of this vertex's crossing, for the roulette on β·η² (as Mitsuba's volpath)
+        eta2 = np.ones(s.alive.size, np.float32)
+        wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, u, eta_squared=eta2)
         if presampled is not None:
             # the hits whose BSDF was sampled already, to choose between its null and other lobes
             done = scene.material_null[si.material]
-            for a, b in zip((wi, weight, pdf, is_delta), presampled):
+            for a, b in zip((wi, weight, pdf, is_delta, eta2), presampled):
                 a[..., done] = b[..., done]
         s.beta = s.beta * weight
+        s.eta2 = s.eta2 * eta2
         s.o = spawn_origin(si.p, si.ng, wi, si.p_error)
         s.d = wi
         s.medium = scene.target_medium(si.prim, wi, s.medium)
@@ -341,7 +347,8 @@ class VolPathIntegrator(MISPathIntegrator):
             survive[late], s.beta[:, late] = russian_roulette(s.beta[:, late], self.rr_depth,
                                                               stream.at(stream.ROULETTE),
                                                               self.rr, self.rr_depth,
-                                                              lanes=s.alive[late])
+                                                              lanes=s.alive[late],
+                                                              eta_squared=s.eta2[late])
         return s.subset(np.flatnonzero(survive & (s.beta.max(0) > 0)))
 
     # -------------------------------------------------------------------------------------------
@@ -443,10 +450,11 @@ class VolPathIntegrator(MISPathIntegrator):
 
 class _Paths:
     """The state of k live paths: camera-sample index, ray, throughput β, the medium the ray is in,
-    path vertices so far, and the previous scattering vertex with the density of the direction
-    sampled there (for MIS) and whether it was a delta event (or the camera)."""
+    path vertices so far, the previous scattering vertex with the density of the direction
+    sampled there (for MIS) and whether it was a delta event (or the camera), and the product
+    η² of the relative indices of refraction crossed (for the roulette)."""
 
-    FIELDS = ("alive", "o", "d", "beta", "medium", "depth", "prev_p", "prev_pdf", "prev_delta")
+    FIELDS = ("alive", "o", "d", "beta", "medium", "depth", "prev_p", "prev_pdf", "prev_delta", "eta2")
 
     def __init__(self, **fields):
         for name in self.FIELDS:
@@ -463,7 +471,7 @@ class _Paths:
                           d=np.zeros((3, 0), np.float32), beta=np.zeros((3, 0), np.float32),
                           medium=np.zeros(0, np.int32), depth=np.zeros(0, np.int64),
                           prev_p=np.zeros((3, 0), np.float32), prev_pdf=np.zeros(0, np.float32),
-                          prev_delta=np.zeros(0, bool))
+                          prev_delta=np.zeros(0, bool), eta2=np.zeros(0, np.float32))
         if len(parts) == 1:
             return parts[0]
         return _Paths(**{name: np.concatenate([getattr(p, name) for p in parts], axis=-1)
