@@ -20,6 +20,13 @@ from . import spectra
 from . import transform as tf
 from .catalogue import a_kind, kind_of_type, type_problem
 from .errors import SceneError
+
+#: properties that are reflectances (albedos, tints, blend weights): at most 1 per channel.
+#: Mitsuba's rgb variants refuse an rgb above 1 for them ("Invalid RGB reflectance value");
+#: they accept a float above 1, which makes light from nothing: a closed scene then gains
+#: energy at every bounce and long paths overflow float32 to Inf. We refuse both.
+REFLECTANCE_KEYS = frozenset({"reflectance", "diffuse_reflectance", "specular_reflectance",
+                              "specular_transmittance", "color0", "color1", "opacity", "weight"})
 from .resolver import FileResolver
 
 __all__ = ["Where", "Located", "Properties", "entry_where", "object_where", "located",
@@ -262,6 +269,10 @@ class Properties:
             raise where.error(f"'{key}' must be finite, got {rgb.tolist()}")
         if nonnegative and np.any(rgb < 0):
             raise where.error(f"'{key}' must not be negative, got {rgb.tolist()}")
+        if mode == "reflectance" and key in REFLECTANCE_KEYS and np.any(rgb > 1):
+            raise where.error(f"'{key}' is a reflectance and must lie in [0, 1] per channel, got "
+                              f"{rgb.tolist()} (Mitsuba refuses an rgb above 1 too; above 1 a "
+                              f"closed scene gains energy at every bounce)")
         return rgb
 
     def texture(self, key, default=_MISSING, mode="reflectance"):

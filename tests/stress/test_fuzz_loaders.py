@@ -133,13 +133,9 @@ def _dict_case(data):
     judge("dict", lambda: renderer.load_dict(d))
 
 
+# (a reflectance above 1, found here as 2.0 and 4.0, made the closed furnace overflow to Inf: the
+# loader now refuses it, see properties.REFLECTANCE_KEYS; test_fuzz_regressions.py keeps the case)
 test_dict_edits, test_dict_edits_many = default_and_slow(_dict_case)
-#: an open finding, kept visible: a diffuse reflectance above 1 (found: 2.0, 4.0) makes the closed
-#: furnace gain energy, and its paths overflow float32 to Inf within the 64-vertex limit; Mitsuba
-#: accepts such values (and overflows the same way). Refusing them in the loader is undecided.
-test_dict_edits_many = pytest.mark.xfail(
-    reason="open finding: albedo > 1 in a closed scene overflows to Inf (see the comment above)",
-    strict=False)(test_dict_edits_many)
 
 
 # -- mesh files ---------------------------------------------------------------------------------
@@ -178,3 +174,83 @@ def _mesh_case(data):
 
 
 test_mesh_files, test_mesh_files_many = default_and_slow(_mesh_case)
+
+
+# -- PLY files ----------------------------------------------------------------------------------
+PLY_TYPES = {"float": "<f4", "double": "<f8", "int": "<i4", "uint": "<u4", "uchar": "u1",
+             "short": "<i2"}
+
+
+def _ply_case(data):
+    """A tetrahedron as a PLY file (ASCII or binary little-endian) with hostile header lines,
+    property types, list counts, numbers, indices, or a truncated body, in a lit scene."""
+    v = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    f = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]
+    binary = data.draw(st.booleans(), label="binary")
+    coord, index, count = "float", "int", "uchar"
+    n_vertex, n_face = 4, 4
+    extra_header = []
+    for _ in range(data.draw(st.integers(1, 3), label="edits")):
+        edit = data.draw(st.sampled_from(["number", "index", "list count", "vertex count",
+                                          "face count", "type", "header line", "none"]),
+                         label="edit")
+        if edit == "number":
+            i, j = data.draw(st.integers(0, 3), label="vertex"), data.draw(st.integers(0, 2), label="axis")
+            v[i][j] = data.draw(st.one_of(st.sampled_from([float("nan"), float("inf"), -float("inf"),
+                                                           3e38, 1e-45, -0.0, 1e30]),
+                                          st.floats(allow_nan=True, allow_infinity=True)),
+                                label="number")
+        elif edit == "index":
+            f[data.draw(st.integers(0, 3))][data.draw(st.integers(0, 2))] = data.draw(
+                st.sampled_from([-1, 4, 99, 2 ** 31 - 1]), label="bad index")
+        elif edit == "list count":
+            f[data.draw(st.integers(0, 3))] = data.draw(
+                st.sampled_from([[], [0], [0, 1], [0, 1, 2, 3], [0, 1, 2, 3, 0, 1, 2]]), label="face")
+        elif edit == "vertex count":
+            n_vertex = data.draw(st.sampled_from([0, 3, 5, 10 ** 9, -1]), label="vertex count")
+        elif edit == "face count":
+            n_face = data.draw(st.sampled_from([0, 3, 5, 10 ** 9, -1]), label="face count")
+        elif edit == "type":
+            which = data.draw(st.sampled_from(["coord", "index", "count"]), label="which")
+            new = data.draw(st.sampled_from(sorted(PLY_TYPES) + ["float128", "list", ""]), label="type")
+            coord, index, count = (new if which == "coord" else coord,
+                                   new if which == "index" else index,
+                                   new if which == "count" else count)
+        elif edit == "header line":
+            extra_header.append(data.draw(st.sampled_from([
+                "comment fuzz", "element normal 4", "property float nx", "obj_info x",
+                "format ascii 2.0", "element", "property", "end_header"]), label="line"))
+    header = ["ply", f"format {'binary_little_endian' if binary else 'ascii'} 1.0",
+              f"element vertex {n_vertex}", f"property {coord} x", f"property {coord} y",
+              f"property {coord} z", *extra_header, f"element face {n_face}",
+              f"property list {count} {index} vertex_indices", "end_header"]
+    head = ("\n".join(header) + "\n").encode()
+    if binary:
+        body = bytearray()
+        try:
+            with np.errstate(over="ignore", invalid="ignore"):   # NaN/huge numbers as the file's type
+                for row in v:
+                    body += np.asarray(row, PLY_TYPES.get(coord, "<f4")).tobytes()
+            for row in f:
+                body += np.asarray([len(row)], PLY_TYPES.get(count, "u1")).tobytes()
+                body += np.asarray(row, PLY_TYPES.get(index, "<i4")).tobytes()
+        except (OverflowError, ValueError):
+            body += b"\x00" * 7
+        body = bytes(body)
+    else:
+        body = ("\n".join(" ".join(repr(x) for x in row) for row in v) + "\n"
+                + "\n".join(" ".join(str(x) for x in [len(row), *row]) for row in f) + "\n").encode()
+    text = head + body
+    if data.draw(st.booleans(), label="truncate"):
+        text = text[:data.draw(st.integers(0, len(text)), label="cut")]
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "mesh.ply"
+        path.write_bytes(text)
+        d = {"type": "scene", "sensor": sensor([0.3, 0.3, 3], [0.3, 0.3, 0], [0, 1, 0], 40, 8, 1),
+             "mesh": {"type": "ply", "filename": str(path), "bsdf": diffuse(0.5),
+                      "emitter": {"type": "area", "radiance": rgb(1.0)}},
+             "sky": {"type": "constant", "radiance": rgb(1.0)}}
+        judge("ply", lambda: renderer.load_dict(d))
+
+
+test_ply_files, test_ply_files_many = default_and_slow(_ply_case)

@@ -54,3 +54,37 @@ def test_an_unknown_roulette_rule_is_refused_before_rendering():
 
     with pytest.raises(ValueError, match="unknown Russian roulette rule"):
         make_integrator("path", rr="sometimes")
+
+
+@pytest.mark.parametrize("value", [2.0, 4.0, [0.5, 1.2, 0.5], {"type": "rgb", "value": [1.0001, 0, 0]}])
+def test_a_reflectance_above_one_is_a_scene_error(value):
+    """Found by the dict fuzzer: a diffuse reflectance of 2.0 (then 4.0) in the closed furnace
+    gains energy at every bounce and its long paths overflowed float32 to Inf. Mitsuba refuses
+    an rgb reflectance above 1 ("Invalid RGB reflectance value") and accepts the float; both are
+    refused here, naming the key."""
+    d = furnace_dict(res=4, spp=1)
+    d["box"]["bsdf"]["reflectance"] = value
+    with pytest.raises(renderer.SceneError, match="'reflectance' is a reflectance and must lie in"):
+        renderer.load_dict(d)
+    assert judge("regression", lambda: renderer.load_dict(d)) == "SceneError"
+
+
+@pytest.mark.parametrize("bsdf", [
+    {"type": "plastic", "diffuse_reflectance": 1.5},
+    {"type": "dielectric", "specular_transmittance": [1, 2, 1]},
+    {"type": "conductor", "specular_reflectance": 1.1},
+    {"type": "mask", "opacity": 3.0, "bsdf": {"type": "diffuse"}},
+    {"type": "diffuse", "reflectance": {"type": "checkerboard", "color0": 1.5}},
+])
+def test_every_reflectance_key_is_bounded(bsdf):
+    d = furnace_dict(res=4, spp=1)
+    d["box"]["bsdf"] = bsdf
+    with pytest.raises(renderer.SceneError, match="is a reflectance and must lie in"):
+        renderer.load_dict(d)
+
+
+def test_a_reflectance_of_exactly_one_renders_finite():
+    d = furnace_dict(res=4, spp=1)
+    d["box"]["bsdf"]["reflectance"] = 1.0
+    d["integrator"] = {"type": "path", "max_depth": 64}
+    assert judge("regression", lambda: renderer.load_dict(d)) == "rendered"
