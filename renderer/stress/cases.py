@@ -8,7 +8,8 @@ dielectric body inside that furnace sees the field η²·L_e/(1 − a) (radiance
 the interface) as long as no direction is trapped by total internal reflection, which a camera
 at the centre of a sphere guarantees. The other closed forms are one bounce under a constant
 sky (a flat surface cannot see itself: L = ρ·L_env), emitters seen directly, and the geometric
-sum L_e·(1 − a^k)/(1 − a) of a furnace at max_depth k.
+sum L_e·(1 − a^k)/(1 − a) of a furnace at max_depth k, and the irradiance of a polygonal light
+by Lambert's formula (`polygon_irradiance`) for a light seen edge-on.
 
 A case is judged on the red channel's pixel average (every scene is grey) against its closed
 form, by a z-test from the film's variance of the mean; a case without noise must match to
@@ -184,6 +185,76 @@ def _grazing(cos_theta: float):
     return build
 
 
+# -- a light seen edge-on ----------------------------------------------------------------------
+#: the edge-on light: radiance, and the square's half-size (it stands on the floor, 2 × 2)
+EDGE_LE, EDGE_HALF = 2.0, 1.0
+
+
+def polygon_irradiance(x, n, vertices, radiance: float) -> float:
+    """Irradiance at x (3,) with normal n (3,) from a Lambertian polygon of constant radiance,
+    vertices (k, 3) in order, fully above x's tangent plane and facing x (Lambert's formula):
+    E = L/2 · |Σ_i Θ_i · n·Γ_i|, Θ_i the angle between the directions to vertices i and i + 1,
+    Γ_i the unit normal of the plane through x and that edge."""
+    r = np.asarray(vertices, np.float64) - np.asarray(x, np.float64)
+    r /= np.linalg.norm(r, axis=1, keepdims=True)
+    total = 0.0
+    for a, b in zip(r, np.roll(r, -1, axis=0)):
+        cross = np.cross(a, b)
+        theta = np.arctan2(np.linalg.norm(cross), float(a @ b))
+        total += theta * float(np.asarray(n, np.float64) @ cross) / max(np.linalg.norm(cross), 1e-300)
+    return 0.5 * radiance * abs(total)
+
+
+def _edge_on_vertices(delta: float) -> np.ndarray:
+    """The light: a 2 × 2 square standing on the floor in the plane x = δ, facing −x."""
+    h = EDGE_HALF
+    return np.array([[delta, -h, 0.0], [delta, h, 0.0], [delta, h, 2 * h], [delta, -h, 2 * h]])
+
+
+def _edge_on_patch(delta: float) -> float:
+    """Half-width of the floor patch the camera sees: 10⁻³ of the distance to the light."""
+    return 1e-3 * delta
+
+
+def edge_on_light_radiance(delta: float) -> float:
+    """ρ/π · E at the origin of the floor, the light's plane δ away (see `_edge_on_light`)."""
+    return RHO / np.pi * polygon_irradiance([0, 0, 0], [0, 0, 1], _edge_on_vertices(delta), EDGE_LE)
+
+
+def edge_on_light_spread(delta: float) -> float:
+    """How far ρ/π·E moves over the patch the camera sees (its corners): the model error of
+    judging the image's average by the value at the patch's centre."""
+    w = _edge_on_patch(delta)
+    centre = edge_on_light_radiance(delta)
+    corners = [RHO / np.pi * polygon_irradiance([sx * w, sy * w, 0], [0, 0, 1],
+                                                _edge_on_vertices(delta), EDGE_LE)
+               for sx in (-1, 1) for sy in (-1, 1)]
+    return max(abs(c - centre) for c in corners)
+
+
+def _edge_on_light(delta: float):
+    """A diffuse floor z = 0 lit only by a square emitter standing on it in the plane x = δ,
+    facing the origin; the camera looks straight down at a patch around the origin. From there
+    the light is seen edge-on (cos θ_light = δ/r → 0 as δ → 0), its bottom edge lies in the
+    floor's plane (shadow rays toward it graze the floor) and its nearest points are δ away
+    (the solid-angle density r²/(A cos θ_light) spans many orders of magnitude)."""
+    def build(scratch: Path):
+        h = EDGE_HALF
+        # rectangle [-1, 1]² (normal +z) to world: local x → world z, local y → world y, so
+        # that the normal is −x; centred at (δ, 0, h)
+        to_world = np.array([[0.0, 0.0, -1.0, delta], [0.0, h, 0.0, 0.0], [h, 0.0, 0.0, h],
+                             [0.0, 0.0, 0.0, 1.0]])
+        fov = np.degrees(2 * np.arctan(_edge_on_patch(delta)))
+        cam = sensor([0.0, 0.0, 1.0], [0.0, 0.0, 0.0], [0, 1, 0], fov, 8, 32)
+        return load_dict({"type": "scene", "sensor": cam,
+                          "floor": {"type": "rectangle", "to_world": tf.scale([10.0, 10.0, 1.0]),
+                                    "bsdf": diffuse(RHO)},
+                          "light": {"type": "rectangle", "to_world": to_world,
+                                    "bsdf": diffuse(0.0), "emitter": area(EDGE_LE)}},
+                         source=f"<light seen edge-on, δ = {delta:g}>")
+    return build
+
+
 def _normals_plane(tilt: float, flip: bool):
     """A large plane with vertex normals that disagree with its geometric normal, seen from
     above under the sky. Diffuse reflection in the shading frame still sees only sky: L = ρ·L_env
@@ -277,6 +348,14 @@ def _bounded_only(name, params):
     return params.get("rr") != "mitsuba"
 
 
+def _judge_all(name, params):
+    return True
+
+
+def _all_but_nee(name, params):
+    return name != "path_nee"
+
+
 def _build_cases() -> list[Case]:
     cases = []
     for size in (1e-4, 1e-2, 1.0, 1e2, 1e4, 1e6):
@@ -307,6 +386,16 @@ def _build_cases() -> list[Case]:
     for c in (1e-1, 1e-3, 1e-5):
         cases.append(Case(f"grazing-cos-{c:g}", "grazing", f"diffuse plane seen at cos θ = {c:g}",
                           _grazing(c), RHO * SKY, fast=c == 1e-5))
+    # NEE alone is shown, not judged, once the light is close: the irradiance comes from light
+    # points within a few δ of the shading point, an area fraction ~δ² that area sampling almost
+    # never draws (unbiased, but its variance grows as 1/δ²: the sample mean reads far low and
+    # its sample variance means nothing); MIS finds those points by BSDF sampling
+    for delta in (1e-1, 1e-3, 1e-5):
+        cases.append(Case(f"light-edge-on-{delta:g}", "grazing",
+                          f"floor lit by a light standing {delta:g} away, seen edge-on",
+                          _edge_on_light(delta), edge_on_light_radiance(delta), fast=delta == 1e-5,
+                          model_error=edge_on_light_spread(delta),
+                          judged=_all_but_nee if delta < 0.1 else _judge_all))
     # NEE without MIS is left out: on a near-delta lobe it finds the sky only by chance, so its
     # variance is unbounded in practice and its sample variance meaningless
     for alpha in (1e-4, 1e-2, 0.1, 0.3, 1.0):
