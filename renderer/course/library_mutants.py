@@ -14,6 +14,11 @@ here. Each mutant is a `[[mutant]]` table in `tests/mutants/*.toml`:
     tests = ["tests/ch01_first_hit/test_camera.py"]             # pytest paths or node ids
     expect = "caught"                  # or "survives", with a `reason` (unbiased, equivalent)
     reason = "..."
+    plugins = ["emitter/point"]        # optional: plugins whose code lives outside their module
+
+Every registered plugin (renderer/registry.py) must be named by a mutant: one whose `file` is
+the plugin's module and whose `find` lies inside the plugin's class (anywhere in the file when it
+holds one plugin only), or that lists the plugin in `plugins` (`plugins_named`).
 
 `run_library_mutants()` copies the project into a scratch folder (one per worker; the working
 tree is never touched), runs the tests of all mutants there once unmodified (a baseline: a
@@ -41,11 +46,11 @@ from .repo import copy_project, find_root, tomllib
 
 __all__ = ["LibraryMutant", "LibraryMutantError", "LibraryResult", "MUTANTS_DIR",
            "load_library_mutants", "locate", "run_library_mutants", "format_library_table",
-           "format_library_summary"]
+           "format_library_summary", "plugins_named"]
 
 #: where the library mutants live, relative to the repository root
 MUTANTS_DIR = "tests/mutants"
-_KEYS = {"id", "description", "file", "find", "replace", "tests", "expect", "reason"}
+_KEYS = {"id", "description", "file", "find", "replace", "tests", "expect", "reason", "plugins"}
 _REQUIRED = ("id", "description", "file", "find")
 _ID = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 OUTCOMES = ("caught", "survived", "missing", "error", "no-tests")
@@ -66,6 +71,7 @@ class LibraryMutant:
     expect: str               # "caught" or "survives"
     reason: str               # why a survivor is harmless ("" for expect = "caught")
     source: Path              # the TOML file it came from
+    plugins: tuple[str, ...] = ()  # "kind/name" of plugins it names besides its file's own
 
 
 @dataclass
@@ -121,8 +127,13 @@ def _mutant(where: str, table: dict, path: Path) -> LibraryMutant:
                                  f"no test can see it: unbiased, equivalent, ...)")
     if table["find"] == table["replace"]:
         raise LibraryMutantError(f"{where}: 'replace' is the same as 'find'")
+    plugins = table.get("plugins", [])
+    if not (isinstance(plugins, list) and all(isinstance(n, str) and n.count("/") == 1
+                                              for n in plugins)):
+        raise LibraryMutantError(f"{where}: 'plugins' must be a list of \"kind/name\" strings")
     return LibraryMutant(table["id"], table["description"], Path(table["file"]).as_posix(),
-                         table["find"], table["replace"], tuple(tests), expect, reason, path)
+                         table["find"], table["replace"], tuple(tests), expect, reason, path,
+                         tuple(plugins))
 
 
 def load_library_mutants(root: str | os.PathLike | None = None) -> list[LibraryMutant]:
@@ -163,6 +174,47 @@ def locate(root: str | os.PathLike, mutant: LibraryMutant) -> tuple[str | None, 
         except SyntaxError as exc:
             return None, f"the mutated {mutant.file} does not parse (line {exc.lineno}: {exc.msg})"
     return mutated, ""
+
+
+def plugins_named(root: str | os.PathLike, mutants: list[LibraryMutant]) -> dict[str, list[str]]:
+    """{"kind/name": [ids of the mutants that name it]} for every registered plugin.
+
+    A mutant names a plugin when its `file` is the module that defines the plugin's class and
+    its `find` text lies inside that class (or anywhere in the module, when the module defines
+    no other plugin class), or when it lists "kind/name" in `plugins`."""
+    import inspect
+
+    from ..registry import KINDS, registered
+
+    root = Path(root).resolve()
+    classes: dict[str, list[tuple[str, type]]] = {}
+    for kind in KINDS:
+        for name, cls in registered(kind).items():
+            source = Path(inspect.getsourcefile(cls)).resolve()
+            rel = source.relative_to(source.parents[len(cls.__module__.split(".")) - 1]).as_posix()
+            classes.setdefault(rel, []).append((f"{kind}/{name}", cls))
+    named = {key: [] for entries in classes.values() for key, _ in entries}
+    for m in mutants:
+        for key in m.plugins:
+            named.setdefault(key, []).append(m.id)
+        entries = classes.get(m.file, [])
+        if not entries:
+            continue
+        if len({cls for _, cls in entries}) == 1:
+            for key, _ in entries:
+                named[key].append(m.id)
+            continue
+        path = root / m.file
+        text = path.read_text(encoding="utf-8") if path.is_file() else ""
+        at = text.find(m.find)
+        if at < 0:
+            continue
+        line = text.count("\n", 0, at) + 1
+        for key, cls in entries:
+            lines, start = inspect.getsourcelines(cls)
+            if start <= line < start + len(lines):
+                named[key].append(m.id)
+    return named
 
 
 def _junit_outcomes(path: Path, root: Path) -> dict[str, str] | None:

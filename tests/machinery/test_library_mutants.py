@@ -13,7 +13,7 @@ import pytest
 
 from renderer.course.library_mutants import (LibraryMutant, LibraryMutantError, format_library_summary,
                                              format_library_table, load_library_mutants, locate,
-                                             run_library_mutants)
+                                             plugins_named, run_library_mutants)
 
 ROOT = Path(__file__).resolve().parents[2]
 #: the library parts the audit covers, each with at least one mutant
@@ -55,6 +55,35 @@ def test_every_find_string_still_plants_its_bug():
           "today's text of the same logic and `replace` to the same bug written against it, then "
           "check that it is still caught with `renderer course mutants --library --mutant ID`. "
           "If the code is gone, replace the mutant by one for the code that took its place.")
+
+
+#: registered plugins known to have no library mutant yet ("kind/name": why). The list may only
+#: shrink: a plugin listed here that has a mutant, or that is no longer registered, fails below.
+WITHOUT_MUTANTS = {
+    "volume/constvolume": "no test reads a constvolume on its own yet, so no bug in it can be caught",
+}
+
+
+def test_every_registered_plugin_has_a_library_mutant():
+    """Keep the audit alive: each plugin of renderer/registry.py is named by at least one
+    library mutant (its module's `file` with a `find` inside its class, or `plugins`)."""
+    from renderer.registry import KINDS, registered
+
+    named = plugins_named(ROOT, load_library_mutants(ROOT))
+    plugins = {f"{kind}/{name}" for kind in KINDS for name in registered(kind)}
+    missing = sorted(p for p in plugins if not named.get(p) and p not in WITHOUT_MUTANTS)
+    assert not missing, (
+        "registered plugins without a library mutant: " + ", ".join(missing) + "\nA new plugin "
+        "brings its library mutants: add a [[mutant]] to tests/mutants/*.toml whose `file` is the "
+        "plugin's module and whose `find`/`replace` plant a realistic bug in the plugin's own "
+        "code (a wrong pdf, a missing Jacobian, a swapped convention, a wrong default), with "
+        "`tests` the tests that should catch it; then run `renderer course mutants --library "
+        "--mutant ID` and keep it only if it is caught (or document it with expect = \"survives\" "
+        "and a reason). Code that lives outside the module: list the plugin in `plugins`.")
+    stale = sorted(p for p in WITHOUT_MUTANTS if p not in plugins or named.get(p))
+    assert not stale, f"remove from WITHOUT_MUTANTS (now named by a mutant, or gone): {stale}"
+    for p, ids in named.items():
+        assert p in plugins, f"mutants {ids} list `plugins` entry {p!r}, which is not registered"
 
 
 def test_a_survivor_needs_a_reason(tmp_path):
