@@ -118,14 +118,26 @@ class _WideRangeSlowly(Integrator):
         return values[rng.integers(0, 4, (3, origins.shape[1]))]
 
 
-def test_chunks_that_come_back_out_of_order_are_merged_in_order():
+def test_chunks_that_come_back_out_of_order_are_merged_in_order(monkeypatch):
     """With order-sensitive sums and shuffled completion, 1 and 4 threads still agree bit for
-    bit (merging in the order chunks come back does not)."""
+    bit (merging in the order chunks come back does not), and every group is reduced in chunk
+    order (its float64 sums would otherwise be associated differently)."""
+    from renderer.engine import render as render_module
+
+    orders = []
+
+    def recording(chunks, n_pixels):
+        orders.append([c.start for c in chunks])
+        return reduce_chunks(chunks, n_pixels)
+
+    monkeypatch.setattr(render_module, "reduce_chunks", recording)
     scene = _box(8)
-    one, four = (render_samples(scene, _WideRangeSlowly(), spp=64, seed=2, chunk=97,
-                                backend=ThreadBackend(n)) for n in (1, 4))
-    np.testing.assert_array_equal(one.image, four.image)
-    np.testing.assert_array_equal(one.variance, four.variance)
+    for group in (1, 3):    # chunks merged one by one, and in groups of three chunks
+        one, four = (render_samples(scene, _WideRangeSlowly(), spp=64, seed=2, chunk=97,
+                                    group=group, backend=ThreadBackend(n)) for n in (1, 4))
+        np.testing.assert_array_equal(one.image, four.image)
+        np.testing.assert_array_equal(one.variance, four.variance)
+    assert len(orders) == 2 * (43 + 15) and all(o == sorted(o) for o in orders)
 
 
 def test_processes_give_the_image_of_threads_bit_for_bit():
