@@ -181,6 +181,19 @@ def reduce_chunks(chunks: list[ChunkSums], n_pixels: int) -> ChunkSums:
                      None if contiguous else ranges)
 
 
+def travel_bytes(ranges: list[tuple[int, int]], n_pixels: int, channels: int) -> int:
+    """About how many bytes the sums of these sample ranges take on the wire, as one
+    `ChunkSums` (one chunk, or the group `reduce_chunks` makes of them): float32 values when a
+    single run of at most one sample per pixel, else float64 sums and sums of squares and a
+    count per pixel touched."""
+    samples = sum(b - a for a, b in ranges)
+    contiguous = all(ranges[k][1] == ranges[k + 1][0] for k in range(len(ranges) - 1))
+    pixels = min(samples, n_pixels) if contiguous else n_pixels
+    if contiguous and samples <= n_pixels:
+        return 4 * channels * samples
+    return (16 * channels + 8) * pixels
+
+
 def split_ranges(total: int, done=(), chunk: int = CHUNK) -> list[tuple[int, int]]:
     """The sample ranges of [0, total) not in `done` (sorted disjoint [a, b) ranges), cut into
     chunks at multiples of `chunk`, in order."""

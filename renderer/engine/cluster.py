@@ -18,7 +18,7 @@ import signal
 import threading
 import uuid
 
-from .chunks import reduce_chunks, render_chunk
+from .chunks import reduce_chunks, render_chunk, travel_bytes
 
 INSTALL_HINT = ("--cluster needs Dask distributed, an optional extra: "
                 "pip install -e \".[cluster]\" (or pip install \"dask[distributed]\")")
@@ -167,7 +167,7 @@ class DaskBackend:
             order = sorted(chunks, key=chunks.get)
             reductions = {}
             for g, members in enumerate(groups or ()):
-                if len(members) > 1:
+                if members:
                     f = client.submit(_reduce_on_worker, n_pixels, *[order[i] for i in members],
                                       pure=False, key=f"renderer-group-{token}-{g}")
                     reductions[f] = g
@@ -228,11 +228,22 @@ class DaskBackend:
         Yields ("chunk", i, None) when chunk i is done on a worker (its sums stay there),
         ("group", g, ChunkSums) when group g's sums are in (a group of one chunk comes back as
         ("chunk", i, sums)), and None every `tick` seconds while nothing finishes. The client
-        thus receives one film per group: its ingress falls by up to the group size.
+        thus receives one film per group: its ingress falls by up to the group size. A group
+        whose film would take more bytes than its chunks (chunks of less than one pass over the
+        image, a group of a few passes: float64 films against float32 samples) comes back as
+        its chunks, which the render loop reduces in the same order: the same bits either way.
         """
         n_pixels = job.scene.camera.width * job.scene.camera.height
-        chunks, reductions = self._submit_all(job, ranges, render_chunk, groups, n_pixels)
-        single = {i for members in groups if len(members) == 1 for i in members}
+        channels = len(job.integrator.channels)
+
+        def worth_reducing(members):
+            parts = [ranges[i] for i in members]
+            return len(members) > 1 and (travel_bytes(parts, n_pixels, channels) <
+                                         sum(travel_bytes([r], n_pixels, channels) for r in parts))
+
+        reduce = [members if worth_reducing(members) else range(0) for members in groups]
+        chunks, reductions = self._submit_all(job, ranges, render_chunk, reduce, n_pixels)
+        single = {i for members, r in zip(groups, reduce) if not r for i in members}
         order = sorted(chunks, key=chunks.get)
         # chunk futures whose sums wait on the workers for the rest of their group
         self._held = {f: i for f, i in chunks.items() if i not in single}

@@ -97,18 +97,21 @@ def test_dask_gives_the_image_of_threads_bit_for_bit(local_cluster):
 
 
 def test_the_workers_reduce_groups_in_chunk_order(local_cluster):
-    """Order-sensitive sums, 13 chunks in groups of 4 (and a last group of 1), reduced on the
-    workers: the image of threads, which reduce the same groups in the render loop."""
+    """Order-sensitive sums in groups of chunks, reduced on the workers or in the render loop:
+    the image of threads, which reduce the same groups in the render loop."""
     import cloudpickle
 
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
     scene = renderer.load_builtin("cornell-box", res=8)
-    for group in (4, 1):
-        local = render_samples(scene, _WideRange(), spp=64, seed=2, chunk=317, group=group,
+    # groups of 4 chunks of 317 samples (about 5 passes over the 64 pixels) are reduced on the
+    # workers; groups of 1, and groups of 4 chunks of 20 samples (float32 samples are fewer
+    # bytes than a film) come back as chunks, reduced in the render loop
+    for group, chunk, spp, n in ((4, 317, 64, 13), (1, 317, 64, 13), (4, 20, 8, 26)):
+        local = render_samples(scene, _WideRange(), spp=spp, seed=2, chunk=chunk, group=group,
                                backend=ThreadBackend(3))
-        dask = render_samples(scene, _WideRange(), spp=64, seed=2, chunk=317, group=group,
+        dask = render_samples(scene, _WideRange(), spp=spp, seed=2, chunk=chunk, group=group,
                               backend=local_cluster)
-        assert dask.stats["chunks"] == 13 and dask.complete
+        assert dask.stats["chunks"] == n and dask.complete
         np.testing.assert_array_equal(local.image, dask.image)
         np.testing.assert_array_equal(local.variance, dask.variance)
 

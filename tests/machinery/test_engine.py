@@ -15,7 +15,7 @@ import pytest
 import renderer
 from renderer.engine import ProcessBackend, RenderJob, ThreadBackend, render_chunk, render_samples
 from renderer.engine.chunks import (group_chunks, merge_ranges, reduce_chunks, samples_per_pixel,
-                                   split_ranges)
+                                   split_ranges, travel_bytes)
 from renderer.film import Film
 from renderer.integrators import make_integrator
 from renderer.integrators.base import Integrator
@@ -186,6 +186,9 @@ def test_a_group_of_chunks_reduces_to_the_sums_of_its_samples():
     assert gaps.ranges == [(10, 40), (60, 130)] and gaps.samples == 100
     assert gaps.first_pixel == 0 and gaps.count.sum() == 100
     assert group_chunks(13, 4) == [range(0, 4), range(4, 8), range(8, 12), range(12, 13)]
+    for sums in parts + [group, small, gaps]:   # what the Dask backend weighs groups by
+        estimate = travel_bytes(sums.ranges, P, 3)
+        assert estimate <= len(pickle.dumps(sums)) < estimate + 1000
 
 
 def test_each_chunk_counts_its_own_rays_while_other_threads_trace():
