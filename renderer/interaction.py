@@ -18,7 +18,8 @@ class SurfaceInteraction:
     n, s, t: (3, m) the shading frame (n is the interpolated vertex normal on smooth meshes);
     prim: (m,) triangle index; material: (m,) BSDF index; emitter: (m,) area-emitter index or -1;
     distance: (m,) distance from the ray origin; uv: (2, m) texture coordinates (None when no
-    BSDF of the scene reads a texture).
+    BSDF of the scene reads a texture); dp_du, dp_dv: (3, m) world-space surface tangents
+    ∂p/∂u, ∂p/∂v (None unless a BSDF reads them: bump and normal maps).
     """
 
     p: np.ndarray
@@ -32,6 +33,8 @@ class SurfaceInteraction:
     emitter: np.ndarray
     distance: np.ndarray
     uv: np.ndarray | None = None
+    dp_du: np.ndarray | None = None
+    dp_dv: np.ndarray | None = None
 
 
 def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
@@ -59,9 +62,12 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
             n[:, smooth] = ns
             s[:, smooth], t[:, smooth] = coordinate_system(ns)
     uv = texture_coordinates(scene, prim, u, v, p) if getattr(scene, "needs_uv", False) else None
+    dp_du = dp_dv = None
+    if getattr(scene, "needs_tangents", False):
+        dp_du, dp_dv = surface_tangents(scene, prim, p)
     return SurfaceInteraction(p, p_error, ng, n, s, t, prim,
                               np.take(scene.tri_material, prim), np.take(scene.tri_emitter, prim),
-                              distance, uv)
+                              distance, uv, dp_du, dp_dv)
 
 
 def texture_coordinates(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray, p: np.ndarray):
@@ -70,9 +76,24 @@ def texture_coordinates(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray, p
     parameterisation at the hit point taken back to object space."""
     take = lambda a: np.take(a, prim, axis=1)
     uv = take(scene.tri_uv0) * (1 - u - v) + take(scene.tri_uv1) * u + take(scene.tri_uv2) * v
-    for lo, hi, uv_map, to_object in scene.uv_maps:
+    for lo, hi, uv_map, to_object, _ in scene.uv_maps:
         on = np.flatnonzero((prim >= lo) & (prim < hi))
         if on.size:
             q = to_object[:3, :3] @ p[:, on].astype(np.float64) + to_object[:3, 3:]
             uv[:, on] = uv_map(q)
     return uv.astype(np.float32)
+
+
+def surface_tangents(scene, prim: np.ndarray, p: np.ndarray):
+    """∂p/∂u, ∂p/∂v (3, m) float32 in world space at hits on triangles prim at points p: the
+    triangle's (`Scene.tri_dp_du/dv`), or, on shapes with an exact parameterisation, that
+    parameterisation's derivatives at the hit point, carried to world space by to_world."""
+    dp_du, dp_dv = np.take(scene.tri_dp_du, prim, axis=1), np.take(scene.tri_dp_dv, prim, axis=1)
+    for lo, hi, _, to_object, tangents in scene.uv_maps:
+        on = np.flatnonzero((prim >= lo) & (prim < hi))
+        if on.size:
+            q = to_object[:3, :3] @ p[:, on].astype(np.float64) + to_object[:3, 3:]
+            to_world = np.linalg.inv(to_object[:3, :3])
+            du, dv = tangents(q)
+            dp_du[:, on], dp_dv[:, on] = to_world @ du, to_world @ dv
+    return dp_du, dp_dv

@@ -2,7 +2,7 @@
 
 The registered plugins (kind "bsdf"), imported here so the registry reads in one place:
 diffuse, twosided, conductor, roughconductor, dielectric, plastic, roughplastic,
-roughdielectric, blendbsdf (blend.py), mask. Helpers: base (interface, groups), fresnel,
+roughdielectric, blendbsdf (blend.py), mask, bumpmap, normalmap (on perturbed.py). Helpers: base (interface, groups), fresnel,
 microfacet.
 """
 from .base import BSDF, BSDFSample, BSDFFlags
@@ -19,7 +19,9 @@ from .roughplastic import RoughPlastic
 from .roughdielectric import RoughDielectric
 from .blend import BlendBSDF
 from .mask import Mask
+from .bumpmap import BumpMap
+from .normalmap import NormalMap
 
 __all__ = ["BSDF", "BSDFSample", "BSDFFlags", "Conductor", "Diffuse", "TwoSided"]
 __all__ += ["Dielectric", "MicrofacetDistribution", "RoughConductor", "Plastic", "RoughPlastic",
-            "RoughDielectric", "BlendBSDF", "Mask", "Null", "ThinDielectric"]
+            "RoughDielectric", "BlendBSDF", "Mask", "Null", "ThinDielectric", "BumpMap", "NormalMap"]

@@ -18,7 +18,8 @@ class BSDFFlags(enum.Flag):
     DIFFUSE, GLOSSY, DELTA: the lobes' shapes. TRANSMISSION: some lobe crosses the surface
     (wi and wo on opposite sides). NULL: a lobe that lets light pass straight through, wi = −wo,
     as if the surface were not there (`mask`, `null`). SPATIALLY_VARYING: a parameter is a
-    texture, so the BSDF needs the hit's UVs (`HitAttributes`).
+    texture, so the BSDF needs the hit's UVs (`HitAttributes`). TANGENTS: it reads the hit's
+    surface tangents dp/du, dp/dv (bump and normal maps perturb the shading frame with them).
     """
 
     NONE = 0
@@ -28,6 +29,7 @@ class BSDFFlags(enum.Flag):
     TRANSMISSION = enum.auto()
     NULL = enum.auto()
     SPATIALLY_VARYING = enum.auto()
+    TANGENTS = enum.auto()
 
 
 #: the flags of lobes that `eval` and `pdf` can see (the others are deltas or null passes)
@@ -38,19 +40,21 @@ SMOOTH_LOBES = BSDFFlags.DIFFUSE | BSDFFlags.GLOSSY
 class HitAttributes:
     """What a BSDF may read about the n hit points it shades (the same n as its directions).
 
-    uv: (2, n) float32 texture coordinates; dp_du, dp_dv: (3, n) float32 surface tangents in
-    the local shading frame (for bump and normal maps), or None when not computed.
+    uv: (2, n) float32 texture coordinates; dp_du, dp_dv: (3, n) float32 surface tangents
+    ∂p/∂u, ∂p/∂v (world units per unit of uv) in the local shading frame, and ng (3, n) the
+    geometric normal in that frame (for bump and normal maps), or None when not computed.
     """
 
     uv: np.ndarray
     dp_du: np.ndarray | None = None
     dp_dv: np.ndarray | None = None
+    ng: np.ndarray | None = None
 
     def take(self, which: np.ndarray) -> "HitAttributes":
         """The attributes of the rays `which` (a boolean mask or indices)."""
         pick = lambda a: None if a is None else (a[:, which] if np.asarray(which).dtype == bool
                                                   else np.take(a, which, axis=1))
-        return HitAttributes(pick(self.uv), pick(self.dp_du), pick(self.dp_dv))
+        return HitAttributes(pick(self.uv), pick(self.dp_du), pick(self.dp_dv), pick(self.ng))
 
 
 def nested_bsdfs(props) -> list:

@@ -77,14 +77,20 @@ def each_group(groups: list[Group], ids: np.ndarray, skip_delta: bool = False):
 
 # -- BSDFs ---------------------------------------------------------------------------------
 def hit_attributes(si, rays=ALL):
-    """The `HitAttributes` (UVs) BSDFs may read, for the hits `rays` (indices, a mask or all), or
-    None when the scene has no textures (then the interaction carries no uv)."""
+    """The `HitAttributes` BSDFs may read, for the hits `rays` (indices, a mask or all): the
+    UVs, and the tangents and geometric normal in the local shading frame when the interaction
+    carries tangents; None when the scene has no textures (then the interaction has no uv)."""
     from ..bsdfs.base import HitAttributes
 
     uv = getattr(si, "uv", None)
     if uv is None:
         return None
-    return HitAttributes(uv[:, rays])
+    dp_du = getattr(si, "dp_du", None)
+    if dp_du is None:
+        return HitAttributes(uv[:, rays])
+    s, t, n = si.s[:, rays], si.t[:, rays], si.n[:, rays]
+    return HitAttributes(uv[:, rays], to_local(dp_du[:, rays], s, t, n),
+                         to_local(si.dp_dv[:, rays], s, t, n), to_local(si.ng[:, rays], s, t, n))
 
 
 def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None, eta_squared=None):

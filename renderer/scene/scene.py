@@ -56,7 +56,7 @@ class Mesh:
             return self.uv
         if self.uv_map is None:
             return None
-        uv_map, to_object = self.uv_map
+        uv_map, to_object = self.uv_map[:2]
         q = to_object[:3, :3] @ self.vertices.T.astype(np.float64) + to_object[:3, 3:]
         return uv_map(q).T.copy()
 
@@ -219,9 +219,14 @@ class Scene:
     def _build_uv(self):
         """Texture coordinates, only when some BSDF reads a texture (`needs_uv`): per-triangle
         corner uv `tri_uv0/1/2` (2, T) (a mesh's vertex uv, else the barycentric corners
-        (0, 0), (1, 0), (0, 1)), and `uv_maps` = [(triangle range, function, world-to-object)]
-        for the shapes whose exact parameterisation replaces the interpolation."""
-        self.needs_uv = any(b.flags & BSDFFlags.SPATIALLY_VARYING for b in self.bsdfs)
+        (0, 0), (1, 0), (0, 1)), and `uv_maps` = [(triangle range, function, world-to-object,
+        tangent function)] for the shapes whose exact parameterisation replaces the
+        interpolation. When a BSDF reads tangents (`needs_tangents`: bump and normal maps) also
+        `tri_dp_du`, `tri_dp_dv` (3, T): each triangle's ∂p/∂u, ∂p/∂v from its corners' uv
+        (two tangents perpendicular to its normal where the uv triangle is degenerate)."""
+        self.needs_tangents = any(b.flags & BSDFFlags.TANGENTS for b in self.bsdfs)
+        self.needs_uv = self.needs_tangents or any(b.flags & BSDFFlags.SPATIALLY_VARYING
+                                                   for b in self.bsdfs)
         self.uv_maps = []
         if not self.needs_uv:
             return
@@ -240,6 +245,18 @@ class Scene:
             start += count
         self.tri_uv0, self.tri_uv1, self.tri_uv2 = (
             np.ascontiguousarray(np.concatenate(c).T, np.float32) for c in corners)
+        if self.needs_tangents:
+            from ..uv_maps import triangle_tangents
+
+            dp_du, dp_dv, valid = triangle_tangents(self.tri_e1.T.astype(np.float64),
+                                                    self.tri_e2.T.astype(np.float64),
+                                                    self.tri_uv0.T, self.tri_uv1.T, self.tri_uv2.T)
+            self.tri_dp_du = np.ascontiguousarray(dp_du.T, np.float32)
+            self.tri_dp_dv = np.ascontiguousarray(dp_dv.T, np.float32)
+            bad = np.flatnonzero(~valid)
+            if bad.size:
+                self.tri_dp_du[:, bad] = self.tri_s[:, bad]
+                self.tri_dp_dv[:, bad] = self.tri_t[:, bad]
     def _media_arrays(self):
         """Participating media (chapter 8): `media` lists every medium once; `tri_interior` and
         `tri_exterior` (T,) int32 index into it (−1: vacuum); `camera_medium` is the index of the

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene.properties import located
-from ..uv_maps import UV_MAPS
+from ..uv_maps import UV_MAPS, UV_TANGENTS
 from ..scene.scene import Mesh
 from . import geometry as geo
 
@@ -55,7 +55,8 @@ class Shape:
         # object-space hit point, or the file's per-vertex uv
         uv_map = None
         if shape.uv_name is not None:
-            uv_map = (UV_MAPS[shape.uv_name], np.linalg.inv(shape.object_to_world(to_world)))
+            to_object = np.linalg.inv(shape.object_to_world(to_world))
+            uv_map = (UV_MAPS[shape.uv_name], to_object, UV_TANGENTS[shape.uv_name])
         return Mesh(name, v, f, bsdf, n, emitter, uv=getattr(shape, "vertex_uv", None), uv_map=uv_map,
                     interior=interior, exterior=exterior)
 

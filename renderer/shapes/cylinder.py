@@ -66,9 +66,11 @@ class Cylinder(Shape):
             raise props.where.error("a cylinder needs p0 and p1 apart")
         return shape
 
-    def triangles(self, props, to_world, flip, what):
-        with located(props.at("segments")):
-            mesh = tube(self.segments)
+    uv_name = "cylinder"
+
+    def object_to_world(self, to_world):
+        """to_world · translate(p0) · frame(p1 − p0) · scale(r, r, |p1 − p0|): the unit tube's
+        object space, where Mitsuba's u = φ/2π, v = z apply."""
         axis = self.p1 - self.p0
         length = float(np.linalg.norm(axis))
         z = axis / length
@@ -76,5 +78,9 @@ class Cylinder(Shape):
                 for a in coordinate_system(z.reshape(3, 1)))
         frame = np.eye(4)
         frame[:3, 0], frame[:3, 1], frame[:3, 2] = x, y, z
-        m = to_world @ tf.translate(self.p0) @ frame @ tf.scale([self.radius, self.radius, length])
-        return geo.place(*mesh, m, flip)
+        return to_world @ tf.translate(self.p0) @ frame @ tf.scale([self.radius, self.radius, length])
+
+    def triangles(self, props, to_world, flip, what):
+        with located(props.at("segments")):
+            mesh = tube(self.segments)
+        return geo.place(*mesh, self.object_to_world(to_world), flip)

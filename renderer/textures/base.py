@@ -31,6 +31,12 @@ class Texture:
         """The texture's average value as one number (Mitsuba's `Texture::mean`)."""
         raise NotImplementedError(f"{type(self).__name__}.mean")
 
+    def eval_1_grad(self, uv: np.ndarray | None) -> np.ndarray:
+        """The gradient (∂f/∂u, ∂f/∂v) (2, n) float32 of the scalar lookup `eval_1` at uv (what
+        `bumpmap` reads). Textures that cannot differentiate themselves say so."""
+        raise ValueError(f"{type(self).__name__} has no gradient: a bump map needs a bitmap "
+                         "(or a constant) texture")
+
     def max(self) -> float:
         """An upper bound of the scalar values (for parameter checks)."""
         raise NotImplementedError(f"{type(self).__name__}.max")
@@ -73,6 +79,10 @@ class ConstantTexture(Texture):
     def mean(self):
         # Mitsuba averages a constant rgb's channels (a bitmap's mean is its mean luminance)
         return float(self.value.mean())
+
+    def eval_1_grad(self, uv=None):
+        n = 1 if uv is None else np.shape(uv)[1]
+        return np.zeros((2, n), np.float32)
 
     def max(self):
         return float(self.value.max())

@@ -144,6 +144,36 @@ class Bitmap(Texture):
     def eval_1(self, uv):
         return self._lookup(self._flat_lum[None, :], uv)[0]
 
+    def eval_1_grad(self, uv):
+        """(∂f/∂u, ∂f/∂v) (2, n) of the scalar lookup: the exact derivative of the bilinear
+        interpolant inside the texel cell (times the resolution, and through `to_uv` by the
+        transpose of its linear part); 0 with nearest filtering, which is piecewise constant."""
+        uv = self._need_uv(uv)
+        if self.filter_type == "nearest":
+            return np.zeros((2, uv.shape[1]), np.float32)
+        uv = apply_uv_transform(self.to_uv, uv)
+        (v00, v10, v01, v11), fx, fy = self._corners(self._flat_lum[None, :], uv)
+        # partials per texel step along x (u) and y (v)
+        dx = (1 - fy) * (v10 - v00)[0] + fy * (v11 - v01)[0]
+        dy = (1 - fx) * (v01 - v00)[0] + fx * (v11 - v10)[0]
+        dx, dy = dx.astype(np.float64) * self.width, dy.astype(np.float64) * self.height
+        a = self.to_uv[:, :2]
+        return np.stack([a[0, 0] * dx + a[1, 0] * dy, a[0, 1] * dx + a[1, 1] * dy]).astype(np.float32)
+
+    def _corners(self, table: np.ndarray, uv):
+        """The four texels (C, n) around uv (after `to_uv`) for bilinear filtering (x0y0, x1y0,
+        x0y1, x1y1) and the weights fx, fy (n,) of the second column and row."""
+        w, h = self.width, self.height
+        x = uv[0].astype(np.float64) * w - 0.5
+        y = uv[1].astype(np.float64) * h - 0.5
+        x0, y0 = np.floor(x), np.floor(y)
+        fx, fy = (x - x0).astype(np.float32), (y - y0).astype(np.float32)
+        x0, y0 = x0.astype(np.int64), y0.astype(np.int64)
+        ix0, ix1 = wrap_index(x0, w, self.wrap_mode), wrap_index(x0 + 1, w, self.wrap_mode)
+        iy0, iy1 = wrap_index(y0, h, self.wrap_mode) * w, wrap_index(y0 + 1, h, self.wrap_mode) * w
+        return ((np.take(table, iy0 + ix0, axis=1), np.take(table, iy0 + ix1, axis=1),
+                 np.take(table, iy1 + ix0, axis=1), np.take(table, iy1 + ix1, axis=1)), fx, fy)
+
     def _lookup(self, table: np.ndarray, uv) -> np.ndarray:
         """Filtered values (C, n) float32 of `table` (C, H·W) at uv (2, n)."""
         uv = apply_uv_transform(self.to_uv, self._need_uv(uv))
@@ -155,12 +185,7 @@ class Bitmap(Texture):
             iy = wrap_index(np.floor(y).astype(np.int64), h, self.wrap_mode)
             return np.take(table, iy * w + ix, axis=1)
         # bilinear: the four texel centres around p = uv·res − ½
-        x, y = x - 0.5, y - 0.5
-        x0, y0 = np.floor(x), np.floor(y)
-        fx, fy = (x - x0).astype(np.float32), (y - y0).astype(np.float32)
-        x0, y0 = x0.astype(np.int64), y0.astype(np.int64)
-        ix0, ix1 = wrap_index(x0, w, self.wrap_mode), wrap_index(x0 + 1, w, self.wrap_mode)
-        iy0, iy1 = wrap_index(y0, h, self.wrap_mode) * w, wrap_index(y0 + 1, h, self.wrap_mode) * w
-        top = np.take(table, iy0 + ix0, axis=1) * (1 - fx) + np.take(table, iy0 + ix1, axis=1) * fx
-        bottom = np.take(table, iy1 + ix0, axis=1) * (1 - fx) + np.take(table, iy1 + ix1, axis=1) * fx
+        (v00, v10, v01, v11), fx, fy = self._corners(table, uv)
+        top = v00 * (1 - fx) + v10 * fx
+        bottom = v01 * (1 - fx) + v11 * fx
         return (top * (1 - fy) + bottom * fy).astype(np.float32)

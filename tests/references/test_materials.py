@@ -6,6 +6,10 @@
   same spp are printed (the note quotes them): NEE wins on the sun, BSDF sampling cannot find
   it, MIS has the lowest variance of the three.
 
+- `bump-plates`: a normal-mapped diffuse plate and a bump-mapped rough plastic plate under the
+  same sky: the tangents, the height gradient, the normal map's tangent frame, the flip of
+  invalid normals and the shadow-terminator term against Mitsuba's render.
+
 Each comparison is the statistical image test at α = 0.01, Šidák-corrected over N_TESTS.
 """
 from __future__ import annotations
@@ -18,7 +22,7 @@ from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
 from renderer.verify import sidak
 
-N_TESTS = 3
+N_TESTS = 4
 ALPHA = sidak(0.01, N_TESTS)
 VARIANCES = {}
 
@@ -40,3 +44,11 @@ def test_envmap_spheres_match_mitsuba_with_each_strategy(integrator, spp, reques
     assert_images_agree(result.image, result.variance, ref.image, ref.variance,
                         name=request.node.name, alpha=ALPHA, request=request)
 
+
+
+@pytest.mark.chapter(9)
+@pytest.mark.item("ch09.bsdf-sampling")
+def test_bump_and_normal_mapped_plates_match_mitsuba(request):
+    ref, result = _render("bump-plates", "path", 64, seed=23)
+    assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                        name=request.node.name, alpha=ALPHA, request=request)
