@@ -19,7 +19,9 @@ class SurfaceInteraction:
     prim: (m,) triangle index; material: (m,) BSDF index; emitter: (m,) area-emitter index or -1;
     distance: (m,) distance from the ray origin; uv: (2, m) texture coordinates (None when no
     BSDF of the scene reads a texture); dp_du, dp_dv: (3, m) world-space surface tangents
-    ∂p/∂u, ∂p/∂v (None unless a BSDF reads them: bump and normal maps).
+    ∂p/∂u, ∂p/∂v (None unless a BSDF reads them: bump and normal maps); bary: (2, m) the
+    hits' barycentrics and attribute_tables the scene's `mesh_attributes`, when its meshes carry
+    attributes (for `mesh_attribute` textures).
     """
 
     p: np.ndarray
@@ -35,6 +37,8 @@ class SurfaceInteraction:
     uv: np.ndarray | None = None
     dp_du: np.ndarray | None = None
     dp_dv: np.ndarray | None = None
+    bary: np.ndarray | None = None
+    attribute_tables: dict | None = None
 
 
 def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
@@ -65,9 +69,12 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
     dp_du = dp_dv = None
     if getattr(scene, "needs_tangents", False):
         dp_du, dp_dv = surface_tangents(scene, prim, p)
+    bary = tables = None
+    if getattr(scene, "mesh_attributes", None) and uv is not None:
+        bary, tables = np.stack([u, v]).astype(np.float32), scene.mesh_attributes
     return SurfaceInteraction(p, p_error, ng, n, s, t, prim,
                               np.take(scene.tri_material, prim), np.take(scene.tri_emitter, prim),
-                              distance, uv, dp_du, dp_dv)
+                              distance, uv, dp_du, dp_dv, bary, tables)
 
 
 def texture_coordinates(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray, p: np.ndarray):

@@ -49,12 +49,15 @@ class HitAttributes:
     dp_du: np.ndarray | None = None
     dp_dv: np.ndarray | None = None
     ng: np.ndarray | None = None
+    #: the mesh attributes of the hits (`MeshAttributes`), when the scene's meshes carry any
+    attributes: object | None = None
 
     def take(self, which: np.ndarray) -> "HitAttributes":
         """The attributes of the rays `which` (a boolean mask or indices)."""
         pick = lambda a: None if a is None else (a[:, which] if np.asarray(which).dtype == bool
                                                   else np.take(a, which, axis=1))
-        return HitAttributes(pick(self.uv), pick(self.dp_du), pick(self.dp_dv), pick(self.ng))
+        attributes = None if self.attributes is None else self.attributes.take(which)
+        return HitAttributes(pick(self.uv), pick(self.dp_du), pick(self.dp_dv), pick(self.ng), attributes)
 
 
 def nested_bsdfs(props) -> list:
@@ -69,9 +72,11 @@ def nested_bsdfs(props) -> list:
     return [built[i][1] for i in order]
 
 
-def hit_uv(hit: HitAttributes | None):
-    """The uv (2, n) of `hit`, or None (textures that do not vary need none)."""
-    return None if hit is None else hit.uv
+def lookup_at(hit: HitAttributes | None):
+    """What a BSDF's textures are looked up at: the hits' `HitAttributes` (textures read its uv,
+    `mesh_attribute` its triangles and barycentrics), or None (textures that do not vary need
+    nothing)."""
+    return hit
 
 
 @dataclass

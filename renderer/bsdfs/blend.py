@@ -13,7 +13,7 @@ import numpy as np
 
 from ..registry import register
 from ..textures import as_texture, texture_to_mitsuba
-from .base import BSDF, BSDFFlags, BSDFSample, hit_uv, nested_bsdfs
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at, nested_bsdfs
 
 
 @register("bsdf", "blendbsdf")
@@ -54,7 +54,7 @@ class BlendBSDF(BSDF):
         return (1 - w) * self.bsdfs[0].albedo() + w * self.bsdfs[1].albedo()
 
     def _w(self, hit, n):
-        w = np.clip(self.weight.eval_1(hit_uv(hit)), 0, 1).astype(np.float64)
+        w = np.clip(self.weight.eval_1(lookup_at(hit)), 0, 1).astype(np.float64)
         return np.broadcast_to(w, (n,))
 
     def eval(self, wo, wi, hit=None):

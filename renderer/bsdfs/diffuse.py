@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import BSDF, BSDFFlags, BSDFSample, hit_uv
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from ..registry import register
 from ..textures import Texture, texture_to_mitsuba
 from ..sampling import cosine_hemisphere
@@ -28,7 +28,11 @@ class Diffuse(BSDF):
         self.texture = reflectance if isinstance(reflectance, Texture) and not reflectance.is_constant else None
         if self.texture is not None:
             self.flags = BSDFFlags.DIFFUSE | BSDFFlags.SPATIALLY_VARYING
-            reflectance = self.texture.mean()
+            try:
+                reflectance = self.texture.mean()
+            except ValueError:
+                # a texture without a mean (mesh_attribute): ρ is only ever looked up per hit
+                reflectance = np.nan
         elif isinstance(reflectance, Texture):
             reflectance = reflectance.eval(None)
         rho = np.broadcast_to(np.asarray(reflectance, np.float32).reshape(-1, 1), (3, 1)) \
@@ -38,7 +42,7 @@ class Diffuse(BSDF):
 
     def _rho(self, hit):
         """ρ (3, 1) or (3, n): the texture looked up at the hits, or the constant(s)."""
-        return self.rho if self.texture is None else self.texture.eval(hit_uv(hit))
+        return self.rho if self.texture is None else self.texture.eval(lookup_at(hit))
 
     @property
     def reflectance(self) -> np.ndarray:
@@ -57,6 +61,8 @@ class Diffuse(BSDF):
         return {"type": "diffuse", "reflectance": value}
 
     def albedo(self):
+        if np.isnan(self.rho).any():
+            raise ValueError(f"{self.texture!r} has no mean value: the albedo AOV cannot show it")
         return self.rho
 
     def batch_key(self):

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..registry import register
 from ..textures import as_texture, texture_to_mitsuba
-from .base import BSDF, BSDFFlags, BSDFSample, hit_uv, nested_bsdfs
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at, nested_bsdfs
 
 
 @register("bsdf", "mask")
@@ -53,7 +53,7 @@ class Mask(BSDF):
         return self.nested.albedo()
 
     def _a(self, hit, n):
-        a = np.clip(self.opacity.eval_1(hit_uv(hit)), 0, 1).astype(np.float64)
+        a = np.clip(self.opacity.eval_1(lookup_at(hit)), 0, 1).astype(np.float64)
         return np.broadcast_to(a, (n,))
 
     def eval(self, wo, wi, hit=None):

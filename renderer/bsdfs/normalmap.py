@@ -57,5 +57,5 @@ class NormalMap(PerturbedFrameBSDF):
                 "use_shadowing_function": self.use_shadowing_function, "bsdf": self.nested.to_mitsuba()}
 
     def perturbation(self, hit, s_m, t_m):
-        c = 2 * self.normalmap.eval(hit.uv).astype(np.float64) - 1
+        c = 2 * self.normalmap.eval(hit).astype(np.float64) - 1
         return s_m * c[0] + t_m * c[1] + np.stack([np.zeros_like(c[2]), np.zeros_like(c[2]), c[2]])

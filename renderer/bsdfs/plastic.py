@@ -25,7 +25,7 @@ from ..registry import register
 from ..sampling import cosine_hemisphere
 from ..scene.properties import located
 from ..textures import as_texture, texture_to_mitsuba
-from .base import BSDF, BSDFFlags, BSDFSample, hit_uv
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from .conductor import reflect
 from .dielectric import ior_property, lookup_ior
 from .fresnel import fresnel_dielectric, fresnel_diffuse_reflectance
@@ -125,7 +125,7 @@ class Plastic(CoatedBase, BSDF):
 
     def eval(self, wo, wi, hit=None):
         upper = (wo[2] > 0) & (wi[2] > 0)
-        f, _ = self._diffuse_value(wo, wi, hit_uv(hit))
+        f, _ = self._diffuse_value(wo, wi, lookup_at(hit))
         return np.where(upper, f, 0).astype(np.float32)
 
     def pdf(self, wo, wi, hit=None):
@@ -138,7 +138,7 @@ class Plastic(CoatedBase, BSDF):
         if u_lobe is None:
             raise ValueError("plastic chooses between two lobes: sample() needs u_lobe")
         wo = np.asarray(wo, np.float32)
-        uv = hit_uv(hit)
+        uv = lookup_at(hit)
         n = wo.shape[1]
         F_o = fresnel_dielectric(wo[2], self.eta)[0].astype(np.float64)
         p_s, p_d = self._lobe_probabilities(F_o)

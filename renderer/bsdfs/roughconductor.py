@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import BSDF, BSDFFlags, BSDFSample, hit_uv
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from ..textures import Texture, as_texture, texture_to_mitsuba
 from .fresnel import fresnel_conductor
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
@@ -204,7 +204,7 @@ class RoughConductor(BSDF):
         if self.alpha_textures is None:
             return self.distribution
         tu, tv = self.alpha_textures
-        uv = hit_uv(hit)
+        uv = lookup_at(hit)
         return self.distribution.with_alpha(tu.eval_1(uv), tv.eval_1(uv))
 
     def _terms(self, wo, wi, shadowing: bool = True, hit=None):

@@ -31,7 +31,7 @@ from ..registry import register
 from ..scene.export import rgb
 from ..scene.properties import located
 from ..textures import as_texture, texture_to_mitsuba
-from .base import BSDF, BSDFFlags, BSDFSample, hit_uv
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from .dielectric import ior_property, lookup_ior
 from .fresnel import fresnel_dielectric
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
@@ -144,7 +144,7 @@ class RoughDielectric(BSDF):
     def eval(self, wo, wi, hit=None):
         wo = np.asarray(wo, np.float64)
         wi = np.asarray(wi, np.float64)
-        d = self._distr(hit_uv(hit))
+        d = self._distr(lookup_at(hit))
         reflect, eta, m, dot_o, dot_i = self._geometry(wo, wi)
         D = d._D(m)
         G = d._G1(wo, m) * d._G1(wi, m)
@@ -176,7 +176,7 @@ class RoughDielectric(BSDF):
         return np.where(facing & (wo[2] != 0) & (wi[2] != 0) & np.isfinite(pdf), pdf, 0)
 
     def pdf(self, wo, wi, hit=None):
-        return self._pdf(np.asarray(wo, np.float64), np.asarray(wi, np.float64), hit_uv(hit)).astype(np.float32)
+        return self._pdf(np.asarray(wo, np.float64), np.asarray(wi, np.float64), lookup_at(hit)).astype(np.float32)
 
     def sample(self, wo, u, u_lobe=None, hit=None):
         if u_lobe is None:
@@ -184,7 +184,7 @@ class RoughDielectric(BSDF):
                              "sample() needs u_lobe")
         wo = np.asarray(wo, np.float32)
         wo64 = wo.astype(np.float64)
-        uv = hit_uv(hit)
+        uv = lookup_at(hit)
         d = self._distr(uv, wo64[2])
         side = np.where(wo64[2] < 0, -1.0, 1.0)
         uu = _uniforms(u)

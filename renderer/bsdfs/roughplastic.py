@@ -33,7 +33,7 @@ from ..lazy import lazy_module
 from ..registry import register
 from ..sampling import _concentric_polar, cosine_hemisphere
 from ..scene.properties import located
-from .base import BSDF, BSDFFlags, BSDFSample, hit_uv
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from .fresnel import fresnel_dielectric
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
 from .plastic import CoatedBase
@@ -213,12 +213,12 @@ class RoughPlastic(CoatedBase, BSDF):
 
     def eval(self, wo, wi, hit=None):
         upper = (wo[2] > 0) & (wi[2] > 0)
-        specular, diffuse, D, *_ = self._terms(wo, wi, hit_uv(hit))
+        specular, diffuse, D, *_ = self._terms(wo, wi, lookup_at(hit))
         f = np.where(D > 0, specular, 0) + diffuse
         return np.where(upper, f, 0).astype(np.float32)
 
     def pdf(self, wo, wi, hit=None):
-        _, _, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, hit_uv(hit))
+        _, _, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit))
         return self._pdf(np.asarray(wo, np.float64), np.asarray(wi, np.float64),
                          D, g1_o, dot, h_z, t_o).astype(np.float32)
 
@@ -227,7 +227,7 @@ class RoughPlastic(CoatedBase, BSDF):
             raise ValueError("roughplastic chooses between two lobes: sample() needs u_lobe")
         wo = np.asarray(wo, np.float32)
         wo64 = wo.astype(np.float64)
-        uv = hit_uv(hit)
+        uv = lookup_at(hit)
         d = self.distribution
         t_o = lookup_table(self.external_transmittance, wo64[2])
         specular = np.asarray(u_lobe) < self._lobe_probabilities(t_o)[0]

@@ -85,12 +85,18 @@ def hit_attributes(si, rays=ALL):
     uv = getattr(si, "uv", None)
     if uv is None:
         return None
+    attributes = None
+    if getattr(si, "bary", None) is not None:
+        from ..textures.mesh_attribute import MeshAttributes
+
+        attributes = MeshAttributes(si.attribute_tables, si.prim[rays], si.bary[:, rays])
     dp_du = getattr(si, "dp_du", None)
     if dp_du is None:
-        return HitAttributes(uv[:, rays])
+        return HitAttributes(uv[:, rays], attributes=attributes)
     s, t, n = si.s[:, rays], si.t[:, rays], si.n[:, rays]
     return HitAttributes(uv[:, rays], to_local(dp_du[:, rays], s, t, n),
-                         to_local(si.dp_dv[:, rays], s, t, n), to_local(si.ng[:, rays], s, t, n))
+                         to_local(si.dp_dv[:, rays], s, t, n), to_local(si.ng[:, rays], s, t, n),
+                         attributes)
 
 
 def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None, eta_squared=None):

@@ -39,6 +39,8 @@ class Mesh:
     #: participating media inside (behind the front face) and outside; None is vacuum
     interior: object | None = None
     exterior: object | None = None
+    #: mesh attributes for `mesh_attribute` textures: {"vertex_NAME": (V, C), "face_NAME": (F, C)}
+    attributes: dict | None = None
 
     def __post_init__(self):
         self.vertices = np.ascontiguousarray(self.vertices, np.float32).reshape(-1, 3)
@@ -228,6 +230,7 @@ class Scene:
         self.needs_uv = self.needs_tangents or any(b.flags & BSDFFlags.SPATIALLY_VARYING
                                                    for b in self.bsdfs)
         self.uv_maps = []
+        self.mesh_attributes = {}
         if not self.needs_uv:
             return
         corners = [[], [], []]
@@ -245,6 +248,7 @@ class Scene:
             start += count
         self.tri_uv0, self.tri_uv1, self.tri_uv2 = (
             np.ascontiguousarray(np.concatenate(c).T, np.float32) for c in corners)
+        self._build_attributes()
         if self.needs_tangents:
             from ..uv_maps import triangle_tangents
 
@@ -257,6 +261,31 @@ class Scene:
             if bad.size:
                 self.tri_dp_du[:, bad] = self.tri_s[:, bad]
                 self.tri_dp_dv[:, bad] = self.tri_t[:, bad]
+    def _build_attributes(self):
+        """`mesh_attributes` = {name: (values at corner 0, 1, 2), each (C, T) float32} for every
+        attribute some mesh carries (a face attribute has the same value at its three corners);
+        the triangles of meshes without it read 0."""
+        names = sorted({k for mesh in self.meshes for k in (mesh.attributes or {})})
+        self.mesh_attributes = {}
+        for name in names:
+            width = max(np.shape(mesh.attributes[name])[1] for mesh in self.meshes
+                        if name in (mesh.attributes or {}))
+            corners = [[], [], []]
+            for mesh in self.meshes:
+                values = (mesh.attributes or {}).get(name)
+                count = len(mesh.faces)
+                for k in range(3):
+                    if values is None:
+                        part = np.zeros((count, width), np.float32)
+                    elif name.startswith("face_"):
+                        part = np.asarray(values, np.float32)
+                    else:
+                        part = np.asarray(values, np.float32)[mesh.faces[:, k]]
+                    if part.shape[1] < width:
+                        part = np.pad(part, ((0, 0), (0, width - part.shape[1])))
+                    corners[k].append(part)
+            self.mesh_attributes[name] = tuple(np.ascontiguousarray(np.concatenate(c).T) for c in corners)
+
     def _media_arrays(self):
         """Participating media (chapter 8): `media` lists every medium once; `tri_interior` and
         `tri_exterior` (T,) int32 index into it (−1: vacuum); `camera_medium` is the index of the

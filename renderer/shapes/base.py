@@ -58,7 +58,8 @@ class Shape:
             to_object = np.linalg.inv(shape.object_to_world(to_world))
             uv_map = (UV_MAPS[shape.uv_name], to_object, UV_TANGENTS[shape.uv_name])
         return Mesh(name, v, f, bsdf, n, emitter, uv=getattr(shape, "vertex_uv", None), uv_map=uv_map,
-                    interior=interior, exterior=exterior)
+                    interior=interior, exterior=exterior,
+                    attributes=dict(getattr(shape, "mesh_attributes", None) or {}))
 
     @classmethod
     def read(cls, props) -> "Shape":

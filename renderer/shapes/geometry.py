@@ -158,14 +158,15 @@ def angle_weighted_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
 
 
 def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool,
-                   flip_tex_coords: bool = True):
+                   flip_tex_coords: bool = True, attributes: dict | None = None):
     """Read an `obj` or `ply` file: (vertices, faces, normals, uv) in object space.
 
     normals are the file's vertex normals, or None when the file has none or `face_normals` asks
     for flat shading; uv (V, 2) the texture coordinates, or None. OBJ files are read by
     `renderer.obj_reader` (Mitsuba's face-varying vertices, fans, `flip_tex_coords`); PLY by
     trimesh (u/v, s/t or texture_u/texture_v, not flipped, as Mitsuba). `shown` is the file name
-    as the scene wrote it, used in error messages.
+    as the scene wrote it, used in error messages. `attributes`, when given, receives a PLY's
+    mesh attributes ({"vertex_color": (V, 3), ...}, see `ply_attributes`).
     """
     import trimesh
 
@@ -194,6 +195,10 @@ def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool,
             uvs.append(None if tex is None or len(tex) != len(mesh.vertices)
                        else np.asarray(tex, np.float64).reshape(-1, 2))
             offset += len(mesh.vertices)
+            if attributes is not None and len(parts) == 1:
+                from .ply_attributes import ply_attributes
+
+                attributes.update(ply_attributes(part.get("metadata", {}).get("_ply_raw", {})))
     except (OSError, ValueError, KeyError, IndexError, TypeError, AttributeError) as e:
         raise SceneError(f"cannot parse {fmt} file '{shown}': {e}") from None
     if not faces or sum(len(x) for x in faces) == 0:

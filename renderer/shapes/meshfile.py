@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import warnings
+
+import numpy as np
 from ..registry import register
 from ..scene.properties import located
 from . import geometry as geo
@@ -23,6 +25,8 @@ class MeshFile(Shape):
         self.flip_tex_coords = flip_tex_coords
         #: the file's texture coordinates (V, 2), once read (None without)
         self.vertex_uv = None
+        #: the file's mesh attributes ({"vertex_color": (V, 3), "face_x": (F, C), ...})
+        self.mesh_attributes = {}
 
     @classmethod
     def read(cls, props):
@@ -31,7 +35,8 @@ class MeshFile(Shape):
     def load(self, path, props):
         """Object-space (vertices, faces, normals or None) from the resolved file `path`."""
         v, f, n, self.vertex_uv = geo.read_mesh_file(path, props.type, self.filename,
-                                                     self.face_normals, self.flip_tex_coords)
+                                                     self.face_normals, self.flip_tex_coords,
+                                                     self.mesh_attributes)
         return v, f, n
 
     def triangles(self, props, to_world, flip, what):
@@ -39,7 +44,10 @@ class MeshFile(Shape):
         with located(props.at("filename")):
             v, f, n = self.load(path, props)
         v, f, n = geo.place(v, f, n, to_world, flip, normals_define_front=n is not None)
-        f, dropped = geo.drop_degenerate(v, f)
+        kept = geo.triangle_areas(np.asarray(v, np.float32), f) > 0
+        f, dropped = f[kept], int((~kept).sum())
+        for name in [k for k in self.mesh_attributes if k.startswith("face_")]:
+            self.mesh_attributes[name] = self.mesh_attributes[name][kept]
         if dropped and len(f):
             warnings.warn(f"{props.where}: {what}: dropped {dropped} zero-area triangle(s)",
                           stacklevel=2)

@@ -42,12 +42,21 @@ class Texture:
         raise NotImplementedError(f"{type(self).__name__}.max")
 
     def _need_uv(self, uv):
+        uv = getattr(uv, "uv", uv)            # a HitAttributes: its uv
         if uv is None:
             raise ValueError(f"{self!r} varies over the surface: it needs UV coordinates")
         uv = np.asarray(uv, np.float32)
         if uv.ndim != 2 or uv.shape[0] != 2:
             raise ValueError(f"uv must be a (2, n) array, got shape {uv.shape}")
         return uv
+
+
+def lookup_count(at) -> int:
+    """How many points a lookup is for: uv (2, n), a HitAttributes, or None (one value)."""
+    if at is None:
+        return 1
+    uv = getattr(at, "uv", at)
+    return 1 if uv is None else np.shape(uv)[1]
 
 
 class ConstantTexture(Texture):
@@ -66,14 +75,14 @@ class ConstantTexture(Texture):
         return f"ConstantTexture({float(self.value[0]) if self.scalar else self.value.tolist()})"
 
     def eval(self, uv=None):
-        n = 1 if uv is None else np.shape(uv)[1]
+        n = lookup_count(uv)
         return np.repeat(self.value[:, None], n, axis=1) if n != 1 else self.value[:, None].copy()
 
     def eval_1(self, uv=None):
         # Mitsuba reads a constant rgb as one number by averaging its channels (a bitmap's
         # rgb texels are read through their luminance instead)
         v = np.float32(self.value.mean())
-        n = 1 if uv is None else np.shape(uv)[1]
+        n = lookup_count(uv)
         return np.full(n, v, np.float32)
 
     def mean(self):
@@ -81,7 +90,7 @@ class ConstantTexture(Texture):
         return float(self.value.mean())
 
     def eval_1_grad(self, uv=None):
-        n = 1 if uv is None else np.shape(uv)[1]
+        n = lookup_count(uv)
         return np.zeros((2, n), np.float32)
 
     def max(self):

@@ -41,6 +41,7 @@ REQUIRED = {("shape", "obj"): {"filename": "t.obj"}, ("shape", "ply"): {"filenam
             ("shape", "serialized"): {"filename": "t.serialized"},
             ("bsdf", "twosided"): {"bsdf": {"type": "diffuse"}}, ("sensor", "perspective"): {"fov": 30},
             ("bsdf", "mask"): {"bsdf": {"type": "diffuse"}},
+            ("texture", "mesh_attribute"): {"name": "vertex_color"},
             ("bsdf", "bumpmap"): {"texture": {"type": "bitmap", "filename": "t.exr", "raw": True},
                                   "bsdf": {"type": "diffuse"}},
             ("bsdf", "normalmap"): {"normalmap": {"type": "bitmap", "filename": "t.exr", "raw": True},
