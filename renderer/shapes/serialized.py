@@ -106,6 +106,7 @@ class SerializedMesh(MeshFile):
 
     def __init__(self, filename: str, shape_index: int = 0, face_normals: bool = False):
         self.filename, self.shape_index, self.face_normals = filename, shape_index, face_normals
+        self.vertex_uv, self.mesh_attributes = None, {}
 
     @classmethod
     def read(cls, props):

@@ -130,6 +130,9 @@ def test_bsdf_pdf_is_the_density_of_its_sampler(name, view):
 #: registered BSDF types with only delta lobes: `pdf` is 0 by definition; their lobe choice is
 #: tested in test_bsdf_dielectric.py and chapter 4's mirror tests
 DELTA_ONLY = {"conductor", "dielectric", "null", "thindielectric"}
+#: adapters that need a hit's tangents and uv to sample at all: their χ² against their own pdf
+#: runs on random hits in tests/materials/test_perturbed.py
+NEED_A_HIT = {"bumpmap", "normalmap"}
 
 
 def test_every_registered_bsdf_is_in_the_catalogue():
@@ -139,7 +142,7 @@ def test_every_registered_bsdf_is_in_the_catalogue():
 
     plugins = registered("bsdf")
     covered = {plugins[d["type"]] for d in CATALOGUE.values() if d["type"] in plugins}
-    covered |= {plugins[name] for name in DELTA_ONLY if name in plugins}
+    covered |= {plugins[name] for name in DELTA_ONLY | NEED_A_HIT if name in plugins}
     missing = sorted(name for name, cls in plugins.items() if cls not in covered)
     assert not missing, (f"BSDF plugins whose pdf is not tested against their sampler: "
                          f"{', '.join(missing)}; add a Mitsuba dict for each to CATALOGUE in {__file__}")
