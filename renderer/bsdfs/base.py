@@ -79,6 +79,35 @@ def lookup_at(hit: HitAttributes | None):
     return hit
 
 
+def tint_parameter(value, name: str):
+    """A colour factor Mitsuba accepts as a texture (`specular_reflectance`,
+    `specular_transmittance`): (rgb (3,) float32, texture or None). A texture that varies over
+    the surface comes back as such with rgb 1, so the constant factor and `tint_at` multiply."""
+    from ..textures import Texture
+
+    if isinstance(value, Texture):
+        if not value.is_constant:
+            return np.ones(3, np.float32), value
+        value = value.eval(None)[:, 0]
+    v = np.asarray(value, np.float64)
+    if v.size not in (1, 3) or not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be a finite number, an rgb triple or a texture, got {value!r}")
+    return np.broadcast_to(v.reshape(-1), (3,)).astype(np.float32), None
+
+
+def tint_at(texture, hit) -> np.ndarray | float:
+    """A tint texture's rgb (3, n) at the hits, or 1 when the tint is constant (texture None)."""
+    return 1.0 if texture is None else texture.eval(hit)
+
+
+def tint_to_mitsuba(value: np.ndarray, texture):
+    """The Mitsuba value of a tint: the texture's export, or the rgb."""
+    from ..scene.export import rgb
+    from ..textures import texture_to_mitsuba
+
+    return rgb(value) if texture is None else texture_to_mitsuba(texture)
+
+
 @dataclass
 class BSDFSample:
     """One sampled incident direction per ray.

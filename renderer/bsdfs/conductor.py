@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import BSDF, BSDFFlags, BSDFSample
+from .base import BSDF, BSDFFlags, BSDFSample, tint_at, tint_parameter, tint_to_mitsuba
 from .fresnel import fresnel_conductor
 from .roughconductor import conductor_ior
 from ..registry import register
@@ -31,7 +31,7 @@ class Conductor(BSDF):
       or give eta and k
     - eta (color): real part of the metal's index of refraction (with k)
     - k (color): imaginary part (absorption), with eta
-    - specular_reflectance (color, 1.0): factor on top of the Fresnel term
+    - specular_reflectance (texture, 1.0): factor on top of the Fresnel term
     """
 
     flags = BSDFFlags.DELTA
@@ -42,8 +42,11 @@ class Conductor(BSDF):
         else:
             # the same rules (and errors) as roughconductor: eta/k, or a named material
             self.eta, self.k = conductor_ior(material, eta, k)
-        self.specular_reflectance = np.broadcast_to(
-            np.asarray(specular_reflectance, np.float32), (3,)).copy()
+        #: the constant tint (3,) and, when it varies over the surface, its texture
+        self.specular_reflectance, self.reflectance_texture = tint_parameter(
+            specular_reflectance, "specular_reflectance")
+        if self.reflectance_texture is not None:
+            self.flags = BSDFFlags.DELTA | BSDFFlags.SPATIALLY_VARYING
 
     def __repr__(self):
         kind = "ideal mirror" if self.eta is None else f"eta={self.eta.tolist()}, k={self.k.tolist()}"
@@ -58,10 +61,11 @@ class Conductor(BSDF):
         eta = props.color("eta", mode="unbounded") if has_eta else None
         k = props.color("k", mode="unbounded") if has_k else None
         with located(props.where):
-            return cls(eta, k, props.color("specular_reflectance", 1.0), material=material)
+            return cls(eta, k, props.texture("specular_reflectance", 1.0), material=material)
 
     def to_mitsuba(self) -> dict:
-        d = {"type": "conductor", "specular_reflectance": rgb(self.specular_reflectance)}
+        d = {"type": "conductor",
+             "specular_reflectance": tint_to_mitsuba(self.specular_reflectance, self.reflectance_texture)}
         if self.eta is None:
             d["material"] = "none"
         else:
@@ -89,5 +93,6 @@ class Conductor(BSDF):
         # the delta's f·cos/pdf is just the reflectance: the cosine and the delta's 1/cos cancel
         weight = np.where(upper, self.fresnel(wo[2]) * self.specular_reflectance[:, None], np.float32(0))
         # END EXERCISE
+        weight = weight * tint_at(self.reflectance_texture, hit)
         return BSDFSample(wi.astype(np.float32), weight.astype(np.float32),
                           np.zeros(wo.shape[1], np.float32), upper.copy())

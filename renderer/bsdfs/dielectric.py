@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import BSDF, BSDFFlags, BSDFSample
+from .base import BSDF, BSDFFlags, BSDFSample, tint_at, tint_parameter, tint_to_mitsuba
 from .fresnel import fresnel_dielectric
 from ..registry import register
 from ..scene.errors import SceneError
@@ -77,8 +77,8 @@ class Dielectric(BSDF):
     Parameters:
     - int_ior (float or string, "bk7"): interior index, a number or a name of IOR_PRESETS
     - ext_ior (float or string, "air"): exterior index, likewise
-    - specular_reflectance (color, 1.0): tint of the reflected lobe
-    - specular_transmittance (color, 1.0): tint of the refracted lobe
+    - specular_reflectance (texture, 1.0): tint of the reflected lobe
+    - specular_transmittance (texture, 1.0): tint of the refracted lobe
     """
 
     flags = BSDFFlags.DELTA | BSDFFlags.TRANSMISSION
@@ -87,14 +87,14 @@ class Dielectric(BSDF):
     def from_props(cls, props):
         int_ior, ext_ior = ior_property(props, "int_ior", "bk7"), ior_property(props, "ext_ior", "air")
         with located(props.where):
-            return cls(int_ior, ext_ior, props.color("specular_reflectance", 1.0),
-                       props.color("specular_transmittance", 1.0))
+            return cls(int_ior, ext_ior, props.texture("specular_reflectance", 1.0),
+                       props.texture("specular_transmittance", 1.0))
 
     def to_mitsuba(self) -> dict:
         return {"type": "dielectric", "int_ior": float(self.int_ior),
                 "ext_ior": float(self.ext_ior),
-                "specular_reflectance": rgb(self.specular_reflectance),
-                "specular_transmittance": rgb(self.specular_transmittance)}
+                "specular_reflectance": tint_to_mitsuba(self.specular_reflectance, self.reflectance_texture),
+                "specular_transmittance": tint_to_mitsuba(self.specular_transmittance, self.transmittance_texture)}
 
     def __init__(self, int_ior="bk7", ext_ior="air", specular_reflectance=1.0,
                  specular_transmittance=1.0):
@@ -102,8 +102,13 @@ class Dielectric(BSDF):
         self.ext_ior = lookup_ior(ext_ior, "ext_ior")
         #: relative index of refraction across the interface, inside over outside
         self.eta = self.int_ior / self.ext_ior
-        self.specular_reflectance = _rgb(specular_reflectance, "specular_reflectance")
-        self.specular_transmittance = _rgb(specular_transmittance, "specular_transmittance")
+        #: the constant tints (3,) and, where they vary over the surface, their textures
+        self.specular_reflectance, self.reflectance_texture = tint_parameter(
+            specular_reflectance, "specular_reflectance")
+        self.specular_transmittance, self.transmittance_texture = tint_parameter(
+            specular_transmittance, "specular_transmittance")
+        if self.reflectance_texture is not None or self.transmittance_texture is not None:
+            self.flags = self.flags | BSDFFlags.SPATIALLY_VARYING
 
     def __repr__(self):
         return f"Dielectric(int_ior={self.int_ior:g}, ext_ior={self.ext_ior:g})"
@@ -136,6 +141,9 @@ class Dielectric(BSDF):
         # and the radiance crossing the interface is scaled by (η_near/η_far)² = 1/eta_it²
         weight = np.where(reflected, self.specular_reflectance[:, None],
                           self.specular_transmittance[:, None] * (inv_eta * inv_eta))
+        if self.reflectance_texture is not None or self.transmittance_texture is not None:
+            weight = weight * np.where(reflected, tint_at(self.reflectance_texture, hit),
+                                       tint_at(self.transmittance_texture, hit))
         n = wo.shape[1]
         eta = np.where(reflected, np.float32(1), eta_it).astype(np.float32)
         return BSDFSample(wi, weight.astype(np.float32), np.zeros(n, np.float32), np.ones(n, bool), eta)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at, tint_at, tint_parameter, tint_to_mitsuba
 from ..textures import Texture, as_texture, texture_to_mitsuba
 from .fresnel import fresnel_conductor
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
@@ -123,7 +123,7 @@ class RoughConductor(BSDF):
     - material (string, "none"): a named metal of CONDUCTOR_PRESETS, or give eta and k
     - eta (color): real part of the index of refraction
     - k (color): imaginary part
-    - specular_reflectance (color, 1.0): factor on top of the Fresnel term
+    - specular_reflectance (texture, 1.0): factor on top of the Fresnel term
     - sample_visible (boolean, true): sample the visible normals
     """
 
@@ -152,7 +152,11 @@ class RoughConductor(BSDF):
                                                    beckmann_g1=beckmann_g1)
         self.eta, self.k = conductor_ior(material, eta, k)
         self.perfect_mirror = bool(np.all(self.eta == 0) and np.all(self.k == 1))
-        self.specular_reflectance = _rgb(specular_reflectance, "specular_reflectance")
+        #: the constant tint (3,) and, when it varies over the surface, its texture
+        self.specular_reflectance, self.reflectance_texture = tint_parameter(
+            specular_reflectance, "specular_reflectance")
+        if self.reflectance_texture is not None:
+            self.flags = self.flags | BSDFFlags.SPATIALLY_VARYING
         self.sample_visible = bool(sample_visible)
 
     def __repr__(self):
@@ -166,7 +170,7 @@ class RoughConductor(BSDF):
         kwargs = {"distribution": props.string("distribution", "beckmann",
                                                choices=("beckmann", "ggx")),
                   "material": props.string("material", "none"),
-                  "specular_reflectance": props.color("specular_reflectance", 1.0),
+                  "specular_reflectance": props.texture("specular_reflectance", 1.0),
                   "sample_visible": props.bool("sample_visible", True)}
         for key in ("alpha", "alpha_u", "alpha_v"):
             if props.has(key):
@@ -181,7 +185,7 @@ class RoughConductor(BSDF):
         dist = self.distribution
         d = {"type": "roughconductor", "distribution": dist.kind, "alpha_u": float(dist.alpha_u),
              "alpha_v": float(dist.alpha_v), "sample_visible": bool(self.sample_visible),
-             "specular_reflectance": rgb(self.specular_reflectance)}
+             "specular_reflectance": tint_to_mitsuba(self.specular_reflectance, self.reflectance_texture)}
         if self.alpha_textures is not None:
             d["alpha_u"], d["alpha_v"] = (texture_to_mitsuba(t) for t in self.alpha_textures)
         if self.perfect_mirror:
@@ -234,7 +238,7 @@ class RoughConductor(BSDF):
             value = D * g1_o * g1_i / (4.0 * cos_o * cos_i)
             # END EXERCISE
         value = np.where(upper & (D > 0), value, 0.0)
-        f = self.fresnel(dot) * self.specular_reflectance[:, None] * value
+        f = self.fresnel(dot) * self.specular_reflectance[:, None] * value * tint_at(self.reflectance_texture, hit)
         return f.astype(np.float32)
 
     def pdf(self, wo, wi, hit=None):
@@ -285,5 +289,6 @@ class RoughConductor(BSDF):
                 scalar = g1_o * g1_i * dot / (cos_o * h_z)
         scalar = np.where(valid, scalar, 0.0)
         weight = self.fresnel(dot) * self.specular_reflectance[:, None] * scalar
+        weight = weight * tint_at(self.reflectance_texture, hit)
         return BSDFSample(wi, weight.astype(np.float32), pdf.astype(np.float32),
                           np.zeros(wi.shape[1], bool))

@@ -31,11 +31,10 @@ from ..registry import register
 from ..scene.export import rgb
 from ..scene.properties import located
 from ..textures import as_texture, texture_to_mitsuba
-from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
+from .base import BSDF, BSDFFlags, BSDFSample, lookup_at, tint_at, tint_parameter, tint_to_mitsuba
 from .dielectric import ior_property, lookup_ior
 from .fresnel import fresnel_dielectric
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
-from .roughconductor import _rgb
 
 
 def _dot(a, b):
@@ -54,8 +53,8 @@ class RoughDielectric(BSDF):
     - alpha_v (texture): roughness along the local y (with alpha_u)
     - int_ior (float or string, "bk7"): interior index
     - ext_ior (float or string, "air"): exterior index
-    - specular_reflectance (color, 1.0): tint of the reflection
-    - specular_transmittance (color, 1.0): tint of the refraction
+    - specular_reflectance (texture, 1.0): tint of the reflection
+    - specular_transmittance (texture, 1.0): tint of the refraction
     - sample_visible (boolean, true): sample the visible normals
     """
 
@@ -81,8 +80,13 @@ class RoughDielectric(BSDF):
             raise ValueError("int_ior and ext_ior must differ (use `null` for no interface)")
         #: relative IOR across the interface, inside over outside
         self.eta = self.int_ior / self.ext_ior
-        self.specular_reflectance = _rgb(specular_reflectance, "specular_reflectance")
-        self.specular_transmittance = _rgb(specular_transmittance, "specular_transmittance")
+        #: the constant tints (3,) and, where they vary over the surface, their textures
+        self.specular_reflectance, self.reflectance_texture = tint_parameter(
+            specular_reflectance, "specular_reflectance")
+        self.specular_transmittance, self.transmittance_texture = tint_parameter(
+            specular_transmittance, "specular_transmittance")
+        if self.reflectance_texture is not None or self.transmittance_texture is not None:
+            self.flags = self.flags | BSDFFlags.SPATIALLY_VARYING
         self.sample_visible = bool(sample_visible)
         self.distribution = MicrofacetDistribution(
             distribution, float(self.alpha_u.eval_1(None)[0]) if not textured else 0.1,
@@ -97,8 +101,8 @@ class RoughDielectric(BSDF):
         kwargs = {"distribution": props.string("distribution", "beckmann", choices=("beckmann", "ggx")),
                   "int_ior": ior_property(props, "int_ior", "bk7"),
                   "ext_ior": ior_property(props, "ext_ior", "air"),
-                  "specular_reflectance": props.color("specular_reflectance", 1.0),
-                  "specular_transmittance": props.color("specular_transmittance", 1.0),
+                  "specular_reflectance": props.texture("specular_reflectance", 1.0),
+                  "specular_transmittance": props.texture("specular_transmittance", 1.0),
                   "sample_visible": props.bool("sample_visible", True)}
         for key in ("alpha", "alpha_u", "alpha_v"):
             if props.has(key):
@@ -112,8 +116,8 @@ class RoughDielectric(BSDF):
         return {"type": "roughdielectric", "distribution": self.distribution.kind,
                 "alpha_u": alpha(self.alpha_u), "alpha_v": alpha(self.alpha_v),
                 "int_ior": float(self.int_ior), "ext_ior": float(self.ext_ior),
-                "specular_reflectance": rgb(self.specular_reflectance),
-                "specular_transmittance": rgb(self.specular_transmittance),
+                "specular_reflectance": tint_to_mitsuba(self.specular_reflectance, self.reflectance_texture),
+                "specular_transmittance": tint_to_mitsuba(self.specular_transmittance, self.transmittance_texture),
                 "sample_visible": self.sample_visible}
 
     def albedo(self):
@@ -155,6 +159,9 @@ class RoughDielectric(BSDF):
             f_t = np.abs((1 - F) * D * G * dot_o * dot_i / (cos_oi * (dot_o + eta * dot_i) ** 2))
         f = np.where(reflect, self.specular_reflectance[:, None] * f_r,
                      self.specular_transmittance[:, None] * f_t)
+        if self.reflectance_texture is not None or self.transmittance_texture is not None:
+            f = f * np.where(reflect, tint_at(self.reflectance_texture, hit),
+                             tint_at(self.transmittance_texture, hit))
         ok = (wo[2] != 0) & (wi[2] != 0) & (D > 0)
         return np.where(ok, f, 0).astype(np.float32)
 
