@@ -42,7 +42,7 @@ def diffuse(value):
 
 
 def sensor(origin, target, up, fov, width, height=None, spp=16):
-    """A perspective sensor with a box filter (the only filter the renderer supports)."""
+    """A perspective sensor with a box filter (each sample inside its own pixel)."""
     return {"type": "perspective", "fov": float(fov), "fov_axis": "x",
             "to_world": tf.look_at(origin, target, up),
             "film": {"type": "hdrfilm", "width": int(width), "height": int(height or width),

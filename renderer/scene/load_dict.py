@@ -182,8 +182,8 @@ class Builder:
             elif kind == "integrator":
                 integrator, integrator_where = obj, ow
         if camera is None:
-            raise where.error("the scene has no sensor; add a 'perspective' sensor with an "
-                              "hdrfilm and a box rfilter")
+            raise where.error("the scene has no sensor; add a 'perspective' sensor (with an "
+                              "hdrfilm of the size you want)")
         spp = camera.sampler.sample_count if camera.sampler is not None else 4
         return Scene(meshes=meshes, camera=camera, spp=spp, integrator=integrator,
                      environment=environment, lights=lights, source=where.source,

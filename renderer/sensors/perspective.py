@@ -200,7 +200,8 @@ def focal_length_fov(props) -> float:
 
 
 def read_film_and_sampler(props):
-    """A sensor's nested film (required) and sampler (default: independent, 4 spp)."""
+    """A sensor's nested film (default: Mitsuba's, a 768 × 576 hdrfilm with the gaussian
+    rfilter) and sampler (default: independent, 4 spp)."""
     film = sampler = None
     props.sensor_medium = None
     for kind, obj, via in props.plugins(("film", "sampler", "medium")):
@@ -217,9 +218,9 @@ def read_film_and_sampler(props):
                 raise via.error("the sensor has a second sampler")
             sampler = obj
     if film is None:
-        raise props.where.error("the sensor has no film: Mitsuba's default film uses a "
-                                "gaussian rfilter, which this renderer does not have; add "
-                                "an hdrfilm with a box rfilter")
+        # Mitsuba's default film: an hdrfilm of 768 × 576 pixels with the gaussian rfilter
+        from ..films import HDRFilm
+        film = HDRFilm()
     # a sensor without a sampler keeps None: the scene names none (4 samples per pixel,
     # Mitsuba's independent sampler in the library, our best on the command line)
     return film, sampler

@@ -106,3 +106,26 @@ def test_half_plane_edge_through_the_filter(rfilter):
         tests.append(z_test_estimate((mean[0], var[0]), value, alpha=ALPHA, m=M))
     assert not failures(tests), failures(tests)
     print(f"edge through the {rfilter['type']} filter: {summary(tests)}")
+
+
+def test_a_film_without_an_rfilter_gets_mitsubas_gaussian():
+    """Mitsuba's defaults: an hdrfilm without an rfilter uses the gaussian (σ = 0.5), and a
+    sensor without a film gets a 768 × 576 hdrfilm with it; both load from XML and dicts."""
+    base = {"type": "scene", "s": {"type": "rectangle"}}
+    no_filter = renderer.load_dict({**base, "sensor": {"type": "perspective", "film": {
+        "type": "hdrfilm", "width": 32, "height": 24}}})
+    no_film = renderer.load_dict({**base, "sensor": {"type": "perspective"}})
+    for scene in (no_filter, no_film):
+        f = scene.camera.film.rfilter
+        assert isinstance(f, GaussianFilter) and f.stddev == 0.5 and f.radius == 2.0, f
+    assert (no_film.camera.width, no_film.camera.height) == (768, 576)
+    assert no_film.camera.film.to_mitsuba()["rfilter"] == {"type": "gaussian", "stddev": 0.5}
+
+
+def test_a_film_without_an_rfilter_loads_from_xml(tmp_path):
+    path = tmp_path / "default-filter.xml"
+    path.write_text('<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm">'
+                    '<integer name="width" value="8"/><integer name="height" value="8"/></film>'
+                    '</sensor><shape type="rectangle"/></scene>')
+    f = renderer.load_file(path).camera.film.rfilter
+    assert isinstance(f, GaussianFilter) and f.stddev == 0.5

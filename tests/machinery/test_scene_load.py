@@ -332,15 +332,12 @@ def test_sensor_errors():
                           ({"fov": 30, "fov_axis": "z"}, "'z' is not a valid fov_axis"),
                           ({"fov": 200}, "between 0 and 180"),
                           ({"near_clip": 10.0, "far_clip": 1.0}, "must exceed"),
-                          ({"film": {"type": "hdrfilm"}}, "no rfilter"),
                           ({"film": {"type": "hdrfilm", "rfilter": {"type": "mitchell"}}},
                            "rfilter 'mitchell' is not supported"),
                           ({"film": {"type": "hdrfilm", "rfilter": {"type": "box", "radius": 1.0}}},
                            "radius 0.5")]:
         with pytest.raises(SceneError, match=needle):
             load_dict({"type": "scene", "sensor": {**base, **extra}})
-    with pytest.raises(SceneError, match="no film"):
-        load_dict({"type": "scene", "sensor": {"type": "perspective"}})
     with pytest.raises(SceneError, match="no sensor"):
         load_dict({"type": "scene", "s": {"type": "rectangle"}})
     with pytest.raises(SceneError, match="second sensor"):
