@@ -147,6 +147,8 @@ def build_reference(definition: mf.Definition, folder=None, spp: int | None = No
         "mean_relative_sigma": float(np.mean(np.sqrt(result.variance) /
                                              np.maximum(np.abs(result.mean), 1e-3))),
         "halves_z_test_p": halves.p_value,
+        # the image sum's variance from the chunks (honest for splatted, correlated pixels)
+        "image_sum_variance": [float(v) for v in result.sum_variance],
     }
     if not halves.passed:
         log(f"warning: {definition.name}: the two halves disagree more than their variance "

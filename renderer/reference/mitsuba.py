@@ -254,7 +254,10 @@ class ChunkedRender:
 
     mean, variance: (H, W, 3) the mean of all K chunk images and the variance of that mean,
     (sample variance of the chunk means) / K; half_mean[i], half_variance[i] the same for each
-    half; seeds: the seed of every chunk; time_s: wall time of the renders.
+    half; seeds: the seed of every chunk; time_s: wall time of the renders. sum_variance: (3,)
+    the variance of the image sum of `mean` per channel, from the spread of the chunks' image
+    sums: with a filter that splats a sample into several pixels (tent, gaussian) neighbouring
+    pixels are correlated and this is not the sum of `variance` over the pixels.
     """
 
     mean: np.ndarray
@@ -265,6 +268,7 @@ class ChunkedRender:
     spp_per_chunk: int
     time_s: float
     variant: str
+    sum_variance: np.ndarray | None = None
 
     @property
     def chunks(self) -> int:
@@ -326,5 +330,6 @@ def assemble_chunks(images: list, seeds: list, per: int, elapsed: float,
     mean, var = _mean_and_variance(stack)
     half = chunks // 2
     halves = [_mean_and_variance(stack[:half]), _mean_and_variance(stack[half:])]
+    sum_variance = stack.sum(axis=(1, 2)).var(0, ddof=1) / chunks
     return ChunkedRender(mean, var, [h[0] for h in halves], [h[1] for h in halves], seeds, per,
-                         elapsed, variant)
+                         elapsed, variant, sum_variance)

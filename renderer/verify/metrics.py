@@ -220,7 +220,7 @@ def _simes(p: np.ndarray, alpha: float) -> tuple[float, int]:
 
 def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0.001,
                  method: str = "binomial", window: int = FLOOR_WINDOW,
-                 n_worst: int = 5) -> ImageTestResult:
+                 n_worst: int = 5, sum_var_b=None) -> ImageTestResult:
     """Do images `a` and `b` (each the mean of independent samples) have the same expectation?
 
     a, b: (H, W, C) pixel means; var_a, var_b: the variance of each pixel mean (s² / N), or
@@ -259,7 +259,10 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
     - bias: for each channel, the z of the image sums, Σ(a − b) / sqrt(Σ(var_a + var_b + r²))
       over the pixels with noise on at least one side, with the own variances: their sum over
       thousands of pixels is a precise estimate of the variance of the sum, and the sum itself
-      is close to normal. A render that is 2 % too dark
+      is close to normal. When b's pixels are correlated (a reference whose filter splats each
+      sample into several pixels) the sum of its pixel variances is not the variance of its
+      image sum: give `sum_var_b` (C,), measured from independent renders of b, and it is used
+      for b's part instead. A render that is 2 % too dark
       moves each pixel's z by only a few hundredths — invisible to the count — but moves the
       sum by many standard deviations. The channels are combined with Šidák.
     Non-finite values fail the test.
@@ -335,7 +338,9 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
     # noise-free pixels are judged above, one by one; their rounding errors need not cancel
     noisy = ~exact
     diff_sum = np.where(noisy, a - b, 0.0).sum(axis=(0, 1))
-    var_sum = np.where(noisy, var_a + var_b + rounding**2, 0.0).sum(axis=(0, 1))
+    var_b_sum = np.where(noisy, var_b, 0.0).sum(axis=(0, 1)) if sum_var_b is None else \
+        np.broadcast_to(np.asarray(sum_var_b, np.float64), (c,))
+    var_sum = np.where(noisy, var_a + rounding**2, 0.0).sum(axis=(0, 1)) + var_b_sum
     bias_z = np.where(var_sum > 0, diff_sum / np.sqrt(np.maximum(var_sum, 1e-300)), 0.0)
     bias_p = float(_sidak_p(float((2 * _sps.norm.sf(np.abs(bias_z))).min()), c))
 

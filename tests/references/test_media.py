@@ -8,6 +8,26 @@ against the reference's mean and variance. The cloud (reference/cloud.exr, Mitsu
 1024 spp) is a heterogeneous medium from a 16³ `.vol` grid: delta tracking for free flights and
 ratio tracking for shadow rays on both sides. α = 0.01 for the file, Šidák over its tests.
 
+The other references of the chapter, each rendered by us at 32 spp against Mitsuba at 2048:
+- glass-fog: a dielectric sphere with a scattering medium inside (refraction switches the
+  medium; NEE from inside is blocked by the glass), volpath;
+- chroma-fog: σ_t differing tenfold per channel, our volpathmis against Mitsuba's volpathmis
+  (per-flight versus per-path spectral MIS: both unbiased, so the same expectation);
+- dof: the thinlens camera (depth of field) with Mitsuba's path;
+- cornell-gaussian, cornell-tent: the pixel filters. Mitsuba splats every sample into all the
+  pixels within the filter radius, so its neighbouring pixels share samples and are
+  correlated; we draw each pixel's samples from the filter (the same expectation, independent
+  pixels). The reference's per-pixel variance is honest (it is the spread of 32 independent
+  Mitsuba renders), but the sum of those variances is not the variance of its image sum, which
+  the bias part of the image test needs: that is measured from the same 32 renders (the spread
+  of their image sums, stored as `image_sum_variance` in the manifest) and passed in as the
+  reference's image-sum variance. The per-pixel count part keeps its binomial tail; the
+  reference's noise is 1/64 of ours in variance there, so its correlation barely moves our
+  pixels' z. These tests see a wrong filter family (a box filter against the gaussian reference
+  fails, p = 4.5e-18) but not a tent of radius 1 for the gaussian of σ = 0.5 (similar blurs at
+  this noise); the filters' exact shapes are checked in tests/ch08_media/test_pixel_filters.py.
+The glass-fog, dof and tent cases run with `-m slow`.
+
 A reference is rendered from the scene our loader built, so it goes stale when the loader's
 reading of the file changes: both were rebuilt when an emitter without a bsdf became black (as
 in Mitsuba) instead of grey; the grey light under-side had made the old ones 0.4 % brighter,
@@ -22,7 +42,7 @@ from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
 from renderer.verify import sidak
 
-ALPHA = sidak(0.01, 2)
+ALPHA = sidak(0.01, 7)
 
 
 @pytest.mark.chapter(8)
@@ -39,7 +59,8 @@ def test_volpath_matches_mitsuba_fog_box(request):
 
 
 @pytest.mark.chapter(8)
-@pytest.mark.item("ch08.free-flight")
+@pytest.mark.item("ch08.delta-tracking")
+@pytest.mark.item("ch08.ratio-tracking")
 def test_volpath_matches_mitsuba_heterogeneous_cloud(request):
     ref = load_reference("cloud")
     scene = ref.scene()
@@ -47,3 +68,30 @@ def test_volpath_matches_mitsuba_heterogeneous_cloud(request):
     r = assert_images_agree(result.image, result.variance, ref.image, ref.variance,
                             name=request.node.name, alpha=ALPHA, request=request)
     print(f"cloud vs Mitsuba volpath: {r.message}")
+
+
+@pytest.mark.chapter(8)
+@pytest.mark.parametrize("name", [
+    pytest.param("glass-fog", marks=[pytest.mark.item("ch08.free-flight"), pytest.mark.slow]),
+    pytest.param("chroma-fog", marks=[pytest.mark.item("ch08.spectral-mis"),
+                                      pytest.mark.item("ch08.null-boundary")]),
+    pytest.param("dof", marks=[pytest.mark.item("ch08.thin-lens"), pytest.mark.slow])])
+def test_chapter8_scene_matches_mitsuba(request, name):
+    ref = load_reference(name)
+    result = renderer.render(ref.scene(), spp=32, seed=23)
+    r = assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                            name=request.node.name, alpha=ALPHA, request=request)
+    print(f"{name} ({ref.entry['integrator']['type']}) vs Mitsuba: {r.message}")
+
+
+@pytest.mark.chapter(8)
+@pytest.mark.parametrize("rfilter", ["gaussian", pytest.param("tent", marks=pytest.mark.slow)])
+def test_pixel_filter_matches_mitsubas_splatting(request, rfilter):
+    ref = load_reference(f"cornell-{rfilter}")
+    scene = ref.scene()
+    assert type(scene.camera.film.rfilter).__name__.lower().startswith(rfilter)
+    result = renderer.render(scene, spp=32, seed=24)
+    r = assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                            name=request.node.name, alpha=ALPHA, request=request,
+                            sum_var_ref=ref.entry["noise"]["image_sum_variance"])
+    print(f"Cornell box, {rfilter} filter, vs Mitsuba's splatting: {r.message}")
