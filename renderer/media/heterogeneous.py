@@ -114,12 +114,16 @@ class Heterogeneous(Medium):
             sigma_t, sigma_s = self.coefficients(x)
             c = channel[active]
             sigma_c = sigma_t[c, np.arange(active.size)]
+            # BEGIN EXERCISE ch08.delta-tracking
+            # the tentative collision is real with probability σ_t[c]/μ, null otherwise
             real = u[1] * mu < sigma_c
-            # real collision: σ_s / σ_t[c]; null collision: σ_n / (μ − σ_t[c]), per channel
+            # β takes the integrand over the probability of the event, per channel: a real
+            # collision σ_s/σ_t[c] (the albedo when grey), a null one σ_n/σ_n[c] with σ_n = μ − σ_t
             with np.errstate(divide="ignore", invalid="ignore"):
                 w_real = sigma_s / sigma_c
                 w_null = (mu - sigma_t) / (mu - sigma_c)
             w = np.where(real, w_real, w_null)
+            # END EXERCISE
             weight[:, active] *= np.where(np.isfinite(w), w, 0)
             hit = np.flatnonzero(real)
             scattered[active[hit]] = True
@@ -139,6 +143,8 @@ class Heterogeneous(Medium):
         for _ in range(MAX_STEPS):
             if active.size == 0:
                 break
+            # BEGIN EXERCISE ch08.ratio-tracking
+            # the next tentative collision at rate μ (the majorant), as if the medium were uniform
             s = s - np.log1p(-draw_1d(sampler, lanes[active], active.size).astype(np.float64)) / mu
             inside = s < end[active]
             active, s = active[inside], s[inside]
@@ -146,8 +152,9 @@ class Heterogeneous(Medium):
                 break
             x = origins[:, active] + directions[:, active] * s.astype(np.float32)
             sigma_t, _ = self.coefficients(x)
-            # the probability that this tentative collision was a null one
+            # instead of deciding real or null, keep the probability that it was null
             T[:, active] *= (1 - sigma_t / np.float32(mu))
+            # END EXERCISE
         return T
 
     def to_mitsuba(self) -> dict:

@@ -117,8 +117,13 @@ class Homogeneous(Medium):
             # every transmittance relative to the largest one, exp(−σ_min t): exponents ≤ 0
             sigma_min = sigma.min()
             rel = np.exp(-np.where(sigma == sigma_min, 0, (sigma - sigma_min) * t))     # (3, n)
+            # BEGIN EXERCISE ch08.spectral-mis
+            # the density of the event under the one-sample mixture of the three channels'
+            # strategies: (1/3) Σ_k σ_k T_k(t) at a collision, (1/3) Σ_k T_k(d) past the surface
             mixture = np.where(scattered, (sigma * rel).mean(0), rel.mean(0))
+            # the integrand per channel (σ_s T at a collision, T past the surface) over it
             weight = np.where(scattered, rel * self.sigma_s[:, None], rel) / mixture
+            # END EXERCISE
         weight = np.where(np.isfinite(weight), weight, 0)
         return DistanceSample(t.astype(np.float32), scattered, weight.astype(np.float32))
 

@@ -10,7 +10,10 @@
   (clamping at the outer half-voxels adds and removes the same b h²/2, so the closed form holds);
 - delta tracking: the probability of flying through is the transmittance (constant and ramp),
   collision weights are the albedo, and the distances of real collisions in a constant medium
-  follow σ exp(−σt) (KS), whatever the majorant.
+  follow σ exp(−σt) (KS), whatever the majorant;
+- spectral delta tracking in an RGB medium (σ_t = 0.5, 1, 2 under one majorant, each ray's
+  channel uniform): per channel k, E[β·1{through}] = exp(−σ_k d) and E[β·1{collision}] =
+  α (1 − exp(−σ_k d)) — only the null collisions' weights σ_n/σ_n[c] make both hold.
 α = 0.01 for the file, Šidák-corrected over its M statistical tests; fixed seeds.
 """
 from __future__ import annotations
@@ -27,8 +30,9 @@ from renderer.volumes import ConstVolume, GridVolume, read_vol, write_vol
 pytestmark = pytest.mark.chapter(8)
 
 ALPHA = 0.01
-# ratio tracking: 2 moments + ramp; delta tracking: pass (constant, ramp) + KS
-M = 3 + 3
+# ratio tracking: 2 moments + ramp; delta tracking: pass (constant, ramp) + KS + RGB (3 channels
+# × escape and collision)
+M = 3 + 3 + 6
 N = 100_000
 
 
@@ -82,6 +86,7 @@ def constant_medium(sigma, albedo, majorant):
 
 
 @pytest.mark.item("ch08.transmittance")
+@pytest.mark.item("ch08.ratio-tracking")
 def test_ratio_tracking_moments_in_a_constant_medium():
     sigma, mu, d = 1.0, 2.5, 1.2
     m = constant_medium(sigma, 0.5, mu)
@@ -95,6 +100,7 @@ def test_ratio_tracking_moments_in_a_constant_medium():
 
 
 @pytest.mark.item("ch08.transmittance")
+@pytest.mark.item("ch08.ratio-tracking")
 def test_ratio_tracking_through_a_ramp():
     a, b, scale = 0.4, 1.6, 1.5
     length = 2.0
@@ -110,6 +116,7 @@ def test_ratio_tracking_through_a_ramp():
 
 
 @pytest.mark.item("ch08.free-flight")
+@pytest.mark.item("ch08.delta-tracking")
 def test_delta_tracking_in_a_constant_medium():
     sigma, albedo, mu, d = 1.3, 0.6, 3.0, 1.0
     m = constant_medium(sigma, albedo, mu)
@@ -129,6 +136,7 @@ def test_delta_tracking_in_a_constant_medium():
 
 
 @pytest.mark.item("ch08.free-flight")
+@pytest.mark.item("ch08.delta-tracking")
 def test_delta_tracking_through_a_ramp():
     a, b = 0.2, 2.0
     vol = ramp_volume(a, b, to_world=tf.translate([-0.5, -0.5, -0.5]))
@@ -141,3 +149,21 @@ def test_delta_tracking_through_a_ramp():
     assert r.passed, f"P(flying through the ramp) vs exp(−∫σ) = {expected:.5f}: {r.message}"
     inside = s.t[s.scattered]
     assert inside.min() >= 1.5 - 1e-5 and inside.max() <= 2.5 + 1e-5, "collisions outside the grid's box"
+
+
+@pytest.mark.item("ch08.delta-tracking")
+def test_spectral_delta_tracking_is_unbiased_per_channel():
+    sigma, albedo, mu, d = np.array([0.5, 1.0, 2.0]), 0.7, 2.5, 1.0
+    m = Heterogeneous(ConstVolume(sigma.tolist()), ConstVolume(albedo))
+    m.majorant = np.float32(mu)
+    o, dirs = rays(N, [0, 0, 0], [0, 0, 1])
+    channel = np.random.default_rng(5).integers(0, 3, N)
+    s = m.sample_distance(o, dirs, np.full(N, d, np.float32), channel, np.random.default_rng(6))
+    for k in range(3):
+        T = np.exp(-sigma[k] * d)
+        through = z_test_mean(np.where(s.scattered, 0, s.weight[k]).astype(float), T, alpha=ALPHA, m=M)
+        collided = z_test_mean(np.where(s.scattered, s.weight[k], 0).astype(float), albedo * (1 - T),
+                               alpha=ALPHA, m=M)
+        print(f"spectral delta tracking, channel {k}: through {through.message}; collision {collided.message}")
+        assert through.passed, f"channel {k}, E[β 1{{through}}] vs exp(−σd): {through.message}"
+        assert collided.passed, f"channel {k}, E[β 1{{collision}}] vs α(1 − exp(−σd)): {collided.message}"

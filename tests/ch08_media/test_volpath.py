@@ -237,7 +237,7 @@ def test_single_scattering_from_a_slab():
 
 
 @pytest.mark.item("ch08.free-flight")
-@pytest.mark.parametrize("integrator", ["volpath", "volpathmis"])
+@pytest.mark.parametrize("integrator", ["volpath", pytest.param("volpathmis", marks=pytest.mark.item("ch08.spectral-mis"))])
 def test_single_scattering_in_a_chromatic_slab(integrator):
     """σ_t differs 10× between the channels (τ = 0.15, 0.5, 1.5): volpath's one channel per path
     and volpathmis' spectral MIS must both give each channel its own closed form."""
