@@ -13,9 +13,9 @@ by Lambert's formula (`polygon_irradiance`) for a light seen edge-on.
 
 A case is judged on the red channel's pixel average (every scene is grey) against its closed
 form, by a z-test from the film's variance of the mean; a case without noise must match to
-float32 resolution. Families: scale, geometry, normals, grazing, materials, radiance, roulette.
-Participating media (σt from 10⁻⁶ to 10⁴, Henyey–Greenstein g = ±0.999) belong in a `media`
-family: a module that appends its `Case`s to `CASES` beside these.
+float32 resolution. Families: scale, geometry, normals, grazing, materials, radiance, roulette,
+and media (participating media: σt from 10⁻⁶ to 10⁴, albedo 0 and 1, Henyey–Greenstein
+g = ±0.999), whose cases live in media.py and are appended to `CASES` at the end.
 """
 from __future__ import annotations
 
@@ -435,3 +435,8 @@ def _build_cases() -> list[Case]:
 
 #: every stress case, in table order
 CASES: list[Case] = _build_cases()
+
+# the media family (chapter 8) lives in its own module, which builds on `Case`
+from .media import media_cases  # noqa: E402
+
+CASES.extend(media_cases())

@@ -17,7 +17,7 @@ def add_subparsers(sub) -> None:
                    help="only cases whose name contains TEXT (repeatable)")
     p.add_argument("--family", action="append",
                    help="only this family: scale, geometry, normals, grazing, materials, "
-                        "radiance, roulette (repeatable)")
+                        "radiance, roulette, media (repeatable)")
     p.add_argument("--spp-factor", type=float, default=1.0,
                    help="multiply every case's samples per pixel (default 1)")
     p.add_argument("--seed", type=int, default=1)
