@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import os
 import signal
 import threading
 import uuid
@@ -62,6 +63,13 @@ def _prepare_worker() -> None:
     m_trim_threshold, m_mmap_threshold = -1, -3
     mallopt(m_mmap_threshold, 32 << 20)
     mallopt(m_trim_threshold, 128 << 20)
+
+
+def _cores_here() -> int:
+    """The cores this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0))
+    return os.cpu_count() or 1
 
 
 def _on_worker(task, job, *args):
@@ -121,6 +129,13 @@ class DaskBackend:
         self.address, self.cluster = address, None
         try:
             if kind == "local":
+                import dask
+
+                # the workers' statistical profiler samples every thread 100 times a second:
+                # about a tenth of the whole render's CPU time on a two-core machine, for a
+                # dashboard a local render does not show (the setting stays for this process,
+                # so that a restarted worker gets it too)
+                dask.config.set({"distributed.worker.profile.enabled": False})
                 with _sigint_ignored_by_children():
                     self.cluster = distributed.LocalCluster(
                         n_workers=n, threads_per_worker=1, processes=True,
@@ -147,6 +162,17 @@ class DaskBackend:
     def workers(self) -> int:
         """Workers the scheduler had when last asked (at connection and at each render)."""
         return self._workers
+
+    def cores_per_worker(self) -> dict:
+        """{host: cores of that machine // worker processes on it}, to share a machine's cores
+        among its workers' own thread pools (Mitsuba's)."""
+        from distributed.comm import get_address_host
+
+        cores = self.client.run(_cores_here)
+        hosts = {}
+        for address, n in cores.items():
+            hosts.setdefault(get_address_host(address), []).append(n)
+        return {host: max(1, max(ns) // len(ns)) for host, ns in hosts.items()}
 
     def describe(self) -> str:
         where = "a local cluster" if self.cluster is not None else self.address

@@ -33,14 +33,15 @@ class MitsubaJob:
     every transform by {"@transform": its 4×4 matrix} (Mitsuba's objects do not pickle);
     files: {key: (file name, bytes)}; variant: the Mitsuba variant; libllvm: the libLLVM path
     chosen here (used where the worker has no DRJIT_LIBLLVM_PATH of its own); threads:
-    Mitsuba's render threads per worker (None: all cores); key: a hash of all of it.
+    Mitsuba's render threads per worker (None: all cores; {host: threads} for the machines
+    of a cluster); key: a hash of all of it.
     """
 
     scene_dict: dict
     files: dict
     variant: str
     libllvm: str | None = None
-    threads: int | None = None
+    threads: int | dict | None = None
     key: str = field(default="")
 
 
@@ -74,7 +75,8 @@ def make_job(scene, spp: int, variant: str, libllvm: str | None = None,
 
     with tempfile.TemporaryDirectory(prefix="renderer-ref-") as tmp:
         scene_dict = carry(mt.scene_to_mitsuba(scene, tmp, spp=spp, integrator=integrator))
-    digest = hashlib.sha256(repr((scene_dict, variant, threads)).encode())
+    digest = hashlib.sha256(repr((scene_dict, variant, sorted((threads or {}).items())
+                                  if isinstance(threads, dict) else threads)).encode())
     for key in sorted(files):
         digest.update(files[key][1])
     return MitsubaJob(scene_dict, files, variant, libllvm, threads, digest.hexdigest()[:16])
@@ -98,13 +100,26 @@ def _restore(mi, node, folder: Path, files: dict):
     return node
 
 
+def _threads_here(threads):
+    """The thread count of this worker from an int, None or {host: threads}."""
+    if not isinstance(threads, dict):
+        return threads
+    try:
+        from distributed import get_worker
+        from distributed.comm import get_address_host
+
+        return threads.get(get_address_host(get_worker().address))
+    except (ImportError, ValueError):   # not on a Dask worker
+        return None
+
+
 def _scene_for(job: MitsubaJob):
     """(mitsuba module, Mitsuba scene) of `job`, loaded once per process."""
     with _load_lock:
         if _loaded.get("key") != job.key:
             if job.libllvm and job.variant == "llvm_ad_rgb":
                 os.environ.setdefault("DRJIT_LIBLLVM_PATH", job.libllvm)
-            mi = mt.import_mitsuba(job.variant, threads=job.threads)
+            mi = mt.import_mitsuba(job.variant, threads=_threads_here(job.threads))
             old = _loaded.pop("folder", None)
             _loaded.clear()
             if old is not None:
@@ -126,11 +141,12 @@ def render_mitsuba_chunk(job: MitsubaJob, seed: int, spp: int) -> np.ndarray:
 
 def mitsuba_threads(backend) -> int | None:
     """Mitsuba's threads per worker for `backend`: its own pool on threads (one render at a
-    time, all cores); the cores shared out among the worker processes of this machine."""
+    time, all cores); the cores shared out among the worker processes of this machine, or of
+    each machine of a remote cluster ({host: threads})."""
     if backend is None or backend.name == "threads":
         return None
     if backend.name == "dask" and getattr(backend, "cluster", None) is None:
-        return None  # workers elsewhere: each takes its machine's cores
+        return backend.cores_per_worker()   # {host: threads}, machines of their own
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     return max(1, (cores or 1) // max(1, backend.workers))
 

@@ -124,3 +124,14 @@ def test_bench_runs_mitsuba_in_the_same_run(tiny):
     assert [r["curve"] for r in rows] == ["ours path_bsdf", "mitsuba scalar_rgb"] * 2
     assert all(r["renderer"] == "mitsuba" and math.isnan(r["rays_per_s"])
                for r in rows if r["curve"].startswith("mitsuba"))
+
+
+@pytest.mark.mitsuba
+@pytest.mark.skipif(not HAVE_MITSUBA, reason="Mitsuba 3 is not installed (the `reference` extra)")
+def test_a_scene_without_a_committed_reference_gets_one_rendered_now(capsys):
+    """A built-in scene that is no committed reference: Mitsuba renders its reference first
+    (its chunks through the engine's backend, as `reference build` does), then the ladder."""
+    assert main(["bench", "furnace-sphere", "-D", "res=8", "--reference-spp", "32",
+                 "--spp-ladder", "1", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "no committed reference" in out and "(just now)" in out and "ours path" in out

@@ -161,6 +161,14 @@ def test_a_reference_built_on_dask_is_the_local_one_and_resumes(tmp_path, local_
                                progress=False, log=lambda *a: None, backend=backend)
 
     build(whole, ThreadBackend(1))
+    # Mitsuba's threads: the machine's cores shared by the workers on it
+    from renderer.engine.cluster import _cores_here
+    from renderer.reference.chunk_job import _threads_here
+
+    shares = local_cluster.cores_per_worker()
+    assert shares == {"127.0.0.1": max(1, _cores_here() // 2)}
+    on_worker = local_cluster.client.submit(_threads_here, shares, pure=False)
+    assert on_worker.result() == shares["127.0.0.1"]
     saved = []
     real_save = ChunkStore.save
 
@@ -259,11 +267,18 @@ def test_a_lost_scheduler_keeps_the_chunks_done_and_the_render_resumes(tmp_path)
         remote.client.wait_for_workers(1, timeout=60)
         scene, integrator = _box(), make_integrator("path_bsdf")
         # the sums of a group that is still being reduced are on the workers, out of reach
-        # once the scheduler is gone: the groups that came back are what is kept
-        backend = _Interrupting(remote, scheduler.kill, on_group=True)
+        # once the scheduler is gone: the groups that came back are what is kept (groups of 8
+        # passes over the image: their films are fewer bytes than their chunks, so they are
+        # reduced on the worker)
+        def kill():
+            scheduler.kill()
+            scheduler.wait()
+
+        backend = _Interrupting(remote, kill, on_group=True)
         with pytest.raises(RenderLost, match="lost the Dask scheduler") as lost:
-            render_samples(scene, integrator, spp=16, seed=7, chunk=1024, group=4,
+            render_samples(scene, integrator, spp=64, seed=7, chunk=1024, group=8,
                            backend=backend)
+        assert backend.acted
         remote.close()
     finally:
         for p in (scheduler, worker):
@@ -276,11 +291,11 @@ def test_a_lost_scheduler_keeps_the_chunks_done_and_the_render_resumes(tmp_path)
     assert partial.history["runs"][-1]["stopped"] == "scheduler lost"
     path = tmp_path / "partial.exr"
     save_render(partial, path)
-    resumed = render_samples(scene, integrator, spp=16, chunk=1024, backend=ThreadBackend(2),
+    resumed = render_samples(scene, integrator, spp=64, chunk=1024, backend=ThreadBackend(2),
                              resume=load_partial(path))
-    assert resumed.complete and resumed.history["done"] == [[0, 32 * 32 * 16]]
+    assert resumed.complete and resumed.history["done"] == [[0, 32 * 32 * 64]]
     assert [r["stopped"] for r in resumed.history["runs"]] == ["scheduler lost", "complete"]
     # the resumed run drew exactly the samples that were missing, with their own seeds: the
     # image is that of one uninterrupted render up to the float32 rounding of the stored part
-    whole = render_samples(scene, integrator, spp=16, seed=7, chunk=1024, backend=ThreadBackend(2))
+    whole = render_samples(scene, integrator, spp=64, seed=7, chunk=1024, backend=ThreadBackend(2))
     np.testing.assert_allclose(resumed.image, whole.image, rtol=1e-5, atol=1e-7)
