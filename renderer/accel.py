@@ -159,13 +159,14 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
     Embree's rays start at t = 0: without the offset most of them would hit their own triangle.
     """
     d = (np.abs(ng) * p_error).sum(0)
-    side = np.sign((ng * direction).sum(0))
-    side[side == 0] = 1
+    # the side the ray leaves to: ±1 (a ray in the tangent plane leaves on the front)
+    side = np.where((ng * direction).sum(0) < 0, np.float32(-1), np.float32(1))
     toward = ng * side
     origin = (p + toward * d).astype(np.float32)
     # one float further from the surface on every axis the normal has a component along
-    away = np.where(toward > 0, np.float32(np.inf), np.float32(-np.inf))
-    return np.where(toward != 0, np.nextafter(origin, away), origin).astype(np.float32)
+    away = np.copysign(np.float32(np.inf), toward)
+    np.nextafter(origin, away, out=origin, where=toward != 0)
+    return origin
 
 
 #: how far a shadow ray toward the environment may go
@@ -186,15 +187,22 @@ def shadow_rays(p: np.ndarray, ng: np.ndarray, p_error: np.ndarray, wi: np.ndarr
     stops SHADOW_EPSILON of the length short of the offset light point.
     """
     origin = spawn_origin(p, ng, wi, p_error)
-    direction = wi.copy()
-    distance = np.array(distance, np.float32)
-    t_max = np.full(distance.shape, _FAR, np.float32)
+    distance = np.asarray(distance, np.float32)
     finite = np.flatnonzero(np.isfinite(distance))
-    if finite.size:
-        take = lambda a: np.take(a, finite, axis=1)
-        target = spawn_origin(take(y), take(ng_y), -take(wi), take(y_error))
-        to_y = target - take(origin)
-        length = np.sqrt((to_y * to_y).sum(0))
-        direction[:, finite] = to_y / np.maximum(length, np.float32(1e-38))
-        t_max[finite] = length * (1 - SHADOW_EPSILON)
+    if finite.size == 0:
+        # every target is the environment: along wi, as far as a float goes
+        return origin, wi, np.full(distance.shape, _FAR, np.float32)
+    # gathers and scatters only when some targets (and not all) are the environment
+    every = finite.size == distance.size
+    take = (lambda a: a) if every else (lambda a: np.take(a, finite, axis=1))
+    target = spawn_origin(take(y), take(ng_y), -take(wi), take(y_error))
+    to_y = target - take(origin)
+    length = np.sqrt((to_y * to_y).sum(0))
+    to_target = to_y / np.maximum(length, np.float32(1e-38))
+    stop = length * (1 - SHADOW_EPSILON)
+    if every:
+        return origin, to_target, stop
+    direction = wi.copy()
+    t_max = np.full(distance.shape, _FAR, np.float32)
+    direction[:, finite], t_max[finite] = to_target, stop
     return origin, direction, t_max

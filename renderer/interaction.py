@@ -44,7 +44,10 @@ class SurfaceInteraction:
 def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
                         distance: np.ndarray) -> SurfaceInteraction:
     """Reconstruct hit points from triangle ids and barycentrics (more precise than o + t·d)."""
-    take = lambda a: np.take(a, prim, axis=1)
+    # Embree's ids are valid triangles: the gathers skip numpy's bounds check (mode "clip"),
+    # which with intp indices halves their cost
+    prim = prim.astype(np.intp, copy=False)
+    take = lambda a: np.take(a, prim, axis=1, mode="clip")
     # BEGIN EXERCISE ch01.first-hit
     # p = p0 + u·(p1 − p0) + v·(p2 − p0): Embree's barycentrics weight the triangle's two edges
     p = take(scene.tri_p0)
@@ -73,7 +76,8 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
     if getattr(scene, "mesh_attributes", None) and uv is not None:
         bary, tables = np.stack([u, v]).astype(np.float32), scene.mesh_attributes
     return SurfaceInteraction(p, p_error, ng, n, s, t, prim,
-                              np.take(scene.tri_material, prim), np.take(scene.tri_emitter, prim),
+                              np.take(scene.tri_material, prim, mode="clip"),
+                              np.take(scene.tri_emitter, prim, mode="clip"),
                               distance, uv, dp_du, dp_dv, bary, tables)
 
 

@@ -36,9 +36,9 @@ class EmitterTriangles:
         self.start = self.cum[self.first] - self.tri_area[self.first]
         self.scene = scene
 
-    def sample_points(self, e: np.ndarray, u: np.ndarray):
-        """Points uniform in area on the emitters e (m,): (y, shading normal n_y, geometric normal
-        ng_y, float32 error bound of y), each (3, m).
+    def sample_points(self, e, u: np.ndarray):
+        """Points uniform in area on the emitters e (m,) (or one emitter, an int, for every ray):
+        (y, shading normal n_y, geometric normal ng_y, float32 error bound of y), each (3, m).
 
         u (2, m): u₀ chooses the triangle in proportion to its area and is then reused, rescaled
         inside the triangle's bin, with u₁ for the point on it.
@@ -50,7 +50,8 @@ class EmitterTriangles:
         b = uniform_triangle_barycentric(np.stack([u0.astype(np.float32), u[1]]))
         tri = self.tris[k]
         sc = self.scene
-        take = lambda a: np.take(a, tri, axis=1)
+        # valid triangle ids: the gathers skip numpy's bounds check
+        take = lambda a: np.take(a, tri, axis=1, mode="clip")
         p0, e1, e2 = take(sc.tri_p0), take(sc.tri_e1), take(sc.tri_e2)
         y = p0 + e1 * b[1] + e2 * b[2]
         y_error = barycentric_error(p0, e1, e2, b[1], b[2])
@@ -133,7 +134,8 @@ class AreaEmitter(Emitter):
     def sample_direction(self, x, u):
         """A point uniform in area on the emitter(s), seen from x (3, m); u (2, m)."""
         t = self.table
-        e = np.broadcast_to(np.asarray(self.index), (x.shape[1],))
+        # one emitter: its index as a scalar, so its start, area and range are not gathered per ray
+        e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
         y, n_y, ng_y, y_error = t.sample_points(e, u)
         to_light = y - x
         d2 = (to_light * to_light).sum(0)

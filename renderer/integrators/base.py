@@ -39,6 +39,15 @@ class Integrator:
             setattr(self, key, value)
         self.settings = settings
 
+    #: the bounce's optional steps (`plan.BouncePlan`); None: chosen from the scene's features
+    plan = None
+
+    def bounce_plan(self, scene):
+        """The steps of a bounce this render runs: `self.plan`, or the leanest one for `scene`."""
+        from .plan import BouncePlan
+
+        return self.plan if self.plan is not None else BouncePlan.for_scene(scene)
+
     def __repr__(self):
         args = ", ".join(f"{k}={v}" for k, v in self.settings.items())
         return f"{type(self).__name__}({args})"

@@ -70,13 +70,18 @@ class LightSampler:
     def empty(self) -> bool:
         return self.n_lights == 0
 
-    def sample(self, x: np.ndarray, u: np.ndarray) -> LightSample:
+    def sample(self, x: np.ndarray, u: np.ndarray, choose: bool = True) -> LightSample:
         """Sample a light for shading points x (3, m) with uniform numbers u (3, m).
 
-        u₀ chooses the emitter; u₁, u₂ go to the emitter's own direction sampling.
+        u₀ chooses the emitter; u₁, u₂ go to the emitter's own direction sampling. choose=False
+        (a scene with one emitter, `BouncePlan.light_choice`) skips the choice: u₀ is still
+        drawn, so the numbers of every later dimension are the same.
         """
         m = x.shape[1]
-        chosen = np.minimum(np.searchsorted(self.cdf, u[0], side="right"), self.n_lights - 1)
+        if choose or self.n_lights > 1:
+            chosen = np.minimum(np.searchsorted(self.cdf, u[0], side="right"), self.n_lights - 1)
+        else:
+            chosen = np.zeros(m, np.int64)
         wi = np.zeros((3, m), np.float32)
         wi[2] = 1
         dist = np.zeros(m, np.float32)

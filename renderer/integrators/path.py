@@ -28,6 +28,7 @@ class PathIntegrator(Integrator):
     defaults = {"max_depth": -1, "rr_depth": 5, "rr": "mitsuba", "hide_emitters": False}
 
     def radiance(self, scene, origins, directions, sampler):
+        plan = self.bounce_plan(scene)
         n = origins.shape[1]
         sampler = as_stream(sampler, n)
         L = np.zeros((3, n), np.float32)
@@ -46,9 +47,9 @@ class PathIntegrator(Integrator):
                 L[:, alive[miss]] += beta[:, miss] * scene.environment.eval(d[:, miss])
             # END EXERCISE
             keep = np.flatnonzero(hit.valid)
-            alive, beta, d = alive[keep], np.take(beta, keep, axis=1), np.take(d, keep, axis=1)
-            eta_squared = eta_squared[keep]
-            si = surface_interaction(scene, hit.prim[keep], hit.u[keep], hit.v[keep], hit.t[keep])
+            alive, beta, d, eta_squared, prim, u, v, t = plan.compact(
+                keep, alive.size, alive, beta, d, eta_squared, hit.prim, hit.u, hit.v, hit.t)
+            si = surface_interaction(scene, prim, u, v, t)
             wo = -d
             # BEGIN EXERCISE ch07.iterative-path
             # --- L_e: emission at the hit point, weighted by the throughput ---
@@ -70,7 +71,6 @@ class PathIntegrator(Integrator):
             survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive,
                                              eta_squared=eta_squared)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))
-            alive, beta, eta_squared = alive[keep], np.take(beta, keep, axis=1), eta_squared[keep]
-            d = np.take(wi, keep, axis=1)
-            o = np.take(continue_rays(scene, si, wi), keep, axis=1)
+            alive, beta, eta_squared, d, o = plan.compact(
+                keep, alive.size, alive, beta, eta_squared, wi, continue_rays(scene, si, wi))
         return L

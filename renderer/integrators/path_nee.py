@@ -46,6 +46,7 @@ class NEEPathIntegrator(Integrator):
 
     def radiance(self, scene, origins, directions, sampler):
         lights = scene.light_sampler(self.light_selection)
+        plan = self.bounce_plan(scene)
         n = origins.shape[1]
         sampler = as_stream(sampler, n)
         L = np.zeros((3, n), np.float32)
@@ -62,18 +63,20 @@ class NEEPathIntegrator(Integrator):
             hit = scene.accel.intersect(o, d)
             show = not (self.hide_emitters and depth == 0)
             # --- L_i from the sky for escaping paths, weighted against NEE's environment samples ---
-            miss = np.flatnonzero(~hit.valid)
-            if scene.environment is not None and miss.size and show:
-                w = self._emission_weight(prev_delta[miss], prev_pdf[miss], lights.pdf_environment(d[:, miss]))
-                L[:, alive[miss]] += w * beta[:, miss] * scene.environment.eval(d[:, miss])
+            if plan.miss_shading:
+                miss = np.flatnonzero(~hit.valid)
+                if scene.environment is not None and miss.size and show:
+                    w = self._emission_weight(prev_delta[miss], prev_pdf[miss],
+                                              lights.pdf_environment(d[:, miss]))
+                    L[:, alive[miss]] += w * beta[:, miss] * scene.environment.eval(d[:, miss])
             keep = np.flatnonzero(hit.valid)
-            alive, beta, d = alive[keep], beta[:, keep], d[:, keep]
-            eta_squared = eta_squared[keep]
-            prev_p, prev_pdf, prev_delta = prev_p[:, keep], prev_pdf[keep], prev_delta[keep]
-            si = surface_interaction(scene, hit.prim[keep], hit.u[keep], hit.v[keep], hit.t[keep])
+            alive, beta, d, eta_squared, prev_p, prev_pdf, prev_delta, prim, u, v, t = plan.compact(
+                keep, alive.size, alive, beta, d, eta_squared, prev_p, prev_pdf, prev_delta,
+                hit.prim, hit.u, hit.v, hit.t)
+            si = surface_interaction(scene, prim, u, v, t)
             wo = -d
             # --- L_e found by the BSDF sample, weighted against NEE's density for the same point ---
-            if scene.area_emitters and show:
+            if plan.emitter_hits and show:
                 lit, Le = emitter_hits(scene, si, wo)
                 if lit.size:
                     p_light = lights.pdf_area_hit(np.take(prev_p, lit, axis=1), np.take(si.p, lit, axis=1),
@@ -86,7 +89,7 @@ class NEEPathIntegrator(Integrator):
             wo_local = to_local(wo, si.s, si.t, si.n)
             # --- next-event estimation: a light sample and a shadow ray ---
             if not lights.empty:
-                self._next_event(scene, lights, si, wo_local, beta, alive, L, sampler)
+                self._next_event(scene, lights, si, wo_local, beta, alive, L, sampler, plan)
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
             wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, draw_1d_2d(sampler, alive, alive.size),
                                                      wo_local=wo_local, eta_squared=eta_squared)
@@ -94,10 +97,10 @@ class NEEPathIntegrator(Integrator):
             survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive,
                                              eta_squared=eta_squared)
             keep = np.flatnonzero(survive & (beta.max(0) > 0))
-            alive, beta, eta_squared = alive[keep], beta[:, keep], eta_squared[keep]
-            prev_p, prev_pdf, prev_delta = si.p[:, keep], pdf[keep], is_delta[keep]
-            d = wi[:, keep]
-            o = continue_rays(scene, si, wi)[:, keep]
+            # the next rays, and what MIS needs of this vertex: its point, BSDF pdf and delta flag
+            alive, beta, eta_squared, prev_p, prev_pdf, prev_delta, d, o = plan.compact(
+                keep, alive.size, alive, beta, eta_squared, si.p, pdf, is_delta, wi,
+                continue_rays(scene, si, wi))
         return L
 
     def _emission_weight(self, prev_delta, prev_pdf, p_light):
@@ -112,11 +115,11 @@ class NEEPathIntegrator(Integrator):
         # END EXERCISE
         return np.where(prev_delta, np.float32(1), w)
 
-    def _next_event(self, scene, lights, si, wo_local, beta, alive, L, sampler):
+    def _next_event(self, scene, lights, si, wo_local, beta, alive, L, sampler, plan):
         """Add β·f·cos·L_e/p_light (times its MIS weight) for one light sample per path."""
         # the light (1D: which light and triangle), then the point on it (2D)
         u = np.concatenate([sampler.next_1d(alive)[None], sampler.next_2d(alive)])
-        ls = lights.sample(si.p, u)
+        ls = lights.sample(si.p, u, choose=plan.light_choice)
         wi_local = to_local(ls.wi, si.s, si.t, si.n)
         f, bsdf_pdf = eval_bsdfs(scene, si, wo_local, wi_local)
         # BEGIN EXERCISE ch09.nee
@@ -131,10 +134,9 @@ class NEEPathIntegrator(Integrator):
         if useful.size == 0:
             return
         # shadow rays from the offset hit points, aimed at the sampled light points
-        take = lambda a: np.take(a, useful, axis=1)
-        origin, direction, t_max = shadow_rays(
-            take(si.p), take(si.ng), take(si.p_error), take(ls.wi), ls.distance[useful],
-            take(ls.point), take(ls.ng), take(ls.point_error))
+        origin, direction, t_max = shadow_rays(*plan.compact(
+            useful, contrib.shape[1], si.p, si.ng, si.p_error, ls.wi, ls.distance, ls.point, ls.ng,
+            ls.point_error))
         blocked = scene.accel.occluded(origin, direction, t_max)
         visible = useful[~blocked]
         L[:, alive[visible]] += contrib[:, visible]

@@ -1,0 +1,89 @@
+"""Skipping what a scene does not need changes nothing: the specialised bounce (`BouncePlan`
+chosen from the scene's features) renders the same image, bit for bit, as the general one that
+runs every step, for the tracers that use a plan and scenes that lack, or have, each feature.
+
+Exact comparisons (no statistics): both renders draw the same numbers from the same stream.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer.integrators import from_scene
+from renderer.integrators.plan import BouncePlan, compact
+from tests import scenes_for_tests as sc
+
+pytestmark = pytest.mark.chapter(9)
+
+
+def _two_lights_and_sky():
+    """Two area lights, a point light and a sky over a diffuse floor, a mirror in between."""
+    return renderer.load_dict({
+        "type": "scene",
+        "sensor": sc.sensor([0, -4, 2], [0, 0, 0], [0, 0, 1], 45, 12, spp=4),
+        "floor": {"type": "rectangle", "to_world": renderer.scale([3, 3, 1]), "bsdf": sc.diffuse(0.6)},
+        "mirror": {"type": "rectangle", "to_world": sc.facing([1, 0, 0.6], [-1, -0.2, 0.3], 0.5),
+                   "bsdf": {"type": "conductor"}},
+        "a": {"type": "rectangle", "to_world": sc.facing([0, 0, 2], [0, 0, -1], 0.4, up=(0, 1, 0)),
+              "bsdf": sc.diffuse(0.0), "emitter": {"type": "area", "radiance": sc.rgb(5.0)}},
+        "b": {"type": "rectangle", "to_world": sc.facing([-1.5, 0, 1], [1, 0, -1], 0.3),
+              "bsdf": sc.diffuse(0.0), "emitter": {"type": "area", "radiance": sc.rgb([1, 3, 2])}},
+        "lamp": {"type": "point", "position": [0.5, -1, 1.5], "intensity": sc.rgb(2.0)},
+        "sky": {"type": "constant", "radiance": sc.rgb(0.3)},
+    }, source="<two lights and a sky>")
+
+
+SCENES = {
+    # closed scenes before the roulette: nothing to compact; one light: no choice
+    "cornell box": lambda: sc.cornell_box(res=10, spp=4),
+    # many emitters (every face), closed, no environment
+    "furnace box": lambda: sc.furnace_box(res=8, spp=4),
+    # an environment and no area light: no emitter hits
+    "cube under sky": lambda: sc.cube_under_sky(res=10, spp=4),
+    # open scene without an environment: misses are compacted but not shaded; a delta BSDF
+    "mirror to emitter": lambda: sc.mirror_to_emitter(res=8, spp=4),
+    # every feature at once
+    "two lights and sky": _two_lights_and_sky,
+}
+
+EXPECTED_SKIPS = {
+    "cornell box": {"miss_shading", "light_choice", "always_compact"},
+    "furnace box": {"miss_shading", "light_choice", "always_compact"},
+    "cube under sky": {"emitter_hits", "light_choice", "always_compact"},
+    "mirror to emitter": {"miss_shading", "light_choice", "always_compact"},
+    "two lights and sky": {"always_compact"},
+}
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_the_plan_skips_exactly_the_absent_features(name):
+    scene = SCENES[name]().build()
+    assert set(BouncePlan.for_scene(scene).skipped()) == EXPECTED_SKIPS[name]
+    assert BouncePlan.general().skipped() == []
+
+
+@pytest.mark.parametrize("integrator", ["path", "path_nee", "path_bsdf"])
+@pytest.mark.parametrize("name", SCENES)
+def test_the_specialised_bounce_renders_the_general_image_bit_for_bit(name, integrator):
+    scene = SCENES[name]()
+    images = []
+    for plan in (None, BouncePlan.general()):
+        tracer = from_scene(scene.integrator, integrator, max_depth=12)
+        tracer.plan = plan
+        result = renderer.render(scene, integrator=tracer, seed=3, threads=1)
+        images.append((np.asarray(result.image), np.asarray(result.variance)))
+    assert np.isfinite(images[0][0]).all() and images[0][0].max() > 0
+    np.testing.assert_array_equal(images[0][0], images[1][0])
+    np.testing.assert_array_equal(images[0][1], images[1][1])
+
+
+def test_compact_keeps_arrays_when_no_path_ended_and_gathers_otherwise():
+    a, b = np.arange(12.0).reshape(3, 4), np.arange(4)
+    same = compact(np.arange(4), 4, a, b)
+    assert same[0] is a and same[1] is b
+    forced = compact(np.arange(4), 4, a, b, always=True)
+    assert forced[0] is not a and np.array_equal(forced[0], a)
+    kept = compact(np.array([0, 3]), 4, a, b)
+    np.testing.assert_array_equal(kept[0], a[:, [0, 3]])
+    np.testing.assert_array_equal(kept[1], [0, 3])
