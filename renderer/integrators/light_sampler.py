@@ -16,6 +16,9 @@ from ..emitters.base import luminance
 from .dispatch import ALL, each_group, make_groups
 
 SELECTION = ("uniform", "power")
+#: how a point on an area emitter is drawn: uniformly by area (Mitsuba's), or a triangle by area
+#: and then a direction uniform in its solid angle (`emitters/spherical_triangle.py`)
+STRATEGIES = ("area", "solid_angle")
 
 
 @dataclass
@@ -43,10 +46,13 @@ class LightSample:
 class LightSampler:
     """Chooses emitters for a built scene, and asks the chosen one for a direction."""
 
-    def __init__(self, scene, selection: str = "uniform"):
+    def __init__(self, scene, selection: str = "uniform", strategy: str = "area"):
         if selection not in SELECTION:
             raise ValueError(f"light selection '{selection}' is not one of {', '.join(SELECTION)}")
+        if strategy not in STRATEGIES:
+            raise ValueError(f"light sampling '{strategy}' is not one of {', '.join(STRATEGIES)}")
         self.scene = scene
+        self.by_solid_angle = strategy == "solid_angle"
         self.emitters = list(scene.emitters)
         self.n_lights = len(self.emitters)
         if self.n_lights == 0:
@@ -90,7 +96,10 @@ class LightSampler:
         delta = np.zeros(m, bool)
         point, point_ng, point_error = (np.zeros((3, m), np.float32) for _ in range(3))
         for rays, emitter in each_group(self.groups, chosen):
-            s = emitter.sample_direction(x[:, rays], u[1:, rays])
+            if self.by_solid_angle and hasattr(emitter, "sample_direction_solid_angle"):
+                s = emitter.sample_direction_solid_angle(x[:, rays], u[1:, rays])
+            else:
+                s = emitter.sample_direction(x[:, rays], u[1:, rays])
             p_select = self.select[chosen[rays]].astype(np.float32)
             # the strategy's density: choose this light, then this direction on it
             # BEGIN EXERCISE ch09.light-sampling
@@ -106,10 +115,15 @@ class LightSampler:
         return LightSample(wi, dist, value, pdf, delta, point, point_ng, point_error)
 
     def pdf_area_hit(self, x_prev: np.ndarray, y: np.ndarray, n_y: np.ndarray,
-                     emitter: np.ndarray) -> np.ndarray:
+                     emitter: np.ndarray, prim: np.ndarray | None = None) -> np.ndarray:
         """Solid-angle density with which `sample` would have chosen the emitter points y (3, m)
         (normals n_y, area-emitter ids (m,), all ≥ 0) as seen from x_prev (3, m): what MIS needs
-        when a BSDF sample hits an emitter. Returns (m,) per steradian."""
+        when a BSDF sample hits an emitter. prim (m,): the triangles hit, which the solid-angle
+        strategy needs (its density depends on the triangle). Returns (m,) per steradian."""
+        if self.by_solid_angle:
+            if prim is None:
+                raise ValueError("pdf_area_hit needs the triangles hit (prim) for solid-angle sampling")
+            return self._pdf_solid_angle_hit(x_prev, y, n_y, emitter, prim)
         to_y = y - x_prev
         distance = np.sqrt((to_y * to_y).sum(0))
         # at distance 0 (y on the previous vertex, to float precision) the density is 0
@@ -118,6 +132,16 @@ class LightSampler:
         for rays, area in each_group(self.area_groups, emitter):
             p = self.p_area[emitter[rays]] * area.pdf_direction(wi[:, rays], distance[rays],
                                                                  n_y[:, rays])
+            if rays is ALL:
+                return p.astype(np.float32)
+            pdf[rays] = p
+        return pdf
+
+    def _pdf_solid_angle_hit(self, x_prev, y, n_y, emitter, prim):
+        pdf = np.zeros(y.shape[1], np.float32)
+        for rays, area in each_group(self.area_groups, emitter):
+            p = self.p_area[emitter[rays]] * area.pdf_direction_solid_angle(
+                x_prev[:, rays], y[:, rays], n_y[:, rays], prim[rays])
             if rays is ALL:
                 return p.astype(np.float32)
             pdf[rays] = p

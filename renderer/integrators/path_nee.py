@@ -21,6 +21,7 @@ from ..samplers import as_stream, draw_1d_2d
 from ..sampling import balance_heuristic, power_heuristic
 from .base import Integrator, continue_rays, depth_limit
 from .dispatch import emitter_hits, eval_bsdfs, sample_bsdfs
+from .light_sampler import STRATEGIES
 from .russian_roulette import russian_roulette
 
 HEURISTICS = {"balance": balance_heuristic, "power": power_heuristic}
@@ -29,14 +30,25 @@ HEURISTICS = {"balance": balance_heuristic, "power": power_heuristic}
 class NEEPathIntegrator(Integrator):
     """Iterative path tracer with next-event estimation (no MIS).
 
-    Same settings as `path_bsdf` plus `light_selection` ("uniform", as Mitsuba, or "power").
+    Same settings as `path_bsdf` plus `light_selection` ("uniform", as Mitsuba, or "power") and
+    `light_sampling` for area lights: "area" (a point uniform by area, as Mitsuba) or
+    "solid_angle" (a triangle by area, then a direction uniform in its solid angle: lower
+    variance under large or nearby lights; not a Mitsuba parameter).
     """
 
     name = "path_nee"
     chapter = 9
     defaults = {"max_depth": -1, "rr_depth": 5, "rr": "mitsuba", "hide_emitters": False,
+                "light_sampling": "area",
                 "light_selection": "uniform"}
     heuristic = "none"
+    #: area-light sampling for integrators built on this one that do not list it (direct)
+    light_sampling = "area"
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        if self.light_sampling not in STRATEGIES:
+            raise ValueError(f"light_sampling '{self.light_sampling}' is not one of {', '.join(STRATEGIES)}")
 
     def _weight(self, p_this, p_other):
         """MIS weight of a strategy with density p_this against the other's p_other."""
@@ -45,7 +57,7 @@ class NEEPathIntegrator(Integrator):
         return HEURISTICS[self.heuristic](p_this, p_other).astype(np.float32)
 
     def radiance(self, scene, origins, directions, sampler):
-        lights = scene.light_sampler(self.light_selection)
+        lights = scene.light_sampler(self.light_selection, self.light_sampling)
         plan = self.bounce_plan(scene)
         n = origins.shape[1]
         sampler = as_stream(sampler, n)
@@ -80,7 +92,8 @@ class NEEPathIntegrator(Integrator):
                 lit, Le = emitter_hits(scene, si, wo)
                 if lit.size:
                     p_light = lights.pdf_area_hit(np.take(prev_p, lit, axis=1), np.take(si.p, lit, axis=1),
-                                                  np.take(si.n, lit, axis=1), si.emitter[lit])
+                                                  np.take(si.n, lit, axis=1), si.emitter[lit],
+                                                  si.prim[lit])
                     w = self._emission_weight(prev_delta[lit], prev_pdf[lit], p_light)
                     L[:, alive[lit]] += w * beta[:, lit] * Le
             depth += 1

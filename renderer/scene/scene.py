@@ -349,14 +349,16 @@ class Scene:
         for i, emitter in enumerate(self.emitters):
             emitter.bind(self, i)
 
-    def light_sampler(self, selection: str = "uniform"):
-        """The NEE light sampler of this scene for a selection rule, built once per rule."""
+    def light_sampler(self, selection: str = "uniform", strategy: str = "area"):
+        """The NEE light sampler of this scene for a selection rule and an area-light sampling
+        strategy ("area" or "solid_angle"), built once per pair."""
         from ..integrators.light_sampler import LightSampler
 
-        if selection not in self._light_samplers:
+        key = (selection, strategy)
+        if key not in self._light_samplers:
             self.build().bind_emitters()
-            self._light_samplers[selection] = LightSampler(self, selection)
-        return self._light_samplers[selection]
+            self._light_samplers[key] = LightSampler(self, selection, strategy)
+        return self._light_samplers[key]
 
     @property
     def accel(self):

@@ -16,7 +16,8 @@ no shadow matters. (A closed emitter would do too — each direction crosses it 
 densities count — but its density diverges at the silhouette, where faces are seen edge-on, and
 the cell integrals of the χ² test would need far more quadrature there.) The lights' edges cut
 through cells of the histogram, so their integrals take many quadrature points per cell (8
-pieces of 3 Gauss points along each axis). Uniform and power selection, one shading point each. Family: α = 0.01, Šidák over the tests.
+pieces of 3 Gauss points along each axis). Uniform and power selection, one shading point each,
+with area lights sampled by area and by solid angle (`light_sampling`). Family: α = 0.01, Šidák over the tests.
 """
 from __future__ import annotations
 
@@ -33,7 +34,8 @@ from scenes_for_tests import rgb
 pytestmark = [pytest.mark.chapter(9), pytest.mark.item("ch09.light-sampling")]
 
 ALPHA = 0.01
-CASES = [("uniform", (0.1, 0.3, -0.2)), ("power", (-0.6, -0.5, 0.4))]
+CASES = [("uniform", (0.1, 0.3, -0.2), "area"), ("power", (-0.6, -0.5, 0.4), "area"),
+         ("uniform", (0.1, 0.3, -0.2), "solid_angle"), ("power", (0.3, -0.2, 0.7), "solid_angle")]
 M = len(CASES)
 N = 300_000
 MAX_CROSSINGS = 3      # a direction crosses at most the fan and the triangle
@@ -66,7 +68,8 @@ def direction_density(scene, sampler, x, w):
         si = surface_interaction(scene, hit.prim[on], hit.u[on], hit.v[on], hit.t[on])
         lit = si.emitter >= 0
         rows = active[on[lit]]
-        total[rows] += sampler.pdf_area_hit(origin[:, rows], si.p[:, lit], si.n[:, lit], si.emitter[lit])
+        total[rows] += sampler.pdf_area_hit(origin[:, rows], si.p[:, lit], si.n[:, lit], si.emitter[lit],
+                                            si.prim[lit])
         # continue just past each crossing
         o = (si.p + d[:, on] * np.float32(1e-4)).astype(np.float32)
         d = d[:, on]
@@ -74,10 +77,10 @@ def direction_density(scene, sampler, x, w):
     return total
 
 
-@pytest.mark.parametrize("selection, point", CASES)
-def test_light_directions_follow_the_summed_light_densities(scene, selection, point):
+@pytest.mark.parametrize("selection, point, strategy", CASES)
+def test_light_directions_follow_the_summed_light_densities(scene, selection, point, strategy):
     scene.build()
-    sampler = scene.light_sampler(selection)
+    sampler = scene.light_sampler(selection, strategy)
     x = np.asarray(point, np.float64)
 
     def sample(u):
@@ -92,11 +95,11 @@ def test_light_directions_follow_the_summed_light_densities(scene, selection, po
         p[keep] = direction_density(scene, sampler, x, ls.wi[:, keep])
         return ls.wi, p
 
-    seed = [11, CASES.index((selection, point))]
+    seed = [11, CASES.index((selection, point, strategy))]
     r = chi2_sphere(sample, lambda w: direction_density(scene, sampler, x, w), n=N,
                     res=(16, 32), seed=seed, u_dim=3, quad=(8, 3), alpha=ALPHA, m=M)
-    print(f"light directions from {point}, {selection} selection: {r.message}")
-    assert r.passed, f"{selection} selection from {point}: {r.message}"
+    print(f"light directions from {point}, {selection} selection, {strategy}: {r.message}")
+    assert r.passed, f"{selection} selection from {point}, {strategy}: {r.message}"
 
 
 #: the emitter types the scene above samples (area, constant: by density; point: delta), the
