@@ -413,6 +413,21 @@ def _bench_reference(args, backend=None):
     return scene, result.mean, result.variance, f"{result.spp} spp {result.variant} (just now)"
 
 
+def _cmd_plans(args, integrators) -> int:
+    """`renderer bench SCENE --plans`: the general against the specialised bounce."""
+    from .bench_plans import plan_table
+    from .cli import _parse_defines, load_scene
+
+    scene = load_scene(args.scene, _parse_defines(args.define))
+    spp = _ladder(args.spp_ladder)[-1]
+    cam = scene.camera
+    print(f"bench {args.scene} --plans: {cam.width}x{cam.height}, {spp} spp, "
+          f"{args.threads} thread(s), general and specialised bounce alternating")
+    rows = plan_table(scene, integrators, spp, repeats=args.repeats, seed=args.seed,
+                      threads=args.threads)
+    return 0 if all(r["same"] for r in rows) else 1
+
+
 def cmd_bench(args) -> int:
     from .integrators import ALIASES, integrator_names
     from .reference import mitsuba as mt
@@ -424,6 +439,8 @@ def cmd_bench(args) -> int:
         print(f"error: unknown integrator {', '.join(unknown)}; choose from "
               f"{', '.join(integrator_names())}", file=sys.stderr)
         return 2
+    if args.plans:
+        return _cmd_plans(args, integrators)
     ladder = _ladder(args.spp_ladder)
     from .samplers import sampler_names
 
@@ -526,4 +543,9 @@ def add_subparsers(sub) -> None:
                    help="compare our first-hit ray rate with Accel.intersect alone")
     p.add_argument("--embree-spp", type=int, default=8, help="samples per pixel for --raw-embree")
     p.add_argument("--quiet", action="store_true", help="no per-render lines")
+    p.add_argument("--plans", action="store_true",
+                   help="time the general bounce against the one specialised to the scene's "
+                        "features (path, path_nee, path_bsdf), at the ladder's last spp")
+    p.add_argument("--repeats", type=int, default=3,
+                   help="with --plans: pairs of renders, alternating (default 3)")
     p.set_defaults(func=cmd_bench)

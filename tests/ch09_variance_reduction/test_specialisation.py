@@ -87,3 +87,13 @@ def test_compact_keeps_arrays_when_no_path_ended_and_gathers_otherwise():
     kept = compact(np.array([0, 3]), 4, a, b)
     np.testing.assert_array_equal(kept[0], a[:, [0, 3]])
     np.testing.assert_array_equal(kept[1], [0, 3])
+
+
+def test_the_plan_bench_reports_the_same_image_and_what_it_skipped():
+    from renderer.bench_plans import plan_table
+
+    rows = plan_table(sc.cornell_box(res=6, spp=1), ["path", "path_bsdf"], spp=1, repeats=1, log=None)
+    assert [r["integrator"] for r in rows] == ["path", "path_bsdf"]
+    assert all(r["same"] for r in rows)
+    assert all(r["general_s"] > 0 and r["plan_s"] > 0 and 0 <= r["embree_plan"] <= 1 for r in rows)
+    assert rows[0]["skipped"] == "miss_shading, light_choice, always_compact"
