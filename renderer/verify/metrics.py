@@ -242,8 +242,9 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
     - r = EXACT_RTOL · max(|a|, |b|) + EXACT_ATOL: float rounding.
     Special pixels:
     - noise-free on both sides (a pixel that sees only the sky, or only the inside of a light,
-      in both images): no statistics, the values must agree within r, and any that do not
-      fail the test outright;
+      in both images): no statistics, the values must agree within r (plus z_crit times the
+      square root of their own variances, for a channel whose tiny noise is below the
+      noise-free rule), and any that do not fail the test outright;
     - noise-free on one side, in its whole window, while the other side is noisy: there is no
       variance to test that side with; such pixels are left out of the count (n_untestable) but
       stay in the image sums.
@@ -315,7 +316,10 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
     z = np.where(untestable, 0.0, (a - b) / np.sqrt(total))
 
     exact_pixel = exact.all(-1)
-    exact_fail = (exact & (np.abs(a - b) > rounding)).any(-1)
+    # a channel can be "noise-free" by the rule above yet carry a little true noise (a mirror
+    # reflecting a smooth sky: relative spread 4e-6 < 2⁻¹⁶); its own variances widen the
+    # tolerance by z_crit standard deviations, which changes nothing where they are 0
+    exact_fail = (exact & (np.abs(a - b) > rounding + z_crit * np.sqrt(var_a + var_b))).any(-1)
     n_exact_fail = int(exact_fail.sum())
     worst_channel = np.argmax(np.abs(z), axis=-1)
     z_pixel = np.take_along_axis(z, worst_channel[..., None], -1)[..., 0]

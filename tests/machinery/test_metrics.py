@@ -229,6 +229,24 @@ def test_noise_free_pixels_compare_within_float32_rounding():
     assert (bad.worst[0]["row"], bad.worst[0]["col"]) == (5, 5)
 
 
+def test_nearly_noise_free_channels_compare_within_their_own_noise():
+    """A channel whose relative spread (4e-6) is below the noise-free rule (2⁻¹⁶ = 1.5e-5) is
+    compared within its own standard deviations, not within rounding alone (found on the
+    material-preview reference: a mirror reflecting a smooth sky, whose two halves differed by
+    more than rounding); a difference of 1e-3 still fails it."""
+    rng = np.random.default_rng(5)
+    mu = _truth(16, 16)
+    a, va = _gaussian_estimate(mu, 64, rng)
+    b, vb = _gaussian_estimate(mu, 64, rng)
+    sd = 4e-6 * 0.2345
+    a[7, 7, 2], va[7, 7, 2] = 0.2345, sd**2
+    # beyond float32 rounding (2⁻¹⁶ · 0.2345 = 3.6e-6) and within z_crit·√2·sd (4.8e-6)
+    b[7, 7, 2], vb[7, 7, 2] = 0.2345 + 5e-6, sd**2
+    assert metrics.image_z_test(a, va, b, vb).passed
+    b[7, 7, 2] = 0.2345 * (1 + 1e-3)
+    assert not metrics.image_z_test(a, va, b, vb).passed
+
+
 def test_faint_but_noisy_pixels_are_not_noise_free():
     """A pixel of value ~1e-7 whose variance is ~1e-15 is noisy relative to itself: it must be
     z-tested, not compared as an exact pixel (found on Veach's plates: 5.1e-8 vs 2.1e-7)."""

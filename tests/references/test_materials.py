@@ -10,6 +10,10 @@
   same sky: the tangents, the height gradient, the normal map's tangent frame, the flip of
   invalid normals and the shadow-terminator term against Mitsuba's render.
 
+- `material-preview`: plastic, roughplastic, roughdielectric, a gold conductor and a blendbsdf
+  on an sRGB-textured floor under the sky (Mitsuba's two halves agree, p = 0.42, since the
+  image test compares nearly noise-free channels within their own noise).
+
 Each comparison is the statistical image test at α = 0.01, Šidák-corrected over N_TESTS.
 """
 from __future__ import annotations
@@ -22,7 +26,7 @@ from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
 from renderer.verify import sidak
 
-N_TESTS = 4
+N_TESTS = 5
 ALPHA = sidak(0.01, N_TESTS)
 VARIANCES = {}
 
@@ -50,5 +54,13 @@ def test_envmap_spheres_match_mitsuba_with_each_strategy(integrator, spp, reques
 @pytest.mark.item("ch09.bsdf-sampling")
 def test_bump_and_normal_mapped_plates_match_mitsuba(request):
     ref, result = _render("bump-plates", "path", 64, seed=23)
+    assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                        name=request.node.name, alpha=ALPHA, request=request)
+
+
+@pytest.mark.chapter(9)
+@pytest.mark.item("ch09.microfacet")
+def test_material_preview_matches_mitsuba(request):
+    ref, result = _render("material-preview", "path", 32, seed=25)
     assert_images_agree(result.image, result.variance, ref.image, ref.variance,
                         name=request.node.name, alpha=ALPHA, request=request)
