@@ -16,7 +16,7 @@ import pytest
 
 from renderer.registry import registered
 
-from ch09_variance_reduction.test_bsdf_pdf_matches_sampler import CATALOGUE, bsdf_from_dict
+from ch09_variance_reduction.test_bsdf_pdf_matches_sampler import CATALOGUE, NEED_A_HIT, bsdf_from_dict
 
 #: BSDFs of the registry that the pdf-versus-sampler catalogue leaves out (delta only)
 DELTA = {
@@ -29,7 +29,8 @@ CASES = {**CATALOGUE, **DELTA}
 
 
 def test_every_registered_bsdf_is_checked():
-    missing = sorted(set(registered("bsdf")) - {d["type"] for d in CASES.values()})
+    # bumpmap and normalmap sample only on hits with tangents: tests/materials/test_perturbed.py
+    missing = sorted(set(registered("bsdf")) - {d["type"] for d in CASES.values()} - NEED_A_HIT)
     assert not missing, (f"BSDF types without a case here: {missing}; add the new BSDF to "
                          f"CATALOGUE in test_bsdf_pdf_matches_sampler.py (or DELTA here)")
 
