@@ -20,7 +20,7 @@ from ..registry import register
 from .base import Volume
 
 FILTERS = ("trilinear", "nearest")
-WRAP_MODES = ("clamp",)
+WRAP_MODES = ("clamp", "repeat", "mirror")
 
 
 def read_vol(path) -> np.ndarray:
@@ -67,7 +67,8 @@ class GridVolume(Volume):
     Parameters:
     - filename (string, required): the .vol file (relative to the scene file)
     - filter_type (string, trilinear): trilinear or nearest
-    - wrap_mode (string, clamp): clamp (repeat and mirror are not supported)
+    - wrap_mode (string, clamp): how lookups beyond the outer voxel centres find their
+      neighbours: clamp (the edge voxel), repeat (the opposite side), mirror (reflected)
     - to_world (transform, identity): where the unit cube goes
     """
 
@@ -116,9 +117,18 @@ class GridVolume(Volume):
         p = np.asarray(p, np.float64)
         return self.to_local[:3, :3] @ p + self.to_local[:3, 3:4]
 
+    def _wrap(self, i, r):
+        """Voxel indices i (n,) int64 brought into [0, r) by the wrap mode."""
+        if self.wrap_mode == "repeat":
+            return np.mod(i, r)
+        if self.wrap_mode == "mirror":
+            m = np.mod(i, 2 * r)
+            return np.where(m < r, m, 2 * r - 1 - m)
+        return np.clip(i, 0, r - 1)
+
     def _voxels(self, ix, iy, iz):
         xr, yr, zr = self.res
-        idx = (np.clip(iz, 0, zr - 1) * yr + np.clip(iy, 0, yr - 1)) * xr + np.clip(ix, 0, xr - 1)
+        idx = (self._wrap(iz, zr) * yr + self._wrap(iy, yr)) * xr + self._wrap(ix, xr)
         return self._flat[idx].T                                     # (channels, n)
 
     def eval(self, p):

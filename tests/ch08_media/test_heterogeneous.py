@@ -167,3 +167,20 @@ def test_spectral_delta_tracking_is_unbiased_per_channel():
         print(f"spectral delta tracking, channel {k}: through {through.message}; collision {collided.message}")
         assert through.passed, f"channel {k}, E[β 1{{through}}] vs exp(−σd): {through.message}"
         assert collided.passed, f"channel {k}, E[β 1{{collision}}] vs α(1 − exp(−σd)): {collided.message}"
+
+
+@pytest.mark.parametrize("mode", ["clamp", "repeat", "mirror"])
+def test_wrap_modes_beyond_the_outer_voxel_centres(mode):
+    """Between the outer voxel centre and the box's face a trilinear lookup needs a neighbour
+    outside the grid: clamp takes the edge voxel, mirror the edge voxel too (index −1 reflects
+    to 0), repeat the voxel on the opposite side. At x = 0.01 on an 8-voxel ramp the
+    continuous index is −0.42: weight 0.42 on voxel −1 and 0.58 on voxel 0 (the same values
+    Mitsuba's gridvolume returns for these modes, measured)."""
+    vol = ramp_volume(0.5, 2.0)
+    vol = GridVolume(vol._flat.reshape(4, 4, 8, 1), wrap_mode=mode)
+    first, last = 0.5 + 2.0 * 0.5 / 8, 0.5 + 2.0 * 7.5 / 8
+    neighbour = last if mode == "repeat" else first
+    got = vol.eval(np.array([[0.01], [0.5], [0.5]]))[0, 0]
+    np.testing.assert_allclose(got, 0.42 * neighbour + 0.58 * first, rtol=1e-5)
+    # inside the outer centres every mode is the same trilinear ramp
+    np.testing.assert_allclose(vol.eval(np.array([[0.5], [0.5], [0.5]]))[0, 0], 0.5 + 2.0 * 0.5, rtol=1e-5)
