@@ -2,5 +2,6 @@
 from .base import PhaseFunction, PhaseSample
 from .hg import HenyeyGreenstein
 from .isotropic import Isotropic
+from .rayleigh import Rayleigh
 
-__all__ = ["PhaseFunction", "PhaseSample", "Isotropic", "HenyeyGreenstein"]
+__all__ = ["PhaseFunction", "PhaseSample", "Isotropic", "HenyeyGreenstein", "Rayleigh"]

@@ -23,7 +23,7 @@ pytestmark = pytest.mark.chapter(8)
 
 G_VALUES = (-0.9, -0.5, 0.3, 0.8, 0.9)
 # χ²: isotropic + one per g; moments: two per g; KS: one per g
-M = 1 + len(G_VALUES) + 2 * len(G_VALUES) + len(G_VALUES)
+M = 1 + len(G_VALUES) + 2 * len(G_VALUES) + len(G_VALUES) + 1  # + rayleigh χ²
 ALPHA = 0.01
 N = 1_000_000
 #: an incoming direction not aligned with any axis: wo points back toward the previous vertex
@@ -137,3 +137,13 @@ def test_hg_rejects_g_outside_the_open_interval():
     for g in (1.0, -1.0, 1.5, float("nan")):
         with pytest.raises(ValueError, match="between -1 and 1"):
             HenyeyGreenstein(g)
+
+
+def test_rayleigh_chi2():
+    """Mitsuba's rayleigh, 3/(16π)(1 + cos²θ), sampled by Cardano's root of its cubic CDF."""
+    from renderer.phase import Rayleigh
+
+    density = lambda w: 3 / (16 * np.pi) * (1 + scatter_cosine(w) ** 2)
+    r = chi2_sphere(sampler(Rayleigh()), density, n=N, res=(101, 50), seed=12, alpha=ALPHA, m=M)
+    print(f"rayleigh χ²: {r.message}")
+    assert r.passed, r.message
