@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from ..registry import register
+from .box import BoxFilter
 from .gaussian import GaussianFilter
 
 
@@ -27,7 +28,9 @@ class HDRFilm:
     def __init__(self, width: int = 768, height: int = 576, rfilter=None,
                  pixel_format: str = "rgb", component_format: str = "float16"):
         self.width, self.height = int(width), int(height)
-        self.rfilter = rfilter if rfilter is not None else GaussianFilter()
+        # built in code without a filter: the box (each sample in its own pixel); a scene file
+        # that names none gets Mitsuba's gaussian (from_props)
+        self.rfilter = rfilter if rfilter is not None else BoxFilter()
         self.pixel_format, self.component_format = pixel_format, component_format
 
     def __repr__(self):

@@ -219,8 +219,8 @@ def read_film_and_sampler(props):
             sampler = obj
     if film is None:
         # Mitsuba's default film: an hdrfilm of 768 × 576 pixels with the gaussian rfilter
-        from ..films import HDRFilm
-        film = HDRFilm()
+        from ..films import GaussianFilter, HDRFilm
+        film = HDRFilm(rfilter=GaussianFilter())
     # a sensor without a sampler keeps None: the scene names none (4 samples per pixel,
     # Mitsuba's independent sampler in the library, our best on the command line)
     return film, sampler
