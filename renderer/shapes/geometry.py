@@ -199,8 +199,14 @@ def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool,
                 from .ply_attributes import ply_attributes
 
                 attributes.update(ply_attributes(part.get("metadata", {}).get("_ply_raw", {})))
-    except (OSError, ValueError, KeyError, IndexError, TypeError, AttributeError) as e:
-        raise SceneError(f"cannot parse {fmt} file '{shown}': {e}") from None
+    except SceneError:
+        raise
+    except Exception as e:
+        # trimesh's PLY reader meets hostile headers with whatever Python raises (a list count
+        # of type double reaches numpy's dtype parser as a SyntaxError, an empty property type
+        # an UnboundLocalError): any failure while parsing is the file's fault
+        reason = " ".join(str(e).split()) or type(e).__name__
+        raise SceneError(f"cannot parse {fmt} file '{shown}': {reason}") from None
     if not faces or sum(len(x) for x in faces) == 0:
         raise SceneError(f"{fmt} file '{shown}' has no faces")
     v = np.concatenate(vertices)

@@ -201,8 +201,10 @@ def _ply_case(data):
                                           st.floats(allow_nan=True, allow_infinity=True)),
                                 label="number")
         elif edit == "index":
-            f[data.draw(st.integers(0, 3))][data.draw(st.integers(0, 2))] = data.draw(
-                st.sampled_from([-1, 4, 99, 2 ** 31 - 1]), label="bad index")
+            row = f[data.draw(st.integers(0, 3), label="face")]
+            if row:
+                row[data.draw(st.integers(0, len(row) - 1), label="corner")] = data.draw(
+                    st.sampled_from([-1, 4, 99, 2 ** 31 - 1]), label="bad index")
         elif edit == "list count":
             f[data.draw(st.integers(0, 3))] = data.draw(
                 st.sampled_from([[], [0], [0, 1], [0, 1, 2, 3], [0, 1, 2, 3, 0, 1, 2]]), label="face")

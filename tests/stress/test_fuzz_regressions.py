@@ -88,3 +88,20 @@ def test_a_reflectance_of_exactly_one_renders_finite():
     d["box"]["bsdf"]["reflectance"] = 1.0
     d["integrator"] = {"type": "path", "max_depth": 64}
     assert judge("regression", lambda: renderer.load_dict(d)) == "rendered"
+
+
+@pytest.mark.parametrize("header_type", ["count double", "coordinate empty"])
+def test_a_ply_header_trimesh_cannot_parse_is_a_scene_error(tmp_path, header_type):
+    """Found by the PLY fuzzer: a binary PLY whose list count is a double (numpy's dtype parser
+    raised SyntaxError inside trimesh) or whose vertex property has no type (UnboundLocalError)."""
+    count, coord = ("double", "float") if header_type == "count double" else ("uchar", "")
+    header = ["ply", "format binary_little_endian 1.0", "element vertex 3",
+              f"property {coord} x", f"property {coord} y", f"property {coord} z",
+              "element face 1", f"property list {count} int vertex_indices", "end_header"]
+    body = np.zeros(9, "<f4").tobytes() + np.asarray([3.0]).tobytes() + np.arange(3, dtype="<i4").tobytes()
+    path = tmp_path / "mesh.ply"
+    path.write_bytes(("\n".join(header) + "\n").encode() + body)
+    d = furnace_dict(res=4, spp=1)
+    d["mesh"] = {"type": "ply", "filename": str(path)}
+    with pytest.raises(renderer.SceneError, match="cannot parse ply file"):
+        renderer.load_dict(d)
