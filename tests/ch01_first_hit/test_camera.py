@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from renderer.films.box import BoxFilter
+from renderer.films.hdrfilm import HDRFilm
 from renderer.sensors.perspective import PerspectiveCamera, horizontal_fov
 from renderer.scene.transform import look_at
 from renderer.verify import chi2_from_counts
@@ -119,7 +121,9 @@ def test_pixel_samples_are_uniform_inside_their_own_pixel():
     the pixel centre, or one random number used for both axes all fail. The rays start on the
     near-clip plane along their direction."""
     w, h = PIXEL_FILM
-    cam = PerspectiveCamera(look_at(*PIXEL_CAMERA), 45.0, "x", w, h, near_clip=0.05)
+    # the box filter: each sample stays in its pixel (the default film's gaussian spreads them)
+    cam = PerspectiveCamera(look_at(*PIXEL_CAMERA), 45.0, "x", w, h, near_clip=0.05,
+                            film=HDRFilm(w, h, BoxFilter()))
     rng = np.random.default_rng(11)
     rounds = 4000                                   # 4000 samples per pixel, 140 000 in all
     pixels = np.tile(np.arange(w * h), rounds)
