@@ -36,10 +36,12 @@ def atomic_path(path):
 
 
 def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layers=None,
-              header=None) -> None:
+              header=None, channels=None) -> None:
     """Write `image` (H, W, 3) as channels R, G, B and `variance` (H, W, 3) as variance.R/G/B.
 
     layers: optional {name: (H, W, 3) or (H, W)} extra layers (AOVs), written as name.R/G/B or name.Y.
+    channels: optional {channel name: (H, W)} written under exactly that name (Mitsuba's AOV
+    and moment layouts: `dd.T`, `nn.X`, `m2_path.Y`, ...).
     header: optional {name: str} attributes for the EXR header (the render history).
     The file appears whole or not at all (written under a temporary name, then renamed).
     """
@@ -48,7 +50,7 @@ def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layer
     image = np.asarray(image, np.float32)
     if image.ndim != 3 or image.shape[2] != 3:
         raise ImageError(f"{path}: expected an (H, W, 3) image, got shape {image.shape}")
-    channels = {c: np.ascontiguousarray(image[..., i]) for i, c in enumerate("RGB")}
+    channels_out = {c: np.ascontiguousarray(image[..., i]) for i, c in enumerate("RGB")}
     extra = dict(layers or {})
     if variance is not None:
         extra["variance"] = variance
@@ -57,13 +59,19 @@ def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layer
         if layer.shape[:2] != image.shape[:2]:
             raise ImageError(f"{path}: layer '{name}' has shape {layer.shape}, image {image.shape}")
         if layer.ndim == 2:
-            channels[f"{name}.Y"] = np.ascontiguousarray(layer)
+            channels_out[f"{name}.Y"] = np.ascontiguousarray(layer)
         else:
             for i, c in enumerate("RGB"):
-                channels[f"{name}.{c}"] = np.ascontiguousarray(layer[..., i])
+                channels_out[f"{name}.{c}"] = np.ascontiguousarray(layer[..., i])
+    for name, plane in (channels or {}).items():
+        plane = np.asarray(plane, np.float32)
+        if plane.shape != image.shape[:2]:
+            raise ImageError(f"{path}: channel '{name}' has shape {plane.shape}, image "
+                             f"{image.shape}")
+        channels_out[name] = np.ascontiguousarray(plane)
     attributes = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage,
                   **{str(k): str(v) for k, v in (header or {}).items()}}
-    with atomic_path(path) as tmp, OpenEXR.File(attributes, channels) as f:
+    with atomic_path(path) as tmp, OpenEXR.File(attributes, channels_out) as f:
         try:
             f.write(tmp)
         except RuntimeError as exc:  # 'Cannot open image file "<tmp>". <reason>.'
@@ -124,8 +132,9 @@ def read_exr(path, with_layers: bool = False):
         variance = _checked_variance(path, np.stack([ch[f"variance.{c}"] for c in "RGB"], -1), image)
     if not with_layers:
         return image, variance
-    # AOV layers: name.R/G/B (an A is ignored), name.X/Y/Z (Mitsuba's normals and positions),
-    # or a layer of one channel (name.Y, Mitsuba's depth name.T)
+    # AOV layers: name.R/G/B (an A is ignored), name.X/Y/Z (Mitsuba's normals and positions,
+    # moment's colours), name.U/V (uv), or a layer of one channel (name.Y, Mitsuba's depth
+    # name.T)
     parts: dict[str, list[str]] = {}
     for name in ch:
         if "." in name:
@@ -134,7 +143,7 @@ def read_exr(path, with_layers: bool = False):
                 parts.setdefault(layer, []).append(c)
     layers = {}
     for layer, cs in parts.items():
-        for triple in ("RGB", "XYZ"):
+        for triple in ("RGB", "XYZ", "UV"):
             if all(k in cs for k in triple):
                 layers[layer] = np.stack([ch[f"{layer}.{k}"] for k in triple], -1)
                 break

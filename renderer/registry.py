@@ -68,8 +68,10 @@ def register(kind: str, *names: str):
                                  f"{known.__name__} and {cls.__module__}.{cls.__name__}")
             _REGISTRY[kind][name] = cls
         cls.plugin_kind = kind
-        cls.plugin_names = getattr(cls, "plugin_names", ()) + tuple(
-            n for n in names if n not in getattr(cls, "plugin_names", ()))
+        # the class's own names (a subclass registered under another name does not inherit its
+        # parent's)
+        own = cls.__dict__.get("plugin_names", ())
+        cls.plugin_names = own + tuple(n for n in names if n not in own)
         return cls
 
     return decorate

@@ -53,8 +53,9 @@ class RenderResult:
         return (self.image, self.variance)[index]
 
     def layer(self, prefix: str) -> np.ndarray:
-        """The channels whose names start with `prefix.` (AOVs), as (H, W, k)."""
-        idx = [i for i, c in enumerate(self.channels) if c.split(".")[0] == prefix]
+        """The channels `prefix.C` (an AOV: `nn` gives nn.X, nn.Y, nn.Z; `dd.y` gives dd.y.T),
+        as (H, W, k)."""
+        idx = [i for i, c in enumerate(self.channels) if c.rsplit(".", 1)[0] == prefix]
         if not idx:
             raise KeyError(f"no layer '{prefix}' in {self.channels}")
         return self.image[..., idx]

@@ -34,16 +34,23 @@ def check_destination(exr: Path) -> None:
 
 
 def _layers(result):
-    """(image (H, W, 3), variance or None, {name: layer}) as the EXR stores them."""
+    """(image (H, W, 3), variance or None, {name: layer}, {channel: (H, W)}, preview (H, W, 3))
+    as the EXR stores them: Mitsuba's layout, R, G, B then every other channel under its own
+    name (`moment`'s `name.X` and `m2_name.X`, `aov`'s `dd.T`), plus our variance layer."""
+    reps = getattr(result, "randomisations", None)
+    # a correlated sampler's K randomisation means: what a resumed render needs
+    layers = {} if reps is None else {f"{RANDOMISATION_LAYER}{r}": m[..., :3]
+                                      for r, m in enumerate(reps)}
     if result.channels[:3] == ("R", "G", "B"):
-        reps = getattr(result, "randomisations", None)
-        # a correlated sampler's K randomisation means: what a resumed render needs
-        layers = {} if reps is None else {f"{RANDOMISATION_LAYER}{r}": m for r, m in enumerate(reps)}
-        return result.image, result.variance, layers
-    # AOVs: the first three channels become R, G, B, all of them are kept as named layers
-    names = dict.fromkeys(c.split(".")[0] for c in result.channels)
-    layers = {name: np.squeeze(result.layer(name)) for name in names}
-    return result.image[..., :3], None, layers
+        extra = {c: result.image[..., i] for i, c in enumerate(result.channels) if i >= 3}
+        return (result.image[..., :3], result.variance[..., :3], layers, extra,
+                result.image[..., :3])
+    # a bare `aov`: Mitsuba writes a black R, G, B; the preview shows the first AOV
+    extra = {c: result.image[..., i] for i, c in enumerate(result.channels)}
+    image = np.zeros(result.image.shape[:2] + (3,), np.float32)
+    first = result.image[..., :3]
+    preview = first if first.shape[-1] == 3 else np.repeat(first[..., :1], 3, -1)
+    return image, None, {}, extra, preview
 
 
 def save_render(result, exr: Path, preview=None) -> tuple[Path, Path]:
@@ -53,17 +60,17 @@ def save_render(result, exr: Path, preview=None) -> tuple[Path, Path]:
     ImageError if the image is not finite, or if the files cannot be written — then the
     image is saved under the temporary folder and the message says where.
     """
-    image, variance, layers = _layers(result)
-    if not np.isfinite(image).all():
+    image, variance, layers, extra, shown = _layers(result)
+    if not np.isfinite(result.image).all():
         raise ImageError(f"the render produced NaN/Inf pixels; not writing {exr}")
     header = header_for(result.history) if result.history else None
     try:
-        write_exr(exr, image, variance, layers=layers, header=header)
+        write_exr(exr, image, variance, layers=layers, header=header, channels=extra)
         png = exr.with_suffix(".png")
-        write_png(png, image if preview is None else preview(image))
+        write_png(png, shown if preview is None else preview(shown))
         return exr, png
     except ImageError as exc:
         fd, rescue = tempfile.mkstemp(prefix=f"{exr.stem}-", suffix=".exr")
         os.close(fd)
-        write_exr(rescue, image, variance, layers=layers, header=header)
+        write_exr(rescue, image, variance, layers=layers, header=header, channels=extra)
         raise ImageError(f"{exc}; what was rendered is saved in {rescue}") from None

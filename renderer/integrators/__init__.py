@@ -3,26 +3,35 @@ from __future__ import annotations
 
 import warnings
 
+from ..registry import register, registered
 from .aov import AOVIntegrator
 from .base import Integrator
 from .depth import DepthIntegrator
 from .direct import DirectIntegrator
 from .emission import EmissionIntegrator
 from .hemisphere import HemisphereIntegrator
+from .moment import MomentIntegrator
 from .path import PathIntegrator
 from .path_nee import MISPathIntegrator, NEEPathIntegrator
 from .path_recursive import RecursivePathIntegrator
 from .volpath import VolPathIntegrator, VolPathMISIntegrator
 
+# Mitsuba's types implemented by the chapters' classes (the others register in their modules)
+register("integrator", "path")(MISPathIntegrator)
+register("integrator", "volpath")(VolPathIntegrator)
+register("integrator", "volpathmis")(VolPathMISIntegrator)
+
+#: our integrators by our names (`renderer render --integrator NAME`); `moment` only wraps
+#: others, so it is a scene type, not one of these
 INTEGRATORS = {cls.name: cls for cls in (EmissionIntegrator, AOVIntegrator, DepthIntegrator,
                                          HemisphereIntegrator, DirectIntegrator,
                                          RecursivePathIntegrator, PathIntegrator,
                                          NEEPathIntegrator, MISPathIntegrator,
                                          VolPathIntegrator, VolPathMISIntegrator)}
 
-#: how Mitsuba's integrator types map onto ours: the same names (`path` is Mitsuba's path
-#: tracer, NEE with MIS, in both); the chapter 7 tracer without NEE is `path_bsdf`
-MITSUBA_TYPES = {"path": "path", "aov": "aov", "depth": "depth", "direct": "direct", "volpath": "volpath", "volpathmis": "volpathmis"}
+#: how Mitsuba's integrator types map onto ours (the registry's: the same names; `path` is
+#: Mitsuba's path tracer, NEE with MIS, in both); the chapter 7 tracer without NEE is `path_bsdf`
+MITSUBA_TYPES = {name: cls.name for name, cls in registered("integrator").items()}
 
 #: older names still accepted: `path_mis` was Mitsuba's `path` before it took that name
 ALIASES = {"path_mis": "path"}
@@ -45,24 +54,40 @@ def make_integrator(name: str, **params) -> Integrator:
     return INTEGRATORS[canonical(name)](**params)
 
 
+def settings_taken(integrator) -> set:
+    """The setting names an integrator (and the ones nested in it) takes."""
+    taken = set(integrator.defaults)
+    for _, child in getattr(integrator, "nested", ()):
+        taken |= settings_taken(child)
+    return taken
+
+
 def from_scene(spec, name: str | None = None, **overrides) -> Integrator:
-    """The integrator a scene asks for (its <integrator>), or `name`, with CLI overrides applied.
+    """The integrator a scene asks for (its <integrator>, built by the loader; an
+    `IntegratorSpec` for a Mitsuba type we do not run), or our integrator `name` with the
+    scene's settings it takes, with CLI overrides applied.
 
     A Mitsuba `path` with max_depth = 1 is our `emission` integrator in all but name; we keep the
     path tracer so that its semantics (and its tests) stay Mitsuba's.
     """
-    chosen = name or MITSUBA_TYPES.get(spec.type)
-    if chosen is None:
-        raise ValueError(f"the scene's integrator type '{spec.type}' is not supported; "
-                         f"supported: {', '.join(sorted(MITSUBA_TYPES))}, or pick one of "
-                         f"{', '.join(integrator_names())} with --integrator")
-    chosen = canonical(chosen)
-    cls = INTEGRATORS[chosen]
-    params = {k: v for k, v in spec.params.items() if k in cls.defaults}
     given = {k: v for k, v in overrides.items() if v is not None}
-    ignored = sorted(set(given) - set(cls.defaults))
+    if name is None and isinstance(spec, Integrator):
+        chosen, taken = spec.type, settings_taken(spec)
+    else:
+        chosen = name or MITSUBA_TYPES.get(spec.type)
+        if chosen is None:
+            raise ValueError(f"the scene's integrator type '{spec.type}' is not supported; "
+                             f"supported: {', '.join(sorted(MITSUBA_TYPES))}, or pick one of "
+                             f"{', '.join(integrator_names())} with --integrator")
+        chosen = canonical(chosen)
+        taken = set(INTEGRATORS[chosen].defaults)
+    ignored = sorted(set(given) - taken)
     if ignored:
         warnings.warn(f"integrator '{chosen}' has no parameter {', '.join(ignored)}; ignored "
-                      f"(it takes {', '.join(sorted(cls.defaults)) or 'none'})", stacklevel=2)
+                      f"(it takes {', '.join(sorted(taken)) or 'none'})", stacklevel=2)
+    if name is None and isinstance(spec, Integrator):
+        return spec.with_settings(**given) if given else spec
+    cls = INTEGRATORS[chosen]
+    params = {k: v for k, v in spec.params.items() if k in cls.defaults}
     params.update({k: v for k, v in given.items() if k in cls.defaults})
     return cls(**params)

@@ -25,6 +25,17 @@ class Integrator:
     #: the parameters this integrator reads, with their defaults
     defaults: dict = {}
 
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        # the `Parameters:` block `renderer plugins` prints, from the settings the class reads
+        doc = cls.__doc__ or ""
+        if "Parameters:" not in doc:
+            lines = [f"    - {key} ({_TYPE_NAMES[type(value)]}, {_default_text(value)}): "
+                     f"{SETTING_TEXT.get(key, 'see the class documentation')}"
+                     for key, value in cls.defaults.items()]
+            block = ("Parameters:\n" + "\n".join(lines)) if lines else "Parameters: none"
+            cls.__doc__ = doc.rstrip() + "\n\n    " + block
+
     def __init__(self, **params):
         unknown = sorted(set(params) - set(self.defaults))
         if unknown:
@@ -38,6 +49,9 @@ class Integrator:
         for key, value in settings.items():
             setattr(self, key, value)
         self.settings = settings
+        #: the settings given (the rest are defaults), and the Mitsuba type the scene named
+        self.params = dict(params)
+        self.type = (type(self).__dict__.get("plugin_names") or (self.name,))[0]
 
     #: the bounce's optional steps (`plan.BouncePlan`); None: chosen from the scene's features
     plan = None
@@ -52,6 +66,49 @@ class Integrator:
         args = ", ".join(f"{k}={v}" for k, v in self.settings.items())
         return f"{type(self).__name__}({args})"
 
+    def __eq__(self, other):
+        return (type(self) is type(other) and self.type == other.type
+                and repr(self) == repr(other))
+
+    __hash__ = object.__hash__
+
+    @classmethod
+    def from_props(cls, props):
+        """Read the settings of `defaults` with the types of their defaults (the registry's
+        contract); a value the constructor refuses is a SceneError at the integrator."""
+        params = {}
+        for key, default in cls.defaults.items():
+            if props.has(key):
+                params[key] = read_setting(props, key, default)
+        return cls.built(props, **params)
+
+    @classmethod
+    def built(cls, props, **params):
+        """`cls(**params)` loaded as the scene's type, its ValueErrors located at the plugin."""
+        try:
+            integrator = cls(**params)
+        except ValueError as exc:
+            raise props.where.error(str(exc)) from None
+        integrator.type = props.type
+        return integrator
+
+    def to_mitsuba(self) -> dict:
+        """Mitsuba's integrator of the same type, with the settings Mitsuba shares with us."""
+        out = {"type": self.type}
+        for key in MITSUBA_SETTINGS.get(self.type, ("max_depth", "rr_depth", "hide_emitters")):
+            if key in self.params:
+                value = self.params[key]
+                out[key] = value if isinstance(value, (bool, str)) else int(value)
+        return out
+
+    def with_settings(self, **given) -> "Integrator":
+        """A copy with `given` settings changed (the command line's overrides); the ones this
+        integrator does not take are left out (the caller warns)."""
+        params = {**self.params, **{k: v for k, v in given.items() if k in self.defaults}}
+        copy = type(self)(**params)
+        copy.type = self.type
+        return copy
+
     def radiance(self, scene, origins: np.ndarray, directions: np.ndarray, sampler) -> np.ndarray:
         """Estimates of L along each camera ray: (len(channels), n) float32.
 
@@ -59,6 +116,48 @@ class Integrator:
         samples, or a numpy Generator (independent numbers). Draws name the lanes they are for.
         """
         raise NotImplementedError
+
+
+_TYPE_NAMES = {bool: "boolean", int: "integer", float: "float", str: "string"}
+
+#: what the settings shared by several integrators mean (their `Parameters:` lines)
+SETTING_TEXT = {
+    "max_depth": "the most path vertices (1: emitters seen directly, 2: direct light, -1: no "
+                 "limit), as Mitsuba counts them",
+    "rr_depth": "the depth at which Russian roulette starts",
+    "rr": "the survival rule (ours, not Mitsuba's): mitsuba, seed, bounded or none",
+    "hide_emitters": "emitters seen directly by the camera are black",
+    "light_selection": "how NEE picks a light: uniform (as Mitsuba) or power (ours)",
+    "heuristic": "the MIS weights: power (as Mitsuba) or balance (ours)",
+    "sampling": "where directions come from (ours)",
+}
+
+#: the settings each Mitsuba integrator type reads (what `to_mitsuba` passes on)
+MITSUBA_SETTINGS = {
+    "path": ("max_depth", "rr_depth", "hide_emitters"),
+    "volpath": ("max_depth", "rr_depth", "hide_emitters"),
+    "volpathmis": ("max_depth", "rr_depth", "hide_emitters"),
+    "direct": ("shading_samples", "emitter_samples", "bsdf_samples", "hide_emitters"),
+    "depth": (), "aov": (), "moment": (),
+}
+
+
+def _default_text(value) -> str:
+    if isinstance(value, bool):
+        return str(value).lower()
+    return f'"{value}"' if isinstance(value, str) else str(value)
+
+
+def read_setting(props, key: str, default):
+    """One setting, read with the type of its default (max_depth may be -1: no limit)."""
+    if isinstance(default, bool):
+        return props.bool(key)
+    if isinstance(default, int):
+        return props.int(key, minimum=-1 if key == "max_depth" else 0 if key.endswith(
+            "_samples") else 1 if key == "rr_depth" else None)
+    if isinstance(default, float):
+        return props.float(key)
+    return props.string(key)
 
 
 def depth_limit(max_depth: int) -> float:

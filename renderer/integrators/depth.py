@@ -3,13 +3,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..registry import register
 from .base import Integrator
 
 
+@register("integrator", "depth")
 class DepthIntegrator(Integrator):
     """The distance t along each camera ray to the first surface, in every channel; 0 where the
     ray escapes. As in Mitsuba 3, t is measured from the ray's origin, which both renderers put
-    on the near-clip plane (perspective: at distance near_clip / cos θ from the camera)."""
+    on the near-clip plane (perspective: at distance near_clip / cos θ from the camera).
+
+    Parameters: none
+    """
 
     name = "depth"
     chapter = 1

@@ -188,7 +188,10 @@ def write_ply(path, vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray
 
 
 def integrator_to_mitsuba(spec, overrides: dict | None = None) -> dict:
-    """The scene's <integrator> as a Mitsuba dict: type, max_depth, rr_depth, hide_emitters."""
+    """The scene's <integrator> as a Mitsuba dict: type, max_depth, rr_depth, hide_emitters
+    (an integrator we built exports itself, nested ones included)."""
+    if hasattr(spec, "to_mitsuba") and not overrides:
+        return spec.to_mitsuba()
     params = {k: v for k, v in dict(spec.params).items()
               if k in ("max_depth", "rr_depth", "hide_emitters")}
     params.update({k: v for k, v in (overrides or {}).items() if v is not None})

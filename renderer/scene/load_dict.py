@@ -22,9 +22,10 @@ with the parameters each plugin reads.
 As in Mitsuba, the role of a nested object comes from its plugin type, not from its key (a
 shape's `'bsdf'` could be called anything), and a property the plugin does not read is an error.
 At the top level: shapes, bsdfs (to be referenced), emitters (`constant` is the environment, at
-most one; `area` belongs inside a shape), one sensor and one integrator. The integrator is kept
-as an `IntegratorSpec` of any Mitsuba type (the engine decides what it can run); `max_depth`,
-`rr_depth` and `hide_emitters` are checked, other parameters kept. A scene without a sensor is
+most one; `area` belongs inside a shape), one sensor and one integrator. A registered integrator is built by its `from_props` (nested
+ones inside `moment` and `aov`); any other Mitsuba type is kept as an `IntegratorSpec`
+(`max_depth`, `rr_depth` and `hide_emitters` checked, other parameters kept), which renders
+only with one of ours chosen instead. A scene without a sensor is
 an error (Mitsuba 3 loads it but has nothing to render).
 """
 from __future__ import annotations
@@ -190,8 +191,17 @@ class Builder:
                      params=params or {})
 
     # integrator --------------------------------------------------------------------------
-    def integrator(self, d, where) -> IntegratorSpec:
-        """Any Mitsuba integrator, kept by name with its checked and its other parameters."""
+    def integrator(self, d, where):
+        """A registered integrator type through its `from_props`, like every plugin (nested
+        integrators of `moment` and `aov` too); any other Mitsuba type is kept as an
+        `IntegratorSpec` (its checked settings and the rest), which loads but renders only with
+        an integrator of ours chosen instead (`--integrator`)."""
+        cls = registry.plugin_class("integrator", d["type"])
+        if cls is not None:
+            props = Properties(self, d, where, "integrator")
+            obj = cls.from_props(props)
+            props.finish()
+            return obj
         p = Properties(self, d, where, "integrator")
         params = {}
         if p.has("max_depth"):
@@ -204,7 +214,8 @@ class Builder:
             if key in p.used:
                 continue
             if isinstance(value, dict) and value.get("type") not in VALUE_TYPES:
-                raise p.at(key).error("nested plugins inside an integrator are not supported")
+                raise p.at(key).error(f"nested plugins inside an integrator '{p.type}' are not "
+                                      f"supported (integrators that take them: moment, aov)")
             params[key] = value.get("value") if isinstance(value, dict) else value
         return IntegratorSpec(p.type, params)
 

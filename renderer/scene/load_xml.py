@@ -294,12 +294,16 @@ class _Converter:
                 if ident is not None:
                     value["id"] = ident
                 key = self.attr(child, "name") or self.fresh_key(obj, f"_{child.tag}")
+                if self.attr(child, "name") is None:
+                    obj.generated.add(key)
             elif child.tag == "ref":
                 self.check_attrs(child, ("id", "name"))
                 value = Located(self.where(child), None)
                 value["type"] = "ref"
                 value["id"] = self.attr(child, "id", required=True)
                 key = self.attr(child, "name") or self.fresh_key(obj, "_ref")
+                if self.attr(child, "name") is None:
+                    obj.generated.add(key)
             elif child.tag in ("default", "include"):
                 raise self.fail(child, f"<{child.tag}> must be directly inside <scene>")
             else:

@@ -366,6 +366,19 @@ class Properties:
         return [(kind, self.builder.build_object(obj, where, kind), via)
                 for obj, where, via, kind in self.objects(kinds)]
 
+    def mitsuba_name(self, key) -> str:
+        """The name Mitsuba gives the nested object stored under `key`: its `name` (or dict
+        key), or `_arg_N` for the N-th unnamed child object or ref in document order."""
+        generated = [k for k in self.d if k in getattr(self.d, "generated", ())]
+        return f"_arg_{generated.index(key)}" if key in generated else str(key)
+
+    def named_plugins(self, kinds) -> list[tuple[str, object]]:
+        """The nested plugins of `kinds`, built, with the names Mitsuba gives them."""
+        before = set(self.used)
+        found = self.plugins(kinds)
+        keys = [k for k in self.d if k in self.used and k not in before]
+        return [(self.mitsuba_name(k), obj) for k, (_, obj, _) in zip(keys, found)]
+
     def finish(self):
         for key in self.d:
             if key not in self.used:

@@ -5,6 +5,8 @@ ids, computes what the scene contains (`SceneFeatures`) and builds the Embree BV
 """
 from __future__ import annotations
 
+import threading
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -70,6 +72,9 @@ class Mesh:
 
     def surface_area(self) -> float:
         return float(self.triangle_areas().sum())
+
+
+_UV_LOCK = threading.Lock()
 
 
 @dataclass
@@ -218,7 +223,13 @@ class Scene:
         self._accel = Accel(self.all_vertices, self.all_faces)
         return self
 
-    def _build_uv(self):
+    def require_uv(self):
+        """Build the texture coordinates even if no BSDF reads them (the `uv` AOV)."""
+        with _UV_LOCK:             # render threads may ask at once
+            if not hasattr(self, "tri_uv0"):
+                self._build_uv(force=True)
+
+    def _build_uv(self, force: bool = False):
         """Texture coordinates, only when some BSDF reads a texture (`needs_uv`): per-triangle
         corner uv `tri_uv0/1/2` (2, T) (a mesh's vertex uv, else the barycentric corners
         (0, 0), (1, 0), (0, 1)), and `uv_maps` = [(triangle range, function, world-to-object,
@@ -231,7 +242,7 @@ class Scene:
                                                    for b in self.bsdfs)
         self.uv_maps = []
         self.mesh_attributes = {}
-        if not self.needs_uv:
+        if not (self.needs_uv or force):
             return
         corners = [[], [], []]
         start = 0

@@ -162,13 +162,6 @@ def test_direct_matches_mitsubas_direct_integrator_on_the_cornell_box(request):
                         name="direct-cornell-box", alpha=0.01, request=request)
 
 
-def test_direct_refuses_several_samples_per_strategy():
-    from renderer.integrators import make_integrator
-
-    with pytest.raises(ValueError, match="emitter_samples = 4 is not supported"):
-        make_integrator("direct", emitter_samples=4)
-
-
 def write_serialized(path, meshes, version=4):
     """Meshes [(vertices (V, 3), faces (F, 3), normals or None)] as a Mitsuba .serialized file."""
     import struct

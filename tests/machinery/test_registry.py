@@ -49,7 +49,8 @@ REQUIRED = {("shape", "obj"): {"filename": "t.obj"}, ("shape", "ply"): {"filenam
             ("bsdf", "blendbsdf"): {"weight": 0.5, "a": {"type": "diffuse"}, "b": {"type": "diffuse"}},
             ("texture", "bitmap"): {"filename": "t.png"}, ("emitter", "envmap"): {"filename": "t.exr"},
             ("volume", "gridvolume"): {"filename": "t.vol"},
-            ("sensor", "thinlens"): {"fov": 30, "aperture_radius": 0.1}}
+            ("sensor", "thinlens"): {"fov": 30, "aperture_radius": 0.1},
+            ("integrator", "moment"): {"i": {"type": "path"}}}
 
 
 def _scene_with(kind: str, plugin: dict) -> dict:
@@ -79,6 +80,8 @@ def _scene_with(kind: str, plugin: dict) -> dict:
         scene["s"] = {"type": "cube", "interior": {"type": "homogeneous", "phase": plugin}}
     elif kind == "volume":
         scene["s"] = {"type": "cube", "interior": {"type": "heterogeneous", "sigma_t": plugin}}
+    elif kind == "integrator":
+        scene["i"] = plugin
     return scene
 
 

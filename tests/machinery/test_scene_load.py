@@ -265,7 +265,6 @@ def test_xml_property_tags():
           <integer name="max_depth" value="-1"/>
           <integer name="rr_depth" value="3"/>
           <boolean name="hide_emitters" value="true"/>
-          <string name="extra" value="kept"/>
         </integrator>"""))
     sphere, disk = scene.meshes
     assert isinstance(sphere.bsdf, TwoSided)
@@ -277,8 +276,7 @@ def test_xml_property_tags():
     np.testing.assert_allclose(light.position, [1, 2, 3])
     np.testing.assert_allclose(light.intensity, [1, 2, 3])
     np.testing.assert_allclose(scene.environment.radiance, 0.1)
-    assert scene.integrator.params == {"max_depth": -1, "rr_depth": 3, "hide_emitters": True,
-                                       "extra": "kept"}
+    assert scene.integrator.params == {"max_depth": -1, "rr_depth": 3, "hide_emitters": True}
 
 
 def test_point_light_from_to_world_and_not_both():
@@ -367,6 +365,12 @@ def test_integrator_types():
         load_dict({"type": "scene", "sensor": SENSOR, "i": {"type": "pathh"}})
     with pytest.raises(SceneError, match="at least -1"):
         load_dict({"type": "scene", "sensor": SENSOR, "i": {"type": "path", "max_depth": -2}})
+    # integrators are plugins like the others: a property nobody reads is an error (Mitsuba's
+    # rule), and a type we do not run still loads (rendered with --integrator)
+    with pytest.raises(SceneError, match="unknown property 'extra' for the integrator 'path'"):
+        load_dict({"type": "scene", "sensor": SENSOR, "i": {"type": "path", "extra": "x"}})
+    kept = load_dict({"type": "scene", "sensor": SENSOR, "i": {"type": "ptracer", "x": 1}})
+    assert (kept.integrator.type, kept.integrator.params) == ("ptracer", {"x": 1})
 
 
 def test_includes_and_relative_files(tmp_path):
