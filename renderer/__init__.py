@@ -69,12 +69,13 @@ def render(scene, spp: int | None = None, seed: int = 0, integrator=None, thread
     are added together before they are merged (on a Dask worker; default
     `renderer.engine.GROUP`).
     """
-    from .integrators import Integrator, from_scene
+    from .integrators import Integrator, from_scene, with_film_channels
     from .engine import CHUNK, GROUP, render_samples
     from .samplers import scene_sampler
 
     if not isinstance(integrator, Integrator):
         integrator = from_scene(scene.integrator, integrator, **params)
+    integrator = with_film_channels(scene, integrator)
     return render_samples(scene, integrator, spp, seed=seed, threads=threads,
                           progress=progress, backend=backend, time_limit=time_limit,
                           resume=resume, chunk=chunk or CHUNK, group=group or GROUP,

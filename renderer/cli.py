@@ -145,7 +145,8 @@ def cmd_render(args) -> int:
     if result.stats["stopped"] == "time limit":
         note = f"stopped at the time limit of {args.time_limit:g} s"
     exr, png = save_render(result, exr, preview=lambda image: tonemap(image, args.exposure,
-                                                                       args.tonemap))
+                                                                       args.tonemap),
+                           film=scene.camera.film)
     s = result.stats
     print(f"{exr} and {png}: {scene.camera.width}x{scene.camera.height}, {h['spp']:.4g} spp, "
           f"{tried[-1].name}, {s['time_s']:.2f} s, {s['samples_per_s'] / 1e6:.2f} M samples/s, "

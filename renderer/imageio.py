@@ -35,29 +35,39 @@ def atomic_path(path):
             os.unlink(tmp)
 
 
-def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layers=None,
-              header=None, channels=None) -> None:
+def write_exr(path, image: np.ndarray | None, variance: np.ndarray | None = None, layers=None,
+              header=None, channels=None, half: bool = False) -> None:
     """Write `image` (H, W, 3) as channels R, G, B and `variance` (H, W, 3) as variance.R/G/B.
 
     layers: optional {name: (H, W, 3) or (H, W)} extra layers (AOVs), written as name.R/G/B or name.Y.
     channels: optional {channel name: (H, W)} written under exactly that name (Mitsuba's AOV
-    and moment layouts: `dd.T`, `nn.X`, `m2_path.Y`, ...).
+    and moment layouts: `dd.T`, `nn.X`, `m2_path.Y`; a film's Y or X, Y, Z instead of R, G, B
+    when `image` is None).
+    half: the image and `channels` as 16-bit floats (layers and variance stay float32).
     header: optional {name: str} attributes for the EXR header (the render history).
     The file appears whole or not at all (written under a temporary name, then renamed).
     """
     import OpenEXR
 
-    image = np.asarray(image, np.float32)
-    if image.ndim != 3 or image.shape[2] != 3:
-        raise ImageError(f"{path}: expected an (H, W, 3) image, got shape {image.shape}")
-    channels_out = {c: np.ascontiguousarray(image[..., i]) for i, c in enumerate("RGB")}
+    kind = np.float16 if half else np.float32
+    channels_out = {}
+    if image is not None:
+        image = np.asarray(image, np.float32)
+        if image.ndim != 3 or image.shape[2] != 3:
+            raise ImageError(f"{path}: expected an (H, W, 3) image, got shape {image.shape}")
+        channels_out = {c: np.ascontiguousarray(image[..., i], kind) for i, c in enumerate("RGB")}
+        size = image.shape[:2]
+    elif channels:
+        size = np.shape(next(iter(channels.values())))
+    else:
+        raise ImageError(f"{path}: nothing to write (no image and no channels)")
     extra = dict(layers or {})
     if variance is not None:
         extra["variance"] = variance
     for name, layer in extra.items():
         layer = np.asarray(layer, np.float32)
-        if layer.shape[:2] != image.shape[:2]:
-            raise ImageError(f"{path}: layer '{name}' has shape {layer.shape}, image {image.shape}")
+        if layer.shape[:2] != size:
+            raise ImageError(f"{path}: layer '{name}' has shape {layer.shape}, image {size}")
         if layer.ndim == 2:
             channels_out[f"{name}.Y"] = np.ascontiguousarray(layer)
         else:
@@ -65,10 +75,9 @@ def write_exr(path, image: np.ndarray, variance: np.ndarray | None = None, layer
                 channels_out[f"{name}.{c}"] = np.ascontiguousarray(layer[..., i])
     for name, plane in (channels or {}).items():
         plane = np.asarray(plane, np.float32)
-        if plane.shape != image.shape[:2]:
-            raise ImageError(f"{path}: channel '{name}' has shape {plane.shape}, image "
-                             f"{image.shape}")
-        channels_out[name] = np.ascontiguousarray(plane)
+        if plane.shape != size:
+            raise ImageError(f"{path}: channel '{name}' has shape {plane.shape}, image {size}")
+        channels_out[name] = np.ascontiguousarray(plane, kind)
     attributes = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage,
                   **{str(k): str(v) for k, v in (header or {}).items()}}
     with atomic_path(path) as tmp, OpenEXR.File(attributes, channels_out) as f:
@@ -100,8 +109,9 @@ VARIANCE_ROUNDING = 8 * float(np.finfo(np.float32).eps)
 def read_exr(path, with_layers: bool = False):
     """Read an EXR written by us, by Mitsuba or by another tool.
 
-    Accepted: HALF or FLOAT channels R, G, B (an A channel is ignored), a luminance channel Y,
-    or any single channel (read as grey), plus a `variance.R/G/B` layer and AOV layers.
+    Accepted: HALF or FLOAT channels R, G, B (an A channel is ignored), X, Y, Z (converted to
+    linear sRGB), a luminance channel Y, or any single channel (read as grey), plus a
+    `variance.R/G/B` layer and AOV layers.
     Returns (image (H, W, 3) float32, variance (H, W, 3) float32 or None); with `with_layers`,
     also a dict of the other layers. Variance values of −0 or negative at float-rounding level
     (|v| ≤ VARIANCE_ROUNDING · value²) read as 0. Refused with an ImageError naming the file and
@@ -120,6 +130,11 @@ def read_exr(path, with_layers: bool = False):
     ch = _float_channels(path, raw)
     if all(c in ch for c in "RGB"):
         image = np.stack([ch["R"], ch["G"], ch["B"]], -1)
+    elif all(c in ch for c in "XYZ"):
+        # an xyz film (Mitsuba's pixel_format xyz/xyza): back to linear sRGB
+        from .films.pixel_formats import xyz_to_srgb
+
+        image = xyz_to_srgb(np.stack([ch["X"], ch["Y"], ch["Z"]], -1))
     elif "Y" in ch or len(ch) == 1:
         grey = ch["Y"] if "Y" in ch else next(iter(ch.values()))
         image = np.repeat(grey[..., None], 3, -1)

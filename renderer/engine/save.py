@@ -53,9 +53,26 @@ def _layers(result):
     return image, None, {}, extra, preview
 
 
-def save_render(result, exr: Path, preview=None) -> tuple[Path, Path]:
+def _film_format(film, image, variance, extra):
+    """The colour channels as the film's pixel_format asks (rgb: unchanged), alpha from the
+    rendered `A` channel. Returns (image or None, variance or None, extra channels)."""
+    from ..films.pixel_formats import format_channels
+
+    fmt = getattr(film, "pixel_format", "rgb")
+    if fmt == "rgb":
+        return image, variance, extra
+    alpha = extra.pop("A", None)
+    planes = format_channels(fmt, image, alpha)
+    if fmt == "rgba":
+        return image, variance, {"A": planes["A"], **extra}
+    return None, None, {**planes, **extra}
+
+
+def save_render(result, exr: Path, preview=None, film=None) -> tuple[Path, Path]:
     """Write `result` as exr and the PNG preview beside it; returns the paths written.
     `preview(image)` shapes the PNG's pixels (exposure, tone curve: `renderer.tonemap`).
+    film: the scene's film, whose pixel_format and component_format shape the EXR (default rgb,
+    float32).
 
     ImageError if the image is not finite, or if the files cannot be written — then the
     image is saved under the temporary folder and the message says where.
@@ -63,14 +80,17 @@ def save_render(result, exr: Path, preview=None) -> tuple[Path, Path]:
     image, variance, layers, extra, shown = _layers(result)
     if not np.isfinite(result.image).all():
         raise ImageError(f"the render produced NaN/Inf pixels; not writing {exr}")
+    image, variance, extra = _film_format(film, image, variance, extra)
+    half = bool(getattr(film, "half", False))
     header = header_for(result.history) if result.history else None
     try:
-        write_exr(exr, image, variance, layers=layers, header=header, channels=extra)
+        write_exr(exr, image, variance, layers=layers, header=header, channels=extra, half=half)
         png = exr.with_suffix(".png")
         write_png(png, shown if preview is None else preview(shown))
         return exr, png
     except ImageError as exc:
         fd, rescue = tempfile.mkstemp(prefix=f"{exr.stem}-", suffix=".exr")
         os.close(fd)
-        write_exr(rescue, image, variance, layers=layers, header=header, channels=extra)
+        write_exr(rescue, image, variance, layers=layers, header=header, channels=extra,
+                  half=half)
         raise ImageError(f"{exc}; what was rendered is saved in {rescue}") from None

@@ -4,6 +4,7 @@ from __future__ import annotations
 import warnings
 
 from ..registry import register, registered
+from .alpha import WithAlpha
 from .aov import AOVIntegrator
 from .base import Integrator
 from .depth import DepthIntegrator
@@ -91,3 +92,14 @@ def from_scene(spec, name: str | None = None, **overrides) -> Integrator:
     params = {k: v for k, v in spec.params.items() if k in cls.defaults}
     params.update({k: v for k, v in given.items() if k in cls.defaults})
     return cls(**params)
+
+
+def with_film_channels(scene, integrator: Integrator) -> Integrator:
+    """The integrator with the channels the scene's film format needs (alpha for rgba, ...)."""
+    from ..films.pixel_formats import has_alpha
+
+    fmt = getattr(scene.camera.film, "pixel_format", "rgb")
+    if has_alpha(fmt) and tuple(integrator.channels[:3]) == ("R", "G", "B") \
+            and not isinstance(integrator, WithAlpha):
+        return WithAlpha(integrator)
+    return integrator

@@ -4,16 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..films.pixel_formats import SRGB_TO_XYZ
 from ..registry import register
 from .aov import rgb_and_aovs
 from .base import Integrator
-
-#: linear sRGB (Rec. 709 primaries, D65) to CIE XYZ: how Mitsuba's rgb variants store a colour
-#: as X, Y, Z in moment's channels
-SRGB_TO_XYZ = np.array([[0.412453, 0.357580, 0.180423],
-                        [0.212671, 0.715160, 0.072169],
-                        [0.019334, 0.119193, 0.950227]], np.float32)
-
 
 @register("integrator", "moment")
 class MomentIntegrator(Integrator):

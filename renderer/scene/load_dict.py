@@ -171,7 +171,8 @@ class Builder:
                 raise ow.error(f"a second integrator (the first: {integrator_where})")
             obj = self.build_object(value, ow, kind, key)
             if kind == "shape":
-                meshes.append(obj)
+                # a shapegroup renders nothing by itself, an instance its placed copies
+                meshes.extend(getattr(obj, "scene_meshes", [obj]))
             elif kind == "emitter" and getattr(obj, "is_environment", False):
                 if environment is not None:
                     raise ow.error("only one environment emitter can be specified per scene")

@@ -46,8 +46,10 @@ class PerspectiveCamera:
     fov: field of view in degrees along `fov_axis`; width, height: film size in pixels.
     near_clip: rays start this far along the view axis, as Mitsuba's `near_clip` (its `mint`).
     `film` (an hdrfilm) and `sampler` (a `renderer.samplers.Sampler`, or None when the scene
-    names none) are the nested plugins it was loaded with. Difference from Mitsuba: no
-    principal point offset, no crop window.
+    names none) are the nested plugins it was loaded with. The film's crop window is the image
+    rendered (width × height are the window's; fov and aspect those of the whole film), and
+    the principal point offset shifts the samples by that fraction of the whole film (with a
+    crop window too: checked against Mitsuba 3.9).
 
     Parameters:
     - to_world (transform, identity): camera to world, without scale (as in Mitsuba)
@@ -61,6 +63,8 @@ class PerspectiveCamera:
     - sampler (nested sampler, independent 4 spp): which numbers each sample gets (Mitsuba's
       samplers; see renderer/samplers/)
     - medium (nested medium, vacuum): the participating medium the camera sits in
+    - principal_point_offset_x (float, 0): shifts the samples by this fraction of the film width
+    - principal_point_offset_y (float, 0): shifts the samples by this fraction of the film height
     """
 
     def __init__(self, to_world, fov=39.3077, fov_axis="x", width=256, height=256,
@@ -81,6 +85,13 @@ class PerspectiveCamera:
             from ..films import HDRFilm
             film = HDRFilm(self.width, self.height)
         self.film, self.sampler = film, sampler
+        # the crop window (Mitsuba's crop_offset/crop_size): the image rendered is the window,
+        # the field of view and aspect stay those of the whole film
+        self.full_width, self.full_height = self.width, self.height
+        self.crop_x, self.crop_y, self.width, self.height = getattr(
+            film, "crop", (0, 0, self.width, self.height))
+        #: Mitsuba's principal_point_offset_x/y, in units of the whole film's size
+        self.principal_point = (0.0, 0.0)
 
     @classmethod
     def from_props(cls, props):
@@ -107,6 +118,9 @@ class PerspectiveCamera:
         props.float("focus_distance", far)          # a pinhole is in focus everywhere
         film, sampler = read_film_and_sampler(props)
         camera = cls(to_world, fov, fov_axis, film.width, film.height, near, far, film, sampler)
+        if cls is PerspectiveCamera:        # the thin lens has no principal point offset
+            camera.principal_point = (props.float("principal_point_offset_x", 0.0),
+                                      props.float("principal_point_offset_y", 0.0))
         # the participating medium the camera sits in (chapter 8), None for vacuum
         camera.medium = props.sensor_medium
         return camera
@@ -117,6 +131,9 @@ class PerspectiveCamera:
              "far_clip": float(self.far_clip), "film": self.film.to_mitsuba()}
         if self.sampler is not None:
             d["sampler"] = self.sampler.to_mitsuba()
+        if any(self.principal_point):
+            d["principal_point_offset_x"], d["principal_point_offset_y"] = map(
+                float, self.principal_point)
         return d
 
     def __repr__(self):
@@ -168,19 +185,26 @@ class PerspectiveCamera:
         uniform inside the pixel for the box filter, from the filter's own density around the
         pixel centre for the tent and gaussian filters (films/separable.py)."""
         rfilter = getattr(self.film, "rfilter", None)
+        W, H = self.full_width, self.full_height
+        # the crop window's place on the film, and the principal point's shift of the samples
+        shift_x = np.float32(self.principal_point[0])
+        shift_y = np.float32(self.principal_point[1])
         if hasattr(rfilter, "film_positions"):
-            return rfilter.film_positions(u, pixels % self.width, pixels // self.width,
-                                          self.width, self.height)
+            film = rfilter.film_positions(u, pixels % self.width + self.crop_x,
+                                          pixels // self.width + self.crop_y, W, H)
+            film[0] += shift_x
+            film[1] += shift_y
+            return film
         film = np.empty((2, pixels.size), np.float32)
         grid = self._grid
         if grid is None:
             # each pixel's column and row as float32, computed once (integer division is slow);
             # published as one tuple, so a thread never sees half of it
             flat = np.arange(self.width * self.height)
-            grid = self._grid = ((flat % self.width).astype(np.float32),
-                                 (flat // self.width).astype(np.float32))
-        film[0] = (np.take(grid[0], pixels) + u[0]) * np.float32(1 / self.width)
-        film[1] = (np.take(grid[1], pixels) + u[1]) * np.float32(1 / self.height)
+            grid = self._grid = ((flat % self.width + self.crop_x).astype(np.float32),
+                                 (flat // self.width + self.crop_y).astype(np.float32))
+        film[0] = (np.take(grid[0], pixels) + u[0]) * np.float32(1 / W) + shift_x
+        film[1] = (np.take(grid[1], pixels) + u[1]) * np.float32(1 / H) + shift_y
         return film
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer.integrators.moment import SRGB_TO_XYZ
+from renderer.films.pixel_formats import SRGB_TO_XYZ
 from renderer.scene.errors import SceneError
 from renderer.scene.load_dict import load_dict
 from renderer.scene.load_xml import load_string
