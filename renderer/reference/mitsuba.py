@@ -158,15 +158,40 @@ def mitsuba_version() -> str:
 # our Scene -> a Mitsuba scene dict
 # ---------------------------------------------------------------------------------------------
 
+def _attribute_columns(attributes: dict, prefix: str) -> list[tuple[str, np.ndarray]]:
+    """PLY float properties for the mesh attributes named `prefix`NAME that Mitsuba reads back
+    under the same name: `color` as r, g, b; `STEM_color` as STEM_r, STEM_g, STEM_b; a
+    one-channel NAME as NAME (other attributes are not written)."""
+    columns = []
+    for key, values in sorted((attributes or {}).items()):
+        if not key.startswith(prefix):
+            continue
+        name, values = key[len(prefix):], np.asarray(values, np.float32).reshape(len(values), -1)
+        if values.shape[1] == 3 and name == "color":
+            names = ("r", "g", "b")
+        elif values.shape[1] == 3 and name.endswith("_color"):
+            names = tuple(name[:-len("color")] + c for c in "rgb")
+        elif values.shape[1] == 1:
+            names = (name,)
+        else:
+            continue
+        columns += [(n, values[:, k]) for k, n in enumerate(names)]
+    return columns
+
+
 def write_ply(path, vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray | None = None,
-              uv: np.ndarray | None = None):
+              uv: np.ndarray | None = None, attributes: dict | None = None):
     """A binary little-endian PLY with float32 positions (and normals, and texture coordinates
-    u, v, which Mitsuba reads unflipped) and int32 triangles."""
+    u, v, which Mitsuba reads unflipped, and the mesh attributes `vertex_NAME` / `face_NAME`
+    as float properties) and int32 triangles."""
     vertices = np.asarray(vertices, np.float32)
     faces = np.asarray(faces, np.int32)
     props = ["x", "y", "z"] + (["nx", "ny", "nz"] if normals is not None else [])
     props += ["u", "v"] if uv is not None else []
-    vert = np.empty(len(vertices), [(p, "<f4") for p in props])
+    vertex_columns = _attribute_columns(attributes, "vertex_")
+    face_columns = _attribute_columns(attributes, "face_")
+    vert = np.empty(len(vertices), [(p, "<f4") for p in props] +
+                    [(n, "<f4") for n, _ in vertex_columns])
     for i, p in enumerate("xyz"):
         vert[p] = vertices[:, i]
     if normals is not None:
@@ -175,12 +200,19 @@ def write_ply(path, vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray
     if uv is not None:
         for i, p in enumerate("uv"):
             vert[p] = np.asarray(uv, np.float32)[:, i]
-    face = np.empty(len(faces), [("n", "u1"), ("idx", "<i4", (3,))])
+    for n, column in vertex_columns:
+        vert[n] = column
+    face = np.empty(len(faces), [("n", "u1"), ("idx", "<i4", (3,))] +
+                    [(n, "<f4") for n, _ in face_columns])
     face["n"] = 3
     face["idx"] = faces
+    for n, column in face_columns:
+        face[n] = column
     header = ["ply", "format binary_little_endian 1.0", f"element vertex {len(vertices)}"]
     header += [f"property float {p}" for p in props]
-    header += [f"element face {len(faces)}", "property list uchar int vertex_indices", "end_header"]
+    header += [f"property float {n}" for n, _ in vertex_columns]
+    header += [f"element face {len(faces)}", "property list uchar int vertex_indices"]
+    header += [f"property float {n}" for n, _ in face_columns] + ["end_header"]
     with open(path, "wb") as fh:
         fh.write(("\n".join(header) + "\n").encode("ascii"))
         fh.write(vert.tobytes())
@@ -230,7 +262,7 @@ def scene_to_mitsuba(scene, workdir, spp: int = 16, integrator: dict | None = No
         path = workdir / f"mesh_{i:03d}.ply"
         textured = bool(mesh.bsdf.flags & BSDFFlags.SPATIALLY_VARYING)
         write_ply(path, mesh.vertices, mesh.faces, mesh.normals,
-                  mesh.vertex_uv() if textured else None)
+                  mesh.vertex_uv() if textured else None, getattr(mesh, "attributes", None))
         shape = {"type": "ply", "filename": str(path), "face_normals": mesh.normals is None,
                  "bsdf": mesh.bsdf.to_mitsuba()}
         if mesh.emitter is not None:

@@ -197,6 +197,18 @@ EXAMPLES.update({
                                                     "filename": "checks.png"}}}),
     ("texture", "checkerboard"): scene(on_sphere({"type": "diffuse", "reflectance": {
         "type": "checkerboard", "color0": rgb(0.8, 0.2, 0.1), "color1": rgb(0.1, 0.3, 0.7)}})),
+    ("texture", "mesh_attribute"): scene({"type": "ply", "filename": "tetra_colours.ply",
+                                          "to_world": np.diag([0.8, 0.8, 0.8, 1.0]),
+                                          "bsdf": {"type": "diffuse", "reflectance": {
+                                              "type": "mesh_attribute", "name": "face_col_color"}}}),
+    ("bsdf", "bumpmap"): scene(on_sphere({"type": "bumpmap", "scale": 0.3,
+                                          "height": {"type": "bitmap", "filename": "checks.png",
+                                                     "raw": True},
+                                          "bsdf": {"type": "roughconductor", "alpha": 0.2}})),
+    ("bsdf", "normalmap"): scene(on_sphere({"type": "normalmap",
+                                            "normalmap": {"type": "bitmap", "raw": True,
+                                                          "filename": "normals.exr"},
+                                            "bsdf": {"type": "diffuse"}})),
     ("medium", "homogeneous"): in_box({"type": "homogeneous", "sigma_t": 1.5,
                                        "albedo": rgb(0.9, 0.6, 0.3)}),
     ("medium", "heterogeneous"): in_box({"type": "heterogeneous",
@@ -240,6 +252,17 @@ def write_files(folder):
         "end_header\n" + "".join(f"{a} {b} {c}\n" for a, b, c in v) +
         "".join(f"3 {a} {b} {c}\n" for a, b, c in f))
     write_serialized(folder / "tetra.serialized", [(v, f, None)])
+    colours = np.array([[0.8, 0.2, 0.1], [0.1, 0.7, 0.2], [0.2, 0.3, 0.9], [0.6, 0.6, 0.1]])
+    (folder / "tetra_colours.ply").write_text(
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+        "property float col_r\nproperty float col_g\nproperty float col_b\nend_header\n" +
+        "".join(f"{a} {b} {c}\n" for a, b, c in v) +
+        "".join(f"3 {a} {b} {c} {r} {g} {b_}\n" for (a, b, c), (r, g, b_) in zip(f, colours)))
+    tilt = np.stack(np.meshgrid(np.linspace(-0.4, 0.4, 16), np.linspace(-0.3, 0.3, 8)), -1)
+    normals = np.concatenate([tilt, np.ones((8, 16, 1))], -1)
+    normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
+    write_exr(folder / "normals.exr", ((normals + 1) / 2).astype(np.float32))
     checks = (np.indices((8, 8)).sum(0) % 2)[..., None] * np.array([200, 60, 20]) + 30
     io.imsave(folder / "checks.png", checks.astype(np.uint8), check_contrast=False)
     rows = np.linspace(0.2, 1.0, 8)[:, None, None] * np.ones((8, 16, 3))
