@@ -82,8 +82,10 @@ class PerspectiveCamera:
         self._rotation = (R / np.linalg.norm(R, axis=0)).astype(np.float32)
         self._grid = None
         if film is None:
-            from ..films import HDRFilm
-            film = HDRFilm(self.width, self.height)
+            # a camera built in code (the chapters' tests and demos) integrates box pixels; a
+            # scene's sensor without a film gets Mitsuba's gaussian from the loader instead
+            from ..films import BoxFilter, HDRFilm
+            film = HDRFilm(self.width, self.height, BoxFilter())
         self.film, self.sampler = film, sampler
         # the crop window (Mitsuba's crop_offset/crop_size): the image rendered is the window,
         # the field of view and aspect stay those of the whole film
