@@ -217,6 +217,8 @@ EXAMPLES.update({
                                          "scale": 2.0}),
     ("phase", "isotropic"): in_box({"type": "homogeneous", "sigma_t": 1.0,
                                     "phase": {"type": "isotropic"}}),
+    ("phase", "rayleigh"): in_box({"type": "homogeneous", "sigma_t": 1.0,
+                                   "phase": {"type": "rayleigh"}}),
     ("phase", "hg"): in_box({"type": "homogeneous", "sigma_t": 1.0,
                              "phase": {"type": "hg", "g": 0.6}}),
     ("volume", "constvolume"): in_box({"type": "heterogeneous",
