@@ -268,16 +268,11 @@ def twosided_plane_under_sky(albedo=0.6, sky=2.0, res=8, spp=64):
 # a small Cornell box
 # --------------------------------------------------------------------------------------------
 
-def cornell_box(res=16, spp=64):
-    """The room [-1, 1]³ open toward the camera: white floor, ceiling and back wall, red left
-    and green right walls (normals inward), a white block, and a 0.5 × 0.5 light just below the
-    ceiling facing down."""
-    white, red, green = diffuse([0.73, 0.73, 0.73]), diffuse([0.63, 0.065, 0.05]), diffuse([0.14, 0.45, 0.09])
+def open_room_walls():
+    """The five walls of the room [-1, 1]³ open toward +z, normals inward: floor, ceiling and
+    back refer to the scene's "white" bsdf, the left wall to "red", the right to "green"."""
     ref = lambda name: {"type": "ref", "id": name}
-    return renderer.load_dict({
-        "type": "scene",
-        "sensor": sensor([0, 0, 3.9], [0, 0, 0], [0, 1, 0], 40, res, spp=spp),
-        "white": white, "red": red, "green": green,
+    return {
         "floor": {"type": "rectangle", "to_world": facing([0, -1, 0], [0, 1, 0], 1.0, up=(0, 0, 1)),
                   "bsdf": ref("white")},
         "ceiling": {"type": "rectangle", "to_world": facing([0, 1, 0], [0, -1, 0], 1.0, up=(0, 0, 1)),
@@ -288,6 +283,20 @@ def cornell_box(res=16, spp=64):
                  "bsdf": ref("red")},
         "right": {"type": "rectangle", "to_world": facing([1, 0, 0], [-1, 0, 0], 1.0, up=(0, 1, 0)),
                   "bsdf": ref("green")},
+    }
+
+
+def cornell_box(res=16, spp=64):
+    """The room [-1, 1]³ open toward the camera: white floor, ceiling and back wall, red left
+    and green right walls (normals inward), a white block, and a 0.5 × 0.5 light just below the
+    ceiling facing down."""
+    white, red, green = diffuse([0.73, 0.73, 0.73]), diffuse([0.63, 0.065, 0.05]), diffuse([0.14, 0.45, 0.09])
+    ref = lambda name: {"type": "ref", "id": name}
+    return renderer.load_dict({
+        "type": "scene",
+        "sensor": sensor([0, 0, 3.9], [0, 0, 0], [0, 1, 0], 40, res, spp=spp),
+        "white": white, "red": red, "green": green,
+        **open_room_walls(),
         "block": {"type": "cube",
                   "to_world": tf.translate([0.35, -0.6, -0.3]) @ tf.rotate([0, 1, 0], 20) @ tf.scale(0.4),
                   "bsdf": ref("white")},

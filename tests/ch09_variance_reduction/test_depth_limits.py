@@ -26,7 +26,8 @@ import pytest
 import renderer
 from renderer.scene import transform as tf
 
-from scenes_for_tests import agree_with_each_other, diffuse, facing, failures, quadrants, rgb, sensor, summary
+from scenes_for_tests import (agree_with_each_other, diffuse, facing, failures, open_room_walls,
+                             quadrants, rgb, sensor, summary)
 
 pytestmark = pytest.mark.chapter(9)
 
@@ -50,21 +51,11 @@ def mixed_room():
     """An open box [-1, 1]³ (white floor, ceiling and back, red left and green right walls)
     with a 0.8 × 0.6 light under the ceiling, a rough gold sphere, a glass sphere and a mirror
     block on the floor, under a dim constant sky that enters through the open front."""
-    ref = lambda name: {"type": "ref", "id": name}
     return renderer.load_dict({
         "type": "scene",
         "sensor": sensor([0, 0, 3.6], [0, -0.1, 0], [0, 1, 0], 42, RES, spp=SPP_NEE),
         "white": diffuse(0.75), "red": diffuse([0.65, 0.08, 0.06]), "green": diffuse([0.15, 0.5, 0.1]),
-        "floor": {"type": "rectangle", "to_world": facing([0, -1, 0], [0, 1, 0], 1.0, up=(0, 0, 1)),
-                  "bsdf": ref("white")},
-        "ceiling": {"type": "rectangle", "to_world": facing([0, 1, 0], [0, -1, 0], 1.0, up=(0, 0, 1)),
-                    "bsdf": ref("white")},
-        "back": {"type": "rectangle", "to_world": facing([0, 0, -1], [0, 0, 1], 1.0, up=(0, 1, 0)),
-                 "bsdf": ref("white")},
-        "left": {"type": "rectangle", "to_world": facing([-1, 0, 0], [1, 0, 0], 1.0, up=(0, 1, 0)),
-                 "bsdf": ref("red")},
-        "right": {"type": "rectangle", "to_world": facing([1, 0, 0], [-1, 0, 0], 1.0, up=(0, 1, 0)),
-                  "bsdf": ref("green")},
+        **open_room_walls(),
         "gold": {"type": "sphere", "center": [-0.45, -0.62, -0.2], "radius": 0.38,
                  "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.25,
                           "material": "Au"}},
