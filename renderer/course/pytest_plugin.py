@@ -36,6 +36,7 @@ from pathlib import Path
 
 import pytest
 
+from . import html_report as _html_report
 from . import report as _report
 from .checklist import ChecklistError, load_checklists
 from .exercise import find_exercise_not_implemented, todo_line
@@ -257,7 +258,7 @@ class ChecklistPlugin:
         if html_path:
             renders = {c.chapter.number: _chapter_render(c.chapter.render)
                        for c in summary.chapters if c.chapter.render}
-            _report.write_text(html_path, _report.html_report(summary, renders=renders))
+            _report.write_text(html_path, _html_report.html_report(summary, renders=renders))
         if dump_path:
             full = _report.summarize(self.chapters, list(self.records.values()),
                                      items=self.wanted_items, every_chapter=True,

@@ -76,7 +76,7 @@ def _summary_with_a_long_failing_test():
 def test_course_html_report_wraps_long_lines_and_folds_passed_tests():
     # bug: long node ids and measured reasons widened the table past a 1400-pixel window (the
     # reasons were cut off on the right), and every passed test of an item was listed in full
-    from renderer.course.report import html_report
+    from renderer.course.html_report import html_report
 
     summary, long_id = _summary_with_a_long_failing_test()
     page = html_report(summary)
@@ -211,7 +211,7 @@ def test_course_graded_hints_a_nudge_first_more_on_request_or_after_failing_runs
 def test_course_html_report_shows_the_chapters_render_beside_the_reference(monkeypatch):
     # bug: a report without an image test showed no pictures, even for chapters that render
     import renderer
-    from renderer.course import pytest_plugin, report
+    from renderer.course import html_report, pytest_plugin, report
     from renderer.course.checklist import Chapter, Item
     from renderer.course.exercise import ExerciseNotImplemented
 
@@ -225,7 +225,7 @@ def test_course_html_report_shows_the_chapters_render_beside_the_reference(monke
                       render=spec)
     passed = report.TestRecord("t::a", 1, ("ch01.add",), "passed")
     summary = report.summarize([chapter], [passed])
-    page = report.html_report(summary, renders={1: entry})
+    page = html_report.html_report(summary, renders={1: entry})
     for name in ("ours", "reference", "diff"):
         assert f'<img alt="{name}" src="data:image/png;base64,' in page   # tests passed
 
@@ -235,4 +235,4 @@ def test_course_html_report_shows_the_chapters_render_beside_the_reference(monke
     monkeypatch.setattr(renderer, "render", stub)
     note = pytest_plugin._chapter_render(spec)["note"]
     assert note.startswith("TODO: exercise ch01.emission-only is not written yet")
-    assert "TODO: exercise ch01.emission-only" in report.html_report(summary, renders={1: {"note": note}})
+    assert "TODO: exercise ch01.emission-only" in html_report.html_report(summary, renders={1: {"note": note}})
