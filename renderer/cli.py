@@ -188,6 +188,13 @@ def cmd_scenes(args) -> int:
     return 0
 
 
+def cmd_survey(args) -> int:
+    from renderer.scene.survey import report, survey
+
+    print(report(survey(args.folder, mitsuba=args.mitsuba, size=args.size)))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     import renderer
     from renderer.engine import CHUNK, GROUP
@@ -250,6 +257,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("scenes", help="list the built-in scenes")
     p.set_defaults(func=cmd_scenes)
+
+    p = sub.add_parser("survey", help="load and render every scene file of a folder (scenes "
+                       "written by others) and count why the rest are refused")
+    p.add_argument("folder", help="a folder of Mitsuba XML files (MANIFEST.tsv names them)")
+    p.add_argument("--mitsuba", action="store_true",
+                   help="load each file with Mitsuba 3 too (scalar_rgb), with the same placeholders")
+    p.add_argument("--size", type=int, default=16, help="the rendered window's side in pixels")
+    p.set_defaults(func=cmd_survey)
 
     for module in ("renderer.plugin_list", "renderer.compare", "renderer.reference", "renderer.bench",
                    "renderer.course.cli", "renderer.stress.cli"):

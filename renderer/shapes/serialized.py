@@ -14,6 +14,27 @@ MAGIC = 0x041C
 HAS_NORMALS, HAS_UVS, HAS_COLORS, SINGLE, DOUBLE = 0x0001, 0x0002, 0x0008, 0x1000, 0x2000
 
 
+def write_serialized(path, meshes, version: int = 4) -> None:
+    """Write meshes [(vertices (V, 3), faces (F, 3), normals (V, 3) or None)] as a Mitsuba
+    .serialized file (the layout `read_serialized` reads; float32 positions, uint32 indices)."""
+    blobs, offsets, offset = [], [], 0
+    for i, (v, f, n) in enumerate(meshes):
+        body = struct.pack("<I", SINGLE | (HAS_NORMALS if n is not None else 0))
+        if version == 4:
+            body += f"mesh{i}".encode() + b"\0"
+        body += struct.pack("<QQ", len(v), len(f)) + np.asarray(v, "<f4").tobytes()
+        if n is not None:
+            body += np.asarray(n, "<f4").tobytes()
+        body += np.asarray(f, "<u4").tobytes()
+        blob = struct.pack("<HH", MAGIC, version) + zlib.compress(body)
+        offsets.append(offset)
+        offset += len(blob)
+        blobs.append(blob)
+    footer = b"".join(struct.pack("<Q" if version == 4 else "<I", o) for o in offsets)
+    with open(path, "wb") as out:
+        out.write(b"".join(blobs) + footer + struct.pack("<I", len(meshes)))
+
+
 def read_serialized(path, shown: str, shape_index: int = 0):
     """(vertices (V, 3), faces (F, 3), normals (V, 3) or None) of mesh `shape_index` in the file.
 

@@ -242,7 +242,7 @@ def write_files(folder):
     from renderer.imageio import write_exr
     from renderer.volumes import write_vol
 
-    from .test_new_plugin_types import write_serialized
+    from renderer.shapes.serialized import write_serialized
 
     v = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0, 0.5, 0], [0, 0, 0.9]])
     f = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]])

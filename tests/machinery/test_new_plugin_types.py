@@ -15,6 +15,7 @@ import pytest
 
 import renderer
 from renderer.scene.load_xml import load_string
+from renderer.shapes.serialized import write_serialized
 
 FLOAT32 = 8 * 2.0 ** -24
 
@@ -160,29 +161,6 @@ def test_direct_matches_mitsubas_direct_integrator_on_the_cornell_box(request):
     ours = renderer.render(scene, spp=512, seed=4)
     assert_images_agree(ours.image, ours.variance, theirs.mean, theirs.variance,
                         name="direct-cornell-box", alpha=0.01, request=request)
-
-
-def write_serialized(path, meshes, version=4):
-    """Meshes [(vertices (V, 3), faces (F, 3), normals or None)] as a Mitsuba .serialized file."""
-    import struct
-    import zlib
-
-    blobs, offsets, offset = [], [], 0
-    for i, (v, f, n) in enumerate(meshes):
-        flags = 0x1000 | (0x0001 if n is not None else 0)
-        body = struct.pack("<I", flags)
-        if version == 4:
-            body += f"mesh{i}".encode() + b"\0"
-        body += struct.pack("<QQ", len(v), len(f)) + np.asarray(v, "<f4").tobytes()
-        if n is not None:
-            body += np.asarray(n, "<f4").tobytes()
-        body += np.asarray(f, "<u4").tobytes()
-        blob = struct.pack("<HH", 0x041C, version) + zlib.compress(body)
-        offsets.append(offset)
-        offset += len(blob)
-        blobs.append(blob)
-    footer = b"".join(struct.pack("<Q" if version == 4 else "<I", o) for o in offsets)
-    path.write_bytes(b"".join(blobs) + footer + struct.pack("<I", len(meshes)))
 
 
 TETRA = (np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float),
