@@ -61,8 +61,6 @@ def test_every_find_string_still_plants_its_bug():
 #: shrink: a plugin listed here that has a mutant, or that is no longer registered, fails below.
 WITHOUT_MUTANTS = {
     "volume/constvolume": "no test reads a constvolume on its own yet, so no bug in it can be caught",
-    "shape/ply": "its mutant (face_normals defaulting to true in MeshFile.read) survived: no test "
-                 "loads a PLY without normals and checks its smooth shading normals",
 }
 
 

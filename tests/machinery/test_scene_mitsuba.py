@@ -189,12 +189,31 @@ def test_mirrored_cube_faces_out_like_mitsubas_normals():
     assert np.all((n * corners.mean(1)).sum(1) > 0)
 
 
-def test_obj_vertex_normals_match_mitsubas(tmp_path):
-    # a bent strip without normals in the file: both loaders compute smooth ones
-    (tmp_path / "strip.obj").write_text(
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0.5\nv 0 2 1.5\nv 1 2 1\n"
-        "f 1 2 4\nf 1 4 3\nf 3 4 6\nf 3 6 5\n")
-    ours, ref = both('<shape type="obj"><string name="filename" value="strip.obj"/>'
+STRIP_VERTICES = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0.5), (0, 2, 1.5), (1, 2, 1)]
+STRIP_FACES = [(0, 1, 3), (0, 3, 2), (2, 3, 5), (2, 5, 4)]
+
+
+def write_strip(path, fmt):
+    """A bent strip without normals, as an OBJ or an ASCII PLY file."""
+    if fmt == "obj":
+        lines = [f"v {x} {y} {z}" for x, y, z in STRIP_VERTICES]
+        lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in STRIP_FACES]
+    else:
+        lines = ["ply", "format ascii 1.0", f"element vertex {len(STRIP_VERTICES)}",
+                 "property float x", "property float y", "property float z",
+                 f"element face {len(STRIP_FACES)}", "property list uchar int vertex_indices",
+                 "end_header"]
+        lines += [f"{x} {y} {z}" for x, y, z in STRIP_VERTICES]
+        lines += [f"3 {a} {b} {c}" for a, b, c in STRIP_FACES]
+    path.write_text("\n".join(lines) + "\n")
+
+
+@pytest.mark.parametrize("fmt", ["obj", "ply"])
+def test_mesh_file_vertex_normals_match_mitsubas(tmp_path, fmt):
+    # a bent strip without normals in the file: both loaders compute smooth ones (by default,
+    # in world space: the scale changes them)
+    write_strip(tmp_path / f"strip.{fmt}", fmt)
+    ours, ref = both(f'<shape type="{fmt}"><string name="filename" value="strip.{fmt}"/>'
                      '<transform name="to_world"><scale x="2"/></transform></shape>', tmp_path)
     (mesh,), (shape,) = ours.meshes, ref.shapes()
     v, _ = mi_mesh(shape)

@@ -202,6 +202,26 @@ vn 0 0.6 0.8
 f 1//1 2//2 3//3
 """
 
+#: OBJ as a PLY file (same vertices and faces, no normals)
+OBJ_AS_PLY = """ply
+format ascii 1.0
+element vertex 5
+property float x
+property float y
+property float z
+element face 3
+property list uchar int vertex_indices
+end_header
+0 0 0
+1 0 0
+1 1 0
+0 1 0
+1 0 1
+3 0 1 2
+3 0 2 3
+3 1 4 2
+"""
+
 PLY = """ply
 format ascii 1.0
 element vertex 4
@@ -225,9 +245,10 @@ def write(tmp_path, name, text):
     return path
 
 
-def test_obj_without_normals_gets_angle_weighted_vertex_normals(tmp_path):
-    write(tmp_path, "m.obj", OBJ)
-    m = load_dict({"type": "scene", "sensor": SENSOR, "m": {"type": "obj", "filename": "m.obj"}},
+@pytest.mark.parametrize("fmt,text", [("obj", OBJ), ("ply", OBJ_AS_PLY)])
+def test_a_mesh_file_without_normals_gets_smooth_vertex_normals_by_default(tmp_path, fmt, text):
+    write(tmp_path, f"m.{fmt}", text)
+    m = load_dict({"type": "scene", "sensor": SENSOR, "m": {"type": fmt, "filename": f"m.{fmt}"}},
                   base_dir=tmp_path).meshes[0]
     assert len(m.faces) == 3
     assert m.surface_area() == pytest.approx(1.5)
@@ -237,7 +258,7 @@ def test_obj_without_normals_gets_angle_weighted_vertex_normals(tmp_path):
     i = int(np.flatnonzero((m.vertices == [0, 1, 0]).all(1))[0])
     np.testing.assert_allclose(m.normals[i], [0, 0, 1], atol=1e-6)
     flat = load_dict({"type": "scene", "sensor": SENSOR,
-                      "m": {"type": "obj", "filename": str(tmp_path / "m.obj"),
+                      "m": {"type": fmt, "filename": str(tmp_path / f"m.{fmt}"),
                             "face_normals": True}}).meshes[0]
     assert flat.normals is None
 
