@@ -60,7 +60,6 @@ def test_every_find_string_still_plants_its_bug():
 #: registered plugins known to have no library mutant yet ("kind/name": why). The list may only
 #: shrink: a plugin listed here that has a mutant, or that is no longer registered, fails below.
 WITHOUT_MUTANTS = {
-    "volume/constvolume": "no test reads a constvolume on its own yet, so no bug in it can be caught",
 }
 
 

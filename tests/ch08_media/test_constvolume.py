@@ -1,0 +1,138 @@
+"""Chapter 8: a `constvolume` read from a scene is its value everywhere in space.
+
+A heterogeneous medium whose σ_t and albedo are constvolumes (an rgb and a float value) must
+behave as the homogeneous medium with the same coefficients:
+- σ_t(x) = scale·value and σ_s(x) = σ_t(x)·albedo at points inside and far outside the unit cube
+  (a constvolume has no bounding box), with the majorant scale·max(value); and with Mitsuba
+  installed, the same three numbers read back from Mitsuba's own heterogeneous medium loaded from
+  the same file;
+- ratio tracking through the loaded medium, on a segment far from the origin, estimates the
+  transmittance exp(−scale·value_k·d) of each channel k; and delta tracking in channel c flies
+  through with probability exp(−scale·value_c·d). Ratio tracking is unbiased for any majorant
+  (its factors 1 − σ/μ just turn negative below σ), so only the delta-tracking test sees a
+  majorant that is too small. z-tests, α = 0.01 Šidák over the six; fixed seeds.
+- Found by this test (a known bias, kept as a strict xfail until it is fixed): the other
+  channels' weights of spectral delta tracking, E[β_k·1{through}] for a path of channel c ≠ k,
+  are biased when channel c's σ_t equals the majorant — as it does everywhere in an rgb
+  constvolume, whose majorant is scale·max(value). A null collision then has probability
+  σ_n[c]/μ = 0 in channel c, while channel k's integrand there, σ_n[k] > 0, is not zero: the
+  estimator misses that part of channel k's expectation. Here E[β_0·1{through} | c = 2] =
+  exp(−μd) = 0.067 instead of exp(−0.75·0.9) = 0.51, and averaged over uniform channels
+  E[β_0·1{through}] ≈ 0.36 instead of 0.51. (test_heterogeneous's spectral test sets μ above
+  every channel, where the estimator is unbiased.)
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from renderer.scene.load_xml import load_string
+from renderer.verify import z_test_mean
+
+pytestmark = pytest.mark.chapter(8)
+
+SIGMA_T = np.array([0.5, 1.0, 2.0])
+ALBEDO = 0.6
+SCALE = 1.5
+SCENE = f"""<scene version="3.0.0">
+    <sensor type="perspective">
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+    </sensor>
+    <shape type="cube">
+        <bsdf type="null"/>
+        <medium type="heterogeneous" name="interior">
+            <volume type="constvolume" name="sigma_t">
+                <rgb name="value" value="{', '.join(str(s) for s in SIGMA_T)}"/>
+            </volume>
+            <volume type="constvolume" name="albedo"><float name="value" value="{ALBEDO}"/></volume>
+            <float name="scale" value="{SCALE}"/>
+        </medium>
+    </shape>
+</scene>"""
+#: points inside the cube and far outside it, (3, n)
+POINTS = np.array([[0, 0, 0], [0.3, -0.7, 0.9], [10, -3, 2], [-250, 40, 7]], np.float32).T
+ALPHA = 0.01
+#: z-tests in this file: three channels × (ratio tracking, delta tracking)
+M = 6
+N = 100_000
+
+
+def far_rays():
+    """N rays (3, N) starting far from the origin, along a unit direction."""
+    o = np.tile(np.array([[10], [-3], [2]], np.float32), (1, N))
+    w = np.tile(np.array([[0.6], [0.0], [0.8]], np.float32), (1, N))
+    return o, w
+
+
+def loaded_medium():
+    (mesh,) = load_string(SCENE).meshes
+    assert mesh.interior is not None
+    return mesh.interior
+
+
+def test_constvolume_coefficients_are_the_same_everywhere():
+    medium = loaded_medium()
+    sigma_t, sigma_s = medium.coefficients(POINTS)
+    expect_t = np.tile((SCALE * SIGMA_T)[:, None], (1, POINTS.shape[1]))
+    np.testing.assert_allclose(sigma_t, expect_t, rtol=1e-6)
+    np.testing.assert_allclose(sigma_s, ALBEDO * expect_t, rtol=1e-6)
+    assert float(medium.majorant) == pytest.approx(SCALE * SIGMA_T.max(), rel=1e-6)
+
+
+def test_constvolume_coefficients_match_mitsuba():
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    ours = loaded_medium()
+    sigma_t, sigma_s = ours.coefficients(POINTS)
+    theirs = mi.load_string(SCENE).shapes()[0].interior_medium()
+    for i, p in enumerate(POINTS.T):
+        mei = mi.MediumInteraction3f()
+        mei.p = mi.Point3f(*map(float, p))
+        mi_sigma_s, _, mi_sigma_t = theirs.get_scattering_coefficients(mei)
+        np.testing.assert_allclose(sigma_t[:, i], np.array(mi_sigma_t), rtol=1e-6)
+        np.testing.assert_allclose(sigma_s[:, i], np.array(mi_sigma_s), rtol=1e-6)
+        np.testing.assert_allclose(float(ours.majorant), np.array(theirs.get_majorant(mei)),
+                                   rtol=1e-6)
+
+
+@pytest.mark.item("ch08.transmittance")
+def test_ratio_tracking_through_a_loaded_constvolume_is_beer_lambert():
+    medium = loaded_medium()
+    d = 0.9
+    o, w = far_rays()
+    T = medium.transmittance(o, w, np.full(N, d, np.float32),
+                             sampler=np.random.default_rng(17)).astype(np.float64)
+    for k in range(3):
+        expected = np.exp(-SCALE * SIGMA_T[k] * d)
+        r = z_test_mean(T[k], expected, alpha=ALPHA, m=M)
+        assert r.passed, f"channel {k}: E[T] vs exp(−scale·σ_t·d) = {expected:.5f}: {r.message}"
+
+
+@pytest.mark.item("ch08.delta-tracking")
+def test_delta_tracking_through_a_loaded_constvolume_is_beer_lambert_in_its_channel():
+    medium = loaded_medium()
+    d = 0.9
+    o, w = far_rays()
+    for c in range(3):
+        s = medium.sample_distance(o, w, np.full(N, d, np.float32), np.full(N, c, np.int64),
+                                   np.random.default_rng(18 + c))
+        expected = np.exp(-SCALE * SIGMA_T[c] * d)
+        through = np.where(s.scattered, 0.0, s.weight[c]).astype(np.float64)
+        r = z_test_mean(through, expected, alpha=ALPHA, m=M)
+        assert r.passed, (f"channel {c}: E[β_c·1{{through}}] vs exp(−scale·σ_t·d) = "
+                          f"{expected:.5f}: {r.message}")
+
+
+@pytest.mark.xfail(strict=True, reason="spectral delta tracking is biased in the other channels "
+                   "where the path's channel reaches the majorant (see the module docstring)")
+def test_spectral_delta_tracking_through_an_rgb_constvolume_is_unbiased_in_every_channel():
+    medium = loaded_medium()
+    d = 0.9
+    o, w = far_rays()
+    channel = np.random.default_rng(21).integers(0, 3, N)
+    s = medium.sample_distance(o, w, np.full(N, d, np.float32), channel, np.random.default_rng(22))
+    for k in range(3):
+        expected = np.exp(-SCALE * SIGMA_T[k] * d)
+        through = np.where(s.scattered, 0.0, s.weight[k]).astype(np.float64)
+        r = z_test_mean(through, expected, alpha=ALPHA, m=3)
+        assert r.passed, f"channel {k}: E[β_k·1{{through}}] vs {expected:.5f}: {r.message}"
