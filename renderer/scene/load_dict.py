@@ -21,8 +21,9 @@ with the parameters each plugin reads.
 
 As in Mitsuba, the role of a nested object comes from its plugin type, not from its key (a
 shape's `'bsdf'` could be called anything), and a property the plugin does not read is an error.
-At the top level: shapes, bsdfs (to be referenced), emitters (`constant` is the environment, at
-most one; `area` belongs inside a shape), one sensor and one integrator. A registered integrator is built by its `from_props` (nested
+At the top level: shapes, bsdfs and textures (to be referenced), emitters (`constant` is the
+environment, at most one; `area` belongs inside a shape, or at the top level with an id that
+one shape refs), one sensor and one integrator. A registered integrator is built by its `from_props` (nested
 ones inside `moment` and `aov`); any other Mitsuba type is kept as an `IntegratorSpec`
 (`max_depth`, `rr_depth` and `hide_emitters` checked, other parameters kept), which renders
 only with one of ours chosen instead. A scene without a sensor is
@@ -53,6 +54,7 @@ class Builder:
         self.ids: dict[str, tuple[dict, Where]] = {}
         self.built: dict[int, object] = {}
         self._default_bsdfs: dict = {}
+        self._attached: dict[int, str] = {}
 
     # references --------------------------------------------------------------------------
     def collect_ids(self):
@@ -81,6 +83,24 @@ class Builder:
         for key, value in d.items():
             if isinstance(value, dict):
                 self._nested_ids(value, object_where(value, d, where, key))
+
+    def referenced(self) -> set[int]:
+        """The objects (by `id` of their dict) that some `ref` names."""
+        found, stack = set(), [self.root]
+        while stack:
+            d = stack.pop()
+            if d.get("type") == "ref" and d.get("id") in self.ids:
+                found.add(id(self.ids[d["id"]][0]))
+            stack.extend(v for v in d.values() if isinstance(v, dict))
+        return found
+
+    def attach(self, emitter, where: Where, shape: str) -> None:
+        """Record that the area `emitter` belongs to `shape`; a second shape is refused (an
+        emitter has one surface, as in Mitsuba)."""
+        first = self._attached.setdefault(id(emitter), shape)
+        if first != shape:
+            raise where.error(f"this area emitter is already attached to the shape '{first}'; "
+                              "an area emitter belongs to one shape (give each its own)")
 
     def resolve(self, d: dict, where: Where):
         """Follow a {'type': 'ref', 'id': ...} to the object it names."""
@@ -144,6 +164,7 @@ class Builder:
         if root.get("type") != "scene":
             raise where.error(f"the top level must have 'type': 'scene', got {root.get('type')!r}")
         self.collect_ids()
+        referenced = self.referenced()
         meshes, lights, environment, camera, integrator = [], [], None, None, None
         sensor_where = integrator_where = None
         for key, value in root.items():
@@ -157,19 +178,23 @@ class Builder:
             if value.get("type") == "ref":
                 raise ow.error("a ref cannot stand at the top level of a scene")
             kind = self.kind_of(value, ow, ("shape", "bsdf", "emitter", "sensor", "integrator",
-                                            "medium", "phase", "volume"),
+                                            "texture", "medium", "phase", "volume"),
                                 context="at the top level of a scene (it belongs inside "
                                         "another plugin)")
             if kind == "emitter" and getattr(registry.plugin_class("emitter", value["type"]),
                                              "attached_to_shape", False):
+                if id(value) in referenced:
+                    continue            # defined here, attached where a shape refs it
                 raise ow.error(f"an {value['type']} emitter must be attached to a shape (put it "
-                               "inside the shape)")
+                               "inside the shape, or give it an id and <ref> it from the shape)")
             if kind == "sensor" and camera is not None:
                 raise ow.error(f"a second sensor (the first: {sensor_where}); this renderer "
                                "renders one sensor per scene")
             if kind == "integrator" and integrator is not None:
                 raise ow.error(f"a second integrator (the first: {integrator_where})")
             obj = self.build_object(value, ow, kind, key)
+            if kind == "texture":
+                continue                # a definition: used where a plugin refs it
             if kind == "shape":
                 # a shapegroup renders nothing by itself, an instance its placed copies
                 meshes.extend(getattr(obj, "scene_meshes", [obj]))

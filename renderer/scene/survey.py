@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import SceneError
+from .scene import IntegratorSpec
 
 __all__ = ["survey", "SurveyRow", "make_placeholder"]
 
@@ -202,6 +203,10 @@ def survey(folder, mitsuba: bool = False, size: int = 16, keep: Path | None = No
             row.outcome, row.reason = _classify(str(loaded))
         elif isinstance(loaded, Exception):
             row.outcome, row.reason = "render", f"load raised {type(loaded).__name__}: {loaded}"
+        elif isinstance(loaded.integrator, IntegratorSpec):
+            row.outcome = "plugin"
+            row.reason = (f"integrator '{loaded.integrator.type}' (the scene loads; it renders "
+                          "with one of ours, --integrator)")
         else:
             try:
                 image = renderer.render(tiny_window(loaded, size), spp=1, seed=0,

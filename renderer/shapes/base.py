@@ -42,6 +42,7 @@ class Shape:
                     raise via.error(f"only an area emitter can be attached to a shape, got "
                                     f"'{obj.plugin_names[0]}' "
                                     "(put it at the top level of the scene)")
+                props.builder.attach(obj, via, name or str(props.where))
                 emitter = obj
         props.finish()                      # refuse unknown properties before any heavy work
         what = f"shape '{name}' ({props.type})"

@@ -86,6 +86,10 @@ SCENE = ('<sensor type="perspective"><film type="hdrfilm"><rfilter type="box"/><
      'value="500:0.1, 400:0.2"/></bsdf></shape>' + SCENE + '</scene>', "strictly increasing"),
     (HEADER + '<shape type="rectangle"><bsdf type="diffuse"><spectrum name="reflectance" '
      'filename="missing.spd"/></bsdf></shape>' + SCENE + '</scene>', "missing.spd"),
+    (HEADER + '<emitter type="area" id="e"/><shape type="sphere"><ref id="e"/></shape>'
+     '<shape type="disk"><ref id="e"/></shape>' + SCENE + '</scene>',
+     "already attached to the shape"),
+    (HEADER + '<emitter type="area" id="e"/>' + SCENE + '</scene>', "<ref> it from the shape"),
 ])
 def test_scene_language_errors_are_one_located_line(text, needle, tmp_path):
     with pytest.raises(SceneError, match=needle) as info:
@@ -132,7 +136,7 @@ def test_mitsuba_reads_the_same_values_and_spectra():
                                        atol=1e-6, err_msg=f"spectrum {k} as {mode}")
 
 
-IMAGE_TESTS = ("main.xml", "old_version.xml", "cylinder_directional.xml")
+IMAGE_TESTS = ("main.xml", "old_version.xml", "cylinder_directional.xml", "definitions.xml")
 ALPHA = sidak(0.01, len(IMAGE_TESTS))
 
 
