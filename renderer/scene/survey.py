@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import registry
 from .errors import SceneError
 from .scene import IntegratorSpec
 
@@ -203,7 +204,8 @@ def survey(folder, mitsuba: bool = False, size: int = 16, keep: Path | None = No
             row.outcome, row.reason = _classify(str(loaded))
         elif isinstance(loaded, Exception):
             row.outcome, row.reason = "render", f"load raised {type(loaded).__name__}: {loaded}"
-        elif isinstance(loaded.integrator, IntegratorSpec):
+        elif isinstance(loaded.integrator, IntegratorSpec) and \
+                registry.plugin_class("integrator", loaded.integrator.type) is None:
             row.outcome = "plugin"
             row.reason = (f"integrator '{loaded.integrator.type}' (the scene loads; it renders "
                           "with one of ours, --integrator)")
