@@ -298,7 +298,10 @@ class Properties:
         if t not in VALUE_TYPES:
             problem = type_problem(t, ("texture",)) if kind_of_type(t) in ("texture", "volume") \
                 else f"'{key}' must be an rgb, a float or a spectrum, got type '{t}'"
-            raise where.error(problem)
+            # a texture we have, where this plugin reads only a constant
+            raise where.error(problem or f"'{key}' of the {self.name} takes a constant (an rgb, "
+                                         f"a float or a spectrum), not a texture ('{t}'); a "
+                                         f"textured '{key}' is not supported here yet")
         given = set(d) - {"type"}
         if t == "spectrum" and given == {"filename"}:
             name = d["filename"]

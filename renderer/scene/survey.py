@@ -36,7 +36,8 @@ __all__ = ["survey", "SurveyRow", "make_placeholder"]
 _MISSING = (re.compile(r"file not found \(looked for (.+?)\)$"),
             re.compile(r"(?:^|: )(/\S+): no such image file"),
             re.compile(r"cannot read (?:spectrum|\.spd) file .*?\(looked for (.+?)\)"))
-_PLUGIN = re.compile(r"unknown (\w+) type '([^']+)'")
+_PLUGIN = re.compile(r"unknown (\w+) type '([^']+)'|(\w+) type '([^']+)' is not supported")
+_TEXTURED = re.compile(r"'([^']+)' of the (\w+) '([^']+)' takes a constant")
 _PARAMETER = re.compile(r"unknown property '([^']+)' for the (\w+) '([^']+)'")
 _WHERE = re.compile(r"^\S+?:\d+ (<[^>]*>: )?")
 
@@ -73,10 +74,13 @@ def make_placeholder(path: Path) -> bool:
         lines += ["f " + " ".join(f"{i + 1}/{i + 1}/1" for i in tri) for tri in _QUAD_F]
         path.write_text("\n".join(lines) + "\n")
     elif ext == ".ply":
+        # with vertex colours (Mitsuba's `vertex_color` attribute, which mesh_attribute reads)
         head = ["ply", "format ascii 1.0", "element vertex 4", "property float x",
-                "property float y", "property float z", "element face 2",
+                "property float y", "property float z", "property uchar red",
+                "property uchar green", "property uchar blue", "element face 2",
                 "property list uchar int vertex_indices", "end_header"]
-        body = [f"{x:g} {y:g} {z:g}" for x, y, z in _QUAD_V] + [f"3 {a} {b} {c}" for a, b, c in _QUAD_F]
+        body = [f"{x:g} {y:g} {z:g} 128 128 128" for x, y, z in _QUAD_V]
+        body += [f"3 {a} {b} {c}" for a, b, c in _QUAD_F]
         path.write_text("\n".join(head + body) + "\n")
     elif ext == ".serialized":
         from ..shapes.serialized import write_serialized
@@ -111,7 +115,11 @@ def _missing_file(message: str) -> Path | None:
 def _classify(message: str) -> tuple[str, str]:
     m = _PLUGIN.search(message)
     if m:
-        return "plugin", f"{m.group(1)} '{m.group(2)}'"
+        kind, name = (m.group(1), m.group(2)) if m.group(1) else (m.group(3), m.group(4))
+        return "plugin", f"{kind} '{name}'"
+    m = _TEXTURED.search(message)
+    if m:
+        return "parameter", f"{m.group(2)} '{m.group(3)}': textured '{m.group(1)}'"
     m = _PARAMETER.search(message)
     if m:
         return "parameter", f"{m.group(2)} '{m.group(3)}': '{m.group(1)}'"
