@@ -20,7 +20,8 @@ and then built by the same `build_scene` as dicts are. What the XML layer itself
 - `version="x.y.z"` (three parts) on every file's root; any version is read, and below 2.0.0
   Mitsuba's upgrade is applied: camelCase property names become snake_case (`intIOR` →
   `int_ior`, `toWorld` → `to_world`) and diffuse's `diffuse_reflectance` is `reflectance`.
-- `<spectrum>`: a constant, wavelength:value pairs, or `filename` of a .spd file (read here,
+- `<spectrum>`: a constant, wavelength:value pairs, `type="blackbody"` with a `temperature`,
+  or `filename` of a .spd file (read here,
   from the including file's folder first, as Mitsuba does); converted to rgb by the plugin
   (`spectra.py`).
 """
@@ -320,6 +321,14 @@ class _Converter:
         if tag == "transform":
             self.check_attrs(el, ("name",))
             return self.attr(el, "name", required=True), self.transform(el)
+        if tag == "spectrum" and "type" in el.attrib:
+            # a spectrum plugin (`blackbody`): its properties are child elements
+            self.check_attrs(el, ("name", "type"))
+            spectrum = self.object(el)
+            if spectrum["type"] != "blackbody":
+                raise self.fail(el, f"spectrum type '{spectrum['type']}' is not supported "
+                                    "(supported: blackbody; or give a value or a filename)")
+            return self.attr(el, "name", required=True), spectrum
         if tag == "spectrum":
             self.check_attrs(el, ("name", "value", "filename"))
         elif tag in ("point", "vector"):

@@ -35,7 +35,7 @@ __all__ = ["Where", "Located", "Properties", "entry_where", "object_where", "loc
 _MISSING = MISSING = object()
 
 #: dict types that are values (colours), not plugins
-VALUE_TYPES = ("rgb", "spectrum", "uniform")
+VALUE_TYPES = ("rgb", "spectrum", "uniform", "blackbody")
 
 
 # -- where things are, for error messages ------------------------------------------------------
@@ -303,6 +303,8 @@ class Properties:
                                          f"a float or a spectrum), not a texture ('{t}'); a "
                                          f"textured '{key}' is not supported here yet")
         given = set(d) - {"type"}
+        if t == "blackbody":
+            return self._blackbody(key, d, where, mode)
         if t == "spectrum" and given == {"filename"}:
             name = d["filename"]
             with located(where):
@@ -328,6 +330,30 @@ class Properties:
             raise where.error(f"'{key}': a uniform spectrum takes one number, got "
                               f"{describe(value)}")
         return value
+
+    def _blackbody(self, key, d, where, mode):
+        """A black body's emission as rgb: temperature (K), wavelength_min/max (nm)."""
+        if mode != "emission":
+            raise where.error(f"'{key}': a blackbody spectrum is an emission spectrum (Mitsuba "
+                              f"allows it only for emission); give {self.name} a colour here")
+        unknown = set(d) - {"type", "temperature", "wavelength_min", "wavelength_max"}
+        if unknown:
+            raise where.error(f"unknown property '{sorted(unknown)[0]}' for the spectrum "
+                              "'blackbody'; it takes: temperature, wavelength_min, wavelength_max")
+        if "temperature" not in d:
+            raise where.error("the spectrum 'blackbody' needs the property 'temperature' (K)")
+        values = {}
+        for name, default in (("temperature", None), ("wavelength_min", 360.0),
+                              ("wavelength_max", 830.0)):
+            v = d.get(name, default)
+            if not is_number(v) or not np.isfinite(v) or v <= 0:
+                raise where.error(f"'{name}' of the spectrum 'blackbody' must be a positive "
+                                  f"number, got {describe(v)}")
+            values[name] = float(v)
+        if values["wavelength_min"] >= values["wavelength_max"]:
+            raise where.error("the spectrum 'blackbody' needs wavelength_min < wavelength_max")
+        return spectra.blackbody_to_rgb(values["temperature"], values["wavelength_min"],
+                                        values["wavelength_max"])
 
     def objects(self, kinds):
         """The nested plugins of this plugin, refs resolved, as (dict, where, via, kind).

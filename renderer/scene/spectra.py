@@ -10,6 +10,11 @@ such pairs. What it becomes depends on what the plugin reads (`mode`):
   spectrum in Mitsuba's rgb variants.
 - "unbounded" (eta, k, roughness): as reflectance, only negatives clamped.
 
+A `blackbody` (`<spectrum type="blackbody">`, emission only) is Planck's law in W/(m²·sr·nm),
+Mitsuba's unit, between wavelength_min and wavelength_max (default 360..830 nm), converted as
+an emission spectrum. Mitsuba's rgb variants load it but refuse to render it ("not implemented
+for non-spectral modes"); its spectral variants sample it per wavelength.
+
 The integration: 1000 points λ_i = 360 + i·470/999 nm; the spectrum and the CIE tables are
 interpolated linearly, and are 0 outside the spectrum's first..last wavelength; the sum is
 scaled by 470/(106.7502593994140625·1000) and taken from XYZ to linear sRGB.
@@ -23,7 +28,7 @@ import numpy as np
 from .cie import CIE_1931_D65
 from .errors import SceneError
 
-__all__ = ["MODES", "spectrum_to_rgb", "constant_to_rgb", "read_spd"]
+__all__ = ["MODES", "spectrum_to_rgb", "constant_to_rgb", "read_spd", "planck", "blackbody_to_rgb"]
 
 MODES = ("reflectance", "emission", "unbounded")
 
@@ -55,6 +60,28 @@ def spectrum_to_rgb(wavelengths, values, mode: str = "reflectance") -> np.ndarra
         s = s * _D65
     xyz = (_CMF * s).sum(1) * _SCALE
     return _finish(XYZ_TO_SRGB @ xyz, mode)
+
+
+#: Planck's law: h (J·s), c (m/s), k (J/K), the SI values
+_H, _C, _K = 6.62607015e-34, 2.99792458e8, 1.380649e-23
+
+
+def planck(wavelengths_nm, temperature: float) -> np.ndarray:
+    """Spectral radiance of a black body, L_λ = 2hc²/λ⁵ / (exp(hc/(λkT)) − 1), in W/(m²·sr·nm)
+    at `wavelengths_nm` (nm) for `temperature` (K)."""
+    lam = np.asarray(wavelengths_nm, np.float64) * 1e-9
+    with np.errstate(over="ignore"):
+        per_metre = 2.0 * _H * _C ** 2 / lam ** 5 / np.expm1(_H * _C / (lam * _K * temperature))
+    return per_metre * 1e-9
+
+
+def blackbody_to_rgb(temperature: float, wavelength_min: float = 360.0,
+                     wavelength_max: float = 830.0) -> np.ndarray:
+    """Linear sRGB (3,) of a black body's emission (Planck's law, 0 outside the range),
+    integrated at the same points as every emission spectrum."""
+    inside = (_LAMBDA >= wavelength_min) & (_LAMBDA <= wavelength_max)
+    s = np.where(inside, planck(_LAMBDA, temperature), 0.0)
+    return _finish(XYZ_TO_SRGB @ ((_CMF * s).sum(1) * _SCALE), "emission")
 
 
 def constant_to_rgb(value: float, mode: str = "reflectance") -> np.ndarray:
