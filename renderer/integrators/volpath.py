@@ -488,7 +488,8 @@ class VolPathMISIntegrator(VolPathIntegrator):
     the three channels' densities (`Homogeneous.sample_distance_mis`), so a channel with a much
     smaller or larger σ_t than the one that drew the distance no longer gets an exploding or
     vanishing weight. (Mitsuba combines the channels over the whole path; both are unbiased, and
-    so they agree in expectation.) Heterogeneous media keep the path's channel.
+    so they agree in expectation.) Heterogeneous media decide their collisions by the channels'
+    mean σ_t, for both integrators (`Heterogeneous.sample_distance`).
     """
 
     name = "volpathmis"

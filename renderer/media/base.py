@@ -9,6 +9,7 @@ Free-flight sampling follows Mitsuba's volpath in RGB: each camera path picks on
 (uniformly, once) and samples distances with that channel's σ_t[c]; the throughput is then
 multiplied by the full RGB integrand over the channel's density (spectral tracking). For a grey
 σ_t every channel agrees and the weights reduce to the albedo per scattering event.
+(Heterogeneous media decide null collisions by the channels' mean instead: see heterogeneous.py.)
 """
 from __future__ import annotations
 

@@ -6,11 +6,16 @@ estimated with **null collisions**: pad the medium with a fictitious "null" medi
 constant majorant μ ≥ σ_t(x) (here μ = scale·max(grid), as Mitsuba), sample tentative collisions
 at rate μ (exact, it is homogeneous), and at each one decide what happened.
 
-- Delta tracking (free flight): a tentative collision at x is real with probability σ_t[c](x)/μ
-  (c the path's channel), and the walk goes on otherwise. Weights, integrand over probability:
-  σ_s(x)/σ_t[c](x) for a real collision, σ_n(x)/(μ − σ_t[c](x)) for a null one (σ_n = μ − σ_t);
-  both are 1 or the albedo for a grey σ_t. Unbiased: the tentative collisions see the majorant's
-  exact transmittance, and each is split by its own probabilities.
+- Delta tracking (free flight): a tentative collision at x is real with probability σ̄(x)/μ,
+  σ̄ the mean of the three channels' σ_t, and the walk goes on otherwise. Weights, integrand
+  over probability: σ_s(x)/σ̄(x) for a real collision, σ_n(x)/(μ − σ̄(x)) for a null one
+  (σ_n = μ − σ_t); both are 1 or the albedo for a grey σ_t. Unbiased in every channel: the
+  tentative collisions see the majorant's exact transmittance, and each is split by
+  probabilities that are positive wherever some channel's integrand is. (Deciding by the path's
+  channel c alone, as Mitsuba's volpath does, is biased where σ_t[c] reaches μ, as it does
+  everywhere in an rgb constvolume: a null collision then has probability 0, yet the other
+  channels still have null-collision terms there.) The path's channel still chooses distances in
+  homogeneous media, where it has no such gap.
 - Ratio tracking (transmittance): walk the same tentative collisions to the end of the segment
   and multiply 1 − σ_t(x_i)/μ at each. E[T̂] = exp(−∫σ_t): the number of collisions is Poisson
   and each factor is the probability that a real collision did not happen there.
@@ -90,6 +95,8 @@ class Heterogeneous(Medium):
         return t0, np.minimum(t1, t_max)
 
     def sample_distance(self, origins, directions, t_max, channel, sampler, lanes=None):
+        """Delta tracking (see the module docstring). `channel` is not needed: the collisions are
+        decided by the mean σ̄ of the channels, so every channel's weight is unbiased."""
         n = origins.shape[1]
         t_max = np.asarray(t_max, np.float32)
         weight = np.ones((3, n), np.float32)
@@ -112,16 +119,18 @@ class Heterogeneous(Medium):
                 break
             x = origins[:, active] + directions[:, active] * t.astype(np.float32)
             sigma_t, sigma_s = self.coefficients(x)
-            c = channel[active]
-            sigma_c = sigma_t[c, np.arange(active.size)]
+            # the kind of collision is decided by the channels' mean extinction σ̄: it stays below μ
+            # wherever some channel does, so a null collision keeps a positive probability wherever
+            # any channel's integrand has a null term (the path's channel alone would not)
+            sigma_bar = sigma_t.mean(axis=0)
             # BEGIN EXERCISE ch08.delta-tracking
-            # the tentative collision is real with probability σ_t[c]/μ, null otherwise
-            real = u[1] * mu < sigma_c
+            # the tentative collision is real with probability σ̄/μ, null otherwise
+            real = u[1] * mu < sigma_bar
             # β takes the integrand over the probability of the event, per channel: a real
-            # collision σ_s/σ_t[c] (the albedo when grey), a null one σ_n/σ_n[c] with σ_n = μ − σ_t
+            # collision σ_s/σ̄ (the albedo when grey), a null one σ_n/(μ − σ̄) with σ_n = μ − σ_t
             with np.errstate(divide="ignore", invalid="ignore"):
-                w_real = sigma_s / sigma_c
-                w_null = (mu - sigma_t) / (mu - sigma_c)
+                w_real = sigma_s / sigma_bar
+                w_null = (mu - sigma_t) / (mu - sigma_bar)
             w = np.where(real, w_real, w_null)
             # END EXERCISE
             weight[:, active] *= np.where(np.isfinite(w), w, 0)

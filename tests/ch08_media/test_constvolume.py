@@ -10,16 +10,14 @@ behave as the homogeneous medium with the same coefficients:
   transmittance exp(−scale·value_k·d) of each channel k; and delta tracking in channel c flies
   through with probability exp(−scale·value_c·d). Ratio tracking is unbiased for any majorant
   (its factors 1 − σ/μ just turn negative below σ), so only the delta-tracking test sees a
-  majorant that is too small. z-tests, α = 0.01 Šidák over the six; fixed seeds.
-- Found by this test (a known bias, kept as a strict xfail until it is fixed): the other
-  channels' weights of spectral delta tracking, E[β_k·1{through}] for a path of channel c ≠ k,
-  are biased when channel c's σ_t equals the majorant — as it does everywhere in an rgb
-  constvolume, whose majorant is scale·max(value). A null collision then has probability
-  σ_n[c]/μ = 0 in channel c, while channel k's integrand there, σ_n[k] > 0, is not zero: the
-  estimator misses that part of channel k's expectation. Here E[β_0·1{through} | c = 2] =
-  exp(−μd) = 0.067 instead of exp(−0.75·0.9) = 0.51, and averaged over uniform channels
-  E[β_0·1{through}] ≈ 0.36 instead of 0.51. (test_heterogeneous's spectral test sets μ above
-  every channel, where the estimator is unbiased.)
+  majorant that is too small. z-tests, α = 0.01 Šidák over the nine; fixed seeds.
+- Spectral delta tracking through the rgb constvolume, one random channel per flight, is
+  unbiased in every channel k: E[β_k·1{through}] = exp(−scale·value_k·d). This test found a bias
+  when collisions were decided by the path's channel c (as Mitsuba's volpath does): where σ_t[c]
+  equals the majorant — everywhere in an rgb constvolume, whose majorant is scale·max(value) — a
+  null collision had probability 0 in channel c, while channel k's integrand σ_n[k] > 0 there
+  is not zero, so that part of channel k's expectation was never sampled (E[β_0·1{through}] ≈
+  0.36 instead of 0.51). Collisions are now decided by the channels' mean σ_t.
 """
 from __future__ import annotations
 
@@ -52,8 +50,8 @@ SCENE = f"""<scene version="3.0.0">
 #: points inside the cube and far outside it, (3, n)
 POINTS = np.array([[0, 0, 0], [0.3, -0.7, 0.9], [10, -3, 2], [-250, 40, 7]], np.float32).T
 ALPHA = 0.01
-#: z-tests in this file: three channels × (ratio tracking, delta tracking)
-M = 6
+#: z-tests in this file: three channels × (ratio tracking, delta tracking, spectral delta tracking)
+M = 9
 N = 100_000
 
 
@@ -123,8 +121,7 @@ def test_delta_tracking_through_a_loaded_constvolume_is_beer_lambert_in_its_chan
                           f"{expected:.5f}: {r.message}")
 
 
-@pytest.mark.xfail(strict=True, reason="spectral delta tracking is biased in the other channels "
-                   "where the path's channel reaches the majorant (see the module docstring)")
+@pytest.mark.item("ch08.delta-tracking")
 def test_spectral_delta_tracking_through_an_rgb_constvolume_is_unbiased_in_every_channel():
     medium = loaded_medium()
     d = 0.9
@@ -134,5 +131,5 @@ def test_spectral_delta_tracking_through_an_rgb_constvolume_is_unbiased_in_every
     for k in range(3):
         expected = np.exp(-SCALE * SIGMA_T[k] * d)
         through = np.where(s.scattered, 0.0, s.weight[k]).astype(np.float64)
-        r = z_test_mean(through, expected, alpha=ALPHA, m=3)
+        r = z_test_mean(through, expected, alpha=ALPHA, m=M)
         assert r.passed, f"channel {k}: E[β_k·1{{through}}] vs {expected:.5f}: {r.message}"
