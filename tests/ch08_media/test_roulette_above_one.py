@@ -54,7 +54,6 @@ def chromatic_fog_furnace(rr, res=12, spp=64):
     }, source="<chromatic fog furnace>")
 
 
-@pytest.mark.item("ch06.russian-roulette")
 @pytest.mark.parametrize("rr, seed", CASES)
 def test_roulette_is_unbiased_when_a_chromatic_medium_lifts_the_throughput_above_one(rr, seed):
     result = renderer.render(chromatic_fog_furnace(rr), seed=seed)
