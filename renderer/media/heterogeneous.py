@@ -19,7 +19,9 @@ at rate μ (exact, it is homogeneous), and at each one decide what happened.
 - Ratio tracking (transmittance): walk the same tentative collisions to the end of the segment
   and multiply 1 − σ_t(x_i)/μ at each. E[T̂] = exp(−∫σ_t): the number of collisions is Poisson
   and each factor is the probability that a real collision did not happen there.
-Outside the volume's bounding box σ_t = 0: collisions happen only inside it.
+Outside σ_t's volume's cube (its to_world unit cube) σ_t = 0: collisions happen only inside it.
+This holds for a constvolume, and for a constant σ_t (which is wrapped in one) too: such a
+medium fills [0, 1]³, not its whole shape, exactly as Mitsuba 3 renders it.
 """
 from __future__ import annotations
 
@@ -53,7 +55,8 @@ class Heterogeneous(Medium):
     flights, ratio tracking for shadow rays, one majorant scale·max(sigma_t).
 
     Parameters:
-    - sigma_t (volume or color, 1): extinction per unit length, a gridvolume or constvolume
+    - sigma_t (volume or color, 1): extinction per unit length, a gridvolume or constvolume;
+      the medium exists only inside its unit cube (a constant σ_t: [0, 1]³, as in Mitsuba)
     - albedo (volume or color, 0.75): σ_s/σ_t in [0, 1]
     - scale (float, 1): multiplies sigma_t
     - sample_emitters (bool, true): next-event estimation from inside the medium

@@ -100,8 +100,7 @@ class GridVolume(Volume):
         self.grid = g
         self.channels = g.shape[-1]
         self.res = np.array([g.shape[2], g.shape[1], g.shape[0]])      # x, y, z
-        self.to_world = np.eye(4) if to_world is None else np.asarray(to_world, np.float64).reshape(4, 4)
-        self.to_local = np.linalg.inv(self.to_world)
+        self.place(to_world)
         self.filter_type, self.wrap_mode, self.filename = filter_type, wrap_mode, filename
         self._max = float(g.max())
         self._flat = g.reshape(-1, self.channels)
@@ -111,11 +110,6 @@ class GridVolume(Volume):
 
     def max(self):
         return self._max
-
-    def local(self, p: np.ndarray) -> np.ndarray:
-        """World points (3, n) in the grid's unit cube coordinates (3, n) float64."""
-        p = np.asarray(p, np.float64)
-        return self.to_local[:3, :3] @ p + self.to_local[:3, 3:4]
 
     def _wrap(self, i, r):
         """Voxel indices i (n,) int64 brought into [0, r) by the wrap mode."""
@@ -149,19 +143,6 @@ class GridVolume(Volume):
                     wx = f[0] if dx else 1 - f[0]
                     out += (wx * wy * wz) * self._voxels(base[0] + dx, base[1] + dy, base[2] + dz)
         return out.astype(np.float32)
-
-    def ray_interval(self, o, d):
-        """Slab test of the rays against the unit cube in local space (t in world units: the
-        local direction is not normalised, so t is shared)."""
-        ol = self.local(o)
-        dl = self.to_local[:3, :3] @ np.asarray(d, np.float64)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            inv = 1.0 / dl
-            t0 = (0.0 - ol) * inv
-            t1 = (1.0 - ol) * inv
-        near = np.nanmax(np.minimum(t0, t1), axis=0)
-        far = np.nanmin(np.maximum(t0, t1), axis=0)
-        return np.maximum(near, 0).astype(np.float32), far.astype(np.float32)
 
     def to_mitsuba(self) -> dict:
         if self.filename is None:

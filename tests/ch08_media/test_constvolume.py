@@ -1,16 +1,20 @@
-"""Chapter 8: a `constvolume` read from a scene is its value everywhere in space.
+"""Chapter 8: a `constvolume` read from a scene is its value everywhere in its cube.
 
 A heterogeneous medium whose σ_t and albedo are constvolumes (an rgb and a float value) must
-behave as the homogeneous medium with the same coefficients:
-- σ_t(x) = scale·value and σ_s(x) = σ_t(x)·albedo at points inside and far outside the unit cube
-  (a constvolume has no bounding box), with the majorant scale·max(value); and with Mitsuba
-  installed, the same three numbers read back from Mitsuba's own heterogeneous medium loaded from
-  the same file;
+behave, inside σ_t's unit cube placed by its to_world (here [−20, 20]³), as the homogeneous medium
+with the same coefficients:
+- σ_t(x) = scale·value and σ_s(x) = σ_t(x)·albedo at points inside and outside the cube (eval
+  reads the value anywhere), with the majorant scale·max(value); and with Mitsuba installed, the
+  same three numbers read back from Mitsuba's own heterogeneous medium loaded from the same file;
+- the medium exists only inside the cube, as in Mitsuba 3 (which clips the medium's rays to σ_t's
+  bounding box, a constvolume's too): ratio tracking along a segment that leaves the cube halfway
+  estimates exp(−scale·value_k·(the length inside)); Mitsuba's bounding box of the same
+  constvolume is the same cube;
 - ratio tracking through the loaded medium, on a segment far from the origin, estimates the
   transmittance exp(−scale·value_k·d) of each channel k; and delta tracking in channel c flies
   through with probability exp(−scale·value_c·d). Ratio tracking is unbiased for any majorant
   (its factors 1 − σ/μ just turn negative below σ), so only the delta-tracking test sees a
-  majorant that is too small. z-tests, α = 0.01 Šidák over the nine; fixed seeds.
+  majorant that is too small. z-tests, α = 0.01 Šidák over the twelve; fixed seeds.
 - Spectral delta tracking through the rgb constvolume, one random channel per flight, is
   unbiased in every channel k: E[β_k·1{through}] = exp(−scale·value_k·d). This test found a bias
   when collisions were decided by the path's channel c (as Mitsuba's volpath does): where σ_t[c]
@@ -41,6 +45,7 @@ SCENE = f"""<scene version="3.0.0">
         <medium type="heterogeneous" name="interior">
             <volume type="constvolume" name="sigma_t">
                 <rgb name="value" value="{', '.join(str(s) for s in SIGMA_T)}"/>
+                <transform name="to_world"><translate value="-0.5, -0.5, -0.5"/><scale value="40"/></transform>
             </volume>
             <volume type="constvolume" name="albedo"><float name="value" value="{ALBEDO}"/></volume>
             <float name="scale" value="{SCALE}"/>
@@ -50,8 +55,9 @@ SCENE = f"""<scene version="3.0.0">
 #: points inside the cube and far outside it, (3, n)
 POINTS = np.array([[0, 0, 0], [0.3, -0.7, 0.9], [10, -3, 2], [-250, 40, 7]], np.float32).T
 ALPHA = 0.01
-#: z-tests in this file: three channels × (ratio tracking, delta tracking, spectral delta tracking)
-M = 9
+#: z-tests in this file: three channels × (ratio tracking inside and across the cube's face,
+#: delta tracking, spectral delta tracking)
+M = 12
 N = 100_000
 
 
@@ -104,6 +110,31 @@ def test_ratio_tracking_through_a_loaded_constvolume_is_beer_lambert():
         expected = np.exp(-SCALE * SIGMA_T[k] * d)
         r = z_test_mean(T[k], expected, alpha=ALPHA, m=M)
         assert r.passed, f"channel {k}: E[T] vs exp(−scale·σ_t·d) = {expected:.5f}: {r.message}"
+
+
+@pytest.mark.item("ch08.transmittance")
+def test_the_medium_ends_at_the_constvolumes_cube():
+    medium = loaded_medium()
+    # from x = 19 along +x for 2 units: 1 inside the cube [−20, 20]³, 1 outside it
+    o, w = np.tile(np.array([[19], [0.5], [-3]], np.float32), (1, N)), np.tile(
+        np.array([[1], [0], [0]], np.float32), (1, N))
+    T = medium.transmittance(o, w, np.full(N, 2.0, np.float32),
+                             sampler=np.random.default_rng(23)).astype(np.float64)
+    for k in range(3):
+        expected = np.exp(-SCALE * SIGMA_T[k] * 1.0)
+        r = z_test_mean(T[k], expected, alpha=ALPHA, m=M)
+        assert r.passed, f"channel {k}: E[T] vs exp(−scale·σ_t·1) = {expected:.5f}: {r.message}"
+
+
+def test_constvolume_cube_matches_mitsubas_bounding_box():
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    ours = load_string(SCENE).meshes[0].interior.sigma_t_volume
+    theirs = mi.load_dict(ours.to_mitsuba())
+    box = theirs.bbox()
+    corners = ours.to_world @ np.array([[0, 1], [0, 1], [0, 1], [1, 1]], np.float64)
+    np.testing.assert_allclose(np.array(box.min), corners[:3, 0], atol=1e-5)
+    np.testing.assert_allclose(np.array(box.max), corners[:3, 1], atol=1e-5)
 
 
 @pytest.mark.item("ch08.delta-tracking")

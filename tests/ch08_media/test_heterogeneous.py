@@ -36,6 +36,11 @@ M = 3 + 3 + 6
 N = 100_000
 
 
+#: a constvolume's unit cube stretched to [−50, 50]³, so that the test rays stay inside it
+AROUND_THE_ORIGIN = np.array([[100, 0, 0, -50], [0, 100, 0, -50], [0, 0, 100, -50], [0, 0, 0, 1]],
+                             np.float64)
+
+
 def rays(n, origin, direction):
     o = np.tile(np.asarray(origin, np.float32)[:, None], (1, n))
     d = np.tile(np.asarray(direction, np.float32)[:, None], (1, n))
@@ -80,7 +85,7 @@ def test_trilinear_is_exact_for_a_ramp_and_nearest_picks_voxels():
 
 
 def constant_medium(sigma, albedo, majorant):
-    m = Heterogeneous(ConstVolume(sigma), ConstVolume(albedo))
+    m = Heterogeneous(ConstVolume(sigma, AROUND_THE_ORIGIN), ConstVolume(albedo))
     m.majorant = np.float32(majorant)         # pad with null collisions up to μ
     return m
 
@@ -154,7 +159,7 @@ def test_delta_tracking_through_a_ramp():
 @pytest.mark.item("ch08.delta-tracking")
 def test_spectral_delta_tracking_is_unbiased_per_channel():
     sigma, albedo, mu, d = np.array([0.5, 1.0, 2.0]), 0.7, 2.5, 1.0
-    m = Heterogeneous(ConstVolume(sigma.tolist()), ConstVolume(albedo))
+    m = Heterogeneous(ConstVolume(sigma.tolist(), AROUND_THE_ORIGIN), ConstVolume(albedo))
     m.majorant = np.float32(mu)
     o, dirs = rays(N, [0, 0, 0], [0, 0, 1])
     channel = np.random.default_rng(5).integers(0, 3, N)
