@@ -12,7 +12,7 @@ at rate μ (exact, it is homogeneous), and at each one decide what happened.
   (σ_n = μ − σ_t); both are 1 or the albedo for a grey σ_t. Unbiased in every channel: the
   tentative collisions see the majorant's exact transmittance, and each is split by
   probabilities that are positive wherever some channel's integrand is. (Deciding by the path's
-  channel c alone, as Mitsuba's volpath does, is biased where σ_t[c] reaches μ, as it does
+  channel c alone, our first version, is biased where σ_t[c] reaches μ, as it does
   everywhere in an rgb constvolume: a null collision then has probability 0, yet the other
   channels still have null-collision terms there.) The path's channel still chooses distances in
   homogeneous media, where it has no such gap.

@@ -17,7 +17,7 @@ with the same coefficients:
   majorant that is too small. z-tests, α = 0.01 Šidák over the twelve; fixed seeds.
 - Spectral delta tracking through the rgb constvolume, one random channel per flight, is
   unbiased in every channel k: E[β_k·1{through}] = exp(−scale·value_k·d). This test found a bias
-  when collisions were decided by the path's channel c (as Mitsuba's volpath does): where σ_t[c]
+  when collisions were decided by the path's channel c (our first version): where σ_t[c]
   equals the majorant — everywhere in an rgb constvolume, whose majorant is scale·max(value) — a
   null collision had probability 0 in channel c, while channel k's integrand σ_n[k] > 0 there
   is not zero, so that part of channel k's expectation was never sampled (E[β_0·1{through}] ≈
