@@ -46,8 +46,10 @@ def barycentric_error(p0: np.ndarray, e1: np.ndarray, e2: np.ndarray, u: np.ndar
     origin and with the size of its triangle.
     """
     err = np.abs(p0)
-    err += np.abs(e1 * u)
-    err += np.abs(e2 * v)
+    # one scratch array for both products, made absolute in place
+    term = e1 * u
+    err += np.abs(term, out=term)
+    err += np.abs(np.multiply(e2, v, out=term), out=term)
     err *= _POINT_GAMMA
     return err.astype(np.float32, copy=False)
 

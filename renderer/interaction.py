@@ -21,7 +21,8 @@ class SurfaceInteraction:
     BSDF of the scene reads a texture); dp_du, dp_dv: (3, m) world-space surface tangents
     ∂p/∂u, ∂p/∂v (None unless a BSDF reads them: bump and normal maps); bary: (2, m) the
     hits' barycentrics and attribute_tables the scene's `mesh_attributes`, when its meshes carry
-    attributes (for `mesh_attribute` textures).
+    attributes (for `mesh_attribute` textures). bsdf_batches caches the material groups of
+    these hits: a subset of the hits is a new interaction (volpath's `take_interaction`).
     """
 
     p: np.ndarray
@@ -39,6 +40,12 @@ class SurfaceInteraction:
     dp_dv: np.ndarray | None = None
     bary: np.ndarray | None = None
     attribute_tables: dict | None = None
+    #: the (rays, bsdf) of each material group among these hits, once worked out
+    #: (`integrators.dispatch.bsdf_batches`)
+    bsdf_batches: list | None = None
+    #: the (rays, bsdf) of each material group among these hits, once worked out
+    #: (`integrators.dispatch.bsdf_batches`)
+    bsdf_batches: list | None = None
 
 
 def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
@@ -50,11 +57,11 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
     take = lambda a: np.take(a, prim, axis=1, mode="clip")
     # BEGIN EXERCISE ch01.first-hit
     # p = p0 + u·(p1 − p0) + v·(p2 − p0): Embree's barycentrics weight the triangle's two edges
-    p = take(scene.tri_p0)
-    p += take(scene.tri_e1) * u
-    p += take(scene.tri_e2) * v
+    p0, e1, e2 = take(scene.tri_p0), take(scene.tri_e1), take(scene.tri_e2)
+    p = p0 + e1 * u
+    p += e2 * v
     # END EXERCISE
-    p_error = barycentric_error(take(scene.tri_p0), take(scene.tri_e1), take(scene.tri_e2), u, v)
+    p_error = barycentric_error(p0, e1, e2, u, v)
     # flat triangles: the shading frame is the geometric one, computed once per triangle
     ng, s, t = take(scene.tri_ng), take(scene.tri_s), take(scene.tri_t)
     n = ng

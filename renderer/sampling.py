@@ -309,8 +309,12 @@ def _mis_edge_cases(a, b, w):
     - both infinite: split evenly, so the two weights still sum to 1.
     """
     a_inf, b_inf = np.isinf(a), np.isinf(b)
-    w = np.where(a_inf & b_inf, 0.5, np.where(a_inf, 1.0, np.where(b_inf, 0.0, w)))
-    w = np.where((a == 0) & (b == 0), 0.0, w)
+    # most batches have neither case: the fix-ups run only where they change something
+    if a_inf.any() or b_inf.any():
+        w = np.where(a_inf & b_inf, 0.5, np.where(a_inf, 1.0, np.where(b_inf, 0.0, w)))
+    both_zero = (a == 0) & (b == 0)
+    if both_zero.any():
+        w = np.where(both_zero, 0.0, w)
     return w.astype(np.float32)
 
 

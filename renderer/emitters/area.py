@@ -147,7 +147,7 @@ class AreaEmitter(Emitter):
         # BEGIN EXERCISE ch04.emission
         # one-sided: only directions on the side the normal points to see the emission
         front = cos_theta_o > 0
-        return np.where(front, self.rad, np.float32(0)).astype(np.float32)
+        return np.where(front, self.rad, np.float32(0)).astype(np.float32, copy=False)
         # END EXERCISE
 
     def eval(self, d, n=None):
@@ -177,9 +177,9 @@ class AreaEmitter(Emitter):
         # END EXERCISE
         Le = self.emitted(cos_light)
         weight = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
-        return DirectionSample(wi.astype(np.float32), dist.astype(np.float32),
-                               weight.astype(np.float32), p, np.zeros(x.shape[1], bool),
-                               y.astype(np.float32), ng_y, y_error)
+        f32 = lambda a: a.astype(np.float32, copy=False)
+        return DirectionSample(f32(wi), f32(dist), f32(weight), p, np.zeros(x.shape[1], bool),
+                               f32(y), ng_y, y_error)
 
     def sample_direction_solid_angle(self, x, u):
         """A direction uniform in the solid angle of one of the emitter's triangles, seen from x

@@ -165,6 +165,16 @@ def depth_limit(max_depth: int) -> float:
     return float("inf") if max_depth < 0 else max_depth
 
 
+def accumulate(L: np.ndarray, paths: np.ndarray, values: np.ndarray) -> None:
+    """L[:, paths] += values for distinct camera-sample indices paths (k,) and values (3, k).
+
+    One channel at a time: numpy's scatter along the last axis of a (3, n) array is about
+    twice as slow as three one-dimensional ones; the sums are the same.
+    """
+    for channel in range(L.shape[0]):
+        L[channel, paths] += values[channel]
+
+
 def continue_rays(scene, si, wi_world: np.ndarray):
     """Origins for rays leaving the hit points along wi, offset off the surface."""
     return spawn_origin(si.p, si.ng, wi_world, si.p_error)

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..frame import to_local, to_world
 
-__all__ = ["Group", "make_groups", "each_group", "hit_attributes", "sample_bsdfs", "eval_bsdfs",
+__all__ = ["Group", "make_groups", "each_group", "bsdf_batches", "hit_attributes", "sample_bsdfs", "eval_bsdfs",
            "emitter_hits", "emitted_radiance"]
 
 ALL = slice(None)
@@ -76,6 +76,18 @@ def each_group(groups: list[Group], ids: np.ndarray, skip_delta: bool = False):
 
 
 # -- BSDFs ---------------------------------------------------------------------------------
+def bsdf_batches(scene, si, skip_delta: bool = False):
+    """`each_group` over the hits' materials, worked out once per interaction: sampling and
+    evaluating the BSDFs of one vertex (and NEE's evaluation) share the rays of each group and
+    the gathered per-ray parameters. Returns a list of (rays, bsdf)."""
+    batches = getattr(si, "bsdf_batches", None)
+    if batches is None:
+        batches = list(each_group(scene.bsdf_groups, si.material))
+        if hasattr(si, "bsdf_batches"):
+            si.bsdf_batches = batches
+    return [(rays, b) for rays, b in batches if not (skip_delta and b.is_delta)]
+
+
 def hit_attributes(si, rays=ALL):
     """The `HitAttributes` BSDFs may read, for the hits `rays` (indices, a mask or all): the
     UVs, and the tangents and geometric normal in the local shading frame when the interaction
@@ -114,7 +126,7 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None, 
     weight = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32)
     is_delta = np.zeros(m, bool)
-    for rays, bsdf in each_group(scene.bsdf_groups, si.material):
+    for rays, bsdf in bsdf_batches(scene, si):
         s = bsdf.sample(wo[:, rays], u[1:3, rays], u[0, rays], hit_attributes(si, rays))
         if eta_squared is not None and s.eta is not None:
             eta_squared[rays] *= np.square(s.eta)
@@ -132,7 +144,7 @@ def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray, with_pdf: 
     m = si.prim.size
     f = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32) if with_pdf else None
-    for rays, bsdf in each_group(scene.bsdf_groups, si.material, skip_delta=True):
+    for rays, bsdf in bsdf_batches(scene, si, skip_delta=True):
         wo, wi, hit = wo_local[:, rays], wi_local[:, rays], hit_attributes(si, rays)
         if rays is ALL:
             return bsdf.eval(wo, wi, hit), (bsdf.pdf(wo, wi, hit) if with_pdf else None)

@@ -19,7 +19,7 @@ from ..frame import to_local
 from ..interaction import surface_interaction
 from ..samplers import as_stream, draw_1d_2d
 from ..sampling import balance_heuristic, power_heuristic
-from .base import Integrator, continue_rays, depth_limit
+from .base import Integrator, accumulate, continue_rays, depth_limit
 from .dispatch import emitter_hits, eval_bsdfs, sample_bsdfs
 from .light_sampler import STRATEGIES
 from .russian_roulette import russian_roulette
@@ -152,7 +152,7 @@ class NEEPathIntegrator(Integrator):
             ls.point_error))
         blocked = scene.accel.occluded(origin, direction, t_max)
         visible = useful[~blocked]
-        L[:, alive[visible]] += contrib[:, visible]
+        accumulate(L, alive[visible], np.take(contrib, visible, axis=1, mode="clip"))
 
 
 class MISPathIntegrator(NEEPathIntegrator):

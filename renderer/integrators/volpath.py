@@ -48,7 +48,9 @@ def take_interaction(si: SurfaceInteraction, idx: np.ndarray) -> SurfaceInteract
     def pick(a):
         # per-hit arrays are cut; anything else (None, shared tables) is kept as it is
         return np.take(a, idx, axis=-1) if isinstance(a, np.ndarray) and a.ndim and a.shape[-1] == m else a
-    out = SurfaceInteraction(**{f.name: pick(getattr(si, f.name)) for f in fields(si)})
+    # the material groups are worked out again for the subset
+    out = SurfaceInteraction(**{f.name: pick(getattr(si, f.name)) for f in fields(si)
+                                if f.name != "bsdf_batches"})
     uv = getattr(si, "uv", None)
     if uv is not None:
         out.uv = np.take(uv, idx, axis=-1)
