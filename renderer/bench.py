@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -31,7 +32,7 @@ import numpy as np
 from .verify import metrics
 
 __all__ = ["COLUMNS", "run_bench", "time_to_reach", "crossing_report", "format_table", "write_csv",
-           "plot_bench", "raw_embree", "add_subparsers"]
+           "plot_bench", "target_table", "raw_embree", "add_subparsers"]
 
 #: the columns of the table and of the CSV file, in order
 COLUMNS = ("curve", "renderer", "integrator", "variant", "sampler", "spp", "time_s",
@@ -111,7 +112,7 @@ class _Mitsuba:
 
 def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAULT_LADDER,
               mitsuba_variants=(), threads: int = 2, seed: int = 0, log=None,
-              backend=None, samplers=()) -> list[dict]:
+              backend=None, samplers=(), target: float | None = None) -> list[dict]:
     """Render `scene` at every spp of `ladder` with each runner and measure it against `reference`.
 
     integrators: our integrator names; mitsuba_variants: Mitsuba variants to run as well.
@@ -119,8 +120,10 @@ def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAUL
     samplers: sampler names; each integrator and each Mitsuba variant then runs once per
     sampler (Mitsuba with the same sampler type; ours only for `sobol`, which Mitsuba lacks).
     The spp column is what was rendered after the sampler's rounding.
-    Runners alternate at every rung (ours, then each Mitsuba variant). Returns one dict per
-    render with the keys of `COLUMNS`.
+    Runners alternate at every rung (per sampler: ours, then each Mitsuba variant with that
+    sampler). target: an RMSE; a runner stops after its first rung at or below it (the rungs
+    above it would only cost time: `time_to_reach` needs the two points around the target).
+    Returns one dict per render with the keys of `COLUMNS`.
     """
     import tempfile
 
@@ -133,15 +136,18 @@ def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAUL
     mask = metrics.edge_mask(reference)
     rows = []
     with tempfile.TemporaryDirectory(prefix="renderer-bench-") as tmp:
-        chosen = list(samplers) or [None]
-        runners = [_Ours(scene, name, threads, seed, backend, s) for s in chosen
-                   for name in integrators]
-        runners += [_Mitsuba(scene, v, threads, seed, f"{tmp}/{v}-{s}", s) for s in chosen
-                    for v in mitsuba_variants if s is None or s in MITSUBA_SAMPLERS]
+        runners = []
+        for s in list(samplers) or [None]:
+            runners += [_Ours(scene, name, threads, seed, backend, s) for name in integrators]
+            runners += [_Mitsuba(scene, v, threads, seed, f"{tmp}/{v}-{s}", s)
+                        for v in mitsuba_variants if s is None or s in MITSUBA_SAMPLERS]
         for runner in runners:
             runner.run(1)                     # warm-up: BVH build, JIT compilation
+        done = set()                          # runners that reached the target
         for spp in ladder:
             for runner in runners:
+                if runner.curve in done:
+                    continue
                 image, wall, rays = runner.run(int(spp))
                 samples = cam.width * cam.height * runner.spp
                 err = _errors(image, reference, mask)
@@ -150,6 +156,8 @@ def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAUL
                        **{k: v for k, v in err.items() if not k.startswith("_")},
                        "efficiency": 1.0 / (err["_mse"] * wall) if err["_mse"] > 0 else math.inf}
                 rows.append(row)
+                if target is not None and row["rmse"] <= target:
+                    done.add(runner.curve)
                 if log:
                     log(f"  {runner.curve:24s} {spp:>6d} spp  {wall:8.3f} s  "
                         f"RMSE {row['rmse']:.4g}")
@@ -160,12 +168,14 @@ def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAUL
 # reading the curves
 # ---------------------------------------------------------------------------------------------
 
-def time_to_reach(times, errors, target: float) -> float | None:
+def time_to_reach(times, errors, target: float, extrapolate: bool = False) -> float | None:
     """The time at which a curve first reaches `target` error, by log-log interpolation.
 
     times, errors: the curve's points (any order; sorted by time here). Between two points
     log(time) is linear in log(error), which is exact for error = c · time^(-k). Returns None
     when the curve never gets down to `target`, or starts below it (no bracketing points).
+    extrapolate: when the curve ends above `target`, continue the line through its last two
+    points down to it instead (None if that line does not fall).
     """
     t = np.asarray(times, np.float64)
     e = np.asarray(errors, np.float64)
@@ -180,9 +190,16 @@ def time_to_reach(times, errors, target: float) -> float | None:
         if e0 > target >= e1 and e1 > 0 and t[i] > 0:
             if e1 == target:
                 return float(t[i + 1])
-            s = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
-            return float(math.exp(math.log(t[i]) + s * (math.log(t[i + 1]) - math.log(t[i]))))
+            return _log_line(t[i], e0, t[i + 1], e1, target)
+    if extrapolate and e[-1] > target and e[-2] > e[-1] > 0 and t[-2] > 0:
+        return _log_line(t[-2], e[-2], t[-1], e[-1], target)
     return None
+
+
+def _log_line(t0, e0, t1, e1, target) -> float:
+    """The time where the line through (log t0, log e0), (log t1, log e1) meets log target."""
+    s = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
+    return float(math.exp(math.log(t0) + s * (math.log(t1) - math.log(t0))))
 
 
 def _curves(rows) -> dict[str, tuple[list, list]]:
@@ -233,6 +250,61 @@ def crossing_report(rows, fixed=(0.01,)) -> list[str]:
                 lines.append(f"time to reach RMSE {x:.4g}: {a} {t_a:.3g} s / {b} {t_b:.3g} s "
                              f"= {t_a / t_b:.3g}x")
     return lines
+
+
+def target_table(rows, target: float) -> str:
+    """The time each curve needs to reach RMSE `target`, ours beside Mitsuba, one line per
+    (our integrator, sampler): Mitsuba's columns are its curves with the same sampler (for our
+    `sobol`, Mitsuba's default `independent`), and the ratios are ours / theirs.
+
+    A time is interpolated log-log between the two rungs around the target (`time_to_reach`);
+    a curve whose ladder ends above the target is extrapolated along its last two rungs, and
+    its time (and every ratio with it) is marked "~"; "-" when a curve starts below the target.
+    """
+    curves = _curves(rows)
+    first = {}
+    for r in rows:
+        first.setdefault(r["curve"], r)
+    variants = list(dict.fromkeys(r["variant"] for r in first.values() if r["renderer"] != "ours"))
+    reach, guessed = {}, set()
+    for c in curves:
+        reach[c] = time_to_reach(*curves[c], target)
+        if reach[c] is None:
+            reach[c] = time_to_reach(*curves[c], target, extrapolate=True)
+            if reach[c] is not None:
+                guessed.add(c)
+
+    def cell(c):
+        t = reach.get(c)
+        return "-" if t is None else ("~" if c in guessed else "") + f"{t:.3g}"
+
+    def ratio(a, b):
+        if reach.get(a) is None or reach.get(b) is None:
+            return "-"
+        return ("~" if {a, b} & guessed else "") + f"{reach[a] / reach[b]:.2f}"
+
+    header = ["integrator", "sampler", "ours s"] + [f"{v} s" for v in variants]
+    header += [f"ours/{v}" for v in variants]
+    body = []
+    for curve, r in first.items():
+        if r["renderer"] != "ours":
+            continue
+        theirs = []
+        for v in variants:
+            match = [c for c, m in first.items() if m["variant"] == v
+                     and m["renderer"] != "ours" and _comparable(r.get("sampler"), m.get("sampler"))]
+            theirs.append(match[0] if match else None)
+        label = r["sampler"] + (" vs their independent" if r["sampler"] == "sobol" else "")
+        body.append([r["integrator"], label, cell(curve)] + [cell(t) for t in theirs]
+                    + [ratio(curve, t) for t in theirs])
+    widths = [max(len(h), *(len(b[i]) for b in body)) if body else len(h)
+              for i, h in enumerate(header)]
+    lines = [f"time to reach RMSE {target:g} (seconds, interpolated between rungs; ~: "
+             f"extrapolated past the last rung):",
+             "  ".join(h.ljust(w) for h, w in zip(header, widths))]
+    lines += ["  ".join(c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in
+                        enumerate(zip(b, widths))) for b in body]
+    return "\n".join(lines)
 
 
 def _fmt(value, key: str) -> str:
@@ -428,6 +500,26 @@ def _cmd_plans(args, integrators) -> int:
     return 0 if all(r["same"] for r in rows) else 1
 
 
+def _cmd_scaling(args, integrators) -> int:
+    """`renderer bench --scaling CURVES`: how time and memory grow (`bench_scaling`)."""
+    from .bench_scaling import CURVES, scaling
+
+    curves = [c.strip() for c in args.scaling.split(",") if c.strip()]
+    unknown = sorted(set(curves) - set(CURVES))
+    if unknown:
+        print(f"error: unknown scaling curve {', '.join(unknown)}; choose from "
+              f"{', '.join(CURVES)}", file=sys.stderr)
+        return 2
+    load_before = os.getloadavg()
+    for curve in curves:
+        print(f"scaling: {curve} ({integrators[0]}, {args.threads} thread(s), each point in a "
+              f"fresh process)")
+        print(scaling(curve, integrators[0], args.threads, log=None if args.quiet else print))
+    print(f"load average (1, 5, 15 min) before {', '.join(f'{x:.2f}' for x in load_before)}; "
+          f"after {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    return 0
+
+
 def cmd_bench(args) -> int:
     from .integrators import ALIASES, integrator_names
     from .reference import mitsuba as mt
@@ -441,6 +533,8 @@ def cmd_bench(args) -> int:
         return 2
     if args.plans:
         return _cmd_plans(args, integrators)
+    if args.scaling:
+        return _cmd_scaling(args, integrators)
     ladder = _ladder(args.spp_ladder)
     from .samplers import sampler_names
 
@@ -472,15 +566,23 @@ def cmd_bench(args) -> int:
     sigma = float(np.sqrt(np.mean(ref_variance)))
     print(f"bench {args.scene}: {cam.width}x{cam.height}, ladder {ladder} spp, "
           f"{backend.describe()}; reference {ref_note}, rms σ {sigma:.3g}")
+    load_before = os.getloadavg()
+    t0 = time.perf_counter()
     try:
         rows = run_bench(scene, ref_image, integrators, ladder, variants, threads=args.threads,
                          seed=args.seed, log=None if args.quiet else print, backend=backend,
-                         samplers=samplers)
+                         samplers=samplers, target=args.target_rmse)
     finally:
         backend.close()
     print(format_table(rows))
-    for line in crossing_report(rows):
+    for line in crossing_report(rows, fixed=(args.target_rmse or 0.01,)):
         print(line)
+    if args.target_rmse:
+        print(target_table(rows, args.target_rmse))
+    load_after = os.getloadavg()
+    print(f"load average (1, 5, 15 min) before {', '.join(f'{x:.2f}' for x in load_before)}; "
+          f"after {', '.join(f'{x:.2f}' for x in load_after)}; the bench took "
+          f"{time.perf_counter() - t0:.0f} s on {os.cpu_count()} cores")
     if args.csv:
         write_csv(rows, args.csv)
         print(f"wrote {args.csv}")
@@ -531,6 +633,9 @@ def add_subparsers(sub) -> None:
                    help="comma-separated samplers (e.g. independent,stratified,sobol): every "
                         "renderer runs once per sampler, Mitsuba with the same type (default: "
                         "the scene's)")
+    p.add_argument("--target-rmse", type=float, metavar="X",
+                   help="print the time each curve needs to reach RMSE X beside Mitsuba's, and "
+                        "stop each curve after its first rung at or below X")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--processes", type=int, metavar="N",
                    help="run our renders on N worker processes instead of threads")
@@ -546,6 +651,10 @@ def add_subparsers(sub) -> None:
     p.add_argument("--plans", action="store_true",
                    help="time the general bounce against the one specialised to the scene's "
                         "features (path, path_nee, path_bsdf), at the ladder's last spp")
+    p.add_argument("--scaling", metavar="CURVES",
+                   help="comma-separated scaling curves instead of the ladder: pixels (film size "
+                        "x spp), triangles (10^2 ... 10^6: read, BVH, render time, peak memory), "
+                        "lights (1 ... 1000 area lights)")
     p.add_argument("--repeats", type=int, default=3,
                    help="with --plans: pairs of renders, alternating (default 3)")
     p.set_defaults(func=cmd_bench)

@@ -48,6 +48,9 @@ def ply_attributes(raw: dict) -> dict:
     out = {}
     for element, prefix in (("vertex", "vertex"), ("face", "face")):
         data = (raw.get(element) or {}).get("data")
+        if isinstance(data, np.ndarray):
+            # a binary file's element arrives as one structured array: its fields by name
+            data = {name: data[name] for name in data.dtype.names or ()}
         if data:
             out.update(element_attributes(data, prefix))
     return out

@@ -135,3 +135,44 @@ def test_a_scene_without_a_committed_reference_gets_one_rendered_now(capsys):
                  "--spp-ladder", "1", "--quiet"]) == 0
     out = capsys.readouterr().out
     assert "no committed reference" in out and "(just now)" in out and "ours path" in out
+
+
+def test_time_to_reach_extrapolates_only_when_asked():
+    times, errors = [1.0, 4.0], [0.2, 0.1]          # error = 0.2 / sqrt(t)
+    assert bench.time_to_reach(times, errors, 0.05) is None
+    assert bench.time_to_reach(times, errors, 0.05, extrapolate=True) == pytest.approx(16.0)
+    # a curve that does not fall cannot be continued
+    assert bench.time_to_reach([1.0, 4.0], [0.1, 0.1], 0.05, extrapolate=True) is None
+
+
+def _curve(curve, renderer_, variant, sampler, c, times):
+    return [{"curve": curve, "renderer": renderer_, "variant": variant, "sampler": sampler,
+             "integrator": "path", "time_s": t, "rmse": c / math.sqrt(t)} for t in times]
+
+
+def test_target_table_pairs_each_sampler_with_mitsubas_and_marks_extrapolation():
+    rows = (_curve("ours path stratified", "ours", "numpy+embree", "stratified", 0.2, [1, 4, 16])
+            + _curve("mitsuba scalar_rgb stratified", "mitsuba", "scalar_rgb", "stratified", 0.1,
+                     [1, 4, 16])
+            + _curve("ours path sobol", "ours", "numpy+embree", "sobol", 0.1, [1, 4])
+            + _curve("mitsuba scalar_rgb independent", "mitsuba", "scalar_rgb", "independent",
+                     0.2, [1, 4, 16]))
+    lines = bench.target_table(rows, 0.05).splitlines()
+    assert lines[1].split() == ["integrator", "sampler", "ours", "s", "scalar_rgb", "s",
+                                "ours/scalar_rgb"]
+    # stratified: ours (0.2/0.05)² = 16 s, Mitsuba (0.1/0.05)² = 4 s, both bracketed
+    assert lines[2].split() == ["path", "stratified", "16", "4", "4.00"]
+    # sobol against Mitsuba's independent (16 s): ours reaches 0.05 at exactly 4 s
+    assert lines[3].split() == ["path", "sobol", "vs", "their", "independent", "4", "16", "0.25"]
+    rows = _curve("ours path stratified", "ours", "numpy+embree", "stratified", 0.2, [1, 4]) + \
+        _curve("mitsuba scalar_rgb stratified", "mitsuba", "scalar_rgb", "stratified", 0.1, [1, 4])
+    # ours ends at 0.1 > 0.05: its 16 s is extrapolated, and so marked
+    assert bench.target_table(rows, 0.05).splitlines()[2].split() == [
+        "path", "stratified", "~16", "4", "~4.00"]
+
+
+def test_target_rmse_stops_each_curve_once_it_is_reached(tiny):
+    scene, reference = tiny
+    rows = bench.run_bench(scene, reference, ["path_bsdf", "emission"], [1, 2, 4], target=1e9)
+    # every curve is below any error after its first rung
+    assert [(r["curve"], r["spp"]) for r in rows] == [("ours path_bsdf", 1), ("ours emission", 1)]
