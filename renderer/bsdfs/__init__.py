@@ -2,8 +2,8 @@
 
 The registered plugins (kind "bsdf"), imported here so the registry reads in one place:
 diffuse, twosided, conductor, roughconductor, dielectric, plastic, roughplastic,
-roughdielectric, blendbsdf (blend.py), mask, bumpmap, normalmap (on perturbed.py). Helpers: base (interface, groups), fresnel,
-microfacet.
+roughdielectric, blendbsdf (blend.py), mask, bumpmap, normalmap (on perturbed.py), principled.
+Helpers: base (interface, groups), fresnel, microfacet, principled_lobes (the Disney lobes).
 """
 from .base import BSDF, BSDFSample, BSDFFlags
 from .conductor import Conductor
@@ -21,7 +21,9 @@ from .blend import BlendBSDF
 from .mask import Mask
 from .bumpmap import BumpMap
 from .normalmap import NormalMap
+from .principled import Principled
 
 __all__ = ["BSDF", "BSDFSample", "BSDFFlags", "Conductor", "Diffuse", "TwoSided"]
 __all__ += ["Dielectric", "MicrofacetDistribution", "RoughConductor", "Plastic", "RoughPlastic",
-            "RoughDielectric", "BlendBSDF", "Mask", "Null", "ThinDielectric", "BumpMap", "NormalMap"]
+            "RoughDielectric", "BlendBSDF", "Mask", "Null", "ThinDielectric", "BumpMap", "NormalMap",
+            "Principled"]

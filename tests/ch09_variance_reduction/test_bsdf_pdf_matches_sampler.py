@@ -55,6 +55,9 @@ CATALOGUE = {
                   "bsdf_1": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.15}},
     # the pass-through part of a mask is a delta lobe straight through the surface
     "mask": {"type": "mask", "opacity": 0.6, "bsdf": {"type": "diffuse", "reflectance": rgb(0.5)}},
+    # Disney's lobes: diffuse, sheen, clearcoat and a metallic main lobe (more in tests/materials)
+    "principled": {"type": "principled", "base_color": rgb([0.8, 0.3, 0.2]), "metallic": 0.3,
+                   "roughness": 0.4, "sheen": 0.5, "clearcoat": 0.5, "clearcoat_gloss": 0.3},
 }
 #: viewing directions (θ_o in degrees, φ_o); θ_o > 90° looks at the surface from below
 VIEWS = [(0.0, 0.0), (45.0, 0.6), (80.0, 2.0), (130.0, 1.0)]

@@ -139,6 +139,6 @@ def test_renderer_plugins_lists_every_mitsuba_type_with_what_we_read(capsys):
         assert f"\n{kind} (" in "\n" + out
         for name in names:
             assert re.search(rf"^  {name} +(yes|no)\b", out, re.M), (kind, name)
-    assert re.search(r"^  principled +no$", out, re.M)
+    assert re.search(r"^  hair +no$", out, re.M)
     assert re.search(r"^      reflectance \(texture, 0.5\): ", out, re.M)
     assert main(["plugins", "nonsense"]) == 2
