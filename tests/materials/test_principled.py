@@ -53,7 +53,9 @@ CASES = {
                    "spec_tint": 0.4, "anisotropic": 0.5, "sheen": 0.3, "sheen_tint": 0.2,
                    "clearcoat": 0.6, "clearcoat_gloss": 0.3, "spec_trans": 0.4,
                    "flatness": 0.3},
-    "eta-below-one": {"spec_trans": 0.8, "eta": 0.75, "roughness": 0.25},
+    # η < 1: Schlick's approximations take the refracted angle on the front side
+    "eta-below-one": {"spec_trans": 0.8, "eta": 0.75, "roughness": 0.25, "metallic": 0.2,
+                      "spec_tint": 0.5, "clearcoat": 0.5},
 }
 GLASSY = {"glass", "half-glass", "everything", "eta-below-one"}
 
