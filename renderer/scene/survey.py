@@ -4,7 +4,8 @@
 (a manifest `MANIFEST.tsv` with a `local` column names them; without one every *.xml not under
 an `include/` folder) loads it with our loader and renders one sample per pixel of a 16×16 window
 in the middle of its film. A mesh, image or spectrum file the scene names but the folder lacks
-is replaced by a tiny placeholder of the same format (a quad, a 2×2 image, a flat spectrum),
+is replaced by a tiny placeholder of the same format (a quad at a height from its name, a 2×2
+grey image, a flat spectrum),
 so that what is measured is the scene language and the plugins, not the assets; the report
 lists every placeholder made. With `--mitsuba` each file is also loaded by Mitsuba 3 (its
 scalar_rgb variant) with the same placeholders: a refusal both renderers share is the file's.
@@ -21,6 +22,7 @@ import csv
 import re
 import shutil
 import tempfile
+import zlib
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
@@ -67,26 +69,30 @@ def make_placeholder(path: Path) -> bool:
 
     path.parent.mkdir(parents=True, exist_ok=True)
     ext = path.suffix.lower()
+    # each placeholder mesh at its own height (from its name), so that two of them in one
+    # scene are not coplanar (which surface a ray meets first would be arbitrary)
+    lift = 0.05 * (zlib.crc32(path.name.encode()) % 16)
+    quad = _QUAD_V + [0.0, 0.0, lift]
     grey = np.full((2, 2, 3), 0.5, np.float32)
     if ext == ".obj":
-        lines = [f"v {x:g} {y:g} {z:g}" for x, y, z in _QUAD_V]
+        lines = [f"v {x:g} {y:g} {z:g}" for x, y, z in quad]
         lines += ["vt 0 0", "vt 1 0", "vt 1 1", "vt 0 1", "vn 0 0 1"]
         lines += ["f " + " ".join(f"{i + 1}/{i + 1}/1" for i in tri) for tri in _QUAD_F]
         path.write_text("\n".join(lines) + "\n")
     elif ext == ".ply":
         # with vertex colours (Mitsuba's `vertex_color` attribute, which mesh_attribute reads)
         head = ["ply", "format ascii 1.0", "element vertex 4", "property float x",
-                "property float y", "property float z", "property uchar red",
-                "property uchar green", "property uchar blue", "element face 2",
+                "property float y", "property float z", "property float red",
+                "property float green", "property float blue", "element face 2",
                 "property list uchar int vertex_indices", "end_header"]
-        body = [f"{x:g} {y:g} {z:g} 128 128 128" for x, y, z in _QUAD_V]
+        body = [f"{x:g} {y:g} {z:g} 0.5 0.5 0.5" for x, y, z in quad]
         body += [f"3 {a} {b} {c}" for a, b, c in _QUAD_F]
         path.write_text("\n".join(head + body) + "\n")
     elif ext == ".serialized":
         from ..shapes.serialized import write_serialized
 
         # several copies, so that any small shape_index finds a mesh
-        write_serialized(path, [(_QUAD_V, _QUAD_F, None)] * 8)
+        write_serialized(path, [(quad, _QUAD_F, None)] * 8)
     elif ext == ".exr":
         write_exr(path, grey)
     elif ext in (".hdr", ".rgbe", ".pic"):

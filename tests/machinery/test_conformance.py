@@ -22,6 +22,7 @@ from renderer.scene.load_dict import load_dict
 from renderer.scene.load_xml import load_string
 from renderer.scene.transform import look_at
 from renderer.verify import sidak
+from renderer.verify.metrics import image_z_test
 
 try:
     import mitsuba  # noqa: F401
@@ -188,8 +189,15 @@ EXAMPLES.update({
     ("integrator", "path"): with_integrator({"type": "path", "max_depth": 3}),
     ("integrator", "direct"): with_integrator({"type": "direct", "emitter_samples": 2}),
     ("integrator", "depth"): with_integrator({"type": "depth"}),
+    # exact shapes for the AOVs: a tessellated sphere's normals and depths are not Mitsuba's
     ("integrator", "aov"): with_integrator({"type": "aov", "aovs": "nn:sh_normal,dd:depth,"
-                                                                   "al:albedo,pp:position"}),
+                                                                   "al:albedo,pp:position"},
+                                           scene({"type": "cube", "to_world": np.diag(
+                                               [0.4, 0.4, 0.4, 1.0]) + np.array(
+                                               [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0.4],
+                                                [0, 0, 0, 0]]),
+                                               "bsdf": {"type": "diffuse",
+                                                        "reflectance": rgb(0.7, 0.3, 0.2)}})),
     ("integrator", "moment"): with_integrator({"type": "moment",
                                                "p": {"type": "path", "max_depth": 3}}),
     ("integrator", "volpath"): in_box({"type": "homogeneous", "sigma_t": 0.8}),
@@ -349,18 +357,20 @@ def test_plugin_conforms_to_mitsuba(key, tmp_path, request):
     again = mt.scene_to_mitsuba(from_xml, tmp_path / "b", spp=SPP)
     assert repr(_plain(exported)) == repr(_plain(again)), "the XML and the dict loaded differently"
     mi_scene = mi.load_dict(exported)
-    names = ["R", "G", "B"] + list(mi_scene.integrator().aov_names())
+    aov_names = list(mi_scene.integrator().aov_names())
     mean, variance = _mitsuba_chunks(mi, mi_scene, SPP)
     result = renderer.render(ours, spp=SPP, seed=8)
     image, var = result.image, result.variance
-    if tuple(result.channels[:3]) != ("R", "G", "B"):
-        # a bare aov: Mitsuba's film holds a black R, G, B before the AOVs
-        zeros = np.zeros(image.shape[:2] + (3,), np.float32)
-        image, var = np.concatenate([zeros, image], -1), np.concatenate([zeros, var], -1)
-    assert names == ["R", "G", "B"] + [c for c in result.channels if c not in "RGB"]
-    verdict = assert_images_agree(image, var, mean, variance, name=request.node.name,
-                                  alpha=ALPHA, request=request)
-    print(f"\nconformance {key[0]} {key[1]}: scalar_rgb, p = {_p_value(verdict)}")
+    # mi.render gives a bare aov's channels without the black R, G, B its EXR holds
+    names = aov_names if mean.shape[-1] == len(aov_names) else ["R", "G", "B"] + aov_names
+    assert list(result.channels) == names
+    # the colour (with the failure pictures), then every channel at once
+    assert_images_agree(image, var, mean, variance, name=request.node.name,
+                        alpha=ALPHA, request=request)
+    verdict = image_z_test(image, var, mean, variance, alpha=ALPHA)
+    assert verdict.passed, f"channels {names}: {verdict.message}"
+    print(f"\nconformance {key[0]} {key[1]}: scalar_rgb, {len(names)} channels, "
+          f"p = {_p_value(verdict)}")
 
 
 def _plain(d):
