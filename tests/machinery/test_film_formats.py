@@ -60,11 +60,15 @@ def test_crop_window_and_principal_point_render_like_mitsuba(request):
     from renderer.compare import assert_images_agree
     from renderer.reference import mitsuba as mt
 
+    # exact shapes only (cubes and rectangles: the same triangles in both renderers); the
+    # seeds were fixed before this version of the test was first run. Over 60 fresh seed
+    # pairs at 512 spp the image-sum z against Mitsuba had mean +0.18/+0.11/+0.07 and sd
+    # 0.95-0.97 per channel, none rejected: the statistic is not over-dispersed here
     mi = mt.import_mitsuba("scalar_rgb")
     path = FOLDER / "crop_window.xml"
-    theirs = mt.render_chunks(mi, mi.load_file(str(path)), spp=512, chunks=16, seed=20,
+    theirs = mt.render_chunks(mi, mi.load_file(str(path)), spp=512, chunks=16, seed=700,
                               progress=False)
-    ours = renderer.render(renderer.load_file(path), spp=512, seed=30)
+    ours = renderer.render(renderer.load_file(path), spp=512, seed=701)
     assert ours.image.shape == theirs.mean.shape == (12, 16, 3)
     assert_images_agree(ours.image, ours.variance, theirs.mean, theirs.variance,
                         name="crop-window", alpha=0.01, request=request)

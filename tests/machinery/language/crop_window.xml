@@ -15,7 +15,10 @@
     </film>
     <sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
   </sensor>
-  <shape type="sphere"><point name="center" value="0.3, 0, 0.5"/><float name="radius" value="0.5"/>
+  <!-- exact shapes only: a cube is the same triangles in both renderers (a sphere is
+       tessellated here and analytic in Mitsuba) -->
+  <shape type="cube"><transform name="to_world"><scale value="0.4"/><rotate z="1" angle="30"/>
+      <translate value="0.3, 0, 0.4"/></transform>
     <bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.3, 0.2"/></bsdf></shape>
   <shape type="cube"><transform name="to_world"><scale value="0.3"/><translate value="-0.7, 0.2, 0.3"/></transform></shape>
   <shape type="rectangle"><transform name="to_world"><scale value="3"/></transform></shape>
