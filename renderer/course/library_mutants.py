@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import ast
 import os
-import re
 import subprocess
 import tempfile
 import threading
@@ -42,7 +41,8 @@ from typing import Iterable
 from xml.etree import ElementTree
 
 from .grade import run_pytest
-from .repo import copy_project, find_root, tomllib
+from .mutant_common import as_expected, check_common_keys, read_tables, verdict, with_file_replaced
+from .repo import copy_project, find_root
 
 __all__ = ["LibraryMutant", "LibraryMutantError", "LibraryResult", "MUTANTS_DIR",
            "load_library_mutants", "locate", "run_library_mutants", "format_library_table",
@@ -52,7 +52,6 @@ __all__ = ["LibraryMutant", "LibraryMutantError", "LibraryResult", "MUTANTS_DIR"
 MUTANTS_DIR = "tests/mutants"
 _KEYS = {"id", "description", "file", "find", "replace", "tests", "expect", "reason", "plugins"}
 _REQUIRED = ("id", "description", "file", "find")
-_ID = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 OUTCOMES = ("caught", "survived", "missing", "error", "no-tests")
 
 
@@ -84,49 +83,19 @@ class LibraryResult:
 
     @property
     def as_expected(self) -> bool:
-        wanted = "caught" if self.mutant.expect == "caught" else "survived"
-        return self.outcome == wanted
-
-
-def _tables(path: Path) -> list[tuple[str, dict]]:
-    try:
-        with open(path, "rb") as f:
-            data = tomllib.load(f)
-    except tomllib.TOMLDecodeError as exc:
-        raise LibraryMutantError(f"{path}: not valid TOML: {exc}") from exc
-    tables = data.get("mutant")
-    if set(data) != {"mutant"} or not isinstance(tables, list):
-        raise LibraryMutantError(f"{path}: a library mutant file holds [[mutant]] tables and "
-                                 f"nothing else")
-    return [(f"{path}: mutant[{i}] ({t.get('id', '?')})", t) for i, t in enumerate(tables)]
+        return as_expected(self.mutant.expect, self.outcome)
 
 
 def _mutant(where: str, table: dict, path: Path) -> LibraryMutant:
-    unknown = sorted(set(table) - _KEYS)
-    if unknown:
-        raise LibraryMutantError(f"{where}: unknown key(s) {', '.join(map(repr, unknown))} "
-                                 f"(allowed: {', '.join(sorted(_KEYS))})")
-    for key in _REQUIRED:
-        if not isinstance(table.get(key), str) or not table[key]:
-            raise LibraryMutantError(f"{where}: '{key}' must be a non-empty string")
-    if not isinstance(table.get("replace"), str):
-        raise LibraryMutantError(f"{where}: 'replace' must be a string (empty deletes 'find')")
-    if not _ID.fullmatch(table["id"]):
-        raise LibraryMutantError(f"{where}: 'id' must be letters, digits, '.', '-', '_'")
+    expect = check_common_keys(where, table, _KEYS, _REQUIRED, LibraryMutantError)
     tests = table.get("tests")
     if not (isinstance(tests, list) and tests and all(isinstance(t, str) and t for t in tests)):
         raise LibraryMutantError(f"{where}: 'tests' must be a non-empty list of pytest paths or "
                                  f"node ids")
-    expect = table.get("expect", "caught")
-    if expect not in ("caught", "survives"):
-        raise LibraryMutantError(f"{where}: 'expect' must be \"caught\" or \"survives\", "
-                                 f"found {expect!r}")
     reason = table.get("reason", "")
     if expect == "survives" and not (isinstance(reason, str) and reason.strip()):
         raise LibraryMutantError(f"{where}: a mutant expected to survive needs a 'reason' (why "
                                  f"no test can see it: unbiased, equivalent, ...)")
-    if table["find"] == table["replace"]:
-        raise LibraryMutantError(f"{where}: 'replace' is the same as 'find'")
     plugins = table.get("plugins", [])
     if not (isinstance(plugins, list) and all(isinstance(n, str) and n.count("/") == 1
                                               for n in plugins)):
@@ -144,7 +113,7 @@ def load_library_mutants(root: str | os.PathLike | None = None) -> list[LibraryM
     mutants: list[LibraryMutant] = []
     seen: dict[str, Path] = {}
     for path in sorted((root / MUTANTS_DIR).glob("*.toml")):
-        for where, table in _tables(path):
+        for where, table in read_tables(path, LibraryMutantError, one_table_allowed=False):
             mutant = _mutant(where, table, path)
             if mutant.id in seen:
                 raise LibraryMutantError(f"{where}: 'id' {mutant.id!r} is also used in "
@@ -364,21 +333,11 @@ def run_library_mutants(root: str | os.PathLike | None = None, ids: Iterable[str
 
 def _run_mutant(copy: Path, mutant: LibraryMutant, mutated: str, slow: bool, scratch: Path,
                 timeout: float | None) -> LibraryResult:
-    path = copy / mutant.file
-    original = path.read_bytes()
-    try:
-        path.write_text(mutated, encoding="utf-8", newline="")
-        code, outcomes, tail = _run_tests(copy, mutant.tests, slow, scratch, timeout, stop_early=True)
-    finally:
-        path.write_bytes(original)
-    if code is None:
-        return LibraryResult(mutant, "caught", detail=tail)
+    code, outcomes, tail = with_file_replaced(
+        copy, mutant.file, mutated,
+        lambda: _run_tests(copy, mutant.tests, slow, scratch, timeout, stop_early=True))
     failed = [t for t, o in (outcomes or {}).items() if o == "failed"]
-    if failed:
-        return LibraryResult(mutant, "caught", failed)
-    if code not in (0, 5):  # collection or import errors: the mutant broke the module
-        return LibraryResult(mutant, "caught", detail=f"pytest exit code {code}: {tail}")
-    return LibraryResult(mutant, "survived")
+    return LibraryResult(mutant, *verdict(code, failed, tail))
 
 
 def format_library_table(results: list[LibraryResult]) -> list[str]:

@@ -25,7 +25,6 @@ from __future__ import annotations
 import ast
 import json
 import os
-import re
 import subprocess
 import tempfile
 from dataclasses import dataclass, field
@@ -34,15 +33,15 @@ from typing import Iterable
 
 from .checklist import all_items, load_checklists
 from .grade import run_pytest
+from .mutant_common import as_expected, check_common_keys, read_tables, verdict, with_file_replaced
 from .regions import parse_regions, read_source
-from .repo import copy_project, find_root, tomllib
+from .repo import copy_project, find_root
 
 __all__ = ["Mutant", "MutantError", "MutantResult", "load_mutants", "apply_mutant",
            "run_mutants", "format_table", "format_summary"]
 
 _KEYS = {"id", "item", "description", "file", "find", "replace", "expect"}
 _REQUIRED = ("id", "item", "description", "file", "find", "replace")
-_ID = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 
 
 class MutantError(ValueError):
@@ -71,22 +70,7 @@ class MutantResult:
 
     @property
     def as_expected(self) -> bool:
-        wanted = "caught" if self.mutant.expect == "caught" else "survived"
-        return self.outcome == wanted
-
-
-def _mutant_tables(path: Path) -> list[tuple[str, dict]]:
-    try:
-        with open(path, "rb") as f:
-            data = tomllib.load(f)
-    except tomllib.TOMLDecodeError as exc:
-        raise MutantError(f"{path}: not valid TOML: {exc}") from exc
-    if "mutant" in data:
-        tables = data["mutant"]
-        if set(data) != {"mutant"} or not isinstance(tables, list):
-            raise MutantError(f"{path}: a file of [[mutant]] tables holds nothing else")
-        return [(f"{path}: mutant[{i}]", t) for i, t in enumerate(tables)]
-    return [(str(path), data)]
+        return as_expected(self.mutant.expect, self.outcome)
 
 
 def _located(root: Path, text: str, mutant_file: str, item: str, find: str, where: str) -> int:
@@ -140,16 +124,8 @@ def load_mutants(root: str | os.PathLike | None = None, chapter: int | None = No
                               f"checklist.toml")
         if chapter is not None and number != chapter:
             continue
-        for where, table in _mutant_tables(path):
-            unknown = sorted(set(table) - _KEYS)
-            if unknown:
-                raise MutantError(f"{where}: unknown key(s) {', '.join(map(repr, unknown))} "
-                                  f"(allowed: {', '.join(sorted(_KEYS))})")
-            for key in _REQUIRED:
-                if not isinstance(table.get(key), str) or not table[key]:
-                    raise MutantError(f"{where}: '{key}' must be a non-empty string")
-            if not _ID.fullmatch(table["id"]):
-                raise MutantError(f"{where}: 'id' must be letters, digits, '.', '-', '_'")
+        for where, table in read_tables(path, MutantError, one_table_allowed=True):
+            expect = check_common_keys(where, table, _KEYS, _REQUIRED, MutantError)
             if table["id"] in seen:
                 raise MutantError(f"{where}: 'id' {table['id']!r} is also used in "
                                   f"{seen[table['id']]}")
@@ -160,15 +136,9 @@ def load_mutants(root: str | os.PathLike | None = None, chapter: int | None = No
             if item.chapter != number:
                 raise MutantError(f"{where}: 'item' {item.id} is not of chapter {number}, "
                                   f"where this mutant lives")
-            expect = table.get("expect", "caught")
-            if expect not in ("caught", "survives"):
-                raise MutantError(f"{where}: 'expect' must be \"caught\" or \"survives\", "
-                                  f"found {expect!r}")
             file = Path(table["file"]).as_posix()
             if not (root / file).is_file():
                 raise MutantError(f"{where}: 'file' {file} does not exist under {root}")
-            if table["find"] == table["replace"]:
-                raise MutantError(f"{where}: 'replace' is the same as 'find'")
             mutant = Mutant(table["id"], item.id, table["description"], file, table["find"],
                             table["replace"], expect, path, number)
             text = apply_mutant(root, mutant)
@@ -254,22 +224,12 @@ def _baseline(copy: Path, mutant: Mutant, slow: bool, scratch: Path,
 
 def _run_mutant(copy: Path, mutant: Mutant, slow: bool, scratch: Path,
                 timeout: float | None) -> MutantResult:
-    path = copy / mutant.file
-    original = path.read_bytes()
-    try:
-        path.write_text(apply_mutant(copy, mutant), encoding="utf-8", newline="")
-        code, data, tail = _run_item(copy, mutant.chapter, mutant.item, slow, scratch, timeout)
-    finally:
-        path.write_bytes(original)
-    if code is None:
-        return MutantResult(mutant, "caught", detail=tail)
+    code, data, tail = with_file_replaced(
+        copy, mutant.file, apply_mutant(copy, mutant),
+        lambda: _run_item(copy, mutant.chapter, mutant.item, slow, scratch, timeout))
     tests = (data or {}).get("tests", [])
     failed = [t["nodeid"] for t in tests if t["outcome"] in ("failed", "todo")]
-    if failed:
-        return MutantResult(mutant, "caught", failed)
-    if code not in (0, 5):  # collection or import errors: the mutant broke the module
-        return MutantResult(mutant, "caught", detail=f"pytest exit code {code}: {tail}")
-    return MutantResult(mutant, "survived")
+    return MutantResult(mutant, *verdict(code, failed, tail))
 
 
 _NAMES_SHOWN = 3
