@@ -11,7 +11,8 @@ from .dispatch import each_group
 
 #: Mitsuba's AOV types we write, with the channel suffixes Mitsuba gives them
 AOV_TYPES = {"albedo": ("R", "G", "B"), "depth": ("T",), "position": ("X", "Y", "Z"),
-             "uv": ("U", "V"), "geo_normal": ("X", "Y", "Z"), "sh_normal": ("X", "Y", "Z")}
+             "uv": ("U", "V"), "geo_normal": ("X", "Y", "Z"), "sh_normal": ("X", "Y", "Z"),
+             "prim_index": ("I",), "shape_index": ("I",)}
 
 #: our default when the scene gives no `aovs` (Mitsuba requires the string)
 DEFAULT_AOVS = "albedo:albedo,nn:sh_normal,depth:depth"
@@ -49,13 +50,18 @@ class AOVIntegrator(Integrator):
     escaped to a visible environment) followed by its own AOVs, and the first one's colour is
     the image's R, G, B; without one the image is black (as Mitsuba writes it).
 
-    Difference from Mitsuba: `aovs` is optional here (default "albedo:albedo,nn:sh_normal,
-    depth:depth", the chapter 1 picture); prim_index, shape_index and the uv derivatives are
-    not written.
+    prim_index (`name.I`) is the triangle's index within its shape, 0 on the shapes Mitsuba
+    intersects exactly (sphere, disk, rectangle, cylinder); shape_index (`name.I`) is 1 + the
+    shape's place in the scene, 0 where the ray misses.
+
+    Differences from Mitsuba: `aovs` is optional here (default "albedo:albedo,nn:sh_normal,
+    depth:depth", the chapter 1 picture); shape_index counts the shapes in the file's order
+    (Mitsuba numbers them in the order of its own shape list, which is not the file's);
+    dp_du, dp_dv and the uv derivatives duv_dx/duv_dy are not written (refused).
 
     Parameters:
     - aovs (string, "albedo:albedo,nn:sh_normal,depth:depth"): name:type pairs, types albedo,
-      depth, position, uv, geo_normal, sh_normal
+      depth, position, uv, geo_normal, sh_normal, prim_index, shape_index
     - integrator (nested integrator): any number, rendered beside the AOVs
     """
 
@@ -136,8 +142,21 @@ class AOVIntegrator(Integrator):
                 value = texture_coordinates(scene, si.prim, hit.u[idx], hit.v[idx], si.p)
             elif kind == "geo_normal":
                 value = si.ng
+            elif kind in ("prim_index", "shape_index"):
+                value = self._indices(scene, hit.prim[idx], kind)
             else:
                 value = si.n
             out[row:row + value.shape[0], idx] = value
             row += value.shape[0]
         return out
+
+    @staticmethod
+    def _indices(scene, prim, kind):
+        """(1, m) float32: the hit triangle's index within its shape, or 1 + the shape's index."""
+        counts = np.array([len(mesh.faces) for mesh in scene.meshes])
+        first = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        shape = np.searchsorted(first, prim, side="right") - 1
+        if kind == "shape_index":
+            return (shape + 1).astype(np.float32)[None]
+        analytic = np.array([mesh.analytic for mesh in scene.meshes])
+        return np.where(analytic[shape], 0, prim - first[shape]).astype(np.float32)[None]

@@ -43,6 +43,9 @@ class Mesh:
     exterior: object | None = None
     #: mesh attributes for `mesh_attribute` textures: {"vertex_NAME": (V, C), "face_NAME": (F, C)}
     attributes: dict | None = None
+    #: one of Mitsuba's exactly intersected shapes (sphere, disk, rectangle, cylinder),
+    #: triangulated here
+    analytic: bool = False
 
     def __post_init__(self):
         self.vertices = np.ascontiguousarray(self.vertices, np.float32).reshape(-1, 3)

@@ -60,12 +60,15 @@ class Shape:
             uv_map = (UV_MAPS[shape.uv_name], to_object, UV_TANGENTS[shape.uv_name])
         return Mesh(name, v, f, bsdf, n, emitter, uv=getattr(shape, "vertex_uv", None), uv_map=uv_map,
                     interior=interior, exterior=exterior,
-                    attributes=dict(getattr(shape, "mesh_attributes", None) or {}))
+                    attributes=dict(getattr(shape, "mesh_attributes", None) or {}),
+                    analytic=cls.analytic)
 
     @classmethod
     def read(cls, props) -> "Shape":
         return cls()
 
+    #: True for the shapes Mitsuba intersects exactly (we triangulate them)
+    analytic = False
     #: for shapes with fixed object-space triangles: a function returning (v, f, n)
     object_triangles = None
     #: the name of the shape's parameterisation in `renderer.uv_maps` (None: per-vertex uv)

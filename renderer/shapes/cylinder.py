@@ -67,6 +67,8 @@ class Cylinder(Shape):
         return shape
 
     uv_name = "cylinder"
+    #: Mitsuba intersects it exactly (one primitive: its AOV prim_index is 0)
+    analytic = True
 
     def object_to_world(self, to_world):
         """to_world · translate(p0) · frame(p1 − p0) · scale(r, r, |p1 − p0|): the unit tube's

@@ -25,6 +25,8 @@ class Disk(Shape):
     """
 
     uv_name = "disk"
+    #: Mitsuba intersects it exactly (one primitive: its AOV prim_index is 0)
+    analytic = True
 
     def __init__(self, segments: int = geo.DISK_SEGMENTS):
         self.segments = segments

@@ -21,3 +21,5 @@ class Rectangle(Shape):
 
     object_triangles = staticmethod(geo.rectangle)
     uv_name = "rectangle"
+    #: Mitsuba intersects it exactly (one primitive: its AOV prim_index is 0)
+    analytic = True

@@ -32,6 +32,8 @@ class Sphere(Shape):
     """
 
     uv_name = "sphere"
+    #: Mitsuba intersects it exactly (one primitive: its AOV prim_index is 0)
+    analytic = True
 
     def object_to_world(self, to_world):
         return to_world @ tf.translate(self.center) @ tf.scale(self.radius)

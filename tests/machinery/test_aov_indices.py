@@ -1,0 +1,74 @@
+"""aov types prim_index and shape_index (`name.I`): the hit triangle's index within its shape
+and 1 + the shape's place in the scene (0 on a miss); Mitsuba's exactly intersected shapes
+(rectangle, sphere, disk, cylinder) have one primitive, index 0."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import renderer
+from renderer.scene.load_xml import load_string
+
+
+def grid_obj(path, n=4, z=0.0):
+    """An n×n grid of quads in [-1, 1]², two triangles each, in row order (2n² triangles)."""
+    lines = [f"v {-1 + 2 * i / n:g} {-1 + 2 * j / n:g} {z:g}"
+             for j in range(n + 1) for i in range(n + 1)]
+    for j in range(n):
+        for i in range(n):
+            a = j * (n + 1) + i + 1
+            lines += [f"f {a} {a + 1} {a + n + 2}", f"f {a} {a + n + 2} {a + n + 1}"]
+    path.write_text("\n".join(lines) + "\n")
+
+
+SCENE = """<scene version="3.0.0">
+  <integrator type="aov"><string name="aovs" value="p:prim_index,s:shape_index"/></integrator>
+  <sensor type="perspective"><float name="fov" value="40"/>
+    <transform name="to_world"><lookat origin="0,0,4" target="0,0,0" up="0,1,0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="24"/>
+      <rfilter type="box"/></film>
+    <sampler type="independent"><integer name="sample_count" value="16"/></sampler></sensor>
+  {shapes}
+</scene>"""
+
+
+def whole(img):
+    """Pixels whose samples all agreed (an index is the same over the pixel)."""
+    return np.all(img == np.round(img), axis=-1)
+
+
+def test_indices_of_two_shapes(tmp_path):
+    grid_obj(tmp_path / "grid.obj", z=0.5)
+    shapes = ('<shape type="rectangle"><transform name="to_world"><scale value="3"/>'
+              '</transform></shape><shape type="obj"><string name="filename" value="grid.obj"/>'
+              '</shape>')
+    scene = load_string(SCENE.format(shapes=shapes), base_dir=tmp_path)
+    result = renderer.render(scene, spp=16, seed=1)
+    assert result.channels == ("p.I", "s.I")
+    img = result.image
+    ok = whole(img)
+    prim, shape = img[..., 0][ok], img[..., 1][ok]
+    # the rectangle behind (shape 1) is one primitive; the grid in front (shape 2) has 32
+    assert set(np.unique(shape)) == {1.0, 2.0}
+    assert np.all(prim[shape == 1] == 0)
+    grid = prim[shape == 2]
+    assert grid.min() == 0 and grid.max() == 31 and len(np.unique(grid)) > 20
+    # pixel (row 12, column 12) looks just below and right of the centre: x in [0, 0.5] is
+    # grid column 2, y in [-0.5, 0] grid row 1 (rows of the image go down, y up), so the
+    # quad 1·4 + 2 = 6, triangles 12 and 13
+    assert img[12, 12, 1] == 2 and img[12, 12, 0] in (12, 13)
+
+
+@pytest.mark.mitsuba
+def test_indices_are_mitsubas_on_a_mesh_file(tmp_path):
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    grid_obj(tmp_path / "grid.obj")
+    text = SCENE.format(shapes='<shape type="obj"><string name="filename" value="grid.obj"/>'
+                               '</shape>')
+    theirs = np.array(mi.render(mi.load_string(text.replace('value="grid.obj"',
+                                f'value="{tmp_path / "grid.obj"}"')), spp=16))
+    ours = renderer.render(load_string(text, base_dir=tmp_path), spp=16, seed=0).image
+    both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0)
+    assert both.sum() > 100
+    np.testing.assert_array_equal(ours[both], theirs[both])
