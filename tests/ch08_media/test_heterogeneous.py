@@ -30,9 +30,9 @@ from renderer.volumes import ConstVolume, GridVolume, read_vol, write_vol
 pytestmark = pytest.mark.chapter(8)
 
 ALPHA = 0.01
-# ratio tracking: 2 moments + ramp; delta tracking: pass (constant, ramp) + KS + RGB (3 channels
-# × escape and collision)
-M = 3 + 3 + 6
+# ratio tracking: 2 moments + ramp; delta tracking: pass (constant, ramp, scaled) + KS + RGB (3
+# channels × escape and collision)
+M = 3 + 4 + 6
 N = 100_000
 
 
@@ -138,6 +138,20 @@ def test_delta_tracking_in_a_constant_medium():
     p = sps.kstest(t, cdf).pvalue
     print(f"delta tracking KS p = {p:.3g}")
     assert p >= sidak(ALPHA, M), f"KS of the delta-tracking collision distances: p = {p:.3g}"
+
+
+@pytest.mark.item("ch08.delta-tracking")
+def test_delta_tracking_with_a_scale_above_one_uses_the_scaled_majorant():
+    """σ_t = scale·value with scale 2.5: the medium's own majorant must bound the scaled σ_t
+    (a majorant below it makes every tentative collision real: too few flights get through)."""
+    value, scale, d = 0.8, 2.5, 1.0
+    m = Heterogeneous(ConstVolume(value, AROUND_THE_ORIGIN), ConstVolume(1.0), scale=scale)
+    o, dirs = rays(N, [0, 0, 0], [0, 0, 1])
+    s = m.sample_distance(o, dirs, np.full(N, d, np.float32), np.zeros(N, np.int64),
+                          np.random.default_rng(24))
+    r = z_test_mean((~s.scattered).astype(float), np.exp(-scale * value * d), alpha=ALPHA, m=M)
+    print(f"delta tracking, scale {scale}: {r.message}")
+    assert r.passed, f"P(flying through) vs exp(−scale·σ·d): {r.message}"
 
 
 @pytest.mark.item("ch08.free-flight")
