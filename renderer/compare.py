@@ -77,7 +77,7 @@ def write_comparison_images(a, b, out_dir, stem: str, z_pixel=None, ours_and_ref
 
 
 def compare_images(a, var_a, b, var_b, alpha: float = 0.01, threshold: float | None = None,
-                   method: str = "binomial", sum_var_b=None):
+                   method: str = "binomial", sum_var_b=None, sum_var_a=None):
     """Metrics of `a` against the reference `b` and the verdict.
 
     Returns (agree: bool | None, lines: list[str], test: ImageTestResult | None). agree is None
@@ -99,7 +99,8 @@ def compare_images(a, var_a, b, var_b, alpha: float = 0.01, threshold: float | N
     test = None
     if var_a is not None and var_b is not None:
         test = metrics.image_z_test(a, np.asarray(var_a)[..., :3], b, np.asarray(var_b)[..., :3],
-                                    alpha=alpha, method=method, sum_var_b=sum_var_b)
+                                    alpha=alpha, method=method, sum_var_b=sum_var_b,
+                                    sum_var_a=sum_var_a)
         lines.append(f"  {test.message}")
         verdicts.append(test.passed)
     if threshold is not None:
@@ -118,7 +119,7 @@ def _test_name() -> str:
 
 def assert_images_agree(ours, ours_var, ref, ref_var, name: str | None = None, out_dir=None,
                         alpha: float = 0.01, request=None, method: str = "binomial",
-                        sum_var_ref=None):
+                        sum_var_ref=None, sum_var_ours=None):
     """Assert that `ours` and the reference agree by the statistical image test.
 
     On failure, writes NAME-ours.png, NAME-reference.png, NAME-diff.png, NAME-reldiff.png and
@@ -126,11 +127,12 @@ def assert_images_agree(ours, ours_var, ref, ref_var, name: str | None = None, o
     them to the course report when that is available, and raises AssertionError with the test's
     message and the metrics. NAME defaults to the running test's name. sum_var_ref: the
     reference's image-sum variance per channel when its pixels are correlated (see
-    `image_z_test`'s sum_var_b). Returns the test result.
+    `image_z_test`'s sum_var_b); sum_var_ours the same for `ours` (a particle tracer's
+    `stats["image_sum_variance"]`). Returns the test result.
     """
     name = re.sub(r"[^A-Za-z0-9_.-]+", "_", name) if name else _test_name()
     agree, lines, test = compare_images(ours, ours_var, ref, ref_var, alpha=alpha, method=method,
-                                        sum_var_b=sum_var_ref)
+                                        sum_var_b=sum_var_ref, sum_var_a=sum_var_ours)
     if agree is None:
         raise ValueError("assert_images_agree needs the variance of both images")
     if agree:

@@ -9,6 +9,12 @@ of a pixel are not independent. Such a sampler renders K independent randomisati
 pattern per pixel (`replicates` = K, each sample tagged with its randomisation); the K means of a
 pixel are then independent and identically distributed, and the variance of the pixel mean is
 estimated from their spread: Σ_r (m_r − m̄)² / (K (K − 1)) (randomised quasi-Monte Carlo).
+
+A particle tracer's light paths are samples of every pixel at once (`add_splats`): each path
+counts once in every pixel, adding what it splatted there (0 for most). Its pixels are
+correlated (one path reaches several), so the film also keeps Σ over paths of the square of
+each path's image sum (`image_sum_sq`), from which the variance of the image sum follows
+(`image_sum_variance`) — what the image test's bias part needs for such an image.
 """
 from __future__ import annotations
 
@@ -27,6 +33,8 @@ class Film:
         self.sum_sq = np.zeros((channels, n))
         self.count = np.zeros(n)
         self.non_finite = 0
+        #: (channels,) Σ over light paths of (their image sum)², for splatted films (else None)
+        self.image_sum_sq = None
         self.replicates = int(replicates)
         if self.replicates > 1:
             # per randomisation: sums and counts, (K, channels, n) and (K, n)
@@ -65,12 +73,72 @@ class Film:
             self.sum[c] += np.bincount(pixels, weights=v64[c], minlength=n)
             self.sum_sq[c] += np.bincount(pixels, weights=v64[c] * v64[c], minlength=n)
 
+    def add_splats(self, n_paths: int, path: np.ndarray, pixels: np.ndarray, values: np.ndarray,
+                   replicate: np.ndarray | None = None) -> None:
+        """Accumulate the splats of n_paths light paths: path (k,) int, which of the paths
+        (0 … n_paths − 1) each splat belongs to; pixels (k,) flat indices; values (channels, k).
+        replicate: (n_paths,) the randomisation of each path (films with replicates > 1).
+
+        Every pixel counts every path as one sample, so a pixel's mean is Σ splats / n_paths;
+        a path's splats on one pixel are added up before squaring (they are one sample).
+        """
+        n = self.width * self.height
+        values = np.asarray(values)
+        finite = np.isfinite(values).all(0)
+        if not finite.all():
+            self.non_finite += int((~finite).sum())
+            values = np.where(finite, values, 0)
+        v64 = values.astype(np.float64)
+        path = np.asarray(path, np.int64)
+        pixels = np.asarray(pixels, np.int64)
+        self.count += n_paths
+        if self.image_sum_sq is None:
+            self.image_sum_sq = np.zeros(self.channels)
+        if path.size:
+            # one sample per (path, pixel): sort the splats by that key and add each run
+            key = path * n + pixels
+            order = np.argsort(key, kind="stable")
+            key = key[order]
+            first = np.flatnonzero(np.concatenate([[True], key[1:] != key[:-1]]))
+            per = np.add.reduceat(v64[:, order], first, axis=1)
+            at = key[first] % n
+            per_path = path[order][first]
+            for c in range(self.channels):
+                self.sum[c] += np.bincount(at, weights=per[c], minlength=n)
+                self.sum_sq[c] += np.bincount(at, weights=per[c] * per[c], minlength=n)
+                total = np.bincount(per_path, weights=per[c], minlength=n_paths)
+                self.image_sum_sq[c] += float(np.dot(total, total))
+        if self.replicates > 1:
+            if replicate is None:
+                raise ValueError("this film keeps randomisations apart: pass each path's replicate")
+            replicate = np.asarray(replicate, np.int64)
+            self.rep_count += np.bincount(replicate, minlength=self.replicates)[:, None]
+            if path.size:
+                slot = replicate[path] * n + pixels
+                size = self.replicates * n
+                for c in range(self.channels):
+                    self.rep_sum[:, c] += np.bincount(slot, weights=v64[c], minlength=size).reshape(
+                        self.replicates, n)
+
+    def image_sum_variance(self) -> np.ndarray | None:
+        """(channels,) the variance of the image sum Σ_j mean_j of a splatted film, from the
+        light paths' own image sums (None for a film of camera samples): Var(S)/N, S a path's
+        image sum, N the paths."""
+        if self.image_sum_sq is None:
+            return None
+        N = float(self.count[0]) if self.count.size else 0.0
+        if N < 2:
+            return np.zeros(self.channels)
+        S = self.sum.sum(1)
+        return np.maximum(self.image_sum_sq / N - (S / N) ** 2, 0) / (N - 1)
+
     def add_sums(self, first_pixel: int, sum_: np.ndarray, sum_sq: np.ndarray, count: np.ndarray,
                  non_finite: int = 0, rep_sum: np.ndarray | None = None,
-                 rep_count: np.ndarray | None = None) -> None:
+                 rep_count: np.ndarray | None = None, image_sum_sq: np.ndarray | None = None) -> None:
         """Add the sums of m consecutive pixels first_pixel, first_pixel + 1, … (wrapping at the
         end of the image): sum_, sum_sq (channels, m), count (m,) — a chunk's `ChunkSums`; with
-        randomisations also rep_sum (K, channels, m) and rep_count (K, m)."""
+        randomisations also rep_sum (K, channels, m) and rep_count (K, m); image_sum_sq (channels,)
+        the light paths' squared image sums of splatted sums."""
         n = self.width * self.height
         m = count.size
         if self.replicates > 1 and rep_sum is None:
@@ -86,6 +154,8 @@ class Film:
                 self.rep_sum[:, :, dst] += rep_sum[:, :, src]
                 self.rep_count[:, dst] += rep_count[:, src]
         self.non_finite += int(non_finite)
+        if image_sum_sq is not None:
+            self.image_sum_sq = (0 if self.image_sum_sq is None else self.image_sum_sq) + image_sum_sq
 
     @classmethod
     def from_mean(cls, width: int, height: int, mean: np.ndarray, variance_of_mean: np.ndarray,
@@ -133,6 +203,9 @@ class Film:
         self.sum_sq += other.sum_sq
         self.count += other.count
         self.non_finite += other.non_finite
+        if other.image_sum_sq is not None:
+            self.image_sum_sq = (0 if self.image_sum_sq is None else self.image_sum_sq) + \
+                other.image_sum_sq
         if self.replicates > 1:
             self.rep_sum += other.rep_sum
             self.rep_count += other.rep_count

@@ -10,7 +10,7 @@ from ..accel import barycentric_error
 from ..registry import register
 from ..sampling import uniform_triangle_barycentric
 from ..scene.export import rgb
-from .base import DirectionSample, Emitter, EmitterFlags
+from .base import DirectionSample, Emitter, EmitterFlags, EmitterRay
 from .spherical_triangle import MIN_SOLID_ANGLE, sample_spherical_triangle, solid_angle
 
 
@@ -180,6 +180,28 @@ class AreaEmitter(Emitter):
         f32 = lambda a: a.astype(np.float32, copy=False)
         return DirectionSample(f32(wi), f32(dist), f32(weight), p, np.zeros(x.shape[1], bool),
                                f32(y), ng_y, y_error)
+
+    def sample_position(self, u):
+        """Points uniform in area on the emitter(s) for u (2, m): (y, shading normal n_y,
+        geometric normal ng_y, float32 error bound of y, each (3, m); and A (m,), one over the
+        density 1/A per unit area)."""
+        e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
+        y, n_y, ng_y, y_error = self.table.sample_points(e, u)
+        area = np.broadcast_to(np.asarray(self.table.area[e], np.float32), (u.shape[1],))
+        return y.astype(np.float32), n_y, ng_y, y_error, area
+
+    def sample_ray(self, u_pos, u_dir):
+        """A point uniform in area (u_pos), then a cosine-weighted direction around its normal
+        (u_dir): density (1/A)·(cos θ/π), so the weight L_e·cos θ / density is L_e·π·A."""
+        from ..frame import coordinate_system, to_world
+        from ..sampling import cosine_hemisphere
+
+        y, n_y, ng_y, y_error, area = self.sample_position(u_pos)
+        local, _ = cosine_hemisphere(u_dir)
+        s, t = coordinate_system(n_y)
+        d = to_world(local, s, t, n_y).astype(np.float32)
+        weight = self.rad * (np.float32(np.pi) * area)
+        return EmitterRay(y, d, weight.astype(np.float32), ng_y, y_error)
 
     def sample_direction_solid_angle(self, x, u):
         """A direction uniform in the solid angle of one of the emitter's triangles, seen from x

@@ -13,6 +13,10 @@
   would choose the direction `wi` (3, m) hitting the emitter at `distance` (m,) where its normal
   is `n_y` (3, m) (None for infinite emitters); 0 for delta emitters.
 - `power()`: the emitted power Φ as rgb (3,) in W (what "power" light selection uses).
+- `sample_ray(u_pos, u_dir) -> EmitterRay`: a ray leaving the emitter (a start point and a
+  direction, each drawn from its own 2D numbers), weighted by L_e·|cos θ| over the density
+  of the pair: where the particle tracer's light paths start. Emitters that cannot (none
+  today) raise NotImplementedError, which the particle tracer turns into a one-line refusal.
 - `flags`: `EmitterFlags` (delta position or direction, surface, infinite).
 - `batch_key()` / `gather(emitters, which)`: emitters of one kind are served in one call with
   per-ray parameters, as BSDFs are (see `renderer.integrators.dispatch`).
@@ -65,6 +69,58 @@ class DirectionSample:
                 setattr(self, name, np.zeros((3, m), np.float32))
 
 
+@dataclass
+class EmitterRay:
+    """Rays leaving m emitter points, where light paths start (the particle tracer).
+
+    origin: (3, m) float32 the start; direction: (3, m) unit; weight: (3, m) the emitted
+    radiance times |cos θ| at the start over the density of the (start, direction) pair, per
+    unit area and per steradian (for a point light I/p_ω; for light from infinity L/p_ω over
+    the density of the start on a disk facing the scene). ng, error: (3, m) the start's
+    geometric normal and float32 error bound, for `accel.spawn_origin` (zeros for exact starts).
+    """
+
+    origin: np.ndarray
+    direction: np.ndarray
+    weight: np.ndarray
+    ng: np.ndarray | None = None
+    error: np.ndarray | None = None
+
+    def __post_init__(self):
+        m = self.origin.shape[1]
+        for name in ("ng", "error"):
+            if getattr(self, name) is None:
+                setattr(self, name, np.zeros((3, m), np.float32))
+
+
+def rays_from_outside(center: np.ndarray, radius: float, direction: np.ndarray,
+                      u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Starts (3, m) float32 of parallel rays along `direction` (3, m, unit) that cover the
+    scene's bounding sphere (center (3,), radius): a point uniform on the disk of that radius
+    facing the direction, moved back out of the sphere. Returns (starts, the disk's density
+    per unit area (m,), 1/(π r²)): light arriving from infinity crosses the disk uniformly."""
+    from ..frame import coordinate_system
+    from ..sampling import uniform_disk
+
+    s, t = coordinate_system(direction.astype(np.float32))
+    p, _ = uniform_disk(u)
+    r = np.float32(radius)
+    c = np.asarray(center, np.float32).reshape(3, 1)
+    starts = c - direction * r + (s * p[0] + t * p[1]) * r
+    m = direction.shape[1]
+    return starts.astype(np.float32), np.full(m, 1 / (np.pi * radius * radius), np.float32)
+
+
+def environment_ray(emitter, u_pos: np.ndarray, u_dir: np.ndarray) -> EmitterRay:
+    """A ray of light arriving from an environment emitter (constant, envmap): the direction
+    from its own `sample_direction` (toward the sky, weight L/p_ω), travelling the other way,
+    from a point uniform on the disk facing it that covers the scene's bounding sphere."""
+    s = emitter.sample_direction(np.zeros((3, u_dir.shape[1]), np.float32), u_dir)
+    d = (-s.wi).astype(np.float32)
+    origin, p_area = rays_from_outside(emitter.scene_center, emitter.scene_radius, d, u_pos)
+    return EmitterRay(origin, d, (s.weight / p_area).astype(np.float32))
+
+
 class Emitter:
     """Base class of the emitters (see the module docstring for the interface)."""
 
@@ -84,6 +140,9 @@ class Emitter:
 
     def power(self) -> np.ndarray:
         raise NotImplementedError(f"{type(self).__name__}.power")
+
+    def sample_ray(self, u_pos: np.ndarray, u_dir: np.ndarray) -> EmitterRay:
+        raise NotImplementedError(f"{type(self).__name__}.sample_ray")
 
     @property
     def is_delta(self) -> bool:

@@ -6,7 +6,7 @@ import numpy as np
 from ..registry import register
 from ..sampling import uniform_sphere
 from ..scene.export import rgb
-from .base import DirectionSample, Emitter, EmitterFlags
+from .base import DirectionSample, Emitter, EmitterFlags, environment_ray
 
 
 @register("emitter", "constant")
@@ -26,6 +26,7 @@ class ConstantEmitter(Emitter):
     is_environment = True
     #: radius of the scene's bounding sphere (set by `bind`)
     scene_radius = 1.0
+    scene_center = np.zeros(3)
 
     def __init__(self, radiance=1.0):
         self.radiance = np.broadcast_to(np.asarray(radiance, np.float32), (3,)).copy()
@@ -42,6 +43,7 @@ class ConstantEmitter(Emitter):
 
     def bind(self, scene, index):
         self.scene_radius = max(0.5 * float(np.linalg.norm(scene.bbox[1] - scene.bbox[0])), 1e-3)
+        self.scene_center = 0.5 * (np.asarray(scene.bbox[0]) + np.asarray(scene.bbox[1]))
 
     def eval(self, directions: np.ndarray, n=None) -> np.ndarray:
         """L_i from the sky along escaping rays `directions` (3, n): `(3, n)`."""
@@ -55,6 +57,9 @@ class ConstantEmitter(Emitter):
 
     def pdf_direction(self, wi, distance=None, n_y=None):
         return np.full(wi.shape[1], 1 / (4 * np.pi), np.float32)
+
+    def sample_ray(self, u_pos, u_dir):
+        return environment_ray(self, u_pos, u_dir)
 
     def power(self):
         r = self.scene_radius

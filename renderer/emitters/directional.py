@@ -5,7 +5,7 @@ import numpy as np
 
 from ..registry import register
 from ..scene.export import rgb
-from .base import DirectionSample, Emitter, EmitterFlags
+from .base import DirectionSample, Emitter, EmitterFlags, EmitterRay, rays_from_outside
 
 
 @register("emitter", "directional")
@@ -24,6 +24,7 @@ class DirectionalEmitter(Emitter):
 
     flags = EmitterFlags.DELTA_DIRECTION
     scene_radius = 1.0
+    scene_center = np.zeros(3)
 
     def __init__(self, direction, irradiance=1.0):
         d = np.asarray(direction, np.float64).reshape(3)
@@ -53,6 +54,7 @@ class DirectionalEmitter(Emitter):
 
     def bind(self, scene, index):
         self.scene_radius = max(0.5 * float(np.linalg.norm(scene.bbox[1] - scene.bbox[0])), 1e-3)
+        self.scene_center = 0.5 * (np.asarray(scene.bbox[0]) + np.asarray(scene.bbox[1]))
 
     def sample_direction(self, x, u):
         """Toward the light, −direction, at infinite distance: weight E, no density."""
@@ -64,3 +66,11 @@ class DirectionalEmitter(Emitter):
 
     def power(self):
         return np.pi * self.scene_radius ** 2 * self.irradiance
+
+    def sample_ray(self, u_pos, u_dir):
+        """Along the light's direction, from a point uniform on the disk that covers the scene's
+        bounding sphere: weight E / (1/(π r²))."""
+        m = u_pos.shape[1]
+        d = np.broadcast_to(self.direction.astype(np.float32)[:, None], (3, m)).copy()
+        origin, p_area = rays_from_outside(self.scene_center, self.scene_radius, d, u_pos)
+        return EmitterRay(origin, d, (self.irradiance[:, None] / p_area).astype(np.float32))

@@ -30,7 +30,7 @@ from ..scene.export import transform
 from ..scene.properties import located
 from ..textures import LUMINANCE
 from ..textures.image_files import read_texture_image
-from .base import DirectionSample, Emitter, EmitterFlags
+from .base import DirectionSample, Emitter, EmitterFlags, environment_ray
 
 
 def direction_to_uv(d: np.ndarray):
@@ -66,6 +66,7 @@ class EnvironmentMap(Emitter):
     is_environment = True
     #: radius of the scene's bounding sphere (set by `bind`)
     scene_radius = 1.0
+    scene_center = np.zeros(3)
 
     def __init__(self, filename=None, data=None, scale=1.0, to_world=None):
         if (filename is None) == (data is None):
@@ -118,6 +119,7 @@ class EnvironmentMap(Emitter):
 
     def bind(self, scene, index):
         self.scene_radius = max(0.5 * float(np.linalg.norm(scene.bbox[1] - scene.bbox[0])), 1e-3)
+        self.scene_center = 0.5 * (np.asarray(scene.bbox[0]) + np.asarray(scene.bbox[1]))
 
     # -----------------------------------------------------------------------------------------
     # radiance
@@ -235,6 +237,10 @@ class EnvironmentMap(Emitter):
     def pdf_direction(self, wi: np.ndarray, distance=None, n_y=None) -> np.ndarray:
         """The density per steradian (m,) of choosing the escaping directions wi (3, m)."""
         return self.pdf(wi)
+
+    def sample_ray(self, u_pos: np.ndarray, u_dir: np.ndarray):
+        """Light arriving from the map (see `base.environment_ray`)."""
+        return environment_ray(self, u_pos, u_dir)
 
     def power(self) -> np.ndarray:
         """Φ (3,) rgb through a disk of the scene's bounding radius r facing each direction:

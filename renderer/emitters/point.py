@@ -5,7 +5,7 @@ import numpy as np
 
 from ..registry import register
 from ..scene.export import rgb
-from .base import Emitter, EmitterFlags, delta_position_sample
+from .base import Emitter, EmitterFlags, EmitterRay, delta_position_sample
 
 
 @register("emitter", "point")
@@ -43,6 +43,15 @@ class PointLight(Emitter):
 
     def power(self):
         return 4 * np.pi * self.intensity
+
+    def sample_ray(self, u_pos, u_dir):
+        """From the light's position, a direction uniform on the sphere: weight I / (1/4π)."""
+        from ..sampling import uniform_sphere
+
+        d, pdf = uniform_sphere(u_dir)
+        m = d.shape[1]
+        origin = np.broadcast_to(self.position.astype(np.float32)[:, None], (3, m)).copy()
+        return EmitterRay(origin, d, (self.intensity[:, None] / pdf).astype(np.float32))
 
     def to_mitsuba(self) -> dict:
         return {"type": "point", "position": [float(x) for x in self.position],

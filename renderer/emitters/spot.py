@@ -5,7 +5,7 @@ import numpy as np
 
 from ..registry import register
 from ..scene.export import rgb, transform
-from .base import Emitter, EmitterFlags, delta_position_sample
+from .base import Emitter, EmitterFlags, EmitterRay, delta_position_sample
 
 
 @register("emitter", "spot")
@@ -69,6 +69,21 @@ class SpotLight(Emitter):
     def power(self):
         # full intensity inside the beam, a ramp to the cutoff: about the cone of their mean angle
         return 2 * np.pi * (1 - np.cos(0.5 * (self.cutoff + self.beam))) * self.intensity
+
+    def sample_ray(self, u_pos, u_dir):
+        """From the light's position, a direction uniform in the cone of the cutoff angle
+        (density 1/(2π(1 − cos θ_cutoff)) per steradian): weight I·falloff / that density."""
+        from ..frame import coordinate_system, to_world
+        from ..sampling import uniform_cone
+
+        local, pdf = uniform_cone(u_dir, np.cos(self.cutoff))
+        m = local.shape[1]
+        axis = np.broadcast_to(self.axis.astype(np.float32)[:, None], (3, m))
+        s, t = coordinate_system(axis)
+        d = to_world(local, s, t, axis).astype(np.float32)
+        origin = np.broadcast_to(self.position.astype(np.float32)[:, None], (3, m)).copy()
+        weight = self.intensity[:, None] * (self.falloff(d) / pdf)
+        return EmitterRay(origin, d, weight.astype(np.float32))
 
     def falloff(self, directions: np.ndarray) -> np.ndarray:
         """Angular factor in [0, 1] toward world directions (3, n) leaving the light: (n,)."""

@@ -11,6 +11,12 @@ dimension). The samples depend only on the seed and where the wavefronts start, 
 thread, process or machine renders them, and no two wavefronts of one image share random
 numbers because no two start at the same sample.
 
+A particle tracer (an integrator with `splats = True`, integrators/ptracer.py) numbers its
+light paths the same way — sample s is one light path, drawn with the stream of sample s — but
+each path may land anywhere on the film: its chunk's sums cover the whole image, every pixel
+counting every path of the chunk (`render_splat_chunk`). They reduce by summation like any
+other chunk's, in the same fixed order.
+
 `render_chunk` reads nothing but its arguments and returns plain arrays, so that the same
 function runs in a thread, in a worker process or on a Dask worker.
 """
@@ -56,6 +62,9 @@ class ChunkSums:
     has K ≥ 2 of them (else None).
     parts: the sample ranges summed, when they are not the one range [start, stop) (the sum of
     a group of chunks with gaps between them, `reduce_chunks`); None otherwise.
+    splatted: the sums of light paths (a particle tracer): they cover every pixel (first_pixel
+    0, m = P) and every pixel counts every path; image_sum_sq (channels,) then holds Σ over the
+    paths of their squared image sums (`Film.image_sum_variance`).
     """
 
     start: int
@@ -72,6 +81,8 @@ class ChunkSums:
     rep_sum: np.ndarray | None = None
     rep_count: np.ndarray | None = None
     parts: list | None = None
+    splatted: bool = False
+    image_sum_sq: np.ndarray | None = None
 
     @property
     def ranges(self) -> list[tuple[int, int]]:
@@ -87,7 +98,7 @@ class ChunkSums:
         # case) sends only its float32 values, 12 bytes a sample instead of 56; the sums are
         # rebuilt exactly (the sum is 0 + float64(v), the sum of squares float64(v)²)
         state = dict(self.__dict__)
-        if self.parts is None and self.samples <= self.count.size:
+        if self.parts is None and not self.splatted and self.samples <= self.count.size:
             state["sum"] = self.sum.astype(np.float32)
             del state["sum_sq"], state["count"]
         return state
@@ -115,6 +126,8 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     `wavefront`, each seeded by its own first sample and added to the chunk's film in order: the
     samples drawn do not depend on the chunk size, only the grouping of the float64 sums does.
     """
+    if getattr(job.integrator, "splats", False):
+        return render_splat_chunk(job, start, stop, wavefront)
     t0, cpu0 = time.perf_counter(), time.thread_time()
     scene, integrator = job.scene, job.integrator
     with _build_lock:
@@ -145,6 +158,34 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
                      film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None)
 
 
+def render_splat_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) -> ChunkSums:
+    """The light paths [start, stop) of a particle tracer, splatted into a film of the whole
+    image (see the module docstring); wavefronts and their streams as in `render_chunk`."""
+    t0, cpu0 = time.perf_counter(), time.thread_time()
+    scene, integrator = job.scene, job.integrator
+    with _build_lock:
+        scene.build()
+    cam = scene.camera
+    n_pixels = cam.width * cam.height
+    rays0, embree0 = scene.accel.thread_counts()
+    sampler = job.sampler
+    if sampler is None:
+        from ..samplers import IndependentSampler
+        sampler = IndependentSampler(1)
+    K = sampler.randomizations
+    film = Film(cam.width, cam.height, len(integrator.channels), K)
+    for a, b in split_ranges(stop, [(0, start)], wavefront):
+        stream = sampler.stream(np.arange(a, b), n_pixels, job.seed, chunk_rng(job.seed, a))
+        path, pixels, values = integrator.splat(scene, stream, b - a)
+        film.add_splats(b - a, path, pixels, values, stream.replicate)
+    rays1, embree1 = scene.accel.thread_counts()
+    return ChunkSums(start, stop, 0, film.sum, film.sum_sq, film.count, film.non_finite,
+                     rays1 - rays0, embree1 - embree0,
+                     time.perf_counter() - t0, time.thread_time() - cpu0,
+                     film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None,
+                     splatted=True, image_sum_sq=film.image_sum_sq)
+
+
 def group_chunks(n_chunks: int, fan_in: int = GROUP) -> list[range]:
     """The chunk indices 0 … n_chunks − 1 in consecutive groups of `fan_in`: the fixed shape of
     the reduction (`reduce_chunks` within a group, then the groups in order)."""
@@ -166,19 +207,21 @@ def reduce_chunks(chunks: list[ChunkSums], n_pixels: int) -> ChunkSums:
     ranges = [r for c in chunks for r in c.ranges]
     contiguous = all(ranges[k][1] == ranges[k + 1][0] for k in range(len(ranges) - 1))
     start, stop = ranges[0][0], ranges[-1][1]
-    m = min(stop - start, n_pixels) if contiguous else n_pixels
-    first = start % n_pixels if contiguous else 0
     c0 = chunks[0]
+    # splatted sums cover the whole image whatever their samples
+    whole = not contiguous or c0.splatted
+    m = n_pixels if whole else min(stop - start, n_pixels)
+    first = 0 if whole else start % n_pixels
     K = 1 if c0.rep_sum is None else c0.rep_sum.shape[0]
     film = Film(m, 1, c0.sum.shape[0], K)
     for c in chunks:
         film.add_sums((c.first_pixel - first) % n_pixels, c.sum, c.sum_sq, c.count, c.non_finite,
-                      c.rep_sum, c.rep_count)
+                      c.rep_sum, c.rep_count, c.image_sum_sq)
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
                      sum(c.rays for c in chunks), sum(c.embree_s for c in chunks),
                      sum(c.seconds for c in chunks), sum(c.cpu_s for c in chunks),
                      film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None,
-                     None if contiguous else ranges)
+                     None if contiguous else ranges, c0.splatted, film.image_sum_sq)
 
 
 def travel_bytes(ranges: list[tuple[int, int]], n_pixels: int, channels: int) -> int:

@@ -52,7 +52,10 @@ def load_partial(path) -> Partial:
     if image.shape[:2] != (h, w):
         raise ImageError(f"{path}: image is {image.shape[1]}x{image.shape[0]} but its history "
                          f"says {w}x{h}")
-    count = samples_per_pixel(done, w * h)
+    splatted = bool(history.get("splatted"))
+    # a particle tracer's light paths are samples of every pixel
+    count = np.full(w * h, sum(b - a for a, b in done)) if splatted else \
+        samples_per_pixel(done, w * h)
     film = Film.from_mean(w, h, image, variance, count)
     K = int(history.get("randomizations", 1))
     if K > 1:
@@ -60,8 +63,10 @@ def load_partial(path) -> Partial:
         if not all(n in layers for n in names):
             raise ImageError(f"{path}: its history says {K} randomisations but the layers "
                              f"{', '.join(names)} are not all there")
-        film.restore_randomisations(np.stack([layers[n] for n in names]),
-                                    randomisation_counts(done, w * h, K))
+        counts = randomisation_counts(done, w * h, K)
+        if splatted:
+            counts = np.broadcast_to(counts.sum(1, keepdims=True), counts.shape).copy()
+        film.restore_randomisations(np.stack([layers[n] for n in names]), counts)
     return Partial(film, history)
 
 

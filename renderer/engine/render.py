@@ -136,6 +136,10 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
         raise ValueError(f"the time limit must be positive, got {time_limit}")
     backend = backend or ThreadBackend(threads)
     scene.build()
+    check = getattr(integrator, "check_render", None)
+    if check is not None:
+        # what an integrator refuses to render is said before any chunk starts
+        check(scene, spp)
     cam = scene.camera
     n_pixels = cam.width * cam.height
     total = n_pixels * spp
@@ -167,7 +171,7 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
 
     def fold(s):
         film.add_sums(s.first_pixel, s.sum, s.sum_sq, s.count, s.non_finite, s.rep_sum,
-                      s.rep_count)
+                      s.rep_count, s.image_sum_sq)
         done.extend(s.ranges)
 
     def account(s):
@@ -257,6 +261,12 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
                           f"from {sampler.randomizations} randomisations"),
              "honest_variance": sampler.honest_variance}
     history["randomizations"] = sampler.randomizations
+    if getattr(integrator, "splats", False):
+        # light paths: every pixel counts every sample (history.load_partial)
+        history["splatted"] = True
+        sum_var = film.image_sum_variance()
+        if sum_var is not None:
+            stats["image_sum_variance"] = [float(v) for v in sum_var]
     result = RenderResult(film.mean(), film.variance_of_mean(), tuple(integrator.channels), stats,
                           history, film.randomisation_means())
     if stopped == "interrupted":

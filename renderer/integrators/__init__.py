@@ -15,12 +15,14 @@ from .moment import MomentIntegrator
 from .path import PathIntegrator
 from .path_nee import MISPathIntegrator, NEEPathIntegrator
 from .path_recursive import RecursivePathIntegrator
+from .ptracer import ParticleTracer
 from .volpath import VolPathIntegrator, VolPathMISIntegrator
 
 # Mitsuba's types implemented by the chapters' classes (the others register in their modules)
 register("integrator", "path")(MISPathIntegrator)
 register("integrator", "volpath")(VolPathIntegrator)
 register("integrator", "volpathmis")(VolPathMISIntegrator)
+register("integrator", "ptracer")(ParticleTracer)
 
 #: our integrators by our names (`renderer render --integrator NAME`); `moment` only wraps
 #: others, so it is a scene type, not one of these
@@ -28,7 +30,8 @@ INTEGRATORS = {cls.name: cls for cls in (EmissionIntegrator, AOVIntegrator, Dept
                                          HemisphereIntegrator, DirectIntegrator,
                                          RecursivePathIntegrator, PathIntegrator,
                                          NEEPathIntegrator, MISPathIntegrator,
-                                         VolPathIntegrator, VolPathMISIntegrator)}
+                                         VolPathIntegrator, VolPathMISIntegrator,
+                                         ParticleTracer)}
 
 #: how Mitsuba's integrator types map onto ours (the registry's: the same names; `path` is
 #: Mitsuba's path tracer, NEE with MIS, in both); the chapter 7 tracer without NEE is `path_bsdf`
@@ -99,6 +102,11 @@ def with_film_channels(scene, integrator: Integrator) -> Integrator:
     from ..films.pixel_formats import has_alpha
 
     fmt = getattr(scene.camera.film, "pixel_format", "rgb")
+    if getattr(integrator, "splats", False):
+        if has_alpha(fmt):
+            raise ValueError(f"the film's pixel_format '{fmt}' has an alpha channel, which "
+                             f"ptracer does not write; use rgb")
+        return integrator
     if has_alpha(fmt) and tuple(integrator.channels[:3]) == ("R", "G", "B") \
             and not isinstance(integrator, WithAlpha):
         return WithAlpha(integrator)

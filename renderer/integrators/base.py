@@ -130,6 +130,8 @@ SETTING_TEXT = {
     "light_selection": "how NEE picks a light: uniform (as Mitsuba) or power (ours)",
     "heuristic": "the MIS weights: power (as Mitsuba) or balance (ours)",
     "sampling": "where directions come from (ours)",
+    "samples_per_pass": "Mitsuba divides the work into passes of this many samples per pixel "
+                        "(-1: one pass); the sample count must be a multiple of it",
 }
 
 #: the settings each Mitsuba integrator type reads (what `to_mitsuba` passes on)
@@ -137,6 +139,7 @@ MITSUBA_SETTINGS = {
     "path": ("max_depth", "rr_depth", "hide_emitters"),
     "volpath": ("max_depth", "rr_depth", "hide_emitters"),
     "volpathmis": ("max_depth", "rr_depth", "hide_emitters"),
+    "ptracer": ("max_depth", "rr_depth", "hide_emitters", "samples_per_pass"),
     "direct": ("shading_samples", "emitter_samples", "bsdf_samples", "hide_emitters"),
     "depth": (), "aov": (), "moment": (),
 }

@@ -54,6 +54,33 @@ class OrthographicCamera(PerspectiveCamera):
             d["sampler"] = self.sampler.to_mitsuba()
         return d
 
+    def connect(self, x: np.ndarray, u: np.ndarray, infinite: bool = False):
+        """The film seen from points x (3, m): each point projects along the view axis onto
+        the film; a pixel covers a_px of the film plane in world units, so the importance is
+        W = 1/a_px per unit area across the view axis (the caller adds |cos θ_x|). No point at
+        infinity is seen by parallel rays but along the axis itself: `infinite` gives W = 0."""
+        from .importance import SensorConnection
+
+        A = self.to_world[:3, :3]
+        v = np.asarray(x, np.float64) - self.to_world[:3, 3:4]
+        local = np.linalg.solve(A, v)
+        W, H = self.full_width, self.full_height
+        fx = (0.5 * (1 - local[0]) - self.principal_point[0]) * W
+        fy = (0.5 * (1 - local[1] * self.aspect) - self.principal_point[1]) * H
+        on_film = ((fx >= 0) & (fx <= W) & (fy >= 0) & (fy <= H) & (local[2] >= self.near_clip)
+                   & (local[2] <= self.far_clip) & (not infinite))
+        a_px = (np.linalg.norm(A[:, 0]) * 2 / W) * (np.linalg.norm(A[:, 1]) * 2 / self.aspect / H)
+        m = v.shape[1]
+        forward = np.broadcast_to(self._forward[:, None].astype(np.float64), (3, m))
+        target = self.to_world[:3, 3:4] + A @ np.stack([local[0], local[1],
+                                                        np.full(m, self.near_clip)])
+        distance = (local[2] - self.near_clip) * np.linalg.norm(A[:, 2])
+        return SensorConnection(np.where(on_film, fx, -1.0), np.where(on_film, fy, -1.0),
+                                np.where(on_film, -forward, 0.0).astype(np.float32),
+                                np.where(on_film, distance, 0.0).astype(np.float32),
+                                target.astype(np.float32),
+                                np.where(on_film, 1.0 / a_px, 0.0).astype(np.float32))
+
     def generate_rays(self, film_xy: np.ndarray):
         """Rays through film positions `film_xy` (2, n) in [0, 1]² (0 at the top-left).
 

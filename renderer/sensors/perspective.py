@@ -182,6 +182,15 @@ class PerspectiveCamera:
         o, d = self.generate_rays(self.film_positions(pixels, u))
         return pixels, o, d
 
+    def connect(self, x: np.ndarray, u: np.ndarray, infinite: bool = False):
+        """The pinhole seen from points x (3, m) (directions toward points at infinity when
+        `infinite`): film positions, the direction to the camera and the importance W
+        (`sensors/importance.py`). u (2, m): the lens sample, unused by a pinhole (drawn all
+        the same, so every sensor takes the same dimensions)."""
+        from .importance import projective_connection
+
+        return projective_connection(self, x, None, infinite)
+
     def film_positions(self, pixels: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Film positions (2, n) float32 in [0, 1]² of the samples u (2, n) of pixels (n,):
         uniform inside the pixel for the box filter, from the filter's own density around the

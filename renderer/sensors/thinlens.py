@@ -84,6 +84,17 @@ class ThinLensCamera(PerspectiveCamera):
         o, d = self.lens_rays(self.film_positions(pixels, u), lens_u)
         return pixels, o, d
 
+    def connect(self, x: np.ndarray, u: np.ndarray, infinite: bool = False):
+        """The lens seen from points x (3, m): a lens point from u (2, m), uniform on the
+        aperture, and the film position where the ray from it through x is focused
+        (`sensors/importance.py`: W is the pinhole's, measured from the lens point)."""
+        from .importance import projective_connection
+
+        a = self.lens_points(u).astype(np.float64)
+        R = self._rotation.astype(np.float64)
+        lens = R[:, 0:1] * a[0] + R[:, 1:2] * a[1]
+        return projective_connection(self, x, lens, infinite)
+
     def lens_rays(self, film_xy: np.ndarray, lens_u: np.ndarray):
         """Rays (origins (3, n), unit directions (3, n), float32) through film positions (2, n)
         and the lens points of lens_u (2, n)."""

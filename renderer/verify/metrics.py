@@ -220,7 +220,7 @@ def _simes(p: np.ndarray, alpha: float) -> tuple[float, int]:
 
 def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0.001,
                  method: str = "binomial", window: int = FLOOR_WINDOW,
-                 n_worst: int = 5, sum_var_b=None) -> ImageTestResult:
+                 n_worst: int = 5, sum_var_b=None, sum_var_a=None) -> ImageTestResult:
     """Do images `a` and `b` (each the mean of independent samples) have the same expectation?
 
     a, b: (H, W, C) pixel means; var_a, var_b: the variance of each pixel mean (s² / N), or
@@ -263,7 +263,8 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
       is close to normal. When b's pixels are correlated (a reference whose filter splats each
       sample into several pixels) the sum of its pixel variances is not the variance of its
       image sum: give `sum_var_b` (C,), measured from independent renders of b, and it is used
-      for b's part instead. A render that is 2 % too dark
+      for b's part instead (`sum_var_a` likewise for a: a particle tracer's image, whose
+      film measures it from its light paths, `Film.image_sum_variance`). A render that is 2 % too dark
       moves each pixel's z by only a few hundredths — invisible to the count — but moves the
       sum by many standard deviations. The channels are combined with Šidák.
     Non-finite values fail the test.
@@ -344,7 +345,9 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
     diff_sum = np.where(noisy, a - b, 0.0).sum(axis=(0, 1))
     var_b_sum = np.where(noisy, var_b, 0.0).sum(axis=(0, 1)) if sum_var_b is None else \
         np.broadcast_to(np.asarray(sum_var_b, np.float64), (c,))
-    var_sum = np.where(noisy, var_a + rounding**2, 0.0).sum(axis=(0, 1)) + var_b_sum
+    var_a_sum = np.where(noisy, var_a, 0.0).sum(axis=(0, 1)) if sum_var_a is None else \
+        np.broadcast_to(np.asarray(sum_var_a, np.float64), (c,))
+    var_sum = np.where(noisy, rounding**2, 0.0).sum(axis=(0, 1)) + var_a_sum + var_b_sum
     bias_z = np.where(var_sum > 0, diff_sum / np.sqrt(np.maximum(var_sum, 1e-300)), 0.0)
     bias_p = float(_sidak_p(float((2 * _sps.norm.sf(np.abs(bias_z))).min()), c))
 
