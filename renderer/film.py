@@ -48,11 +48,7 @@ class Film:
         A run of consecutive distinct pixels is added in place; anything else goes through
         np.bincount (never np.add.at, which is slow).
         """
-        finite = np.isfinite(values).all(0)
-        if not finite.all():
-            # a NaN/Inf sample is a bug upstream; count it, drop its value, and say so at the end
-            self.non_finite += int((~finite).sum())
-            values = np.where(finite, values, 0)
+        values = self._finite(values)
         if self.replicates > 1:
             if replicate is None:
                 raise ValueError("this film keeps randomisations apart: pass each sample's replicate")
@@ -73,6 +69,15 @@ class Film:
             self.sum[c] += np.bincount(pixels, weights=v64[c], minlength=n)
             self.sum_sq[c] += np.bincount(pixels, weights=v64[c] * v64[c], minlength=n)
 
+    def _finite(self, values: np.ndarray) -> np.ndarray:
+        """values (channels, n) with the non-finite samples counted and set to 0."""
+        finite = np.isfinite(values).all(0)
+        if not finite.all():
+            # a NaN/Inf sample is a bug upstream; count it, drop its value, and say so at the end
+            self.non_finite += int((~finite).sum())
+            values = np.where(finite, values, 0)
+        return values
+
     def add_splats(self, n_paths: int, path: np.ndarray, pixels: np.ndarray, values: np.ndarray,
                    replicate: np.ndarray | None = None) -> None:
         """Accumulate the splats of n_paths light paths: path (k,) int, which of the paths
@@ -83,12 +88,7 @@ class Film:
         a path's splats on one pixel are added up before squaring (they are one sample).
         """
         n = self.width * self.height
-        values = np.asarray(values)
-        finite = np.isfinite(values).all(0)
-        if not finite.all():
-            self.non_finite += int((~finite).sum())
-            values = np.where(finite, values, 0)
-        v64 = values.astype(np.float64)
+        v64 = self._finite(np.asarray(values)).astype(np.float64)
         path = np.asarray(path, np.int64)
         pixels = np.asarray(pixels, np.int64)
         self.count += n_paths

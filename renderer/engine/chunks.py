@@ -119,6 +119,22 @@ def chunk_rng(seed: int, start: int) -> np.random.Generator:
 _build_lock = threading.Lock()
 
 
+def job_sampler(job: RenderJob):
+    """The job's sampler (None: the independent one)."""
+    if job.sampler is None:
+        from ..samplers import IndependentSampler
+        return IndependentSampler(1)
+    return job.sampler
+
+
+def wavefront_streams(job: RenderJob, sampler, start: int, stop: int, wavefront: int,
+                      n_pixels: int):
+    """(a, b, the sample stream of [a, b)) for the wavefronts of the samples [start, stop),
+    cut at multiples of `wavefront`."""
+    for a, b in split_ranges(stop, [(0, start)], wavefront):
+        yield a, b, sampler.stream(np.arange(a, b), n_pixels, job.seed, chunk_rng(job.seed, a))
+
+
 def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) -> ChunkSums:
     """Render the camera samples [start, stop) of `job` and return their film sums.
 
@@ -139,15 +155,11 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     first = start % n_pixels
     # this thread's own counts: other chunks may be traced by other threads of the process
     rays0, embree0 = scene.accel.thread_counts()
-    sampler = job.sampler
-    if sampler is None:
-        from ..samplers import IndependentSampler
-        sampler = IndependentSampler(1)
+    sampler = job_sampler(job)
     K = sampler.randomizations
     # the chunk's own film over its m pixels, indexed from first_pixel
     film = Film(m, 1, len(integrator.channels), K)
-    for a, b in split_ranges(stop, [(0, start)], wavefront):
-        stream = sampler.stream(np.arange(a, b), n_pixels, job.seed, chunk_rng(job.seed, a))
+    for a, b, stream in wavefront_streams(job, sampler, start, stop, wavefront, n_pixels):
         pixels, o, d = cam.pixel_rays(stream, stream.pixel)
         film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, stream),
                  stream.replicate)
@@ -168,14 +180,10 @@ def render_splat_chunk(job: RenderJob, start: int, stop: int, wavefront: int = C
     cam = scene.camera
     n_pixels = cam.width * cam.height
     rays0, embree0 = scene.accel.thread_counts()
-    sampler = job.sampler
-    if sampler is None:
-        from ..samplers import IndependentSampler
-        sampler = IndependentSampler(1)
+    sampler = job_sampler(job)
     K = sampler.randomizations
     film = Film(cam.width, cam.height, len(integrator.channels), K)
-    for a, b in split_ranges(stop, [(0, start)], wavefront):
-        stream = sampler.stream(np.arange(a, b), n_pixels, job.seed, chunk_rng(job.seed, a))
+    for a, b, stream in wavefront_streams(job, sampler, start, stop, wavefront, n_pixels):
         path, pixels, values = integrator.splat(scene, stream, b - a)
         film.add_splats(b - a, path, pixels, values, stream.replicate)
     rays1, embree1 = scene.accel.thread_counts()

@@ -90,10 +90,14 @@ class ThinLensCamera(PerspectiveCamera):
         (`sensors/importance.py`: W is the pinhole's, measured from the lens point)."""
         from .importance import projective_connection
 
-        a = self.lens_points(u).astype(np.float64)
-        R = self._rotation.astype(np.float64)
-        lens = R[:, 0:1] * a[0] + R[:, 1:2] * a[1]
+        lens = self.lens_offsets(self.lens_points(u)).astype(np.float64)
         return projective_connection(self, x, lens, infinite)
+
+    def lens_offsets(self, a: np.ndarray) -> np.ndarray:
+        """World offsets (3, n) from the camera's position of lens points a (2, n) (camera
+        space x, y on the aperture)."""
+        R = self._rotation
+        return R[:, 0:1] * a[0] + R[:, 1:2] * a[1]
 
     def lens_rays(self, film_xy: np.ndarray, lens_u: np.ndarray):
         """Rays (origins (3, n), unit directions (3, n), float32) through film positions (2, n)
@@ -102,8 +106,7 @@ class ThinLensCamera(PerspectiveCamera):
         _, pinhole = self.generate_rays(film_xy)
         R = self._rotation
         forward = R[:, 2:3]
-        a = self.lens_points(lens_u)
-        lens = R[:, 0:1] * a[0] + R[:, 1:2] * a[1]
+        lens = self.lens_offsets(self.lens_points(lens_u))
         # BEGIN EXERCISE ch08.thin-lens
         # where the pinhole ray meets the plane in focus (at focus_distance along the view axis)
         cos = (pinhole * forward).sum(0)

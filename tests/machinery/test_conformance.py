@@ -200,6 +200,9 @@ EXAMPLES.update({
                                                         "reflectance": rgb(0.7, 0.3, 0.2)}})),
     ("integrator", "moment"): with_integrator({"type": "moment",
                                                "p": {"type": "path", "max_depth": 3}}),
+    ("integrator", "ptracer"): with_integrator({"type": "ptracer", "max_depth": 4},
+                                               scene(on_sphere({"type": "roughconductor",
+                                                                "alpha": 0.3}), sky=False)),
     ("integrator", "volpath"): in_box({"type": "homogeneous", "sigma_t": 0.8}),
     ("integrator", "volpathmis"): in_box({"type": "homogeneous", "sigma_t": 0.8}, "volpathmis"),
     ("texture", "bitmap"): scene({"type": "rectangle", "to_world": look_at(
@@ -331,10 +334,13 @@ def test_every_registered_plugin_has_an_example():
 
 def _mitsuba_chunks(mi, mi_scene, spp, chunks=16, seed=7):
     """Mean and variance of the mean of every film channel (Mitsuba's order), from `chunks`
-    renders of spp / chunks samples."""
+    renders of spp / chunks samples, and the variance of the image sum per channel from the
+    chunks' image sums (what a splatting integrator's correlated pixels need)."""
     images = np.stack([np.array(mi.render(mi_scene, spp=spp // chunks, seed=seed + k),
                                 np.float64) for k in range(chunks)])
-    return images.mean(0).astype(np.float32), (images.var(0, ddof=1) / chunks).astype(np.float32)
+    sums = images.sum((1, 2))
+    return (images.mean(0).astype(np.float32), (images.var(0, ddof=1) / chunks).astype(np.float32),
+            sums.var(0, ddof=1) / chunks)
 
 
 def _params():
@@ -358,16 +364,23 @@ def test_plugin_conforms_to_mitsuba(key, tmp_path, request):
     assert repr(_plain(exported)) == repr(_plain(again)), "the XML and the dict loaded differently"
     mi_scene = mi.load_dict(exported)
     aov_names = list(mi_scene.integrator().aov_names())
-    mean, variance = _mitsuba_chunks(mi, mi_scene, SPP)
+    mean, variance, sum_variance = _mitsuba_chunks(mi, mi_scene, SPP)
     result = renderer.render(ours, spp=SPP, seed=8)
     image, var = result.image, result.variance
     # mi.render gives a bare aov's channels without the black R, G, B its EXR holds
     names = aov_names if mean.shape[-1] == len(aov_names) else ["R", "G", "B"] + aov_names
     assert list(result.channels) == names
+    # a particle tracer splats: its pixels (and Mitsuba's) are correlated, and the image sums'
+    # variances come from its light paths and from Mitsuba's chunks
+    splats = "image_sum_variance" in result.stats
+    sums = dict(sum_var_ref=sum_variance[:3], sum_var_ours=result.stats["image_sum_variance"]) \
+        if splats else {}
     # the colour (with the failure pictures), then every channel at once
     assert_images_agree(image, var, mean, variance, name=request.node.name,
-                        alpha=ALPHA, request=request)
-    verdict = image_z_test(image, var, mean, variance, alpha=ALPHA)
+                        alpha=ALPHA, request=request, **sums)
+    verdict = image_z_test(image, var, mean, variance, alpha=ALPHA,
+                           **({"sum_var_b": sum_variance, "sum_var_a": sums["sum_var_ours"]}
+                              if splats else {}))
     assert verdict.passed, f"channels {names}: {verdict.message}"
     print(f"\nconformance {key[0]} {key[1]}: scalar_rgb, {len(names)} channels, "
           f"p = {_p_value(verdict)}")
