@@ -185,8 +185,10 @@ class ParticleTracer(Integrator):
         beta = np.zeros((3, n), np.float32)
         for rays, emitter in each_group(lights.groups, chosen):
             ray = emitter.sample_ray(u_pos[:, rays], u_dir[:, rays])
+            # BEGIN EXERCISE ch09.particle-tracer
             # the emitted L_e·cos over the density of the start and direction, and of the choice
             beta[:, rays] = ray.weight / lights.select[chosen[rays]].astype(np.float32)
+            # END EXERCISE
             o[:, rays] = spawn_origin(ray.origin, ray.ng, ray.direction, ray.error)
             d[:, rays] = ray.direction
         eta_squared = np.ones(n, np.float32)
@@ -212,9 +214,11 @@ class ParticleTracer(Integrator):
             f, _ = eval_bsdfs(scene, si, wc_local, wl_local, with_pdf=False)
             ok = same_side & (cos_g_cam * wc_local[2] > 0)
             with np.errstate(divide="ignore", invalid="ignore"):
+                # BEGIN EXERCISE ch09.particle-tracer
                 # f toward the camera, the shading-normal correction and the camera's importance
                 shading = np.abs(wl_local[2]) * np.abs(cos_g_cam) / np.abs(cos_g_light)
                 value = beta * f * np.where(ok, shading * conn.importance, 0)
+                # END EXERCISE
             self._connect(scene, alive, si.p, si.ng, si.p_error, conn,
                           np.nan_to_num(value, nan=0, posinf=0), out)
             depth += 1

@@ -6,8 +6,9 @@ Checked here:
   from the light paths' own image sums (`stats["image_sum_variance"]`: the pixels of a
   splatted image are correlated): a diffuse plane under a square light (Lambert's polygon
   formula averaged over each pixel's footprint) and under a point light (ρ/π·I cos θ / r²); an
-  emitter seen from the front (L_e in every pixel, the depth-0 connection) and from behind
-  (exactly 0), and `hide_emitters` (exactly 0);
+  emitter filling a 90° view seen from the front (L_e in every pixel: the depth-0 connection,
+  where cos³θ of the importance and the emitter's cosine reach 1/√3) and from behind (exactly
+  0), and `hide_emitters` (exactly 0);
 - the same expectation as the path tracer (two estimators of one integral, different seeds) on
   scenes that exercise each part: the Cornell box with its area light; point and spot lights
   and a smooth-shaded sphere (the shading-normal correction); a rough glass sphere seen by the
@@ -29,7 +30,7 @@ from renderer.integrators import make_integrator
 from renderer.scene import transform as tf
 from renderer.verify import image_z_test, sidak
 
-from scenes_for_tests import (cornell_box, diffuse, facing, facing_emitter, footprint_rays,
+from scenes_for_tests import (cornell_box, diffuse, facing, footprint_rays,
                               open_room_walls, plane_expected_image, rgb, sensor,
                               square_light_over_plane)
 
@@ -53,6 +54,7 @@ def agrees_with_closed_form(result, expected):
 
 # --- closed forms ----------------------------------------------------------------------------
 
+@pytest.mark.item("ch09.particle-tracer")
 def test_a_plane_under_a_square_light_is_lamberts_formula():
     scene = square_light_over_plane(albedo=0.8, radiance=4.0, res=16, spp=256)
     expected = plane_expected_image(scene, 0.8, 4.0)
@@ -71,6 +73,7 @@ def point_light_plane(res=16):
         "lamp": {"type": "point", "position": [0.3, 0.2, 1.0], "intensity": rgb(3.0)}})
 
 
+@pytest.mark.item("ch09.particle-tracer")
 def test_a_plane_under_a_point_light_is_the_inverse_square_law():
     scene = point_light_plane()
     scene.build()
@@ -87,12 +90,25 @@ def test_a_plane_under_a_point_light_is_the_inverse_square_law():
     assert test.passed, test.message
 
 
+def wide_emitter(front=True, res=8):
+    """A square emitter of radiance 2 exactly filling the view of a 90° camera one unit away,
+    turned toward the camera (`front`) or away from it. Its corners are seen at cos θ = 1/√3,
+    where both the camera's importance (cos³θ) and the emitter's cosine matter most."""
+    normal = [0, 0, -1] if front else [0, 0, 1]
+    return renderer.load_dict({
+        "type": "scene",
+        "sensor": sensor([0, 0, 0], [0, 0, 1], [0, 1, 0], 90, res, spp=16),
+        "light": {"type": "rectangle", "to_world": facing([0, 0, 1], normal, 1.0, up=(0, 1, 0)),
+                  "bsdf": diffuse(0.0), "emitter": {"type": "area", "radiance": rgb(2.0)}}})
+
+
+@pytest.mark.item("ch09.particle-tracer")
 def test_an_emitter_seen_from_the_front_is_its_radiance_and_from_behind_black():
-    front = facing_emitter(radiance=2.0, front=True, res=8)
+    front = wide_emitter(front=True)
     test = agrees_with_closed_form(ptracer(front, 256, seed=13), np.full((8, 8), 2.0))
     assert test.passed, test.message
     # one-sided emission: seen from behind, and hidden, nothing is ever splatted
-    assert ptracer(facing_emitter(radiance=2.0, front=False, res=8), 16, seed=1).image.max() == 0
+    assert ptracer(wide_emitter(front=False), 16, seed=1).image.max() == 0
     assert ptracer(front, 16, seed=1, hide_emitters=True).image.max() == 0
 
 
@@ -127,8 +143,11 @@ CASES = {
           "intensity": rgb(6.0), "cutoff_angle": 35.0},
          {"type": "point", "position": [-0.6, 0.7, -0.5], "intensity": rgb([0.5, 1.0, 2.0])}],
         SPHERE),
+    # a large sphere at 512 spp: light carried into the glass with radiance's 1/η² (a
+    # particle tracer's classic mistake) darkens it by about a third, a 3σ image sum at 128 spp
     "rough glass sphere": lambda: room(
-        LAMP, {**SPHERE, "bsdf": {"type": "roughdielectric", "alpha": 0.3}}),
+        LAMP, {"type": "sphere", "center": [0.0, -0.4, 0.2], "radius": 0.6,
+               "bsdf": {"type": "roughdielectric", "alpha": 0.3}}),
     "thin lens": lambda: room(LAMP, SPHERE, sensor_update={
         "type": "thinlens", "aperture_radius": 0.2, "focus_distance": 3.4}),
     "gaussian, crop window, principal point": lambda: room(
@@ -138,11 +157,13 @@ CASES = {
 }
 
 
+@pytest.mark.item("ch09.particle-tracer")
 @pytest.mark.parametrize("case", list(CASES))
 def test_the_particle_tracer_and_the_path_tracer_agree(case):
     scene = CASES[case]()
-    light = ptracer(scene, 128, seed=21)
-    path = render_samples(scene, make_integrator("path"), spp=128, seed=22)
+    spp = 512 if case == "rough glass sphere" else 128
+    light = ptracer(scene, spp, seed=21)
+    path = render_samples(scene, make_integrator("path"), spp=spp, seed=22)
     test = image_z_test(path.image, path.variance, light.image, light.variance, alpha=ALPHA,
                         sum_var_b=light.stats["image_sum_variance"])
     assert test.passed, f"{case}: {test.message}"

@@ -96,6 +96,19 @@ def test_dask_gives_the_image_of_threads_bit_for_bit(local_cluster):
     assert dask.stats["rays"] == local.stats["rays"]
 
 
+def test_dask_gives_the_particle_tracers_image_of_threads_bit_for_bit(local_cluster):
+    """Light paths splat anywhere: each chunk's sums cover the whole image, reduced by
+    summation on the workers in the same fixed order as in the render loop."""
+    scene, integrator = _box(), make_integrator("ptracer")
+    local = render_samples(scene, integrator, spp=2, seed=4, chunk=700, group=2,
+                           backend=ThreadBackend(2))
+    dask = render_samples(scene, integrator, spp=2, seed=4, chunk=700, group=2,
+                          backend=local_cluster)
+    np.testing.assert_array_equal(local.image, dask.image)
+    np.testing.assert_array_equal(local.variance, dask.variance)
+    assert dask.stats["image_sum_variance"] == local.stats["image_sum_variance"]
+
+
 def test_the_workers_reduce_groups_in_chunk_order(local_cluster):
     """Order-sensitive sums in groups of chunks, reduced on the workers or in the render loop:
     the image of threads, which reduce the same groups in the render loop."""
