@@ -169,6 +169,29 @@ def test_the_particle_tracer_and_the_path_tracer_agree(case):
     assert test.passed, f"{case}: {test.message}"
 
 
+# --- splatting -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("rfilter", ["box", "tent", "gaussian", "wide gaussian"])
+def test_every_pixels_splat_weights_integrate_to_one_over_the_film(rfilter):
+    """A pixel is ∫_film h_j(x) L(x) dx with ∫_film h_j = 1 (the camera's samples estimate the
+    same: films/separable.py), also where the filter is cut by the film's edge. The weights of
+    splats on a 32 × 32 midpoint grid per pixel, summed per pixel, are that integral; the
+    midpoint rule's error is below h²·max|f''|/24 per unit length (h = 1/32: under 1e-3 over
+    the support of these filters), and the box filter's exactly 1."""
+    from renderer.films import BoxFilter, GaussianFilter, TentFilter
+    from renderer.films.splatting import Splatter
+
+    f = {"box": BoxFilter(), "tent": TentFilter(), "gaussian": GaussianFilter(),
+         "wide gaussian": GaussianFilter(0.8)}[rfilter]
+    # a 7 × 5 film whose crop window (6 × 4 at column 0, row 1) touches three of its edges
+    splatter = Splatter(7, 5, (0, 1, 6, 4), f)
+    g = (np.arange(32 * 7) + 0.5) / 32, (np.arange(32 * 5) + 0.5) / 32
+    fx, fy = (a.ravel() for a in np.meshgrid(*g))
+    which, pixels, weight = splatter.weights(fx, fy)
+    integral = np.bincount(pixels, weights=weight, minlength=24) / 32 ** 2
+    np.testing.assert_allclose(integral, 1.0, atol=1e-12 if rfilter == "box" else 1e-3)
+
+
 # --- engine ----------------------------------------------------------------------------------
 
 def test_a_light_paths_splats_on_one_pixel_are_one_sample_of_it():
@@ -191,14 +214,16 @@ def test_a_light_paths_splats_on_one_pixel_are_one_sample_of_it():
 def test_threads_and_processes_give_the_same_image_bit_for_bit():
     scene = cornell_box(res=12)
     integrator = make_integrator("ptracer")
-    one = render_samples(scene, integrator, spp=8, seed=5, chunk=300, backend=ThreadBackend(1))
-    two = render_samples(scene, integrator, spp=8, seed=5, chunk=300, backend=ThreadBackend(2))
-    procs = render_samples(scene, integrator, spp=8, seed=5, chunk=300, backend=ProcessBackend(2))
+    # chunks of fewer samples than pixels: a camera chunk of that size would travel back from
+    # a worker as one value per sample, which a splatted one must not
+    one = render_samples(scene, integrator, spp=8, seed=5, chunk=100, backend=ThreadBackend(1))
+    two = render_samples(scene, integrator, spp=8, seed=5, chunk=100, backend=ThreadBackend(2))
+    procs = render_samples(scene, integrator, spp=8, seed=5, chunk=100, backend=ProcessBackend(2))
     for other in (two, procs):
         np.testing.assert_array_equal(one.image, other.image)
         np.testing.assert_array_equal(one.variance, other.variance)
         assert other.stats["image_sum_variance"] == one.stats["image_sum_variance"]
-    assert one.stats["chunks"] == 4 and one.history["splatted"]
+    assert one.stats["chunks"] == 12 and one.history["splatted"]
 
 
 # --- refusals --------------------------------------------------------------------------------
