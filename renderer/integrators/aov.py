@@ -77,6 +77,10 @@ class AOVIntegrator(Integrator):
             if not isinstance(child, Integrator):
                 raise ValueError(f"aov: the nested integrator '{name}' has the type "
                                  f"'{child.type}', which does not run here")
+            if getattr(child, "splats", False):
+                raise ValueError(f"aov: the nested integrator '{name}' is a particle tracer "
+                                 f"('{child.type}'): it splats light paths and has no radiance "
+                                 f"per camera ray to nest")
         channels = []
         for name, child in self.nested:
             channels += [f"{name}.{c}" for c in "RGBA"]

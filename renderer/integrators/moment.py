@@ -33,6 +33,10 @@ class MomentIntegrator(Integrator):
             if not isinstance(child, Integrator):
                 raise ValueError(f"moment: the nested integrator '{name}' has the type "
                                  f"'{child.type}', which does not run here")
+            if getattr(child, "splats", False):
+                raise ValueError(f"moment: the nested integrator '{name}' is a particle tracer "
+                                 f"('{child.type}'): it splats light paths and has no radiance "
+                                 f"per camera ray to nest")
         if not self.nested:
             raise ValueError("moment: needs at least one nested integrator")
         names = []

@@ -138,10 +138,14 @@ def test_bad_aovs_and_nested_types_are_one_line_errors():
         load_dict(scene({"type": "aov", "aovs": "nn"}))
     with pytest.raises(SceneError, match="needs at least one nested integrator"):
         load_dict(scene({"type": "moment"}))
-    with pytest.raises(SceneError, match="'x' has the type 'ptracer', which does not run"):
+    with pytest.raises(SceneError, match="'x' has the type 'prb', which does not run"):
+        load_dict(scene({"type": "moment", "x": {"type": "prb"}}))
+    with pytest.raises(SceneError, match="'x' is a particle tracer"):
         load_dict(scene({"type": "moment", "x": {"type": "ptracer"}}))
-    with pytest.raises(SceneError, match="nested plugins inside an integrator 'ptracer'"):
-        load_dict(scene({"type": "ptracer", "x": {"type": "path"}}))
+    with pytest.raises(SceneError, match="'x' is a particle tracer"):
+        load_dict(scene({"type": "aov", "aovs": "dd:depth", "x": {"type": "ptracer"}}))
+    with pytest.raises(SceneError, match="nested plugins inside an integrator 'prb'"):
+        load_dict(scene({"type": "prb", "x": {"type": "path"}}))
 
 
 def test_command_line_overrides_reach_nested_integrators():
