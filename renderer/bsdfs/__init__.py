@@ -2,7 +2,7 @@
 
 The registered plugins (kind "bsdf"), imported here so the registry reads in one place:
 diffuse, twosided, conductor, roughconductor, dielectric, plastic, roughplastic,
-roughdielectric, blendbsdf (blend.py), mask, bumpmap, normalmap (on perturbed.py), principled.
+roughdielectric, blendbsdf (blend.py), mask, bumpmap, normalmap (on perturbed.py), principled, principledthin.
 Helpers: base (interface, groups), fresnel, microfacet, principled_lobes (the Disney lobes).
 """
 from .base import BSDF, BSDFSample, BSDFFlags
@@ -22,8 +22,9 @@ from .mask import Mask
 from .bumpmap import BumpMap
 from .normalmap import NormalMap
 from .principled import Principled
+from .principledthin import PrincipledThin
 
 __all__ = ["BSDF", "BSDFSample", "BSDFFlags", "Conductor", "Diffuse", "TwoSided"]
 __all__ += ["Dielectric", "MicrofacetDistribution", "RoughConductor", "Plastic", "RoughPlastic",
             "RoughDielectric", "BlendBSDF", "Mask", "Null", "ThinDielectric", "BumpMap", "NormalMap",
-            "Principled"]
+            "Principled", "PrincipledThin"]

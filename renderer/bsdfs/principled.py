@@ -40,8 +40,8 @@ from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from .fresnel import fresnel_dielectric
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
 from .principled_lobes import (GTR1, DisneyParameters, compatible, diffuse_factor, ggx, hue,
-                               main_lobe_alphas, reflect_about, schlick_fresnel, schlick_r0,
-                               sheen_colour)
+                               main_lobe_alphas, read_parameters, reflect_about, schlick_fresnel,
+                               schlick_r0, sheen_colour)
 
 #: the texture parameters and their defaults
 DEFAULTS = {"base_color": 0.5, "roughness": 0.5, "anisotropic": 0.0, "metallic": 0.0,
@@ -119,10 +119,7 @@ class Principled(BSDF):
 
     @classmethod
     def from_props(cls, props):
-        kwargs = {}
-        for name in DEFAULTS:
-            if props.has(name):
-                kwargs[name] = props.texture(name, mode="reflectance" if name == "base_color" else "unbounded")
+        kwargs = read_parameters(props, DEFAULTS)
         for name in ("eta", "specular"):
             if props.has(name):
                 kwargs[name] = props.float(name)

@@ -178,6 +178,23 @@ class DisneyParameters:
         return texture_to_mitsuba(self.textures[name])
 
 
+def read_parameters(props, names) -> dict:
+    """The given texture parameters of a principled plugin's properties: a plain number stays a
+    number (Mitsuba tells "the float 0" — a lobe switched off — from an rgb or a texture, and
+    exports it as a float, which it does not range-check as a reflectance), anything else is a
+    texture (base_color as a reflectance, the others unbounded)."""
+    kwargs = {}
+    for name in names:
+        if not props.has(name):
+            continue
+        raw = props.d.get(name)
+        if isinstance(raw, (int, float, np.number)) and not isinstance(raw, bool):
+            kwargs[name] = props.float(name)
+        else:
+            kwargs[name] = props.texture(name, mode="reflectance" if name == "base_color" else "unbounded")
+    return kwargs
+
+
 def _is_zero_float(value) -> bool:
     """Mitsuba's test for an absent lobe: the property is the float 0 (not an rgb, not a texture)."""
     if isinstance(value, Texture):

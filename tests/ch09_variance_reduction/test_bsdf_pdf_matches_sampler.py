@@ -58,6 +58,9 @@ CATALOGUE = {
     # Disney's lobes: diffuse, sheen, clearcoat and a metallic main lobe (more in tests/materials)
     "principled": {"type": "principled", "base_color": rgb([0.8, 0.3, 0.2]), "metallic": 0.3,
                    "roughness": 0.4, "sheen": 0.5, "clearcoat": 0.5, "clearcoat_gloss": 0.3},
+    # a thin sheet: the same from both sides, light through it unbent
+    "principledthin": {"type": "principledthin", "base_color": rgb([0.7, 0.4, 0.2]),
+                       "roughness": 0.5, "spec_trans": 0.5, "diff_trans": 0.6, "sheen": 0.4},
 }
 #: viewing directions (θ_o in degrees, φ_o); θ_o > 90° looks at the surface from below
 VIEWS = [(0.0, 0.0), (45.0, 0.6), (80.0, 2.0), (130.0, 1.0)]
@@ -67,7 +70,7 @@ SLOW = {"roughconductor-beckmann-aniso", "roughconductor-ggx-all-normals", "roug
 #: is too coarse: the transmitted lobe of a rough dielectric is squeezed toward the normal
 GRID = {"roughdielectric": ((32, 32), (4, 4))}
 #: BSDFs that reflect light arriving from below (two-sided, or transmitting)
-FROM_BELOW = ("twosided", "roughdielectric")
+FROM_BELOW = ("twosided", "roughdielectric", "principledthin")
 CASES = [(name, view) for name in CATALOGUE for view in VIEWS]
 ALPHA = 0.01
 M = len(CASES)

@@ -14,6 +14,10 @@
   on an sRGB-textured floor under the sky (Mitsuba's two halves agree, p = 0.42, since the
   image test compares nearly noise-free channels within their own noise).
 
+- `principled-preview`: Mitsuba's Disney BSDFs on the same floor under the same sky —
+  principled with a checkerboard base_color, sheen and clearcoat; a metallic one with
+  spec_tint; a rough glass; a half-glass (seen from both sides); a principledthin sphere.
+
 Each comparison is the statistical image test at α = 0.01, Šidák-corrected over N_TESTS.
 """
 from __future__ import annotations
@@ -26,7 +30,7 @@ from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
 from renderer.verify import sidak
 
-N_TESTS = 5
+N_TESTS = 6
 ALPHA = sidak(0.01, N_TESTS)
 VARIANCES = {}
 
@@ -64,3 +68,12 @@ def test_material_preview_matches_mitsuba(request):
     ref, result = _render("material-preview", "path", 32, seed=25)
     assert_images_agree(result.image, result.variance, ref.image, ref.variance,
                         name=request.node.name, alpha=ALPHA, request=request)
+
+
+@pytest.mark.chapter(9)
+@pytest.mark.item("ch09.microfacet")
+def test_principled_preview_matches_mitsuba(request):
+    ref, result = _render("principled-preview", "path", 32, seed=27)
+    test = assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                               name=request.node.name, alpha=ALPHA, request=request)
+    print(f"principled-preview path 32 spp: {test.message}")
