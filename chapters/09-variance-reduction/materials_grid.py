@@ -1,14 +1,17 @@
 """Figure: every material we support on the same sphere under the same environment map, ours
 beside Mitsuba 3's (needs the optional `mitsuba`).
 
-Each row is one BSDF on a sphere over a grey floor, lit only by the reference sky
-(`reference/scenes/maps/sky.exr`, with its sun); the left column is our `path` (NEE + MIS), the right
-one Mitsuba's `path` on the very scene we loaded (exported by `to_mitsuba`), both at the same
-spp. Each row's title gives the relative difference of the mean pixel value and the per-pixel
-z-test verdict (our variance and Mitsuba's).
+Each pair of images is one BSDF on a sphere over a grey floor, lit only by the reference sky
+(`reference/scenes/maps/sky.exr`, with its sun): left our `path` (NEE + MIS), right Mitsuba's
+`path` on the very scene we loaded (exported by `to_mitsuba`, rendered in 4 chunks so that its
+variance is known), both at the same spp. The title gives the relative difference of the mean
+pixel value; the printed table adds the share of pixels whose z (our variance and Mitsuba's)
+exceeds 3.29 (0.1 % for Gaussian noise; the sun makes both estimators heavy-tailed at low spp).
+A picture, not a test: the committed image tests are in tests/references.
 
 Run:  .venv/bin/python chapters/09-variance-reduction/materials_grid.py [out.png] [--spp N]
-      [--res R]
+      [--res R] [--columns C] [--only SUBSTRING]
+(docs/materials-grid.png is `... docs/materials-grid.png --spp 64 --res 48`.)
 """
 
 import argparse
@@ -27,6 +30,8 @@ from renderer.scene.transform import look_at  # noqa: E402
 
 SKY = Path(__file__).resolve().parents[2] / "reference" / "scenes" / "maps" / "sky.exr"
 TILES = SKY.parent / "tiles.png"
+HEIGHTS = SKY.parent / "bumps-height.exr"
+NORMALS = SKY.parent / "bumps-normal.exr"
 
 
 def rgb(*v):
@@ -62,6 +67,28 @@ MATERIALS = [
     ("twosided: diffuse front, Au back", {"type": "twosided",
                                           "a": {"type": "diffuse", "reflectance": rgb(0.2, 0.5, 0.8)},
                                           "b": {"type": "roughconductor", "material": "Au"}}),
+    ("thindielectric", {"type": "thindielectric"}),
+    ("bumpmap over roughplastic", {"type": "bumpmap", "scale": 0.5,
+                                   "height": {"type": "bitmap", "filename": str(HEIGHTS), "raw": True},
+                                   "bsdf": {"type": "roughplastic", "distribution": "ggx", "alpha": 0.2,
+                                            "diffuse_reflectance": rgb(0.7, 0.5, 0.2)}}),
+    ("normalmap over diffuse", {"type": "normalmap",
+                                "normalmap": {"type": "bitmap", "filename": str(NORMALS), "raw": True},
+                                "bsdf": {"type": "diffuse", "reflectance": rgb(0.6, 0.6, 0.6)}}),
+    ("principled (defaults)", {"type": "principled"}),
+    ("principled sheen + clearcoat", {"type": "principled", "base_color": rgb(0.8, 0.2, 0.1),
+                                      "roughness": 0.6, "sheen": 0.8, "clearcoat": 0.8,
+                                      "clearcoat_gloss": 0.6}),
+    ("principled metallic, spec_tint", {"type": "principled", "base_color": rgb(0.9, 0.6, 0.3),
+                                        "metallic": 0.8, "roughness": 0.35, "spec_tint": 0.5}),
+    ("principled glass (spec_trans 1)", {"type": "principled", "spec_trans": 1.0, "roughness": 0.3,
+                                         "base_color": rgb(0.9, 0.95, 1.0)}),
+    ("principled checker base, roughness", {"type": "principled", "base_color": {
+        "type": "checkerboard", "color0": rgb(0.8, 0.2, 0.1), "color1": rgb(0.9, 0.8, 0.3),
+        "to_uv": np.diag([8.0, 4, 1, 1])}, "roughness": {
+        "type": "checkerboard", "color0": 0.2, "color1": 0.8, "to_uv": np.diag([8.0, 4, 1, 1])}}),
+    ("principledthin sheet", {"type": "principledthin", "base_color": rgb(0.4, 0.8, 0.3),
+                              "roughness": 0.4, "spec_trans": 0.4, "diff_trans": 1.2, "eta": 1.33}),
 ]
 
 
@@ -82,7 +109,9 @@ def scene_dict(bsdf: dict, res: int, spp: int) -> dict:
 def mitsuba_render(scene, spp: int, seed: int = 7):
     from renderer.reference.mitsuba import import_mitsuba, scene_to_mitsuba
 
-    mi = import_mitsuba("scalar_rgb")
+    from renderer.reference.mitsuba import choose_variant
+
+    mi = import_mitsuba(choose_variant("auto")[0])
     with tempfile.TemporaryDirectory() as tmp:
         d = scene_to_mitsuba(scene, tmp, spp=spp)
         d["integrator"] = {"type": "path", "max_depth": 8}
@@ -96,9 +125,11 @@ def main():
     ap.add_argument("out", nargs="?", default="materials-grid.png")
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--res", type=int, default=64)
+    ap.add_argument("--columns", type=int, default=4, help="materials per row of the grid")
+    ap.add_argument("--only", default="", help="only the materials whose label contains this")
     args = ap.parse_args()
     rows = []
-    for label, bsdf in MATERIALS:
+    for label, bsdf in [m for m in MATERIALS if args.only in m[0]]:
         scene = renderer.load_dict(scene_dict(bsdf, args.res, args.spp))
         ours = renderer.render(scene, spp=args.spp, seed=3, integrator="path")
         theirs, theirs_var = mitsuba_render(scene, args.spp)
@@ -106,14 +137,18 @@ def main():
         rel = ours.image.mean() / max(theirs.mean(), 1e-12) - 1
         rows.append((label, ours.image, theirs, rel, float(np.mean(np.abs(z) > 3.29))))
         print(f"{label:36s} mean ours/Mitsuba − 1 = {rel:+.4f}, |z| > 3.29 in {rows[-1][4]:.2%} of pixels")
-    fig, axes = plt.subplots(len(rows), 2, figsize=(4.2, 2.1 * len(rows)))
-    for (label, a, b, rel, frac), ax in zip(rows, axes):
-        for img, axis, who in ((a, ax[0], "ours"), (b, ax[1], "Mitsuba")):
+    cols = min(args.columns, len(rows))
+    lines = -(-len(rows) // cols)
+    fig, axes = plt.subplots(lines, 2 * cols, figsize=(2.0 * cols, 1.25 * lines), squeeze=False)
+    for axis in axes.ravel():
+        axis.axis("off")
+    for k, (label, a, b, rel, frac) in enumerate(rows):
+        for j, (img, who) in enumerate(((a, "ours"), (b, "Mitsuba"))):
+            axis = axes[k // cols, 2 * (k % cols) + j]
             axis.imshow(to_srgb8(img))
-            axis.set_xticks([])
-            axis.set_yticks([])
-            axis.set_title(f"{label}\n{who}" + (f" ({rel:+.2%})" if who == "ours" else ""), fontsize=6)
-    fig.tight_layout()
+            axis.set_title((f"{label}\nours ({rel:+.1%})" if j == 0 else "\nMitsuba"), fontsize=4.5,
+                           loc="left" if j == 0 else "right")
+    fig.tight_layout(pad=0.3, h_pad=0.4, w_pad=0.1)
     fig.savefig(args.out, dpi=130)
     print(f"wrote {args.out}")
 
