@@ -1,0 +1,141 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!--
+    Bench scene (issue 12): the Cornell box of cornell-box.xml with glossy surfaces in place of
+    three diffuse ones: the tall box rough gold (GGX, alpha 0.15), the short box a rough blue
+    plastic (GGX, alpha 0.25), the floor a glossy plastic (alpha 0.1) and the back wall
+    anisotropic brushed aluminium (alpha 0.05 x 0.3). Light and camera are the Cornell box's:
+    the glossy lobes reflect the small light, where light sampling and BSDF sampling both matter.
+-->
+<scene version="3.0.0">
+    <default name="spp" value="64"/>
+    <default name="width" value="128"/>
+    <default name="height" value="128"/>
+    <default name="fov_axis" value="smaller"/>
+    <default name="max_depth" value="8"/>
+
+    <integrator type="path">
+        <integer name="max_depth" value="$max_depth"/>
+    </integrator>
+
+    <sensor type="perspective">
+        <string name="fov_axis" value="$fov_axis"/>
+        <float name="near_clip" value="0.001"/>
+        <float name="far_clip" value="100.0"/>
+        <float name="focus_distance" value="1000"/>
+        <float name="fov" value="39.3077"/>
+        <transform name="to_world">
+            <lookat origin="0, 0, 3.9" target="0, 0, 0" up="0, 1, 0"/>
+        </transform>
+        <sampler type="independent">
+            <integer name="sample_count" value="$spp"/>
+        </sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="$width"/>
+            <integer name="height" value="$height"/>
+            <rfilter type="box"/>
+            <string name="pixel_format" value="rgb"/>
+            <string name="component_format" value="float32"/>
+        </film>
+    </sensor>
+
+    <bsdf type="diffuse" id="white">
+        <rgb name="reflectance" value="0.885809, 0.698859, 0.666422"/>
+    </bsdf>
+    <bsdf type="diffuse" id="green">
+        <rgb name="reflectance" value="0.105421, 0.37798, 0.076425"/>
+    </bsdf>
+    <bsdf type="roughconductor" id="gold">
+        <string name="distribution" value="ggx"/>
+        <float name="alpha" value="0.15"/>
+        <string name="material" value="Au"/>
+    </bsdf>
+    <bsdf type="roughconductor" id="brushed-aluminium">
+        <string name="distribution" value="ggx"/>
+        <float name="alpha_u" value="0.05"/>
+        <float name="alpha_v" value="0.3"/>
+        <string name="material" value="Al"/>
+    </bsdf>
+    <bsdf type="roughplastic" id="blue-plastic">
+        <string name="distribution" value="ggx"/>
+        <float name="alpha" value="0.25"/>
+        <rgb name="diffuse_reflectance" value="0.1, 0.2, 0.6"/>
+    </bsdf>
+    <bsdf type="roughplastic" id="glossy-floor">
+        <string name="distribution" value="ggx"/>
+        <float name="alpha" value="0.1"/>
+        <rgb name="diffuse_reflectance" value="0.6, 0.55, 0.5"/>
+    </bsdf>
+    <bsdf type="diffuse" id="red">
+        <rgb name="reflectance" value="0.570068, 0.0430135, 0.0443706"/>
+    </bsdf>
+
+    <!-- each transform lists its steps in the order they are applied: scale, rotate, translate -->
+    <shape type="rectangle" id="light">
+        <transform name="to_world">
+            <scale value="0.23, 0.19, 0.19"/>
+            <rotate x="1" angle="90"/>
+            <translate value="0, 0.99, 0.01"/>
+        </transform>
+        <ref id="white"/>
+        <emitter type="area">
+            <rgb name="radiance" value="18.387, 13.9873, 6.75357"/>
+        </emitter>
+    </shape>
+
+    <shape type="rectangle" id="floor">
+        <transform name="to_world">
+            <rotate x="1" angle="-90"/>
+            <translate value="0, -1, 0"/>
+        </transform>
+        <ref id="glossy-floor"/>
+    </shape>
+
+    <shape type="rectangle" id="ceiling">
+        <transform name="to_world">
+            <rotate x="1" angle="90"/>
+            <translate value="0, 1, 0"/>
+        </transform>
+        <ref id="white"/>
+    </shape>
+
+    <shape type="rectangle" id="back">
+        <transform name="to_world">
+            <translate value="0, 0, -1"/>
+        </transform>
+        <ref id="brushed-aluminium"/>
+    </shape>
+
+    <shape type="rectangle" id="green-wall">
+        <transform name="to_world">
+            <rotate y="1" angle="-90"/>
+            <translate value="1, 0, 0"/>
+        </transform>
+        <ref id="green"/>
+    </shape>
+
+    <shape type="rectangle" id="red-wall">
+        <transform name="to_world">
+            <rotate y="1" angle="90"/>
+            <translate value="-1, 0, 0"/>
+        </transform>
+        <ref id="red"/>
+    </shape>
+
+    <shape type="cube" id="small-box">
+        <transform name="to_world">
+            <scale value="0.3"/>
+            <rotate y="1" angle="-17"/>
+            <translate value="0.335, -0.7, 0.38"/>
+        </transform>
+        <ref id="blue-plastic"/>
+    </shape>
+
+    <shape type="cube" id="large-box">
+        <transform name="to_world">
+            <scale value="0.3, 0.61, 0.3"/>
+            <rotate y="1" angle="18.25"/>
+            <translate value="-0.33, -0.4, -0.28"/>
+        </transform>
+        <ref id="gold"/>
+    </shape>
+</scene>
