@@ -135,18 +135,19 @@ def sphere(segments: int = SPHERE_SEGMENTS):
 def angle_weighted_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
     """Vertex normals: adjacent unit face normals weighted by the corner angle (Mitsuba's rule)."""
     p = v[f]                                        # (F, 3 corners, 3)
-    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    # edge c runs from corner c to corner c + 1; corner c's angle lies between edge c and
+    # the reversed edge c + 2 (a − b is exactly −(b − a), so each edge is computed once)
+    edge = [p[:, 1] - p[:, 0], p[:, 2] - p[:, 1], p[:, 0] - p[:, 2]]
+    edge_length = [np.linalg.norm(e, axis=1) for e in edge]
+    face_n = np.cross(edge[0], -edge[2])
     length = np.linalg.norm(face_n, axis=1, keepdims=True)
     face_n = np.divide(face_n, length, out=np.zeros_like(face_n), where=length > 0)
     out = np.zeros((len(v), 3))
     for corner in range(3):
-        d0 = p[:, (corner + 1) % 3] - p[:, corner]
-        d1 = p[:, (corner + 2) % 3] - p[:, corner]
-        l0 = np.linalg.norm(d0, axis=1)
-        l1 = np.linalg.norm(d1, axis=1)
+        d0, d1 = edge[corner], edge[(corner + 2) % 3]
+        l0, l1 = edge_length[corner], edge_length[(corner + 2) % 3]
         ok = (l0 > 0) & (l1 > 0)
-        cos = np.zeros(len(f))
-        cos[ok] = (d0[ok] * d1[ok]).sum(1) / (l0[ok] * l1[ok])
+        cos = np.divide(-(d0 * d1).sum(1), l0 * l1, out=np.zeros(len(f)), where=ok)
         angle = np.where(ok, np.arccos(np.clip(cos, -1, 1)), 0.0)
         for k in range(3):
             out[:, k] += np.bincount(f[:, corner], face_n[:, k] * angle, minlength=len(v))
@@ -163,13 +164,12 @@ def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool,
 
     normals are the file's vertex normals, or None when the file has none or `face_normals` asks
     for flat shading; uv (V, 2) the texture coordinates, or None. OBJ files are read by
-    `renderer.obj_reader` (Mitsuba's face-varying vertices, fans, `flip_tex_coords`); PLY by
-    trimesh (u/v, s/t or texture_u/texture_v, not flipped, as Mitsuba). `shown` is the file name
+    `renderer.obj_reader` (Mitsuba's face-varying vertices, fans, `flip_tex_coords`); a binary
+    PLY of triangles by `ply_reader` (numpy alone), any other PLY by trimesh (u/v, s/t or
+    texture_u/texture_v, not flipped, as Mitsuba). `shown` is the file name
     as the scene wrote it, used in error messages. `attributes`, when given, receives a PLY's
     mesh attributes ({"vertex_color": (V, 3), ...}, see `ply_attributes`).
     """
-    import trimesh
-
     if not path.is_file():
         raise SceneError(f"cannot read {fmt} file '{shown}': file not found "
                          f"(looked for {path})")
@@ -178,6 +178,40 @@ def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool,
 
         v, f, n, uv = read_obj(path, flip_tex_coords)
         return v, f, (None if face_normals else n), uv
+    from .ply_reader import read_binary_ply
+
+    fast = read_binary_ply(path.read_bytes())
+    if fast is not None:
+        vertices, faces = [fast["vertices"]], [fast["faces"]]
+        normals, uvs = [fast["vertex_normals"]], [fast["uv"]]
+        if attributes is not None:
+            from .ply_attributes import ply_attributes
+
+            attributes.update(ply_attributes({element: {"data": data} for element, data
+                                              in fast["properties"].items()}))
+    else:
+        vertices, faces, normals, uvs = _read_ply_with_trimesh(path, fmt, shown, attributes)
+    if not faces or sum(len(x) for x in faces) == 0:
+        raise SceneError(f"{fmt} file '{shown}' has no faces")
+    v = np.concatenate(vertices)
+    f = np.concatenate(faces)
+    if f.min() < 0 or f.max() >= len(v):
+        raise SceneError(f"{fmt} file '{shown}' has a face index outside its {len(v)} vertices")
+    uv = np.concatenate(uvs) if uvs and all(t is not None for t in uvs) else None
+    if face_normals:
+        return v, f, None, uv
+    if all(n is not None and len(n) == len(x) for n, x in zip(normals, vertices)):
+        n = np.concatenate(normals)
+        length = np.linalg.norm(n, axis=1)
+        if np.all(np.isfinite(n)) and np.all(length > 0):
+            return v, f, n / length[:, None], uv
+    return v, f, None, uv
+
+
+def _read_ply_with_trimesh(path: Path, fmt: str, shown: str, attributes: dict | None):
+    """(vertices, faces, normals, uvs), lists over the file's parts, of a PLY read by trimesh."""
+    import trimesh
+
     uvs = []
     try:
         with open(path, "rb") as fh:
@@ -207,21 +241,7 @@ def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool,
         # an UnboundLocalError): any failure while parsing is the file's fault
         reason = " ".join(str(e).split()) or type(e).__name__
         raise SceneError(f"cannot parse {fmt} file '{shown}': {reason}") from None
-    if not faces or sum(len(x) for x in faces) == 0:
-        raise SceneError(f"{fmt} file '{shown}' has no faces")
-    v = np.concatenate(vertices)
-    f = np.concatenate(faces)
-    if f.min() < 0 or f.max() >= len(v):
-        raise SceneError(f"{fmt} file '{shown}' has a face index outside its {len(v)} vertices")
-    uv = np.concatenate(uvs) if uvs and all(t is not None for t in uvs) else None
-    if face_normals:
-        return v, f, None, uv
-    if all(n is not None and len(n) == len(x) for n, x in zip(normals, vertices)):
-        n = np.concatenate(normals)
-        length = np.linalg.norm(n, axis=1)
-        if np.all(np.isfinite(n)) and np.all(length > 0):
-            return v, f, n / length[:, None], uv
-    return v, f, None, uv
+    return vertices, faces, normals, uvs
 
 
 # -- placing a shape in the world --------------------------------------------------------------
