@@ -1,10 +1,10 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!--
     Bench scene (issue 12): the Cornell box of cornell-box.xml with glossy surfaces in place of
-    three diffuse ones: the tall box rough gold (GGX, alpha 0.15), the short box a rough blue
-    plastic (GGX, alpha 0.25), the floor a glossy plastic (alpha 0.1) and the back wall
-    anisotropic brushed aluminium (alpha 0.05 x 0.3). Light and camera are the Cornell box's:
-    the glossy lobes reflect the small light, where light sampling and BSDF sampling both matter.
+    four diffuse ones: the back wall rough aluminium (GGX, alpha 0.15), the tall box a rough
+    amber plastic (alpha 0.15), the short box a rough blue plastic (alpha 0.25) and the floor a
+    glossy plastic (alpha 0.1). Light and camera are the Cornell box's: the glossy lobes reflect
+    the small light, where light sampling and BSDF sampling both matter.
 -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
@@ -44,15 +44,14 @@
     <bsdf type="diffuse" id="green">
         <rgb name="reflectance" value="0.105421, 0.37798, 0.076425"/>
     </bsdf>
-    <bsdf type="roughconductor" id="gold">
+    <bsdf type="roughplastic" id="amber-plastic">
         <string name="distribution" value="ggx"/>
         <float name="alpha" value="0.15"/>
-        <string name="material" value="Au"/>
+        <rgb name="diffuse_reflectance" value="0.6, 0.35, 0.05"/>
     </bsdf>
-    <bsdf type="roughconductor" id="brushed-aluminium">
+    <bsdf type="roughconductor" id="aluminium">
         <string name="distribution" value="ggx"/>
-        <float name="alpha_u" value="0.05"/>
-        <float name="alpha_v" value="0.3"/>
+        <float name="alpha" value="0.15"/>
         <string name="material" value="Al"/>
     </bsdf>
     <bsdf type="roughplastic" id="blue-plastic">
@@ -102,7 +101,7 @@
         <transform name="to_world">
             <translate value="0, 0, -1"/>
         </transform>
-        <ref id="brushed-aluminium"/>
+        <ref id="aluminium"/>
     </shape>
 
     <shape type="rectangle" id="green-wall">
@@ -136,6 +135,6 @@
             <rotate y="1" angle="18.25"/>
             <translate value="-0.33, -0.4, -0.28"/>
         </transform>
-        <ref id="gold"/>
+        <ref id="amber-plastic"/>
     </shape>
 </scene>
