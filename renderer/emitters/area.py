@@ -1,6 +1,6 @@
 """Mitsuba's `area` emitter (chapter 4: the L_e term; chapter 9: sampling a point on it).
 
-Radiance is linear RGB `(3,)` float32 in W/(m²·sr).
+Radiance is linear RGB `(3,)` float32 in W/(m²·sr), or a texture of it over the surface's uv.
 """
 from __future__ import annotations
 
@@ -10,8 +10,10 @@ from ..accel import barycentric_error
 from ..registry import register
 from ..sampling import uniform_triangle_barycentric
 from ..scene.export import rgb
-from .base import DirectionSample, Emitter, EmitterFlags, EmitterRay
+from ..textures.base import ConstantTexture, Texture, texture_to_mitsuba
+from .base import DirectionSample, Emitter, EmitterFlags, EmitterRay, SurfacePoints, surface_points
 from .spherical_triangle import MIN_SOLID_ANGLE, sample_spherical_triangle, solid_angle
+from .uv_sampling import UVPointSampler, tiles_unit_square, uv_triangles
 
 
 def _barycentrics(q: np.ndarray, e1: np.ndarray, e2: np.ndarray):
@@ -53,7 +55,8 @@ class EmitterTriangles:
 
     def sample_points(self, e, u: np.ndarray):
         """Points uniform in area on the emitters e (m,) (or one emitter, an int, for every ray):
-        (y, shading normal n_y, geometric normal ng_y, float32 error bound of y), each (3, m).
+        (y, shading normal n_y, geometric normal ng_y, float32 error bound of y), each (3, m),
+        and the points' `SurfacePoints` (see `points_on`).
 
         u (2, m): u₀ chooses the triangle in proportion to its area and is then reused, rescaled
         inside the triangle's bin, with u₁ for the point on it.
@@ -74,7 +77,9 @@ class EmitterTriangles:
 
     def points_on(self, tri: np.ndarray, b: np.ndarray):
         """The points of triangles tri (m,) (scene triangle ids) with barycentrics b (3, m)
-        float32: (y, shading normal n_y, geometric normal ng_y, float32 error bound of y)."""
+        float32: (y, shading normal n_y, geometric normal ng_y, float32 error bound of y, and
+        `SurfacePoints`: their triangles, and their uv and mesh attributes when the scene
+        builds uv)."""
         sc = self.scene
         # valid triangle ids: the gathers skip numpy's bounds check
         take = lambda a: np.take(a, tri, axis=1, mode="clip")
@@ -87,29 +92,52 @@ class EmitterTriangles:
             n_y /= np.sqrt((n_y * n_y).sum(0))
         else:
             n_y = ng_y
-        return y, n_y, ng_y, y_error
+        return y, n_y, ng_y, y_error, surface_points(sc, tri, b[1], b[2], y)
 
 
 @register("emitter", "area")
 class AreaEmitter(Emitter):
     """Mitsuba's `area`: a Lambertian emitter attached to a shape.
 
-    It emits the constant radiance L_e from the front face only (the side the shading normal points
-    to), as Mitsuba does. Its power is Φ = π·A·L_e (see `renderer.radiometry`). It must stand
-    inside a shape (the loader refuses it at the top level). Sampling picks a triangle in
-    proportion to its area, then a point uniformly on it: density 1/A per unit area, i.e.
+    It emits the radiance L_e from the front face only (the side the shading normal points to),
+    as Mitsuba does. Its power is Φ = π·A·L_e (see `renderer.radiometry`). It must stand inside
+    a shape (the loader refuses it at the top level). Sampling picks a triangle in proportion to
+    its area, then a point uniformly on it: density 1/A per unit area, i.e.
     r²/(A·|cos θ_light|) per steradian at the shading point.
 
+    A textured radiance (bitmap, checkerboard, mesh_attribute, ...) is looked up at the uv of
+    the point (the hit's, or the sampled point's). Its points are then drawn as Mitsuba does,
+    by the texture (`uv_sampling`: uv from `Texture.sample_position`, a bitmap's in proportion
+    to its luminance, mapped onto the surface: density p_uv / |∂p/∂u × ∂p/∂v| per unit area),
+    when the shape's uv triangles tile the unit square once (rectangles, meshes with such an
+    atlas); on other shapes (sphere, disk, cylinder, cube — whose tessellations' corner uv
+    wrap at seams or share the square — and meshes without such uv) uniformly by area, with
+    the texture evaluated at the point (Mitsuba samples through the uv map there too, which
+    misses or double-counts parts of those surfaces). Its power (for light selection) is
+    π·Σ A_k·L_e(uv at the centre of triangle k).
+
     Parameters:
-    - radiance (color, 1.0): L_e in W/(m²·sr); a constant (textures are not supported yet)
+    - radiance (texture or color, 1.0): L_e in W/(m²·sr)
     """
 
     flags = EmitterFlags.SURFACE
     #: attached to a shape, not a light of its own in the scene's list
     attached_to_shape = True
+    #: the radiance texture (None: the constant `rad`), and its uv-space point sampler (None:
+    #: points are drawn by area)
+    texture = None
+    uv_sampler = None
 
     def __init__(self, radiance, index=None, table=None):
-        rad = np.asarray(radiance, np.float32)
+        if isinstance(radiance, Texture) and not isinstance(radiance, ConstantTexture):
+            # L_e = (front side) × texture(uv): `rad` is the unit column the front test keeps
+            self.texture = radiance
+            self.flags = EmitterFlags.SURFACE | EmitterFlags.SPATIALLY_VARYING
+            radiance = 1.0
+        elif isinstance(radiance, ConstantTexture):
+            radiance = radiance.value
+        rad = np.broadcast_to(np.asarray(radiance, np.float32), (3,)) \
+            if np.size(radiance) == 1 else np.asarray(radiance, np.float32)
         # L_e as a column (3, 1), or one column per ray (3, m) when several emitters are gathered
         self.rad = rad.reshape(3, 1) if rad.size == 3 else rad.reshape(3, -1)
         self.index, self.table = index, table
@@ -120,24 +148,52 @@ class AreaEmitter(Emitter):
         return self.rad[:, 0]
 
     def __repr__(self):
+        if self.texture is not None:
+            return f"AreaEmitter(radiance={self.texture!r})"
         return f"AreaEmitter(radiance={self.radiance.tolist()})"
 
     @classmethod
     def from_props(cls, props):
-        return cls(props.color("radiance", 1.0, mode="emission"))
+        return cls(props.texture("radiance", 1.0, mode="emission"))
 
     def to_mitsuba(self) -> dict:
+        if self.texture is not None:
+            return {"type": "area", "radiance": texture_to_mitsuba(self.texture)}
         return {"type": "area", "radiance": rgb(self.radiance)}
 
     def bind(self, scene, index):
         self.index = next(i for i, e in enumerate(scene.area_emitters) if e is self)
         self.table = scene.emitter_triangles
+        if self.texture is None:
+            return
+        t = self.table
+        tris = t.tris[t.first[self.index]:t.last[self.index] + 1]
+        corners, affine = uv_triangles(scene, tris)
+        self.uv_sampler = UVPointSampler(scene, tris, self.texture) \
+            if affine and tiles_unit_square(corners) else None
+        # the power light selection weighs by: each triangle's area × L_e at its centre
+        third = np.full(tris.size, 1 / 3, np.float32)
+        centre = t.points_on(tris, np.stack([third] * 3))
+        Le = self.texture.eval(centre[4]).astype(np.float64)
+        self._textured_power = np.pi * (Le * scene.tri_area[tris]).sum(1)
+
+    def radiance_at(self, at: SurfacePoints | None) -> np.ndarray:
+        """The texture's L_e (3, m) at the surface points `at` (1 for a constant radiance, which
+        `emitted` applies)."""
+        if self.texture is None:
+            return np.float32(1)
+        if at is None or at.uv is None:
+            raise ValueError(f"{self!r} varies over the surface: its hits need uv (SurfacePoints)")
+        return self.texture.eval(at)
 
     def batch_key(self):
-        return ("area",)
+        # a textured emitter is served alone: its texture is not a per-ray column
+        return ("area",) if self.texture is None else ("area", id(self))
 
     @staticmethod
     def gather(emitters, which):
+        if emitters[0].texture is not None:
+            return emitters[0]
         rad = np.concatenate([e.rad for e in emitters], 1)
         index = np.array([e.index for e in emitters])
         return AreaEmitter(np.take(rad, which, axis=1), np.take(index, which), emitters[0].table)
@@ -150,19 +206,24 @@ class AreaEmitter(Emitter):
         return np.where(front, self.rad, np.float32(0)).astype(np.float32, copy=False)
         # END EXERCISE
 
-    def eval(self, d, n=None):
+    def eval(self, d, n=None, at=None):
         # the ray leaves the emitter toward the viewer along −d
-        return self.emitted(-(n * d).sum(0))
+        return (self.emitted(-(n * d).sum(0)) * self.radiance_at(at)).astype(np.float32)
 
     def power(self):
+        if self.texture is not None:
+            return self._textured_power.astype(np.float32)
         return np.pi * self.table.area[self.index] * self.radiance
 
     def sample_direction(self, x, u):
-        """A point uniform in area on the emitter(s), seen from x (3, m); u (2, m)."""
+        """A point uniform in area on the emitter(s), seen from x (3, m); u (2, m). A textured
+        emitter whose uv tiles the square draws it by its texture instead (`uv_sampling`):
+        density p_uv·A_uv,k/A_k per unit area, at the point's own uv (the one `pdf_direction`
+        sees when a ray hits it)."""
         t = self.table
         # one emitter: its index as a scalar, so its start, area and range are not gathered per ray
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
-        y, n_y, ng_y, y_error = t.sample_points(e, u)
+        y, n_y, ng_y, y_error, inv_density, at = self.sample_position(u)
         to_light = y - x
         d2 = (to_light * to_light).sum(0)
         dist = np.sqrt(d2)
@@ -175,32 +236,47 @@ class AreaEmitter(Emitter):
         pdf_area = 1.0 / t.area[e]
         p = (pdf_area * d2 / np.maximum(np.abs(cos_light), 1e-12)).astype(np.float32)
         # END EXERCISE
-        Le = self.emitted(cos_light)
+        if self.uv_sampler is not None:
+            # drawn by the texture: its density per unit area at the point
+            pdf_area = np.where(inv_density > 0, 1.0 / np.maximum(inv_density, 1e-30), 0.0)
+            p = (pdf_area * d2 / np.maximum(np.abs(cos_light), 1e-12)).astype(np.float32)
+        Le = self.emitted(cos_light) * self.radiance_at(at)
         weight = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
         f32 = lambda a: a.astype(np.float32, copy=False)
         return DirectionSample(f32(wi), f32(dist), f32(weight), p, np.zeros(x.shape[1], bool),
-                               f32(y), ng_y, y_error)
+                               f32(y), ng_y, y_error, at)
 
     def sample_position(self, u):
-        """Points uniform in area on the emitter(s) for u (2, m): (y, shading normal n_y,
-        geometric normal ng_y, float32 error bound of y, each (3, m); and A (m,), one over the
-        density 1/A per unit area)."""
+        """Points on the emitter(s) for u (2, m), drawn as `sample_direction` draws them (by
+        area, or by the texture): (y, shading normal n_y, geometric normal ng_y, float32 error
+        bound of y, each (3, m); A (m,), one over the density per unit area (1/A drawn by
+        area; 0 where a texture-drawn uv fell between the uv triangles); the `SurfacePoints`)."""
+        t = self.table
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
-        y, n_y, ng_y, y_error = self.table.sample_points(e, u)
-        area = np.broadcast_to(np.asarray(self.table.area[e], np.float32), (u.shape[1],))
-        return y.astype(np.float32), n_y, ng_y, y_error, area
+        if self.uv_sampler is None:
+            y, n_y, ng_y, y_error, at = t.sample_points(e, u)
+            area = np.broadcast_to(np.asarray(t.area[e], np.float32), (u.shape[1],))
+        else:
+            tri, b, drawn = self.uv_sampler.sample(u)
+            y, n_y, ng_y, y_error, at = t.points_on(tri, b)
+            # the density at the point's own uv, the one `pdf_direction` sees when a ray hits it
+            # (0 where the uv fell between the uv triangles: float rounding on an edge)
+            pdf = np.where(drawn > 0, self.uv_sampler.pdf_area(at.prim, at.uv), 0.0)
+            area = np.where(pdf > 0, 1.0 / np.maximum(pdf, 1e-300), 0.0).astype(np.float32)
+        return y.astype(np.float32), n_y, ng_y, y_error, area, at
 
     def sample_ray(self, u_pos, u_dir):
-        """A point uniform in area (u_pos), then a cosine-weighted direction around its normal
-        (u_dir): density (1/A)·(cos θ/π), so the weight L_e·cos θ / density is L_e·π·A."""
+        """A point uniform in area (u_pos; by the texture where `sample_position` draws so), then
+        a cosine-weighted direction around its normal (u_dir): density (1/A)·(cos θ/π), so the
+        weight L_e·cos θ / density is L_e·π·A (A one over the point's density per unit area)."""
         from ..frame import coordinate_system, to_world
         from ..sampling import cosine_hemisphere
 
-        y, n_y, ng_y, y_error, area = self.sample_position(u_pos)
+        y, n_y, ng_y, y_error, area, at = self.sample_position(u_pos)
         local, _ = cosine_hemisphere(u_dir)
         s, t = coordinate_system(n_y)
         d = to_world(local, s, t, n_y).astype(np.float32)
-        weight = self.rad * (np.float32(np.pi) * area)
+        weight = self.rad * (np.float32(np.pi) * area) * self.radiance_at(at)
         return EmitterRay(y, d, weight.astype(np.float32), ng_y, y_error)
 
     def sample_direction_solid_angle(self, x, u):
@@ -232,7 +308,7 @@ class AreaEmitter(Emitter):
         b1 = np.where(by_solid_angle, b1, b_area[1])
         b2 = np.where(by_solid_angle, b2, b_area[2])
         b = np.stack([1 - b1 - b2, b1, b2]).astype(np.float32)
-        y, n_y, ng_y, y_error = t.points_on(tri, b)
+        y, n_y, ng_y, y_error, at = t.points_on(tri, b)
         to_light = y.astype(np.float64) - x64
         d2 = (to_light * to_light).sum(0)
         r = np.sqrt(d2)
@@ -242,11 +318,11 @@ class AreaEmitter(Emitter):
         pdf_area = d2 / (t.area[e] * np.maximum(np.abs(cos_light), 1e-12))
         with np.errstate(divide="ignore"):
             p = np.where(by_solid_angle, share / omega, pdf_area).astype(np.float32)
-        Le = self.emitted(cos_light)
+        Le = self.emitted(cos_light) * self.radiance_at(at)
         weight = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
         return DirectionSample(wi.astype(np.float32), r.astype(np.float32),
                                weight.astype(np.float32), p, np.zeros(x.shape[1], bool),
-                               y.astype(np.float32), ng_y, y_error)
+                               y.astype(np.float32), ng_y, y_error, at)
 
     def pdf_direction_solid_angle(self, x, y, n_y, prim):
         """Per steradian, the density of `sample_direction_solid_angle` from points x (3, m) for
@@ -265,9 +341,17 @@ class AreaEmitter(Emitter):
         with np.errstate(divide="ignore"):
             return np.where(omega >= MIN_SOLID_ANGLE, share / omega, pdf_area).astype(np.float32)
 
-    def pdf_direction(self, wi, distance, n_y):
-        """Per steradian: r² / (A·|cos θ_light|) for directions wi that hit the emitter."""
+    def pdf_direction(self, wi, distance, n_y, at=None):
+        """Per steradian: r² / (A·|cos θ_light|) for directions wi that hit the emitter (the
+        texture's density instead of 1/A when points are drawn by it: needs `at`)."""
         cos_light = np.abs((n_y * wi).sum(0))
+        if self.uv_sampler is not None:
+            if at is None or at.uv is None:
+                raise ValueError(f"{self!r} draws its points by its texture: its density needs "
+                                 "the hits' uv (SurfacePoints)")
+            pdf_area = self.uv_sampler.pdf_area(at.prim, at.uv)
+            return (pdf_area * distance.astype(np.float64) ** 2
+                    / np.maximum(cos_light, 1e-12)).astype(np.float32)
         e = np.broadcast_to(np.asarray(self.index), (wi.shape[1],))
         pdf = distance.astype(np.float64) ** 2 / (self.table.area[e] * np.maximum(cos_light, 1e-12))
         return pdf.astype(np.float32)

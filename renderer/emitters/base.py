@@ -1,17 +1,21 @@
 """The interface every emitter implements, in world space on `(3, m)` batches.
 
-- `eval(d, n)`: the radiance L_e (3, m) arriving along rays with directions `d` (3, m), unit,
-  from the viewer toward the emitter, that found the emitter: on a surface with shading
-  normal `n` (area emitters), or escaping the scene (`n` is None: environment emitters).
+- `eval(d, n, at=None)`: the radiance L_e (3, m) arriving along rays with directions `d` (3, m),
+  unit, from the viewer toward the emitter, that found the emitter: on a surface with shading
+  normal `n` (area emitters), or escaping the scene (`n` is None: environment emitters). `at`
+  (`SurfacePoints`): where on the surface the rays landed (triangle, uv, mesh attributes), for
+  emitters whose radiance is a texture (flag SPATIALLY_VARYING); None otherwise.
 - `sample_direction(x, u) -> DirectionSample`: a direction from reference points `x` (3, m)
   toward the emitter for uniform numbers `u` (2, m), with the distance to the sampled point,
   the arriving L_e divided by the density, and the density **per steradian** at x (0 for
   delta emitters, whose `is_delta` is set: their weight is I/r², with no density to divide);
   for the shadow ray also the sampled point, its geometric normal and its float32 error bound
-  (zeros where the point is exact or at infinity).
-- `pdf_direction(wi, distance, n_y)`: the density per steradian with which `sample_direction`
-  would choose the direction `wi` (3, m) hitting the emitter at `distance` (m,) where its normal
-  is `n_y` (3, m) (None for infinite emitters); 0 for delta emitters.
+  (zeros where the point is exact or at infinity), and for surface emitters the sampled point's
+  `SurfacePoints` (`at`).
+- `pdf_direction(wi, distance, n_y, at=None)`: the density per steradian with which
+  `sample_direction` would choose the direction `wi` (3, m) hitting the emitter at `distance`
+  (m,) where its normal is `n_y` (3, m) (None for infinite emitters) at the surface points `at`
+  (what a textured area emitter's density depends on); 0 for delta emitters.
 - `power()`: the emitted power Φ as rgb (3,) in W (what "power" light selection uses).
 - `sample_ray(u_pos, u_dir) -> EmitterRay`: a ray leaving the emitter (a start point and a
   direction, each drawn from its own 2D numbers), weighted by L_e·|cos θ| over the density
@@ -38,7 +42,47 @@ class EmitterFlags(enum.Flag):
     DELTA_DIRECTION = enum.auto()     # a directional light
     SURFACE = enum.auto()             # attached to a shape: found by rays hitting it
     INFINITE = enum.auto()            # surrounds the scene: found by rays escaping it
+    SPATIALLY_VARYING = enum.auto()   # L_e is a texture: eval needs the hit's uv (`SurfacePoints`)
     DELTA = DELTA_POSITION | DELTA_DIRECTION
+
+
+@dataclass
+class SurfacePoints:
+    """Where m points lie on the scene's surfaces, as much as a texture lookup needs.
+
+    prim: (m,) triangle ids; uv: (2, m) float32 texture coordinates (None when the scene builds
+    none); attributes: the points' `MeshAttributes` (None when no mesh carries any). Textures
+    read `uv` and `attributes` from it as from a BSDF's `HitAttributes`.
+    """
+
+    prim: np.ndarray
+    uv: np.ndarray | None = None
+    attributes: object | None = None
+
+    def take(self, which) -> "SurfacePoints":
+        """The points `which` (indices or a boolean mask)."""
+        idx = np.flatnonzero(which) if np.asarray(which).dtype == bool else which
+        return SurfacePoints(np.take(self.prim, idx),
+                             None if self.uv is None else np.take(self.uv, idx, axis=1),
+                             None if self.attributes is None else self.attributes.take(idx))
+
+
+def surface_points(scene, prim: np.ndarray, b1: np.ndarray, b2: np.ndarray,
+                   p: np.ndarray) -> SurfacePoints:
+    """The `SurfacePoints` of points p (3, m) on triangles prim (m,) with barycentrics b1, b2
+    (m,) (p = (1 − b1 − b2)·p0 + b1·p1 + b2·p2): their uv and mesh attributes, as a hit there
+    would have them (see `interaction.surface_interaction`)."""
+    if not getattr(scene, "needs_uv", False):
+        return SurfacePoints(prim)
+    from ..interaction import texture_coordinates
+    from ..textures.mesh_attribute import MeshAttributes
+
+    uv = texture_coordinates(scene, prim, b1, b2, p)
+    attributes = None
+    if getattr(scene, "mesh_attributes", None):
+        attributes = MeshAttributes(scene.mesh_attributes, prim,
+                                    np.stack([b1, b2]).astype(np.float32))
+    return SurfacePoints(prim, uv, attributes)
 
 
 @dataclass
@@ -50,7 +94,8 @@ class DirectionSample:
     intensity I/r²); pdf: (m,) per steradian (0 for delta emitters); is_delta: (m,) bool.
     point, ng, point_error: (3, m) the sampled position, the geometric normal there and the
     per-axis float32 error bound of the position (see `accel.shadow_rays`); zeros for exact
-    positions (point lights) and for emitters at infinity.
+    positions (point lights) and for emitters at infinity. at: the sampled points'
+    `SurfacePoints` (surface emitters only, else None).
     """
 
     wi: np.ndarray
@@ -61,6 +106,7 @@ class DirectionSample:
     point: np.ndarray | None = None
     ng: np.ndarray | None = None
     point_error: np.ndarray | None = None
+    at: SurfacePoints | None = None
 
     def __post_init__(self):
         m = self.wi.shape[1]
@@ -129,13 +175,13 @@ class Emitter:
     def bind(self, scene, index: int) -> None:
         """Learn what the emitter needs from the built scene (its index among scene.emitters)."""
 
-    def eval(self, d: np.ndarray, n: np.ndarray | None = None) -> np.ndarray:
+    def eval(self, d: np.ndarray, n: np.ndarray | None = None, at=None) -> np.ndarray:
         return np.zeros((3, d.shape[1]), np.float32)
 
     def sample_direction(self, x: np.ndarray, u: np.ndarray) -> DirectionSample:
         raise NotImplementedError(f"{type(self).__name__}.sample_direction")
 
-    def pdf_direction(self, wi, distance, n_y) -> np.ndarray:
+    def pdf_direction(self, wi, distance, n_y, at=None) -> np.ndarray:
         return np.zeros(wi.shape[1], np.float32)
 
     def power(self) -> np.ndarray:

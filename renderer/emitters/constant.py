@@ -45,7 +45,7 @@ class ConstantEmitter(Emitter):
         self.scene_radius = max(0.5 * float(np.linalg.norm(scene.bbox[1] - scene.bbox[0])), 1e-3)
         self.scene_center = 0.5 * (np.asarray(scene.bbox[0]) + np.asarray(scene.bbox[1]))
 
-    def eval(self, directions: np.ndarray, n=None) -> np.ndarray:
+    def eval(self, directions: np.ndarray, n=None, at=None) -> np.ndarray:
         """L_i from the sky along escaping rays `directions` (3, n): `(3, n)`."""
         return np.broadcast_to(self.radiance[:, None], (3, directions.shape[1])).astype(np.float32)
 
@@ -55,7 +55,7 @@ class ConstantEmitter(Emitter):
         return DirectionSample(w, np.full(m, np.inf, np.float32), self.eval(w) / pdf, pdf,
                                np.zeros(m, bool))
 
-    def pdf_direction(self, wi, distance=None, n_y=None):
+    def pdf_direction(self, wi, distance=None, n_y=None, at=None):
         return np.full(wi.shape[1], 1 / (4 * np.pi), np.float32)
 
     def sample_ray(self, u_pos, u_dir):

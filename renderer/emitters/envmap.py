@@ -10,16 +10,20 @@ so +Y is up (v = 0, the image's top row), u = 0 looks along −Z, ¼ along +X, �
 ¾ along −X. The radiance is the bilinear interpolation of the texels × `scale`: texel centres
 in u sit at (i + ½)/W and wrap around, while rows are corner-aligned in v, row y at v = y/(H − 1).
 
-Sampling: the interpolant is piecewise bilinear over the W × (H − 1) cells between texel
-centres, and a bilinear function's integral over a cell is the mean of its four corners. We
-sample a cell with probability ∝ (mean luminance of its corners) × (∫ sin θ over the cell's
-rows) — the sin θ is the solid angle the cell covers — and a point uniform in (u, v) inside it.
-With dω = sin θ dθ dφ = 2π² sin θ du dv, the density per steradian is
+Sampling, as Mitsuba 3 does it: the density in (u, v) is proportional to the bilinear
+interpolation of luminance × sin θ over the W × (H − 1) cells between texel centres (u) and
+rows (v), whose corner values are each texel's luminance times the sine of its row's angle,
+θ_y = π·y/(H − 1). Those bilinear patches are drawn by `PatchDistribution` (a cell by the
+mean of its corners, then a point inside by the marginal and conditional of its bilinear
+function), so p_uv is that interpolant over its integral. With dω = sin θ dθ dφ =
+2π² sin θ du dv the density per steradian is
 
-    p(ω) = p_uv(u, v) / (2π² sin θ).
+    p(ω) = p_uv(u, v) / (2π² sin θ)
 
-A cell whose four corners are all black is never sampled, and no other cell has zero density,
-so the estimator stays unbiased wherever the map has light.
+(Mitsuba's `pdf_direction` to float32 rounding, tests/materials/test_envmap.py). A cell with
+four black corners is never sampled and any other point has density > 0, so the estimator
+stays unbiased wherever the map has light (the pole rows themselves have sin θ = 0, a set of
+zero solid angle).
 """
 from __future__ import annotations
 
@@ -30,6 +34,7 @@ from ..scene.export import transform
 from ..scene.properties import located
 from ..textures import LUMINANCE
 from ..textures.image_files import read_texture_image
+from ..textures.patch_distribution import PatchDistribution
 from .base import DirectionSample, Emitter, EmitterFlags, environment_ray
 
 
@@ -52,8 +57,7 @@ def uv_to_direction(u: np.ndarray, v: np.ndarray):
 class EnvironmentMap(Emitter):
     """filename (EXR, HDR, PFM, or an 8-bit image, sRGB-decoded) or data (H, W, 3) linear rgb;
     scale (default 1); to_world (4×4, a rotation: default identity). At most one environment
-    per scene, as in Mitsuba. Difference from Mitsuba: the sampling density is piecewise
-    constant (Mitsuba's is piecewise bilinear); the radiance is the same.
+    per scene, as in Mitsuba; radiance and sampling density are Mitsuba's.
 
     Parameters:
     - filename (string): the lat-long image, resolved against the scene file's folder
@@ -143,7 +147,7 @@ class EnvironmentMap(Emitter):
         bottom = np.take(t, r1 + ix0, axis=1) * (1 - fx) + np.take(t, r1 + ix1, axis=1) * fx
         return top * (1 - fy) + bottom * fy
 
-    def eval(self, directions: np.ndarray, n=None) -> np.ndarray:
+    def eval(self, directions: np.ndarray, n=None, at=None) -> np.ndarray:
         """L_i arriving from world directions (3, n) (pointing away from the scene): (3, n)."""
         u, v = direction_to_uv(self.to_local(directions))
         return (self._lookup(u, v) * np.float32(self.scale)).astype(np.float32)
@@ -154,47 +158,31 @@ class EnvironmentMap(Emitter):
 
     def _build_distribution(self):
         w, h = self.width, self.height
-        lum = self.data @ LUMINANCE                                   # (H, W)
-        # cell (j, i): rows j, j+1 and the texel centres i, i+1 (wrapping)
-        corners = 0.25 * (lum[:-1] + lum[1:] + np.roll(lum[:-1], -1, 1) + np.roll(lum[1:], -1, 1))
-        edges = np.linspace(0, np.pi, h)
-        # ∫ sin θ dθ over each row of cells, over its height in θ: the mean sin θ of the row
-        mean_sin = (np.cos(edges[:-1]) - np.cos(edges[1:])) / (np.pi / (h - 1))
-        mass = corners.astype(np.float64) * mean_sin[:, None]        # (H − 1, W)
-        total = mass.sum()
-        #: the probability of each cell (H − 1, W), and the power scale of the map
-        self.cell_probability = mass / total if total > 0 else np.zeros_like(mass)
-        self.black = not total > 0
-        self._cdf = np.cumsum(self.cell_probability.ravel())
-        if self._cdf.size:
-            self._cdf /= self._cdf[-1] if self._cdf[-1] > 0 else 1.0
-        #: ∫ L (luminance) dω / (4π): the mean luminance over the sphere, without scale
-        self.mean_luminance = float(total / (w * (h - 1)) * (2 * np.pi ** 2) / (4 * np.pi))
+        lum = (self.data @ LUMINANCE).astype(np.float64)              # (H, W)
+        # each texel's luminance × sin θ of its row (rows corner-aligned: θ_y = π·y/(H − 1))
+        f = lum * np.sin(np.linspace(0, np.pi, h))[:, None]
+        # cell (j, i): rows j, j + 1 and the texel centres i, i + 1 (wrapping)
+        right = np.roll(f, -1, 1)
+        self.patches = PatchDistribution(np.stack([f[:-1], right[:-1], f[1:], right[1:]]))
+        self.black = self.patches.black
 
     def pdf_uv(self, u, v) -> np.ndarray:
-        """The sampler's density (n,) float64 per unit area of (u, v) ∈ [0, 1)²: constant on
-        each cell between texel centres."""
+        """The sampler's density (n,) float64 per unit area of (u, v) ∈ [0, 1)²: the bilinear
+        interpolant of luminance × sin θ between texel centres, over its integral."""
         w, h = self.width, self.height
         if self.black:
             return np.zeros(np.shape(u))
         # the cell holding (u, v): columns start at texel centres, (i + ½)/W
-        i = np.mod(np.floor(np.asarray(u) * w - 0.5).astype(np.int64), w)
-        j = np.clip(np.floor(np.asarray(v) * (h - 1)).astype(np.int64), 0, h - 2)
-        return self.cell_probability[j, i] * (w * (h - 1))
+        x = np.asarray(u, np.float64) * w - 0.5
+        y = np.clip(np.asarray(v, np.float64), 0.0, 1.0) * (h - 1)
+        i, j = np.floor(x), np.minimum(np.floor(y), h - 2)
+        fx, fy = x - i, y - j
+        return self.patches.density(j.astype(np.int64), np.mod(i.astype(np.int64), w), fx, fy)
 
     def sample_uv(self, u2: np.ndarray):
-        """(u, v) (n,) float64 drawn with density `pdf_uv`, for uniform numbers u2 (2, n): a
-        cell by its probability, then a uniform point in it (the cell choice's leftover of
-        u2[0] places u, u2[1] places v)."""
-        u2 = np.asarray(u2, np.float64)
-        w, h = self.width, self.height
-        cell = np.minimum(np.searchsorted(self._cdf, u2[0], side="right"), self._cdf.size - 1)
-        j, i = np.divmod(cell, w)
-        lo = np.where(cell > 0, self._cdf[np.maximum(cell - 1, 0)], 0.0)
-        width = self._cdf[cell] - lo
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fu = np.clip(np.where(width > 0, (u2[0] - lo) / width, 0.5), 0.0, 1.0 - 1e-12)
-        return np.mod((i + 0.5 + fu) / w, 1.0), (j + u2[1]) / (h - 1)
+        """(u, v) (n,) float64 drawn with density `pdf_uv`, for uniform numbers u2 (2, n)."""
+        j, i, fx, fy, _ = self.patches.sample(u2)
+        return np.mod((i + 0.5 + fx) / self.width, 1.0), (j + fy) / (self.height - 1)
 
     def pdf(self, directions: np.ndarray) -> np.ndarray:
         """Density (n,) float32 of `sample` choosing world directions (3, n), per steradian:
@@ -234,7 +222,7 @@ class EnvironmentMap(Emitter):
         m = wi.shape[1]
         return DirectionSample(wi, np.full(m, np.inf, np.float32), ratio, pdf, np.zeros(m, bool))
 
-    def pdf_direction(self, wi: np.ndarray, distance=None, n_y=None) -> np.ndarray:
+    def pdf_direction(self, wi: np.ndarray, distance=None, n_y=None, at=None) -> np.ndarray:
         """The density per steradian (m,) of choosing the escaping directions wi (3, m)."""
         return self.pdf(wi)
 

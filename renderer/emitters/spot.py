@@ -1,11 +1,19 @@
-"""Mitsuba's `spot` light (chapter 9)."""
+"""Mitsuba's `spot` light (chapter 9), optionally projecting a texture."""
 from __future__ import annotations
 
 import numpy as np
 
 from ..registry import register
 from ..scene.export import rgb, transform
+from ..textures.base import texture_to_mitsuba
 from .base import Emitter, EmitterFlags, EmitterRay, delta_position_sample
+
+
+def light_frame(to_world) -> np.ndarray:
+    """The orthonormal frame (3, 3) (columns x, y, z) of a light's to_world: its axes
+    normalised (z is where the light shines; x and y orient a projected texture)."""
+    m = np.asarray(to_world, np.float64).reshape(4, 4)[:3, :3]
+    return m / np.linalg.norm(m, axis=0, keepdims=True)
 
 
 @register("emitter", "spot")
@@ -14,29 +22,40 @@ class SpotLight(Emitter):
 
     to_world: (4, 4), the light shines along its local +z. Intensity is full inside
     `beam_width` (degrees) and falls linearly in angle to 0 at `cutoff_angle` (default 20°,
-    beam_width default ¾ of it), as Mitsuba's spot does. Difference from Mitsuba: no texture.
+    beam_width default ¾ of it), as Mitsuba's spot does.
+
+    A `texture` multiplies the intensity toward each direction by its value at Mitsuba's uv for
+    the local direction (x, y, z): u = ½ + ½·x/(z·tan cutoff), v = ½ + ½·y/(z·tan cutoff), so
+    the image spans the square that circumscribes the cutoff cone at unit distance, and the
+    light's local x and y axes (the normalised columns of to_world) orient it. As in Mitsuba it
+    must vary over uv (a constant would be a plain intensity). Its power, which only light
+    selection reads, is the untextured one times the texture's mean.
 
     Parameters:
     - to_world (transform): position and orientation; the light shines along its local +z
     - intensity (color, 1.0): I on the axis, in W/sr
     - cutoff_angle (float, 20): the angle in degrees where the intensity reaches 0
     - beam_width (float, ¾ cutoff_angle): the angle in degrees of full intensity
+    - texture (texture, none): a spatially varying texture projected along the beam
     """
 
     flags = EmitterFlags.DELTA_POSITION
 
-    def __init__(self, to_world, intensity, cutoff_angle=20.0, beam_width=None):
+    def __init__(self, to_world, intensity, cutoff_angle=20.0, beam_width=None, texture=None):
         m = np.asarray(to_world, np.float64).reshape(4, 4)
         self.position = m[:3, 3].copy()
-        axis = m[:3, 2]
-        self.axis = axis / np.linalg.norm(axis)
+        #: local → world rotation: columns x, y (the texture's axes) and z = the axis
+        self.frame = light_frame(m)
+        self.axis = self.frame[:, 2].copy()
+        self.texture = texture
         self.intensity = np.broadcast_to(np.asarray(intensity, np.float32), (3,)).copy()
         self.cutoff = np.radians(cutoff_angle)
         self.beam = np.radians(0.75 * cutoff_angle if beam_width is None else beam_width)
 
     def __repr__(self):
         return (f"SpotLight(position={self.position.tolist()}, intensity={self.intensity.tolist()}, "
-                f"cutoff={np.degrees(self.cutoff):.4g}°)")
+                f"cutoff={np.degrees(self.cutoff):.4g}°" + ("" if self.texture is None else
+                                                          f", texture={self.texture!r}") + ")")
 
     @classmethod
     def from_props(cls, props):
@@ -47,28 +66,43 @@ class SpotLight(Emitter):
         if not (0 < cutoff < 180) or beam > cutoff:
             raise props.where.error(f"a spot light needs 0 < beam_width ≤ cutoff_angle < 180 "
                                     f"degrees, got beam_width {beam}, cutoff_angle {cutoff}")
-        return cls(to_world, intensity, cutoff, beam)
+        texture = None
+        if props.has("texture"):
+            texture = props.texture("texture", mode="emission")
+            if texture.is_constant:
+                raise props.at("texture").error(
+                    "a spot light's 'texture' must vary over uv (a bitmap, a checkerboard, ...); "
+                    "give a constant as 'intensity' instead (Mitsuba refuses it too)")
+        return cls(to_world, intensity, cutoff, beam, texture)
 
     def to_mitsuba(self) -> dict:
-        # the spot is symmetric about its axis: any frame with +z along the axis will do
-        axis = np.asarray(self.axis, np.float64)
-        helper = np.array([0.0, 0.0, 1.0]) if abs(axis[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-        x = np.cross(helper, axis)
-        x /= np.linalg.norm(x)
-        y = np.cross(axis, x)
         m = np.eye(4)
-        m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, axis, self.position
-        return {"type": "spot", "intensity": rgb(self.intensity),
-                "cutoff_angle": float(np.degrees(self.cutoff)),
-                "beam_width": float(np.degrees(self.beam)), "to_world": transform(m)}
+        m[:3, :3], m[:3, 3] = self.frame, self.position
+        d = {"type": "spot", "intensity": rgb(self.intensity),
+             "cutoff_angle": float(np.degrees(self.cutoff)),
+             "beam_width": float(np.degrees(self.beam)), "to_world": transform(m)}
+        if self.texture is not None:
+            d["texture"] = texture_to_mitsuba(self.texture)
+        return d
 
     def sample_direction(self, x, u):
-        """The direction to the light: weight I·falloff / r², no density (a delta in position)."""
+        """The direction to the light: weight I·falloff·texture / r², no density (a delta in
+        position)."""
         return delta_position_sample(x, self.position, self.intensity, self.falloff)
 
     def power(self):
         # full intensity inside the beam, a ramp to the cutoff: about the cone of their mean angle
-        return 2 * np.pi * (1 - np.cos(0.5 * (self.cutoff + self.beam))) * self.intensity
+        cone = 2 * np.pi * (1 - np.cos(0.5 * (self.cutoff + self.beam))) * self.intensity
+        return cone if self.texture is None else cone * np.float32(self.texture.mean())
+
+    def direction_uv(self, directions: np.ndarray) -> np.ndarray:
+        """The texture's uv (2, n) float32 toward world directions (3, n) leaving the light."""
+        local = self.frame.T @ np.asarray(directions, np.float64)
+        scale = 0.5 / np.tan(self.cutoff)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = np.where(local[2] > 0, local[2], 1.0)
+            uv = 0.5 + scale * local[:2] / z
+        return np.where(local[2] > 0, uv, 0.5).astype(np.float32)
 
     def sample_ray(self, u_pos, u_dir):
         """From the light's position, a direction uniform in the cone of the cutoff angle
@@ -86,8 +120,12 @@ class SpotLight(Emitter):
         return EmitterRay(origin, d, weight.astype(np.float32))
 
     def falloff(self, directions: np.ndarray) -> np.ndarray:
-        """Angular factor in [0, 1] toward world directions (3, n) leaving the light: (n,)."""
+        """Angular factor toward world directions (3, n) leaving the light: (n,) in [0, 1]
+        (times the texture's rgb (3, n) when it has one)."""
         cos = np.clip((self.axis[:, None] * directions).sum(0), -1, 1)
         angle = np.arccos(cos)
         ramp = (self.cutoff - angle) / max(self.cutoff - self.beam, 1e-12)
-        return np.clip(np.where(angle <= self.beam, 1.0, ramp), 0, 1).astype(np.float32)
+        f = np.clip(np.where(angle <= self.beam, 1.0, ramp), 0, 1).astype(np.float32)
+        if self.texture is None:
+            return f
+        return (f * self.texture.eval(self.direction_uv(directions))).astype(np.float32)

@@ -11,7 +11,7 @@ from ..registry import register
 from ..samplers import as_stream, draw_1d_2d
 from ..sampling import power_heuristic
 from .base import Integrator, continue_rays
-from .dispatch import emitted_radiance, emitter_hits, eval_bsdfs, sample_bsdfs
+from .dispatch import emitted_radiance, emitter_hits, emitter_points, eval_bsdfs, sample_bsdfs
 
 
 @register("integrator", "direct")
@@ -145,7 +145,7 @@ class DirectIntegrator(Integrator):
             if p_e is not None and lit.size:
                 p_e[landed[lit]] = lights.pdf_area_hit(
                     take(si.p)[:, landed[lit]], hit_si.p[:, lit], hit_si.n[:, lit],
-                    hit_si.emitter[lit])
+                    hit_si.emitter[lit], hit_si.prim[lit], emitter_points(hit_si, lit))
         if p_e is None:
             w = np.ones(go.size, np.float32)
         else:

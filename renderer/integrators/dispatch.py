@@ -14,7 +14,7 @@ import numpy as np
 from ..frame import to_local, to_world
 
 __all__ = ["Group", "make_groups", "each_group", "bsdf_batches", "hit_attributes", "sample_bsdfs", "eval_bsdfs",
-           "emitter_hits", "emitted_radiance"]
+           "emitter_hits", "emitter_points", "emitted_radiance"]
 
 ALL = slice(None)
 
@@ -166,11 +166,30 @@ def emitter_hits(scene, si, wo_world: np.ndarray):
         return lit, Le
     d = -np.take(wo_world, lit, axis=1)
     n = np.take(si.n, lit, axis=1)
+    at = emitter_points(si, lit)
     for rays, emitter in each_group(scene.area_emitter_groups, si.emitter[lit]):
         if rays is ALL:
-            return lit, emitter.eval(d, n)
-        Le[:, rays] = emitter.eval(d[:, rays], n[:, rays])
+            return lit, emitter.eval(d, n, at)
+        Le[:, rays] = emitter.eval(d[:, rays], n[:, rays], None if at is None else at.take(rays))
     return lit, Le
+
+
+def emitter_points(si, which):
+    """The `SurfacePoints` of the hits `which` (indices) for textured area emitters: their
+    triangles, uv and mesh attributes; None when the scene builds no uv (no texture reads
+    them)."""
+    from ..emitters.base import SurfacePoints
+
+    uv = getattr(si, "uv", None)
+    if uv is None:
+        return None
+    prim = np.take(si.prim, which)
+    attributes = None
+    if getattr(si, "bary", None) is not None:
+        from ..textures.mesh_attribute import MeshAttributes
+
+        attributes = MeshAttributes(si.attribute_tables, prim, np.take(si.bary, which, axis=1))
+    return SurfacePoints(prim, np.take(uv, which, axis=1), attributes)
 
 
 def emitted_radiance(scene, si, wo_world: np.ndarray) -> np.ndarray:

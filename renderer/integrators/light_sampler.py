@@ -115,11 +115,14 @@ class LightSampler:
         return LightSample(wi, dist, value, pdf, delta, point, point_ng, point_error)
 
     def pdf_area_hit(self, x_prev: np.ndarray, y: np.ndarray, n_y: np.ndarray,
-                     emitter: np.ndarray, prim: np.ndarray | None = None) -> np.ndarray:
+                     emitter: np.ndarray, prim: np.ndarray | None = None,
+                     at=None) -> np.ndarray:
         """Solid-angle density with which `sample` would have chosen the emitter points y (3, m)
         (normals n_y, area-emitter ids (m,), all ≥ 0) as seen from x_prev (3, m): what MIS needs
         when a BSDF sample hits an emitter. prim (m,): the triangles hit, which the solid-angle
-        strategy needs (its density depends on the triangle). Returns (m,) per steradian."""
+        strategy needs (its density depends on the triangle); at: the hits' `SurfacePoints`
+        (`dispatch.emitter_points`), which emitters drawing points by their texture need.
+        Returns (m,) per steradian."""
         if self.by_solid_angle:
             if prim is None:
                 raise ValueError("pdf_area_hit needs the triangles hit (prim) for solid-angle sampling")
@@ -130,8 +133,9 @@ class LightSampler:
         wi = to_y / np.maximum(distance, 1e-30)
         pdf = np.zeros(y.shape[1], np.float32)
         for rays, area in each_group(self.area_groups, emitter):
-            p = self.p_area[emitter[rays]] * area.pdf_direction(wi[:, rays], distance[rays],
-                                                                 n_y[:, rays])
+            p = self.p_area[emitter[rays]] * area.pdf_direction(
+                wi[:, rays], distance[rays], n_y[:, rays],
+                None if at is None else (at if rays is ALL else at.take(rays)))
             if rays is ALL:
                 return p.astype(np.float32)
             pdf[rays] = p

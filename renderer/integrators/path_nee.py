@@ -20,7 +20,7 @@ from ..interaction import surface_interaction
 from ..samplers import as_stream, draw_1d_2d
 from ..sampling import balance_heuristic, power_heuristic
 from .base import Integrator, accumulate, continue_rays, depth_limit
-from .dispatch import emitter_hits, eval_bsdfs, sample_bsdfs
+from .dispatch import emitter_hits, emitter_points, eval_bsdfs, sample_bsdfs
 from .light_sampler import STRATEGIES
 from .russian_roulette import russian_roulette
 
@@ -93,7 +93,7 @@ class NEEPathIntegrator(Integrator):
                 if lit.size:
                     p_light = lights.pdf_area_hit(np.take(prev_p, lit, axis=1), np.take(si.p, lit, axis=1),
                                                   np.take(si.n, lit, axis=1), si.emitter[lit],
-                                                  si.prim[lit])
+                                                  si.prim[lit], emitter_points(si, lit))
                     w = self._emission_weight(prev_delta[lit], prev_pdf[lit], p_light)
                     L[:, alive[lit]] += w * beta[:, lit] * Le
             depth += 1

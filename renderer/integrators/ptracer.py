@@ -164,10 +164,10 @@ class ParticleTracer(Integrator):
                     out.add(lanes[seen], conn.film_x[seen], conn.film_y[seen],
                             value[:, seen].astype(np.float32))
                 continue
-            y, n_y, ng_y, y_error, area = emitter.sample_position(u_point[:, rays])
+            y, n_y, ng_y, y_error, area, at = emitter.sample_position(u_point[:, rays])
             conn = cam.connect(y, u_lens[:, rays])
             to_cam = conn.to_camera
-            Le = emitter.eval(-to_cam, n_y)        # one-sided: 0 behind the emitter
+            Le = emitter.eval(-to_cam, n_y, at)    # one-sided: 0 behind the emitter
             cos_e = np.maximum((n_y * to_cam).sum(0), 0)
             value = Le * (area / p_select * cos_e * conn.importance)
             self._connect(scene, lanes, y, ng_y, y_error, conn, value, out)

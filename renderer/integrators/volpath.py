@@ -33,7 +33,7 @@ from ..interaction import SurfaceInteraction, surface_interaction
 from ..samplers import as_stream
 from ..sampling import power_heuristic
 from .base import depth_limit
-from .dispatch import emitter_hits, eval_bsdfs, hit_attributes, sample_bsdfs
+from .dispatch import emitter_hits, emitter_points, eval_bsdfs, hit_attributes, sample_bsdfs
 from .path_nee import MISPathIntegrator
 from .russian_roulette import russian_roulette
 
@@ -243,7 +243,8 @@ class VolPathIntegrator(MISPathIntegrator):
                 Le = Le[:, show[on_surface][lit]]
                 p_light = lights.pdf_area_hit(np.take(s.prev_p, lit_shown, axis=1),
                                               np.take(si.p, lit_shown, axis=1),
-                                              np.take(si.n, lit_shown, axis=1), si.emitter[lit_shown])
+                                              np.take(si.n, lit_shown, axis=1), si.emitter[lit_shown],
+                                              si.prim[lit_shown], emitter_points(si, lit_shown))
                 w = self._emission_weight(s.prev_delta[lit_shown], s.prev_pdf[lit_shown], p_light)
                 L[:, s.alive[lit_shown]] += w * s.beta[:, lit_shown] * Le
         is_null = scene.material_pure_null[si.material]

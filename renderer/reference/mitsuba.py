@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..bsdfs.base import BSDFFlags
+from ..emitters.base import EmitterFlags
 
 #: the oldest LLVM that Dr.Jit's LLVM backend supports
 LLVM_MIN_MAJOR = 16
@@ -260,7 +261,10 @@ def scene_to_mitsuba(scene, workdir, spp: int = 16, integrator: dict | None = No
         d["sensor"]["medium"] = {"type": "ref", "id": media[id(cam.medium)]}
     for i, mesh in enumerate(scene.meshes):
         path = workdir / f"mesh_{i:03d}.ply"
-        textured = bool(mesh.bsdf.flags & BSDFFlags.SPATIALLY_VARYING)
+        # uv for textured bsdfs and for area emitters whose radiance is a texture (Mitsuba
+        # looks it up, and draws the emitter's points, through the mesh's uv)
+        textured = bool(mesh.bsdf.flags & BSDFFlags.SPATIALLY_VARYING) or bool(
+            mesh.emitter is not None and mesh.emitter.flags & EmitterFlags.SPATIALLY_VARYING)
         write_ply(path, mesh.vertices, mesh.faces, mesh.normals,
                   mesh.vertex_uv() if textured else None, getattr(mesh, "attributes", None))
         shape = {"type": "ply", "filename": str(path), "face_normals": mesh.normals is None,

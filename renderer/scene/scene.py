@@ -64,8 +64,16 @@ class Mesh:
         if self.uv_map is None:
             return None
         uv_map, to_object = self.uv_map[:2]
-        q = to_object[:3, :3] @ self.vertices.T.astype(np.float64) + to_object[:3, 3:]
-        return uv_map(q).T.copy()
+        # each vertex read a hair inside a triangle that uses it: on a cube's edges and
+        # corners the parameterisation belongs to the face, not to whichever axis wins a tie
+        v = self.vertices.astype(np.float64)
+        first = np.zeros(len(v), np.int64)
+        flat = self.faces.ravel()
+        first[flat[::-1]] = np.arange(flat.size)[::-1] // 3
+        centre = v[self.faces[first]].mean(1)
+        p = v + 1e-6 * (centre - v)
+        q = to_object[:3, :3] @ p.T + to_object[:3, 3:]
+        return uv_map(q).T.astype(np.float32)
 
     def triangle_areas(self) -> np.ndarray:
         v = self.vertices.astype(np.float64)
@@ -233,16 +241,20 @@ class Scene:
                 self._build_uv(force=True)
 
     def _build_uv(self, force: bool = False):
-        """Texture coordinates, only when some BSDF reads a texture (`needs_uv`): per-triangle
+        """Texture coordinates, only when some BSDF or area emitter reads a texture (`needs_uv`): per-triangle
         corner uv `tri_uv0/1/2` (2, T) (a mesh's vertex uv, else the barycentric corners
         (0, 0), (1, 0), (0, 1)), and `uv_maps` = [(triangle range, function, world-to-object,
         tangent function)] for the shapes whose exact parameterisation replaces the
         interpolation. When a BSDF reads tangents (`needs_tangents`: bump and normal maps) also
         `tri_dp_du`, `tri_dp_dv` (3, T): each triangle's ∂p/∂u, ∂p/∂v from its corners' uv
         (two tangents perpendicular to its normal where the uv triangle is degenerate)."""
+        from ..emitters.base import EmitterFlags
+
         self.needs_tangents = any(b.flags & BSDFFlags.TANGENTS for b in self.bsdfs)
+        # textured area emitters look their radiance up at the uv of hits and sampled points
         self.needs_uv = self.needs_tangents or any(b.flags & BSDFFlags.SPATIALLY_VARYING
-                                                   for b in self.bsdfs)
+                                                   for b in self.bsdfs) \
+            or any(e.flags & EmitterFlags.SPATIALLY_VARYING for e in self.area_emitters)
         self.uv_maps = []
         self.mesh_attributes = {}
         if not (self.needs_uv or force):

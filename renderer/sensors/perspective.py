@@ -101,17 +101,7 @@ class PerspectiveCamera:
         if tf.has_scale(to_world):
             raise props.at("to_world").error("scale factors in the camera-to-world transform "
                                              "are not allowed (as in Mitsuba)")
-        if props.has("fov") and props.has("focal_length"):
-            raise props.where.error("give either a field of view ('fov') or a focal length "
-                                    "('focal_length'), not both")
-        if props.has("focal_length") or not props.has("fov"):
-            fov, fov_axis = focal_length_fov(props), "diagonal"
-        else:
-            fov = props.float("fov")
-            if not 0 < fov < 180:
-                raise props.at("fov").error(f"'fov' must be between 0 and 180 degrees, got "
-                                            f"{fov:g}")
-            fov_axis = props.string("fov_axis", "x", FOV_AXES)
+        fov, fov_axis = read_fov(props)
         near = props.float("near_clip", 0.01, positive=True)
         far = props.float("far_clip", 10000.0, positive=True)
         if far <= near:
@@ -217,6 +207,20 @@ class PerspectiveCamera:
         film[0] = (np.take(grid[0], pixels) + u[0]) * np.float32(1 / W) + shift_x
         film[1] = (np.take(grid[1], pixels) + u[1]) * np.float32(1 / H) + shift_y
         return film
+
+
+def read_fov(props):
+    """(fov in degrees, fov_axis) from Mitsuba's `fov` + `fov_axis` or `focal_length` (the
+    default, 50mm, a diagonal fov), as the perspective camera and the projector read them."""
+    if props.has("fov") and props.has("focal_length"):
+        raise props.where.error("give either a field of view ('fov') or a focal length "
+                                "('focal_length'), not both")
+    if props.has("focal_length") or not props.has("fov"):
+        return focal_length_fov(props), "diagonal"
+    fov = props.float("fov")
+    if not 0 < fov < 180:
+        raise props.at("fov").error(f"'fov' must be between 0 and 180 degrees, got {fov:g}")
+    return fov, props.string("fov_axis", "x", FOV_AXES)
 
 
 def focal_length_fov(props) -> float:

@@ -41,6 +41,18 @@ class Texture:
         """An upper bound of the scalar values (for parameter checks)."""
         raise NotImplementedError(f"{type(self).__name__}.max")
 
+    def sample_position(self, u: np.ndarray):
+        """uv (2, n) float32 drawn for uniform numbers u (2, n), and their density (n,) float32
+        per unit area of uv ∈ [0, 1)² (what a textured area emitter samples its points by).
+        Here uniform, density 1, as Mitsuba's textures without a sampler of their own; a
+        bitmap draws in proportion to its luminance."""
+        u = np.asarray(u, np.float32)
+        return u.copy(), np.ones(u.shape[1], np.float32)
+
+    def pdf_position(self, uv: np.ndarray) -> np.ndarray:
+        """The density (n,) float32 with which `sample_position` draws uv (2, n)."""
+        return np.ones(np.shape(uv)[1], np.float32)
+
     def _need_uv(self, uv):
         uv = getattr(uv, "uv", uv)            # a HitAttributes: its uv
         if uv is None:

@@ -9,7 +9,14 @@ Conventions (Mitsuba 3's, checked against it):
 - wrapping acts on the integer texel index: `repeat` (default) takes it modulo res, so at
   u = 0 the last and first columns are averaged; `mirror` reflects it, `clamp` clips it;
 - integer images are sRGB-decoded per texel before filtering, unless `raw` (see image_files);
-- the scalar lookup `eval_1` of an rgb image is its luminance, and `mean` is the mean luminance.
+- the scalar lookup `eval_1` of an rgb image is its luminance, and `mean` is the mean luminance;
+- `sample_position` draws uv in proportion to the luminance, as Mitsuba's bitmap does: nearest
+  filtering by texel (piecewise constant), bilinear by the bilinear patches between texel
+  centres (`patch_distribution`), so that the density is luminance(uv) / mean luminance. The
+  patches wrap around as `repeat` does; with `clamp` or `mirror` the density is still the
+  repeat-mode interpolant's (Mitsuba reports its own mode's value / mean instead, which is not
+  the density it samples). With a `to_uv` other than the identity the points are uniform in uv
+  (Mitsuba then samples the untransformed image, whose support need not cover the lookup's).
 """
 from __future__ import annotations
 
@@ -19,6 +26,7 @@ from ..registry import register
 from ..scene.properties import located
 from .base import LUMINANCE, Texture
 from .image_files import read_texture_image
+from .patch_distribution import PatchDistribution
 
 FILTERS = ("bilinear", "nearest")
 WRAP_MODES = ("repeat", "mirror", "clamp")
@@ -143,6 +151,47 @@ class Bitmap(Texture):
 
     def eval_1(self, uv):
         return self._lookup(self._flat_lum[None, :], uv)[0]
+
+    # -- sampling uv in proportion to the luminance -------------------------------------------
+    def _position_distribution(self) -> PatchDistribution | None:
+        """The luminance's patches (built on first use); None where uv is sampled uniformly."""
+        if not np.array_equal(self.to_uv, [[1, 0, 0], [0, 1, 0]]):
+            return None
+        if getattr(self, "_patches", None) is None:
+            lum = self._flat_lum.reshape(self.height, self.width).astype(np.float64)
+            if self.filter_type == "nearest":
+                corners = np.stack([lum] * 4)
+            else:
+                # cell (j, i) spans the texel centres i, i + 1 and rows j, j + 1, wrapping
+                right, down = np.roll(lum, -1, 1), np.roll(lum, -1, 0)
+                corners = np.stack([lum, right, down, np.roll(right, -1, 0)])
+            self._patches = PatchDistribution(corners)
+        return self._patches
+
+    def sample_position(self, u):
+        patches = self._position_distribution()
+        if patches is None or patches.black:
+            return super().sample_position(u)
+        j, i, fx, fy, pdf = patches.sample(u)
+        shift = 0.0 if self.filter_type == "nearest" else 0.5
+        uv = np.stack([np.mod((i + shift + fx) / self.width, 1.0),
+                       np.mod((j + shift + fy) / self.height, 1.0)]).astype(np.float32)
+        # the density of the float32 uv returned (rounding may cross a cell edge)
+        return uv, self.pdf_position(uv)
+
+    def pdf_position(self, uv):
+        patches = self._position_distribution()
+        if patches is None or patches.black:
+            return super().pdf_position(uv)
+        uv = np.asarray(uv, np.float64)
+        shift = 0.0 if self.filter_type == "nearest" else 0.5
+        x = np.mod(uv[0], 1.0) * self.width - shift
+        y = np.mod(uv[1], 1.0) * self.height - shift
+        i, j = np.floor(x), np.floor(y)
+        fx, fy = x - i, y - j
+        i = np.mod(i.astype(np.int64), self.width)
+        j = np.mod(j.astype(np.int64), self.height)
+        return patches.density(j, i, fx, fy).astype(np.float32)
 
     def eval_1_grad(self, uv):
         """(∂f/∂u, ∂f/∂v) (2, n) of the scalar lookup: the exact derivative of the bilinear

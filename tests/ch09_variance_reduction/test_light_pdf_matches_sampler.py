@@ -107,8 +107,10 @@ def test_light_directions_follow_the_summed_light_densities(scene, selection, po
 #: sampler is χ²-tested against its density, with the solid-angle Jacobian, in
 #: tests/materials/test_envmap.py (not yet through the light sampler here)
 #: directional is a delta in direction: its one direction and irradiance are checked against
-#: the closed form ρ/π·E·cos in tests/machinery/test_new_plugin_types.py
-COVERED_EMITTERS = {"area", "constant", "point", "spot", "envmap", "directional"}
+#: the closed form ρ/π·E·cos in tests/machinery/test_new_plugin_types.py; projector is a delta
+#: in position: its irradiance π·scale·T/d² on a facing plane is checked in closed form (and
+#: against Mitsuba) in tests/materials/test_projected_lights.py
+COVERED_EMITTERS = {"area", "constant", "point", "spot", "envmap", "directional", "projector"}
 
 
 def test_every_registered_emitter_is_covered():

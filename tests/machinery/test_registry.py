@@ -50,6 +50,7 @@ REQUIRED = {("shape", "obj"): {"filename": "t.obj"}, ("shape", "ply"): {"filenam
             ("texture", "bitmap"): {"filename": "t.png"}, ("emitter", "envmap"): {"filename": "t.exr"},
             ("volume", "gridvolume"): {"filename": "t.vol"},
             ("sensor", "thinlens"): {"fov": 30, "aperture_radius": 0.1},
+            ("emitter", "projector"): {"fov": 30},
             ("integrator", "moment"): {"i": {"type": "path"}},
             ("shape", "shapegroup"): {"part": {"type": "sphere"}},
             ("shape", "instance"): {"g": {"type": "shapegroup", "part": {"type": "sphere"}}}}

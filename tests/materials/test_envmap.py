@@ -5,7 +5,8 @@
   −Z, ¼ along +X, ½ along +Z, ¾ along −X, v = 0 is +Y); rows are corner-aligned in v, texel
   centres in u wrap around; `scale` multiplies; to_world rotates;
 - Mitsuba: eval on random directions of a random map with a rotated to_world and a scale
-  equals Mitsuba's `envmap` eval to float32 rounding;
+  equals Mitsuba's `envmap` eval to float32 rounding, and the sampling density equals
+  Mitsuba's pdf_direction (the bilinear interpolant of luminance × sin θ, rtol 1e-4);
 - the sampler: χ² of its directions against its pdf on structured maps (a bright texel, a
   bright pole row, a black half) in the map's (u, v), from a rotated frame, and on the sphere
   for a smooth map, α = 0.01 Šidák over the four; the
@@ -80,6 +81,34 @@ def test_eval_matches_mitsuba(tmp_path):
     np.testing.assert_allclose(ours.eval(d), np.array(values).T, rtol=2e-5, atol=2e-6)
 
 
+@pytest.mark.mitsuba
+def test_sampling_density_matches_mitsuba(tmp_path):
+    """Mitsuba's envmap draws directions by the bilinear interpolant of luminance × sin θ; its
+    pdf_direction equals ours at random directions (away from the poles, where a float32
+    sin θ loses digits), for a rotated map with a bright texel."""
+    mi = mitsuba_scalar()
+    rng = np.random.default_rng(13)
+    img = (rng.random((7, 12, 3)) ** 3 * 4).astype(np.float32)
+    img[2, 3] = 40
+    mi.Bitmap(img).write(str(tmp_path / "env.exr"))
+    m = rotation((0.3, 1.0, 0.2), 40)
+    scene = mi.load_dict({"type": "scene", "env": {
+        "type": "envmap", "filename": str(tmp_path / "env.exr"), "scale": 2.5,
+        "to_world": mi.ScalarTransform4f(m.tolist())}})
+    theirs = scene.emitters()[0]
+    ours = EnvironmentMap(tmp_path / "env.exr", scale=2.5, to_world=m)
+    d = rng.normal(size=(3, 400))
+    d /= np.linalg.norm(d, axis=0)
+    away = np.abs((ours.rotation.T @ d)[1]) < 0.995
+    want = []
+    for j in np.flatnonzero(away):
+        it = mi.Interaction3f()
+        ds = mi.DirectionSample3f()
+        ds.d = mi.Vector3f(*d[:, j])
+        want.append(theirs.pdf_direction(it, ds))
+    np.testing.assert_allclose(ours.pdf(d[:, away]), want, rtol=1e-4)
+
+
 def structured_maps():
     rng = np.random.default_rng(4)
     spot = np.full((16, 32, 3), 0.05, np.float32)
@@ -100,8 +129,8 @@ CHI2_M = len(MAPS) + 1
 @pytest.mark.parametrize("name", list(MAPS))
 def test_sampler_chi2_and_weights(name):
     """χ² of the (u, v) the sampler draws against `pdf_uv`, on histogram cells half a texel
-    wide that tile the sampler's cells exactly (its density is constant on them, so the
-    expected counts are exact); then the solid-angle density is pdf_uv / (2π² sin θ), and L/p
+    wide that tile the sampler's cells exactly (its density is bilinear on them, which the
+    cells' Gauss quadrature integrates exactly); then the solid-angle density is pdf_uv / (2π² sin θ), and L/p
     over its own samples integrates the map (which a wrong Jacobian would miss)."""
     data = MAPS[name]
     h, w = data.shape[:2]
@@ -113,6 +142,7 @@ def test_sampler_chi2_and_weights(name):
 
     r = chi2_planar(sample, lambda x: env.pdf_uv(x[0].astype(np.float64), x[1].astype(np.float64)),
                     n=300_000, res=(2 * w, 2 * (h - 1)), seed=5, alpha=0.01, m=CHI2_M, pdf_rtol=1e-6)
+    print(f"envmap {name}: {r.message}")
     assert r.passed, f"{name}: {r.message}"
     # the solid-angle density, away from the poles where sin θ of a float32 direction is exact
     rng = np.random.default_rng(8)
@@ -144,4 +174,5 @@ def test_sampler_chi2_on_the_sphere():
     env = EnvironmentMap(data=data, to_world=rotation((0.2, 1, 0.4), 70))
     r = chi2_sphere(lambda uu: env.sample(uu)[:2], env.pdf, n=300_000, res=(32, 64), seed=7,
                     alpha=0.01, m=CHI2_M, quad=(6, 4), integral_tol=2e-3)
+    print(f"envmap on the sphere: {r.message}")
     assert r.passed, r.message
