@@ -369,8 +369,8 @@ def test_integrator_types():
     # rule), and a type we do not run still loads (rendered with --integrator)
     with pytest.raises(SceneError, match="unknown property 'extra' for the integrator 'path'"):
         load_dict({"type": "scene", "sensor": SENSOR, "i": {"type": "path", "extra": "x"}})
-    kept = load_dict({"type": "scene", "sensor": SENSOR, "i": {"type": "ptracer", "x": 1}})
-    assert (kept.integrator.type, kept.integrator.params) == ("ptracer", {"x": 1})
+    kept = load_dict({"type": "scene", "sensor": SENSOR, "i": {"type": "prb", "x": 1}})
+    assert (kept.integrator.type, kept.integrator.params) == ("prb", {"x": 1})
 
 
 def test_includes_and_relative_files(tmp_path):
