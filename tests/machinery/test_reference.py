@@ -45,6 +45,14 @@ def test_every_defined_reference_is_built_and_fresh(capsys):
     assert "match their scene files" in capsys.readouterr().out
 
 
+def test_every_built_reference_has_its_definition():
+    # a built image without its [name] block in references.toml cannot be rebuilt or checked for
+    # staleness, yet `check` passes: the definitions and the manifest must name the same set
+    defined, built = set(mf.load_definitions(FOLDER)), set(ENTRIES)
+    assert built - defined == set(), f"built but not defined in references.toml: {sorted(built - defined)}"
+    assert defined - built == set(), f"defined but never built: {sorted(defined - built)}"
+
+
 def test_list_shows_every_reference(capsys):
     assert main(["reference", "list"]) == 0
     out = capsys.readouterr().out
