@@ -16,7 +16,6 @@ twosided with a back BSDF (chapter 9's checks, for the BSDFs real scenes use).
   null pass 1 − opacity for `mask`) — and stays
   ≤ 1 (for the dielectric the energy is weight·η², radiance being scaled by 1/η² on refraction).
 """
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -32,8 +31,9 @@ from renderer.bsdfs.roughconductor import RoughConductor
 from renderer.bsdfs.roughdielectric import RoughDielectric
 from renderer.bsdfs.roughplastic import RoughPlastic
 from renderer.bsdfs.twosided import TwoSided
-from renderer.verify import chi2_sphere, sidak, z_test_estimate
+from renderer.verify import sidak, z_test_estimate
 
+from .chi2_family import case_id, case_params, result_of, run_selected, sampler_chi2
 from .mitsuba_kit import directions
 
 pytestmark = pytest.mark.chapter(9)
@@ -87,43 +87,18 @@ CHI2_SAMPLES = 400_000
 
 def _chi2(case):
     name, theta, _ = case
-    b = bsdf(name)
-    wo = direction(theta)
-
-    def sample(u):
-        k = u.shape[1]
-        s = b.sample(np.repeat(wo, k, axis=1), u[1:].astype(np.float32), u[0].astype(np.float32))
-        return s.wi, np.where(s.is_delta, 0, s.pdf)
-
-    def pdf(w):
-        return b.pdf(np.repeat(wo, w.shape[1], axis=1), w)
-
-    return chi2_sphere(sample, pdf, n=CHI2_SAMPLES, res=(32, 64), seed=21, alpha=0.01, m=CHI2_M,
-                       u_dim=3, pdf_rtol=1e-3, integral_tol=1e-6)
-
-
-def _case_id(c):
-    return f"{c[0]}-t{c[1]}"
+    return sampler_chi2(bsdf(name), direction(theta), seed=21, m=CHI2_M, n=CHI2_SAMPLES)
 
 
 @pytest.fixture(scope="module")
 def chi2_results(request):
-    """The family's χ² runs that this session selected, two at a time."""
-    wanted = [c for c in CHI2_CASES if c[2] or request.config.getoption("-m") == "slow"]
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        futures = {c: pool.submit(_chi2, c) for c in wanted}
-        return {c: f.result() for c, f in futures.items()}
+    return run_selected(CHI2_CASES, _chi2, request)
 
 
 @pytest.mark.item("ch09.bsdf-sampling")
-@pytest.mark.parametrize("case", [pytest.param(c, marks=() if c[2] else pytest.mark.slow) for c in CHI2_CASES],
-                         ids=_case_id)
+@pytest.mark.parametrize("case", case_params(CHI2_CASES), ids=case_id)
 def test_sampler_chi2(case, chi2_results, request):
-    if case not in chi2_results:
-        if "slow" not in (request.config.getoption("-m") or ""):
-            pytest.skip("a slow case: run with -m slow")
-        chi2_results[case] = _chi2(case)
-    r = chi2_results[case]
+    r = result_of(case, chi2_results, _chi2, request)
     assert r.passed, r.message
 
 
@@ -246,7 +221,7 @@ FURNACE_VALUES = {}
 
 
 @pytest.mark.item("ch09.microfacet")
-@pytest.mark.parametrize("case", FURNACE_CASES, ids=_case_id)
+@pytest.mark.parametrize("case", FURNACE_CASES, ids=case_id)
 def test_white_furnace(case):
     name, theta = case
     b = bsdf(name)

@@ -10,7 +10,6 @@
 - white furnace against quadrature, ≤ 1 where the model conserves energy; diff_trans = 2 is a
   Lambertian transmitter, whose albedo is base_color exactly.
 """
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -18,8 +17,9 @@ from scipy import stats as sps
 
 from renderer.bsdfs.base import HitAttributes
 from renderer.bsdfs.principled_lobes import compatible
-from renderer.verify import chi2_sphere, sidak, z_test_estimate
+from renderer.verify import sidak, z_test_estimate
 
+from .chi2_family import case_id, case_params, result_of, run_selected, sampler_chi2
 from .mitsuba_kit import assert_close, directions, eval_pdf, mitsuba_scalar
 from .test_bsdfs_sampling import direction, sphere_quadrature
 
@@ -110,39 +110,19 @@ def _bsdf(name):
 
 def _chi2(case):
     name, theta, _ = case
-    b = _bsdf(name)
-    wo = direction(theta)
-
-    def sample(u):
-        k = u.shape[1]
-        s = b.sample(np.repeat(wo, k, axis=1), u[1:].astype(np.float32), u[0].astype(np.float32))
-        return s.wi, s.pdf
-
-    def pdf(w):
-        return b.pdf(np.repeat(wo, w.shape[1], axis=1), w)
-
-    return chi2_sphere(sample, pdf, n=400_000, res=(32, 64), seed=[81, CHI2_CASES.index(case)],
-                       alpha=0.01, m=CHI2_M, u_dim=3, pdf_rtol=1e-3, integral_tol=1e-6,
-                       quad=(8, 6))
+    return sampler_chi2(_bsdf(name), direction(theta), seed=[81, CHI2_CASES.index(case)], m=CHI2_M,
+                        quad=(8, 6))
 
 
 @pytest.fixture(scope="module")
 def chi2_results(request):
-    wanted = [c for c in CHI2_CASES if c[2] or request.config.getoption("-m") == "slow"]
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        futures = {c: pool.submit(_chi2, c) for c in wanted}
-        return {c: f.result() for c, f in futures.items()}
+    return run_selected(CHI2_CASES, _chi2, request)
 
 
 @pytest.mark.item("ch09.bsdf-sampling")
-@pytest.mark.parametrize("case", [pytest.param(c, marks=() if c[2] else pytest.mark.slow)
-                                  for c in CHI2_CASES], ids=lambda c: f"{c[0]}-t{c[1]}")
+@pytest.mark.parametrize("case", case_params(CHI2_CASES), ids=case_id)
 def test_principledthin_sampler_chi2(case, chi2_results, request):
-    if case not in chi2_results:
-        if "slow" not in (request.config.getoption("-m") or ""):
-            pytest.skip("a slow case: run with -m slow")
-        chi2_results[case] = _chi2(case)
-    r = chi2_results[case]
+    r = result_of(case, chi2_results, _chi2, request)
     print(f"principledthin {case[0]} θ_o = {case[1]}°: {r.message}")
     assert r.passed, r.message
 
