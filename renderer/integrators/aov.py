@@ -6,7 +6,7 @@ import numpy as np
 
 from ..interaction import surface_interaction, texture_coordinates
 from ..registry import register
-from .base import Integrator
+from .base import Integrator, nested_integrators
 from .dispatch import each_group
 
 #: Mitsuba's AOV types we write, with the channel suffixes Mitsuba gives them
@@ -72,15 +72,7 @@ class AOVIntegrator(Integrator):
     def __init__(self, integrators=(), **params):
         super().__init__(**params)
         self.aov_list = parse_aovs(self.aovs)
-        self.nested = list(integrators)      # [(name, Integrator)]
-        for name, child in self.nested:
-            if not isinstance(child, Integrator):
-                raise ValueError(f"aov: the nested integrator '{name}' has the type "
-                                 f"'{child.type}', which does not run here")
-            if getattr(child, "splats", False):
-                raise ValueError(f"aov: the nested integrator '{name}' is a particle tracer "
-                                 f"('{child.type}'): it splats light paths and has no radiance "
-                                 f"per camera ray to nest")
+        self.nested = nested_integrators("aov", integrators)      # [(name, Integrator)]
         channels = []
         for name, child in self.nested:
             channels += [f"{name}.{c}" for c in "RGBA"]

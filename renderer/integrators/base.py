@@ -145,6 +145,22 @@ MITSUBA_SETTINGS = {
 }
 
 
+def nested_integrators(owner: str, integrators) -> list:
+    """The [(name, Integrator)] a wrapping integrator (`owner`: aov, moment) runs per camera ray,
+    checked: each must be one we run, and none may splat light paths (a particle tracer has no
+    radiance per camera ray to wrap)."""
+    nested = list(integrators)
+    for name, child in nested:
+        if not isinstance(child, Integrator):
+            raise ValueError(f"{owner}: the nested integrator '{name}' has the type "
+                             f"'{child.type}', which does not run here")
+        if getattr(child, "splats", False):
+            raise ValueError(f"{owner}: the nested integrator '{name}' is a particle tracer "
+                             f"('{child.type}'): it splats light paths and has no radiance "
+                             f"per camera ray to nest")
+    return nested
+
+
 def _default_text(value) -> str:
     if isinstance(value, bool):
         return str(value).lower()

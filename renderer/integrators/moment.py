@@ -7,7 +7,7 @@ import numpy as np
 from ..films.pixel_formats import SRGB_TO_XYZ
 from ..registry import register
 from .aov import rgb_and_aovs
-from .base import Integrator
+from .base import Integrator, nested_integrators
 
 @register("integrator", "moment")
 class MomentIntegrator(Integrator):
@@ -28,15 +28,7 @@ class MomentIntegrator(Integrator):
 
     def __init__(self, integrators=(), **params):
         super().__init__(**params)
-        self.nested = list(integrators)          # [(name, Integrator)]
-        for name, child in self.nested:
-            if not isinstance(child, Integrator):
-                raise ValueError(f"moment: the nested integrator '{name}' has the type "
-                                 f"'{child.type}', which does not run here")
-            if getattr(child, "splats", False):
-                raise ValueError(f"moment: the nested integrator '{name}' is a particle tracer "
-                                 f"('{child.type}'): it splats light paths and has no radiance "
-                                 f"per camera ray to nest")
+        self.nested = nested_integrators("moment", integrators)     # [(name, Integrator)]
         if not self.nested:
             raise ValueError("moment: needs at least one nested integrator")
         names = []
