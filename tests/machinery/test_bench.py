@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import renderer
-from renderer import bench
+from renderer import bench, bench_curves
 from renderer.cli import main
 
 HAVE_MITSUBA = importlib.util.find_spec("mitsuba") is not None
@@ -39,7 +39,7 @@ def test_rows_have_every_column_and_consistent_values(rows):
     assert [(r["curve"], r["spp"]) for r in rows] == [
         ("ours path_bsdf", 1), ("ours emission", 1), ("ours path_bsdf", 4), ("ours emission", 4)]
     for r in rows:
-        assert set(bench.COLUMNS) <= set(r)
+        assert set(bench_curves.COLUMNS) <= set(r)
         assert r["time_s"] > 0 and r["rays_per_s"] > 0
         assert r["samples_per_s"] == pytest.approx(32 * 32 * r["spp"] / r["time_s"])
         assert r["efficiency"] == pytest.approx(1 / (r["rmse"] ** 2 * r["time_s"]))
@@ -48,21 +48,21 @@ def test_rows_have_every_column_and_consistent_values(rows):
 
 
 def test_table_and_csv_list_the_columns(rows, tmp_path):
-    table = bench.format_table(rows).splitlines()
-    assert table[0].split() == list(bench.COLUMNS)
+    table = bench_curves.format_table(rows).splitlines()
+    assert table[0].split() == list(bench_curves.COLUMNS)
     assert len(table) == 1 + len(rows)
     path = tmp_path / "bench.csv"
-    bench.write_csv(rows, path)
+    bench_curves.write_csv(rows, path)
     with open(path, newline="") as fh:
         read = list(csv.DictReader(fh))
-    assert list(read[0]) == list(bench.COLUMNS)
+    assert list(read[0]) == list(bench_curves.COLUMNS)
     assert [int(r["spp"]) for r in read] == [1, 1, 4, 4]
     assert float(read[2]["rmse"]) == pytest.approx(rows[2]["rmse"])
 
 
 def test_plot_is_written(rows, tmp_path):
     pytest.importorskip("matplotlib")
-    bench.plot_bench(rows, tmp_path / "bench.png", "tiny", reference_sigma=0.01)
+    bench_curves.plot_bench(rows, tmp_path / "bench.png", "tiny", reference_sigma=0.01)
     assert (tmp_path / "bench.png").stat().st_size > 0
 
 
@@ -72,12 +72,12 @@ def test_time_to_reach_is_exact_on_power_laws():
         errors = c * times ** -k
         for target in (c * 0.2 ** -k, c * 3.0 ** -k, c * 20.0 ** -k):
             expected = (c / target) ** (1 / k)
-            assert bench.time_to_reach(times, errors, target) == pytest.approx(expected, rel=1e-12)
+            assert bench_curves.time_to_reach(times, errors, target) == pytest.approx(expected, rel=1e-12)
         # out of range: never reached, or already below at the first point
-        assert bench.time_to_reach(times, errors, errors.min() / 2) is None
-        assert bench.time_to_reach(times, errors, errors.max() * 2) is None
+        assert bench_curves.time_to_reach(times, errors, errors.min() / 2) is None
+        assert bench_curves.time_to_reach(times, errors, errors.max() * 2) is None
     # the points may come in any order
-    assert bench.time_to_reach([4.0, 1.0], [0.5, 1.0], 0.5 ** 0.5) == pytest.approx(2.0)
+    assert bench_curves.time_to_reach([4.0, 1.0], [0.5, 1.0], 0.5 ** 0.5) == pytest.approx(2.0)
 
 
 def test_crossing_report_compares_at_the_lowest_common_error():
@@ -85,7 +85,7 @@ def test_crossing_report_compares_at_the_lowest_common_error():
     rows = [{"curve": "ours path", "time_s": x, "rmse": 0.2 / math.sqrt(x), "spp": 1} for x in t]
     rows += [{"curve": "mitsuba llvm_ad_rgb", "time_s": x / 10, "rmse": 0.1 / math.sqrt(x),
               "spp": 1} for x in t]
-    lines = bench.crossing_report(rows, fixed=(0.05,))
+    lines = bench_curves.crossing_report(rows, fixed=(0.05,))
     # lowest error both reach: max(0.2/8, 0.1/8) = 0.025; ours needs (0.2/0.025)² = 64 s and
     # Mitsuba (0.1/0.025)² / 10 = 1.6 s; at 0.05: 16 s and 0.4 s
     assert lines == ["time to reach RMSE 0.025: ours path 64 s / mitsuba llvm_ad_rgb 1.6 s = 40x",
@@ -139,10 +139,10 @@ def test_a_scene_without_a_committed_reference_gets_one_rendered_now(capsys):
 
 def test_time_to_reach_extrapolates_only_when_asked():
     times, errors = [1.0, 4.0], [0.2, 0.1]          # error = 0.2 / sqrt(t)
-    assert bench.time_to_reach(times, errors, 0.05) is None
-    assert bench.time_to_reach(times, errors, 0.05, extrapolate=True) == pytest.approx(16.0)
+    assert bench_curves.time_to_reach(times, errors, 0.05) is None
+    assert bench_curves.time_to_reach(times, errors, 0.05, extrapolate=True) == pytest.approx(16.0)
     # a curve that does not fall cannot be continued
-    assert bench.time_to_reach([1.0, 4.0], [0.1, 0.1], 0.05, extrapolate=True) is None
+    assert bench_curves.time_to_reach([1.0, 4.0], [0.1, 0.1], 0.05, extrapolate=True) is None
 
 
 def _curve(curve, renderer_, variant, sampler, c, times):
@@ -157,7 +157,7 @@ def test_target_table_pairs_each_sampler_with_mitsubas_and_marks_extrapolation()
             + _curve("ours path sobol", "ours", "numpy+embree", "sobol", 0.1, [1, 4])
             + _curve("mitsuba scalar_rgb independent", "mitsuba", "scalar_rgb", "independent",
                      0.2, [1, 4, 16]))
-    lines = bench.target_table(rows, 0.05).splitlines()
+    lines = bench_curves.target_table(rows, 0.05).splitlines()
     assert lines[1].split() == ["integrator", "sampler", "ours", "s", "scalar_rgb", "s",
                                 "ours/scalar_rgb"]
     # stratified: ours (0.2/0.05)² = 16 s, Mitsuba (0.1/0.05)² = 4 s, both bracketed
@@ -167,7 +167,7 @@ def test_target_table_pairs_each_sampler_with_mitsubas_and_marks_extrapolation()
     rows = _curve("ours path stratified", "ours", "numpy+embree", "stratified", 0.2, [1, 4]) + \
         _curve("mitsuba scalar_rgb stratified", "mitsuba", "scalar_rgb", "stratified", 0.1, [1, 4])
     # ours ends at 0.1 > 0.05: its 16 s is extrapolated, and so marked
-    assert bench.target_table(rows, 0.05).splitlines()[2].split() == [
+    assert bench_curves.target_table(rows, 0.05).splitlines()[2].split() == [
         "path", "stratified", "~16", "4", "~4.00"]
 
 
