@@ -22,6 +22,7 @@ import numpy as np
 from ..film import Film
 from .chunks import CHUNK, GROUP, RenderJob, group_chunks, merge_ranges, reduce_chunks, split_ranges
 from .cluster import SchedulerLost
+from .interrupt import CtrlCBetweenChunks
 from .threads import ThreadBackend
 
 
@@ -181,33 +182,47 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
         busy_s += s.seconds
         cpu_s += s.cpu_s
 
+    def take(kind, k, sums):
+        """Book one item of the backend: a chunk (with its sums, or without when its group is
+        reduced on the workers) or a reduced group; then merge whatever is next in group order."""
+        nonlocal merged
+        if kind == "chunk":
+            if bar is not None:
+                bar.update(ranges[k][1] - ranges[k][0])
+            if sums is not None:
+                # a chunk that came back whole: its group is reduced here, in chunk order
+                account(sums)
+                g = group_of[k]
+                waiting.setdefault(g, {})[k] = sums
+                if len(waiting[g]) == len(groups[g]):
+                    parts = waiting.pop(g)
+                    reduced[g] = reduce_chunks([parts[i] for i in groups[g]], n_pixels)
+        else:
+            # a group reduced on the workers
+            account(sums)
+            reduced[k] = sums
+        # merge in group order: the sums are added in the same order on every backend
+        while merged in reduced:
+            fold(reduced.pop(merged))
+            merged += 1
+
     stream = _items(backend, job, ranges, groups) if ranges else iter(())
+    ctrl_c = CtrlCBetweenChunks()
     try:
-        for item in stream:
-            if item is not None:
-                kind, k, sums = item
-                if kind == "chunk":
-                    if bar is not None:
-                        bar.update(ranges[k][1] - ranges[k][0])
-                    if sums is not None:
-                        # a chunk that came back whole: its group is reduced here, in chunk order
-                        account(sums)
-                        g = group_of[k]
-                        waiting.setdefault(g, {})[k] = sums
-                        if len(waiting[g]) == len(groups[g]):
-                            parts = waiting.pop(g)
-                            reduced[g] = reduce_chunks([parts[i] for i in groups[g]], n_pixels)
-                else:
-                    # a group reduced on the workers
-                    account(sums)
-                    reduced[k] = sums
-                # merge in group order: the sums are added in the same order on every backend
-                while merged in reduced:
-                    fold(reduced.pop(merged))
-                    merged += 1
-            if deadline is not None and time.perf_counter() >= deadline and merged < len(groups):
-                stopped = "time limit"
-                break
+        with ctrl_c:
+            for item in stream:
+                if item is not None:
+                    take(*item)
+                if merged == len(groups):
+                    continue
+                if ctrl_c.requested:
+                    # Ctrl-C, recorded by the handler: stop between two items, every chunk taken
+                    # so far booked (interrupt.py says why not in the middle of one)
+                    stopped = "interrupted"
+                    break
+                if deadline is not None and time.perf_counter() >= deadline:
+                    stopped = "time limit"
+                    break
     except KeyboardInterrupt:
         stopped = "interrupted"
     except SchedulerLost as exc:

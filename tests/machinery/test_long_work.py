@@ -61,6 +61,28 @@ def test_ctrl_c_keeps_the_chunks_done_and_the_history_says_so():
     assert partial.stats["stopped"] == "interrupted" and np.isfinite(partial.image).all()
 
 
+def test_ctrl_c_while_a_chunk_is_being_merged_keeps_that_chunk(monkeypatch):
+    """A real SIGINT that arrives while the loop books the first chunk (here: while its group is
+    reduced) is taken after the booking: the chunk is in the film and in the history. Raised
+    where it arrived, it would drop the chunk taken off the queue (0 samples kept)."""
+    from renderer.engine import render as render_loop
+    reduce = render_loop.reduce_chunks
+
+    def reduce_after_ctrl_c(parts, n_pixels):
+        os.kill(os.getpid(), signal.SIGINT)
+        return reduce(parts, n_pixels)
+
+    monkeypatch.setattr(render_loop, "reduce_chunks", reduce_after_ctrl_c)
+    scene, integrator = _box(), make_integrator("path")
+    with pytest.raises(RenderInterrupted) as stop:
+        render_samples(scene, integrator, spp=32, seed=1, chunk=2048, group=1)
+    h = stop.value.result.history
+    assert 2048 <= h["samples"] < h["target_samples"] and h["runs"][-1]["stopped"] == "interrupted"
+    assert h["samples"] == sum(b - a for a, b in h["done"])
+    # the default handler is back once the render returned
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
 def test_time_limit_stops_between_chunks():
     scene, integrator = _box(), make_integrator("path")
     t0 = time.perf_counter()
