@@ -162,7 +162,9 @@ class AreaEmitter(Emitter):
         return {"type": "area", "radiance": rgb(self.radiance)}
 
     def bind(self, scene, index):
-        self.index = next(i for i, e in enumerate(scene.area_emitters) if e is self)
+        # the area emitters come first in `Scene.emitters`: its index is also the one into
+        # `scene.area_emitters` and the emitter table
+        self.index = index
         self.table = scene.emitter_triangles
         if self.texture is None:
             return

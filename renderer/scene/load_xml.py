@@ -251,10 +251,13 @@ class _Converter:
         scene.entry_where[key] = obj.where
 
     @staticmethod
-    def fresh_key(d: dict, base: str) -> str:
-        k = 0
+    def fresh_key(d: Located, base: str) -> str:
+        # the next free "base_k": counting on from the last one handed out keeps a scene of n
+        # unnamed shapes linear in n (the search from 0 was quadratic: 1000 lights, 0.4 s)
+        k = d.next_key.get(base, 0)
         while f"{base}_{k}" in d:
             k += 1
+        d.next_key[base] = k + 1
         return f"{base}_{k}"
 
     def include(self, el: _Element, scene: Located):

@@ -78,6 +78,8 @@ class Located(dict):
         self.entry_where: dict[str, Where] = {}
         self.generated: set[str] = set()
         self.aliases: dict[str, tuple[str, Where]] = {}
+        #: the next number to try for each base of a generated key (`fresh_key`)
+        self.next_key: dict[str, int] = {}
 
 
 def entry_where(d: dict, where: Where, key) -> Where:
