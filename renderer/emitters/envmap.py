@@ -7,7 +7,12 @@ Orientation (Mitsuba 3's, checked against it): a direction d in the emitter's lo
     u = atan2(d_x, −d_z) / 2π  (mod 1),     v = arccos(d_y) / π,
 
 so +Y is up (v = 0, the image's top row), u = 0 looks along −Z, ¼ along +X, ½ along +Z and
-¾ along −X. The radiance is the bilinear interpolation of the texels × `scale`: texel centres
+¾ along −X. to_world must be orthogonal (a rotation, or a rotation with a mirror, which Mitsuba
+turns the map by consistently). A scale or a shear is refused: Mitsuba then reads the map at
+the un-normalised A⁻¹d (v = arccos of a clamped, unscaled y) while its sampler returns the
+un-normalised A·d(u, v) with the unit-frame density, so its lookup and its sampler are two
+different maps (in one probe, a diffuse plane under a uniform scale 2 renders 1.75 with emitter
+sampling and 0.84 with BSDF sampling in Mitsuba 3.9): there is no single environment to match. The radiance is the bilinear interpolation of the texels × `scale`: texel centres
 in u sit at (i + ½)/W and wrap around, while rows are corner-aligned in v, row y at v = y/(H − 1).
 
 Sampling, as Mitsuba 3 does it: the density in (u, v) is proportional to the bilinear
@@ -56,13 +61,14 @@ def uv_to_direction(u: np.ndarray, v: np.ndarray):
 @register("emitter", "envmap")
 class EnvironmentMap(Emitter):
     """filename (EXR, HDR, PFM, or an 8-bit image, sRGB-decoded) or data (H, W, 3) linear rgb;
-    scale (default 1); to_world (4×4, a rotation: default identity). At most one environment
+    scale (default 1); to_world (4×4, orthogonal: a rotation, possibly mirrored; default
+    identity). At most one environment
     per scene, as in Mitsuba; radiance and sampling density are Mitsuba's.
 
     Parameters:
     - filename (string): the lat-long image, resolved against the scene file's folder
     - scale (float, 1.0): factor on the radiance
-    - to_world (transform, identity): a rotation of the map
+    - to_world (transform, identity): a rotation of the map, possibly with a mirror
     """
 
     flags = EmitterFlags.INFINITE
@@ -92,10 +98,11 @@ class EnvironmentMap(Emitter):
         self.height, self.width = data.shape[:2]
         m = np.eye(4) if to_world is None else np.asarray(to_world, np.float64).reshape(4, 4)
         r = m[:3, :3]
-        if not np.allclose(r @ r.T, np.eye(3), atol=1e-5) or np.linalg.det(r) <= 0:
-            raise ValueError("envmap to_world must be a rotation (no scale, shear or mirror)")
-        #: local → world rotation
-        self.rotation = r.copy()
+        if not np.allclose(r @ r.T, np.eye(3), atol=1e-5):
+            raise ValueError("envmap to_world must be orthogonal (a rotation or a mirror); scale and "
+                             "shear are refused: Mitsuba's lookup and its sampler disagree under them")
+        #: local → world, orthogonal (its transpose is its inverse; solid angle is preserved)
+        self.orientation = r.copy()
         self._flat = self.data.reshape(-1, 3).T.copy()          # (3, H·W)
         self._build_distribution()
 
@@ -117,7 +124,7 @@ class EnvironmentMap(Emitter):
         if self.filename is None:
             raise ValueError("an envmap made from an array has no file for Mitsuba; write it first")
         m = np.eye(4)
-        m[:3, :3] = self.rotation
+        m[:3, :3] = self.orientation
         return {"type": "envmap", "filename": self.filename, "scale": self.scale,
                 "to_world": transform(m)}
 
@@ -130,7 +137,7 @@ class EnvironmentMap(Emitter):
     # -----------------------------------------------------------------------------------------
 
     def to_local(self, d: np.ndarray) -> np.ndarray:
-        return self.rotation.T @ np.asarray(d, np.float64)
+        return self.orientation.T @ np.asarray(d, np.float64)
 
     def _lookup(self, u, v) -> np.ndarray:
         """Bilinear radiance (3, n) float32 at (u, v), without `scale`."""
@@ -202,7 +209,7 @@ class EnvironmentMap(Emitter):
             return np.zeros((3, n), np.float32), np.zeros(n, np.float32), np.zeros((3, n), np.float32)
         u, v = self.sample_uv(u2)
         d_local, _ = uv_to_direction(u, v)
-        d = (self.rotation @ d_local).astype(np.float32)
+        d = (self.orientation @ d_local).astype(np.float32)
         # density and radiance of the float32 direction returned, so that they equal pdf(d)
         # and eval(d) even where rounding moves d across a cell boundary
         pdf = self.pdf(d).astype(np.float64)

@@ -3,9 +3,11 @@
 - closed forms: on a map coded by direction (a different colour per face of the cube of axes)
   the probes ±X, ±Y, ±Z return the texels Mitsuba's convention puts there (u = 0 looks along
   −Z, ¼ along +X, ½ along +Z, ¾ along −X, v = 0 is +Y); rows are corner-aligned in v, texel
-  centres in u wrap around; `scale` multiplies; to_world rotates;
+  centres in u wrap around; `scale` multiplies; to_world rotates, a mirror mirrors; a scale or a
+  shear is refused with a located one-line error, and a probe of Mitsuba shows why (its sampler
+  and its lookup are two different maps then);
 - Mitsuba: eval on random directions of a random map with a rotated to_world and a scale
-  equals Mitsuba's `envmap` eval to float32 rounding, and the sampling density equals
+  (and a rotated, mirrored one) equals Mitsuba's `envmap` eval to float32 rounding, and the sampling density equals
   Mitsuba's pdf_direction (the bilinear interpolant of luminance × sin θ, rtol 1e-4);
 - the sampler: χ² of its directions against its pdf on structured maps (a bright texel, a
   bright pole row, a black half) in the map's (u, v), from a rotated frame, and on the sphere
@@ -13,13 +15,19 @@
   returned L/p is eval/pdf of the direction returned; pdf integrates to 1 over the sphere;
   the mean of L/p over its own samples is the map's integral ∫ L dω computed here (Welch).
 """
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from renderer.emitters.envmap import EnvironmentMap, direction_to_uv, uv_to_direction
+from renderer.scene.errors import SceneError
+from renderer.scene.load_xml import load_string
 from renderer.verify import chi2_planar, chi2_sphere, z_test_mean
 
 from .mitsuba_kit import mitsuba_scalar
+
+SKY = Path(__file__).resolve().parents[2] / "reference" / "scenes" / "maps" / "sky.exr"
 
 
 def rotation(axis, degrees):
@@ -56,18 +64,68 @@ def test_orientation_follows_mitsuba():
     # to_world: rotating the map by 90° about +Y brings what was at −Z to +X... (x → z)
     turned = EnvironmentMap(data=data, scale=2.0, to_world=rotation((0, 1, 0), 90))
     np.testing.assert_allclose(turned.eval(np.array([[-1.0], [0], [0]]))[:, 0], probe((0, 0, -1)), atol=1e-5)
-    with pytest.raises(ValueError, match="rotation"):
-        EnvironmentMap(data=data, to_world=np.diag([2.0, 1, 1, 1]))
+    # a mirror is orthogonal: x → −x reads at +X what the unmirrored map has at −X
+    mirrored = EnvironmentMap(data=data, scale=2.0, to_world=np.diag([-1.0, 1, 1, 1]))
+    np.testing.assert_allclose(mirrored.eval(np.array([[1.0], [0], [0]]))[:, 0], probe((-1, 0, 0)), atol=1e-5)
+
+
+SHEAR = np.array([[1, 0.5, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+
+@pytest.mark.parametrize("to_world", [np.diag([2.0, 1, 1, 1]), np.diag([2.0, 2, 2, 1]), SHEAR],
+                         ids=["scale-x", "uniform-scale", "shear"])
+def test_scale_and_shear_are_refused_with_the_file_and_element(to_world):
+    matrix = " ".join(f"{x:g}" for x in to_world.ravel())
+    xml = f"""<scene version="3.0.0"><emitter type="envmap" id="sky">
+      <string name="filename" value="{SKY}"/><transform name="to_world"><matrix value="{matrix}"/></transform>
+    </emitter></scene>"""
+    with pytest.raises(SceneError, match="orthogonal") as info:
+        load_string(xml, source="scaled-sky.xml")
+    text = str(info.value)
+    assert "scaled-sky.xml" in text and "envmap" in text and "\n" not in text.strip()
 
 
 @pytest.mark.mitsuba
-def test_eval_matches_mitsuba(tmp_path):
+def test_mitsuba_scaled_envmap_is_two_maps():
+    """Why a scale or shear is refused: under to_world = scale(2, 1, 1) Mitsuba's sampler returns
+    un-normalised directions A·d(u, v), and its lookup along the unit direction of such a sample
+    is not the radiance the sample carries (weight·pdf), so light reaching a point depends on
+    whether the path found it by emitter or by BSDF sampling. A rotation keeps both equal."""
+    mi = mitsuba_scalar()
+    data = np.ones((8, 16, 3), np.float32)
+    data[:, :, 0] += np.linspace(0, 3, 8)[:, None]
+    rng = np.random.default_rng(21)
+
+    def probe(m):
+        env = mi.load_dict({"type": "envmap", "bitmap": mi.Bitmap(data), "to_world": mi.ScalarTransform4f(m.tolist())})
+        norms, mismatch = [], []
+        for u in rng.random((40, 2)):
+            ds, weight = env.sample_direction(mi.Interaction3f(), mi.Point2f(*u))
+            d = np.array(ds.d)
+            si = mi.SurfaceInteraction3f()
+            si.wi = mi.Vector3f(*(-d / np.linalg.norm(d)))
+            norms.append(np.linalg.norm(d))
+            mismatch.append(abs(np.array(env.eval(si))[0] / (np.array(weight)[0] * ds.pdf) - 1))
+        return max(abs(np.array(norms) - 1)), max(mismatch)
+
+    norm_err, mismatch = probe(rotation((0.3, 1.0, 0.2), 40))
+    assert norm_err < 1e-5 and mismatch < 1e-4
+    norm_err, mismatch = probe(np.diag([2.0, 1, 1, 1]))
+    assert norm_err > 0.1 and mismatch > 0.05
+
+
+MIRROR_Z = np.diag([1.0, 1, -1, 1])
+
+
+@pytest.mark.mitsuba
+@pytest.mark.parametrize("mirrored", [False, True], ids=["rotation", "rotation-and-mirror"])
+def test_eval_matches_mitsuba(tmp_path, mirrored):
     mi = mitsuba_scalar()
     rng = np.random.default_rng(3)
     img = rng.random((6, 10, 3)).astype(np.float32)
     img[2, 3] = 40
     mi.Bitmap(img).write(str(tmp_path / "env.exr"))
-    m = rotation((0.3, 1.0, 0.2), 40)
+    m = rotation((0.3, 1.0, 0.2), 40) @ (MIRROR_Z if mirrored else np.eye(4))
     theirs = mi.load_dict({"type": "envmap", "filename": str(tmp_path / "env.exr"), "scale": 2.5,
                            "to_world": mi.ScalarTransform4f(m.tolist())})
     ours = EnvironmentMap(tmp_path / "env.exr", scale=2.5, to_world=m)
@@ -82,16 +140,17 @@ def test_eval_matches_mitsuba(tmp_path):
 
 
 @pytest.mark.mitsuba
-def test_sampling_density_matches_mitsuba(tmp_path):
+@pytest.mark.parametrize("mirrored", [False, True], ids=["rotation", "rotation-and-mirror"])
+def test_sampling_density_matches_mitsuba(tmp_path, mirrored):
     """Mitsuba's envmap draws directions by the bilinear interpolant of luminance × sin θ; its
     pdf_direction equals ours at random directions (away from the poles, where a float32
-    sin θ loses digits), for a rotated map with a bright texel."""
+    sin θ loses digits), for a rotated (and a rotated, mirrored) map with a bright texel."""
     mi = mitsuba_scalar()
     rng = np.random.default_rng(13)
     img = (rng.random((7, 12, 3)) ** 3 * 4).astype(np.float32)
     img[2, 3] = 40
     mi.Bitmap(img).write(str(tmp_path / "env.exr"))
-    m = rotation((0.3, 1.0, 0.2), 40)
+    m = rotation((0.3, 1.0, 0.2), 40) @ (MIRROR_Z if mirrored else np.eye(4))
     scene = mi.load_dict({"type": "scene", "env": {
         "type": "envmap", "filename": str(tmp_path / "env.exr"), "scale": 2.5,
         "to_world": mi.ScalarTransform4f(m.tolist())}})
@@ -99,7 +158,7 @@ def test_sampling_density_matches_mitsuba(tmp_path):
     ours = EnvironmentMap(tmp_path / "env.exr", scale=2.5, to_world=m)
     d = rng.normal(size=(3, 400))
     d /= np.linalg.norm(d, axis=0)
-    away = np.abs((ours.rotation.T @ d)[1]) < 0.995
+    away = np.abs((ours.orientation.T @ d)[1]) < 0.995
     want = []
     for j in np.flatnonzero(away):
         it = mi.Interaction3f()
@@ -148,7 +207,7 @@ def test_sampler_chi2_and_weights(name):
     rng = np.random.default_rng(8)
     uu, vv = rng.random(1000), 0.02 + 0.96 * rng.random(1000)
     d, sin_t = uv_to_direction(uu, vv)
-    np.testing.assert_allclose(env.pdf(env.rotation @ d), env.pdf_uv(uu, vv) / (2 * np.pi ** 2 * sin_t),
+    np.testing.assert_allclose(env.pdf(env.orientation @ d), env.pdf_uv(uu, vv) / (2 * np.pi ** 2 * sin_t),
                                rtol=2e-5)
     rng = np.random.default_rng(6)
     d, p, ratio = env.sample(rng.random((2, 100_000)))
@@ -159,7 +218,7 @@ def test_sampler_chi2_and_weights(name):
     # of a grey check: here the first channel), computed by quadrature over (u, v)
     U, V = np.meshgrid((np.arange(1024) + 0.5) / 1024, (np.arange(512) + 0.5) / 512)
     w, sin_t = uv_to_direction(U.ravel(), V.ravel())
-    world = env.rotation @ w
+    world = env.orientation @ w
     integral = float((env.eval(world)[0] * sin_t).mean() * 2 * np.pi ** 2)
     res = z_test_mean(ratio[0].astype(np.float64), integral, alpha=0.01, m=len(MAPS))
     assert res.passed, f"{name}: ∫ L dω by sampling vs quadrature: {res.message}"
