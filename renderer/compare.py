@@ -77,8 +77,10 @@ def write_comparison_images(a, b, out_dir, stem: str, z_pixel=None, ours_and_ref
 
 
 def compare_images(a, var_a, b, var_b, alpha: float = 0.01, threshold: float | None = None,
-                   method: str = "binomial", sum_var_b=None, sum_var_a=None):
-    """Metrics of `a` against the reference `b` and the verdict.
+                   method: str = "binomial", sum_var_b=None, sum_var_a=None, terms_a=None,
+                   terms_b=None, filter_radius: float = 0.5):
+    """Metrics of `a` against the reference `b` and the verdict (the last five arguments go to
+    `image_z_test`).
 
     Returns (agree: bool | None, lines: list[str], test: ImageTestResult | None). agree is None
     when there is nothing to judge by (no variance on one side and no threshold).
@@ -100,7 +102,8 @@ def compare_images(a, var_a, b, var_b, alpha: float = 0.01, threshold: float | N
     if var_a is not None and var_b is not None:
         test = metrics.image_z_test(a, np.asarray(var_a)[..., :3], b, np.asarray(var_b)[..., :3],
                                     alpha=alpha, method=method, sum_var_b=sum_var_b,
-                                    sum_var_a=sum_var_a)
+                                    sum_var_a=sum_var_a, terms_a=terms_a, terms_b=terms_b,
+                                    filter_radius=filter_radius)
         lines.append(f"  {test.message}")
         verdicts.append(test.passed)
     if threshold is not None:
@@ -119,7 +122,8 @@ def _test_name() -> str:
 
 def assert_images_agree(ours, ours_var, ref, ref_var, name: str | None = None, out_dir=None,
                         alpha: float = 0.01, request=None, method: str = "binomial",
-                        sum_var_ref=None, sum_var_ours=None):
+                        sum_var_ref=None, sum_var_ours=None, terms_ours=None, terms_ref=None,
+                        filter_radius: float = 0.5):
     """Assert that `ours` and the reference agree by the statistical image test.
 
     On failure, writes NAME-ours.png, NAME-reference.png, NAME-diff.png, NAME-reldiff.png and
@@ -128,11 +132,15 @@ def assert_images_agree(ours, ours_var, ref, ref_var, name: str | None = None, o
     message and the metrics. NAME defaults to the running test's name. sum_var_ref: the
     reference's image-sum variance per channel when its pixels are correlated (see
     `image_z_test`'s sum_var_b); sum_var_ours the same for `ours` (a particle tracer's
-    `stats["image_sum_variance"]`). Returns the test result.
+    `stats["image_sum_variance"]`). terms_ours / terms_ref: the float32 terms one render of
+    each side adds into a pixel, and filter_radius the films' reconstruction filter radius in
+    pixels (see `image_z_test`). Returns the test result.
     """
     name = re.sub(r"[^A-Za-z0-9_.-]+", "_", name) if name else _test_name()
     agree, lines, test = compare_images(ours, ours_var, ref, ref_var, alpha=alpha, method=method,
-                                        sum_var_b=sum_var_ref, sum_var_a=sum_var_ours)
+                                        sum_var_b=sum_var_ref, sum_var_a=sum_var_ours,
+                                        terms_a=terms_ours, terms_b=terms_ref,
+                                        filter_radius=filter_radius)
     if agree is None:
         raise ValueError("assert_images_agree needs the variance of both images")
     if agree:

@@ -27,8 +27,8 @@ from .stats import sidak
 ndimage = lazy_module("scipy.ndimage")
 _sps = lazy_module("scipy.stats")
 
-__all__ = ["RELMSE_EPSILON", "EDGE_RATIO", "EXACT_RTOL", "EXACT_ATOL", "FLOOR_WINDOW",
-           "MIN_NOISY_FRACTION", "rmse", "mse", "relmse", "ssim", "edge_mask", "rmse_masked",
+__all__ = ["RELMSE_EPSILON", "EDGE_RATIO", "FLOAT32_UNIT_ROUNDOFF", "EXACT_RTOL", "EXACT_ATOL", "FLOOR_WINDOW",
+           "MIN_NOISY_FRACTION", "float32_mean_rtol", "float32_terms", "filter_reach", "rmse", "mse", "relmse", "ssim", "edge_mask", "rmse_masked",
            "luminance", "ImageTestResult", "image_z_test"]
 
 #: ε in relMSE = mean((a − b)² / (b² + ε))
@@ -36,9 +36,12 @@ RELMSE_EPSILON = 1e-2
 #: a pixel is an edge pixel when the reference's luminance varies by more than this many times
 #: the image's mean luminance inside its 3 × 3 neighbourhood (see `edge_mask`)
 EDGE_RATIO = 8.0
-#: relative tolerance for pixels without noise on either side: float32 rounding of a pixel
-#: accumulated in float32 over up to 2^8 samples (2^-24 · 2^8, the worst case; a reference
-#: chunk has 256), and far more samples in the typical case where rounding errors cancel
+#: the unit roundoff of float32, u = 2^-24: a float32 operation's result is exact · (1 + δ), |δ| ≤ u
+FLOAT32_UNIT_ROUNDOFF = 2.0**-24
+#: the smallest relative tolerance for pixels without noise on either side: two float32 renderers
+#: evaluating the same value per sample (a texture lookup, a colour conversion) and accumulating
+#: it over a few samples differ by a few hundred ulps at most; this is also the tolerance when
+#: no term counts are given: `float32_mean_rtol` for 2^7 terms is 2 · 2^7 · 2^-24 to first order
 EXACT_RTOL = 2.0**-16
 #: absolute tolerance for noise-free pixels, for values near zero
 EXACT_ATOL = 1e-7
@@ -47,6 +50,42 @@ FLOOR_WINDOW = 7
 #: a pixel without noise of its own is tested only if at least this fraction of its window has
 #: noise on that side (17 of 49 pixels): a floor from fewer rests on a handful of samples
 MIN_NOISY_FRACTION = 1 / 3
+
+
+def float32_mean_rtol(n_terms) -> float:
+    """The relative error bound of a pixel computed in float32 as Σ w_i·L_i / Σ w_i over n
+    terms with positive weights (n = 1 with unit weights: a plain mean).
+
+    Recursive summation of n terms in float32 returns Σ x_i (1 + θ_i) with |θ_i| ≤ γ_{n−1},
+    γ_k = k·u / (1 − k·u), u = 2^-24 (Higham, Accuracy and Stability of Numerical Algorithms,
+    §4.2); with every x_i ≥ 0 the error of the sum is at most γ_{n−1} times the sum itself.
+    Each term w_i·L_i of the numerator meets at most n roundings (its product and n − 1
+    additions), the weights' sum n − 1, the division one: 2n factors (1 + δ)^±1 with |δ| ≤ u,
+    whose product is 1 + θ with |θ| ≤ γ_{2n} (Higham's Lemma 3.1). So the computed pixel is the
+    exact weighted mean times (1 + θ), |θ| ≤ γ_{2n}, whatever the weights. The mean of K such
+    chunk images in float64 keeps the bound (a mean of values within it is within it).
+    γ_{2n} for n = 2^7 is EXACT_RTOL (to 1 part in 2^16). It is a worst case: round-to-nearest
+    errors partly cancel, and the sky pixels of Mitsuba's 16-spp chunks with a gaussian filter
+    (n ≤ 400) were measured within 1.3e-6 of the exact value where the bound allows 4.8e-5.
+    """
+    k = 2.0 * float(n_terms) * FLOAT32_UNIT_ROUNDOFF
+    if not 0 <= k < 1:
+        raise ValueError(f"float32_mean_rtol needs 0 ≤ n_terms < 2^23, got {n_terms}")
+    return k / (1.0 - k)
+
+
+def float32_terms(spp_per_render: int, filter_radius: float) -> int:
+    """A bound on the terms a splatting film (Mitsuba's) adds into one pixel in one render: the
+    samples of every pixel whose area meets the filter's support, a square of side 2·radius
+    around the pixel centre, i.e. at most (2·radius + 1)² pixels' spp (the box filter's
+    radius ½ counts 4 pixels, a generous bound; the gaussian's radius 2 counts 25)."""
+    return int(np.ceil((2.0 * float(filter_radius) + 1.0) ** 2)) * int(spp_per_render)
+
+
+def filter_reach(filter_radius: float) -> int:
+    """How many pixels away a pixel's samples can land: ⌈radius − ½⌉ (0 for the box filter,
+    1 for the tent, 2 for the gaussian of σ = ½)."""
+    return max(0, int(np.ceil(float(filter_radius) - 0.5 - 1e-9)))
 
 
 def _pair(a, b) -> tuple[np.ndarray, np.ndarray]:
@@ -220,7 +259,8 @@ def _simes(p: np.ndarray, alpha: float) -> tuple[float, int]:
 
 def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0.001,
                  method: str = "binomial", window: int = FLOOR_WINDOW,
-                 n_worst: int = 5, sum_var_b=None, sum_var_a=None) -> ImageTestResult:
+                 n_worst: int = 5, sum_var_b=None, sum_var_a=None, terms_a=None,
+                 terms_b=None, filter_radius: float = 0.5) -> ImageTestResult:
     """Do images `a` and `b` (each the mean of independent samples) have the same expectation?
 
     a, b: (H, W, C) pixel means; var_a, var_b: the variance of each pixel mean (s² / N), or
@@ -239,12 +279,24 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
       a correct render a pixel fails at most about alpha_pixel of the time, usually less. The
       floor needs about one non-zero sample per pixel on average; below that (e.g. 16 spp of a
       BSDF-sampled path tracer in the Cornell box) correct renders are rejected.
-    - r = EXACT_RTOL · max(|a|, |b|) + EXACT_ATOL: float rounding.
+    - r = max(EXACT_RTOL · max(|a|, |b|), ρ_a·|a| + ρ_b·|b|) + EXACT_ATOL: float rounding,
+      where ρ = float32_mean_rtol(terms) is the error bound of a float32 weighted mean of
+      `terms_a` / `terms_b` terms (the most float32 terms one render of that side adds into a
+      pixel, see `float32_terms`; None: 0, a side that sums in float64). A side is noise-free
+      at a pixel when its variance is at most (max(EXACT_RTOL, ρ) · value)².
     Special pixels:
     - noise-free on both sides (a pixel that sees only the sky, or only the inside of a light,
       in both images): no statistics, the values must agree within r (plus z_crit times the
       square root of their own variances, for a channel whose tiny noise is below the
-      noise-free rule), and any that do not fail the test outright;
+      noise-free rule), and any that do not fail the test outright. Except, with a
+      reconstruction filter wider than a pixel (`filter_radius` > ½, in pixels), within
+      filter_reach(filter_radius) pixels of a pixel with noise on either side: there a pixel's
+      samples land on its noisy neighbours with a small density (the gaussian of σ = ½ puts
+      2.4e-3 of them more than 1.4 pixels below the centre), a few hundred samples often miss
+      them all, and
+      "every sample was equal" is luck, not a noise-free pixel (Mitsuba splats every sample
+      into its neighbours and sees the same tail with noise of its own). Such pixels are
+      tested as quiet-by-luck pixels below, with the variance floors;
     - noise-free on one side, in its whole window, while the other side is noisy: there is no
       variance to test that side with; such pixels are left out of the count (n_untestable) but
       stay in the image sums.
@@ -299,12 +351,21 @@ def image_z_test(a, var_a, b, var_b, alpha: float = 0.01, alpha_pixel: float = 0
         raise ValueError("variances must not be negative")
 
     # --- per-pixel z with the variance floors ---
-    rounding = EXACT_RTOL * np.maximum(np.abs(a), np.abs(b)) + EXACT_ATOL
+    acc_a = 0.0 if terms_a is None else float32_mean_rtol(terms_a)
+    acc_b = 0.0 if terms_b is None else float32_mean_rtol(terms_b)
+    rounding = np.maximum(EXACT_RTOL * np.maximum(np.abs(a), np.abs(b)),
+                          acc_a * np.abs(a) + acc_b * np.abs(b)) + EXACT_ATOL
     # noise-free: a spread within the rounding of its own value (the absolute part of `rounding`
     # is for comparing values near 0, not for calling a faint but noisy pixel noise-free)
-    quiet_a = var_a <= (EXACT_RTOL * np.abs(a)) ** 2
-    quiet_b = var_b <= (EXACT_RTOL * np.abs(b)) ** 2
+    quiet_a = var_a <= (max(EXACT_RTOL, acc_a) * np.abs(a)) ** 2
+    quiet_b = var_b <= (max(EXACT_RTOL, acc_b) * np.abs(b)) ** 2
     exact = quiet_a & quiet_b
+    reach = filter_reach(filter_radius)
+    if reach:
+        # quiet within the filter's reach of noise: quiet by luck, not noise-free
+        near_noise = ndimage.maximum_filter(~exact, size=(2 * reach + 1, 2 * reach + 1, 1),
+                                            mode="nearest")
+        exact &= ~near_noise
     floor_a = _variance_floor(var_a, window)
     floor_b = _variance_floor(var_b, window)
     enough = int(np.ceil(MIN_NOISY_FRACTION * window * window))

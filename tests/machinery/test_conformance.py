@@ -22,7 +22,7 @@ from renderer.scene.load_dict import load_dict
 from renderer.scene.load_xml import load_string
 from renderer.scene.transform import look_at
 from renderer.verify import sidak
-from renderer.verify.metrics import image_z_test
+from renderer.verify.metrics import float32_terms, image_z_test
 
 try:
     import mitsuba  # noqa: F401
@@ -35,6 +35,8 @@ needs_mitsuba = [pytest.mark.mitsuba,
 
 RES = 16
 SPP = 256
+#: Mitsuba renders each example as CHUNKS renders of SPP / CHUNKS samples
+CHUNKS = 16
 
 
 def rgb(*v):
@@ -340,7 +342,7 @@ def test_every_registered_plugin_has_an_example():
                              "add one to EXAMPLES in tests/machinery/test_conformance.py")
 
 
-def _mitsuba_chunks(mi, mi_scene, spp, chunks=16, seed=7):
+def _mitsuba_chunks(mi, mi_scene, spp, chunks=CHUNKS, seed=7):
     """Mean and variance of the mean of every film channel (Mitsuba's order), from `chunks`
     renders of spp / chunks samples, and the variance of the image sum per channel from the
     chunks' image sums (what a splatting integrator's correlated pixels need)."""
@@ -383,10 +385,15 @@ def test_plugin_conforms_to_mitsuba(key, tmp_path, request):
     splats = "image_sum_variance" in result.stats
     sums = dict(sum_var_ref=sum_variance[:3], sum_var_ours=result.stats["image_sum_variance"]) \
         if splats else {}
+    # Mitsuba's float32 film adds every sample within the filter's radius into a pixel; ours
+    # sums in float64
+    radius = ours.camera.film.rfilter.radius
+    rounding = dict(terms_b=float32_terms(SPP // CHUNKS, radius), filter_radius=radius)
     # the colour (with the failure pictures), then every channel at once
-    assert_images_agree(image, var, mean, variance, name=request.node.name,
-                        alpha=ALPHA, request=request, **sums)
-    verdict = image_z_test(image, var, mean, variance, alpha=ALPHA,
+    assert_images_agree(image, var, mean, variance, name=request.node.name, alpha=ALPHA,
+                        request=request, terms_ref=rounding["terms_b"], filter_radius=radius,
+                        **sums)
+    verdict = image_z_test(image, var, mean, variance, alpha=ALPHA, **rounding,
                            **({"sum_var_b": sum_variance, "sum_var_a": sums["sum_var_ours"]}
                               if splats else {}))
     assert verdict.passed, f"channels {names}: {verdict.message}"

@@ -229,6 +229,68 @@ def test_noise_free_pixels_compare_within_float32_rounding():
     assert (bad.worst[0]["row"], bad.worst[0]["col"]) == (5, 5)
 
 
+def test_the_float32_bound_holds_for_float32_sums_and_follows_the_number_of_terms():
+    """float32_mean_rtol(n) bounds the error of a float32 weighted mean of n terms (sums
+    accumulated one term at a time, as a film does), and the image test given the term count
+    accepts such an error where the fixed 2⁻¹⁶ would not, while a 1e-3 difference still fails."""
+    rng = np.random.default_rng(8)
+    for n in (16, 256, 4096):
+        for value in (0.14, 0.4, 18.387):
+            w = rng.uniform(0.01, 1.0, n).astype(np.float32)
+            v = np.float32(value)
+            num = np.add.accumulate(w * v, dtype=np.float32)[-1]
+            den = np.add.accumulate(w, dtype=np.float32)[-1]
+            got = float(np.float32(num / den))
+            assert abs(got / float(v) - 1) <= metrics.float32_mean_rtol(n)
+    assert metrics.float32_mean_rtol(2**7) == pytest.approx(metrics.EXACT_RTOL, rel=1e-4)
+    # a box-filtered pixel of 4096 samples of 0.14 summed in float32: 5.6e-5 off, beyond 2⁻¹⁶
+    v = np.float32(0.14)
+    mean32 = float(np.add.accumulate(np.full(4096, v, np.float32), dtype=np.float32)[-1] / 4096)
+    assert 2.0**-16 < abs(mean32 / float(v) - 1) <= metrics.float32_mean_rtol(4096)
+    rng = np.random.default_rng(9)
+    mu = _truth(16, 16)
+    a, va = _gaussian_estimate(mu, 64, rng)
+    b, vb = _gaussian_estimate(mu, 64, rng)
+    a[4:12, 4:12], va[4:12, 4:12] = float(v), 0.0      # a closed form of the noise-free block
+    b[4:12, 4:12], vb[4:12, 4:12] = mean32, 0.0        # the float32 film's value
+    assert not metrics.image_z_test(a, va, b, vb).passed
+    ok = metrics.image_z_test(a, va, b, vb, terms_b=4096)
+    assert ok.passed and ok.n_exact == 64, ok.message
+    b[7, 7] = float(v) * (1 + 1e-3)
+    bad = metrics.image_z_test(a, va, b, vb, terms_b=4096)
+    assert not bad.passed and bad.n_exact_fail == 1, bad.message
+
+
+def test_quiet_pixels_within_a_wide_filters_reach_of_noise_are_not_noise_free():
+    """Found on the gaussian-filter conformance example: a sky pixel 1-2 pixels above the
+    horizon gets 1e-4 of its filter weight from the floor. Mitsuba splats every sample and sees
+    it (0.39995, with a spread of its own below the noise-free rule); our 256 samples of that
+    pixel, drawn from the filter, all missed it (0.4, variance 0). With the filter's radius the
+    pixel is tested with the variance floors; a difference of 1e-3 farther from the noise than
+    the filter reaches still fails as a noise-free pixel, and within reach a difference of many
+    floor standard deviations still fails."""
+    rng = np.random.default_rng(10)
+    mu = _truth(16, 16)
+    a, va = _gaussian_estimate(mu, 64, rng)
+    b, vb = _gaussian_estimate(mu, 64, rng)
+    for img, var in ((a, va), (b, vb)):                 # the sky: rows 0-7 without noise
+        img[:8], var[:8] = 0.4, 0.0
+    b[7, 3:6] = 0.4 * (1 - 1.2e-4)                      # the tail of the filter, seen by Mitsuba
+    vb[7, 3:6] = (1.2e-5 * 0.4) ** 2
+    assert not metrics.image_z_test(a, va, b, vb).passed          # box filter: exact rule
+    ok = metrics.image_z_test(a, va, b, vb, filter_radius=2.0)
+    assert ok.passed and ok.n_exact == 16 * 6, ok.message        # rows 0-5 stay noise-free
+    far = b.copy()
+    far[5, 8] = 0.4 * (1 + 1e-3)                        # three rows above the noise
+    assert metrics.image_z_test(a, va, far, vb, filter_radius=2.0).n_exact_fail == 1
+    near = b.copy()
+    floor = np.sqrt(metrics._variance_floor(va + vb, metrics.FLOOR_WINDOW)[7, 8, 0])
+    near[7, 8] = 0.4 + 8 * floor
+    assert not metrics.image_z_test(a, va, near, vb, filter_radius=2.0).passed
+    assert metrics.filter_reach(0.5) == 0 and metrics.filter_reach(1.0) == 1
+    assert metrics.filter_reach(2.0) == 2 and metrics.filter_reach(1.5) == 1
+
+
 def test_nearly_noise_free_channels_compare_within_their_own_noise():
     """A channel whose relative spread (4e-6) is below the noise-free rule (2⁻¹⁶ = 1.5e-5) is
     compared within its own standard deviations, not within rounding alone (found on the
