@@ -55,6 +55,13 @@ class MomentIntegrator(Integrator):
         copy.type = self.type
         return copy
 
+    def check_render(self, scene, spp: int) -> None:
+        """What the nested integrators check before a render (and the sample count they need)."""
+        for _, child in self.nested:
+            check = getattr(child, "check_render", None)
+            if check is not None:
+                check(scene, spp)
+
     def radiance(self, scene, origins, directions, sampler):
         moments, image = [], None
         for _, child in self.nested:

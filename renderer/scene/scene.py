@@ -43,8 +43,8 @@ class Mesh:
     exterior: object | None = None
     #: mesh attributes for `mesh_attribute` textures: {"vertex_NAME": (V, C), "face_NAME": (F, C)}
     attributes: dict | None = None
-    #: one of Mitsuba's exactly intersected shapes (sphere, disk, rectangle, cylinder),
-    #: triangulated here
+    #: one of Mitsuba's exactly intersected shapes (sphere, disk, cylinder), triangulated
+    #: here; Mitsuba's other shapes are meshes (obj, ply, serialized, rectangle, cube)
     analytic: bool = False
 
     def __post_init__(self):
@@ -240,7 +240,14 @@ class Scene:
             if not hasattr(self, "tri_uv0"):
                 self._build_uv(force=True)
 
-    def _build_uv(self, force: bool = False):
+    def require_tangents(self):
+        """Build the surface tangents ∂p/∂u, ∂p/∂v (and the uv) even if no BSDF reads them
+        (the `dp_du`, `dp_dv`, `duv_dx`, `duv_dy` AOVs)."""
+        with _UV_LOCK:
+            if not hasattr(self, "tri_dp_du"):
+                self._build_uv(force=True, tangents=True)
+
+    def _build_uv(self, force: bool = False, tangents: bool = False):
         """Texture coordinates, only when some BSDF or area emitter reads a texture (`needs_uv`): per-triangle
         corner uv `tri_uv0/1/2` (2, T) (a mesh's vertex uv, else the barycentric corners
         (0, 0), (1, 0), (0, 1)), and `uv_maps` = [(triangle range, function, world-to-object,
@@ -275,7 +282,7 @@ class Scene:
         self.tri_uv0, self.tri_uv1, self.tri_uv2 = (
             np.ascontiguousarray(np.concatenate(c).T, np.float32) for c in corners)
         self._build_attributes()
-        if self.needs_tangents:
+        if self.needs_tangents or tangents:
             from ..uv_maps import triangle_tangents
 
             dp_du, dp_dv, valid = triangle_tangents(self.tri_e1.T.astype(np.float64),

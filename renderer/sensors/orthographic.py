@@ -81,6 +81,16 @@ class OrthographicCamera(PerspectiveCamera):
                                 target.astype(np.float32),
                                 np.where(on_film, 1.0 / a_px, 0.0).astype(np.float32))
 
+    def ray_differentials(self, origins: np.ndarray, directions: np.ndarray):
+        """The rays one pixel to the right and one pixel down (see the perspective camera's):
+        the same direction from an origin moved by one pixel of the film, 2/width of camera
+        space's x (or y) carried to the world by to_world (with its scale)."""
+        o = np.asarray(origins, np.float64)
+        d = np.asarray(directions, np.float64)
+        step = 2.0 / self.full_width
+        A = self.to_world[:3, :3]
+        return o, d, o - A[:, 0:1] * step, d, o - A[:, 1:2] * step, d
+
     def generate_rays(self, film_xy: np.ndarray):
         """Rays through film positions `film_xy` (2, n) in [0, 1]² (0 at the top-left).
 

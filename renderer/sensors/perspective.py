@@ -157,6 +157,25 @@ class PerspectiveCamera:
         o = self.to_world[:3, 3:4].astype(f32) + d * (f32(self.near_clip) / inv_len)
         return o, d
 
+    def ray_differentials(self, origins: np.ndarray, directions: np.ndarray):
+        """Camera rays (3, n) and their neighbours one pixel to the right and one pixel down
+        (Mitsuba's ray differentials, before their scaling by 1/√spp): (o, d, o_x, d_x, o_y,
+        d_y), each (3, n) float64. The neighbours start where the ray does (on the near-clip
+        plane, as Mitsuba's) in the direction of the film point one pixel over: on the plane
+        z = 1 of camera space a pixel is 2·tan(fov_x/2)/width wide and as high, and +x is
+        left, so both steps subtract."""
+        R = self._rotation.astype(np.float64)
+        o = np.asarray(origins, np.float64)
+        c = R.T @ np.asarray(directions, np.float64)
+        x, y = c[0] / c[2], c[1] / c[2]
+        step = 2.0 * self.tan_half_x / self.full_width
+
+        def direction(px, py):
+            d = R[:, 0:1] * px + R[:, 1:2] * py + R[:, 2:3]
+            return d / np.sqrt((d * d).sum(0))
+
+        return o, direction(x, y), o, direction(x - step, y), o, direction(x, y - step)
+
     def pixel_rays(self, sampler, pixels: np.ndarray | None = None):
         """One box-filtered camera ray per pixel.
 

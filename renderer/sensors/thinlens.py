@@ -72,6 +72,12 @@ class ThinLensCamera(PerspectiveCamera):
         return (p * np.float32(self.aperture_radius)).astype(np.float32)
         # END EXERCISE
 
+    def ray_differentials(self, origins, directions):
+        """Not given: a lens ray's neighbours depend on its lens point, which an integrator
+        does not see (the aov integrator's duv_dx/duv_dy need them)."""
+        raise ValueError("aov: duv_dx and duv_dy need ray differentials, which the thinlens "
+                         "sensor does not give (the perspective and orthographic sensors do)")
+
     def pixel_rays(self, sampler, pixels=None):
         from ..samplers import as_stream
 

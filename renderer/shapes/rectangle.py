@@ -21,5 +21,5 @@ class Rectangle(Shape):
 
     object_triangles = staticmethod(geo.rectangle)
     uv_name = "rectangle"
-    #: Mitsuba intersects it exactly (one primitive: its AOV prim_index is 0)
-    analytic = True
+    #: not `analytic`: Mitsuba 3.9 makes it a mesh of these two triangles (measured:
+    #: `is_mesh()`, prim_index 0 and 1)

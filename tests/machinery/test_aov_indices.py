@@ -1,6 +1,7 @@
 """aov types prim_index and shape_index (`name.I`): the hit triangle's index within its shape
-and 1 + the shape's place in the scene (0 on a miss); Mitsuba's exactly intersected shapes
-(rectangle, sphere, disk, cylinder) have one primitive, index 0."""
+and 1 + the shape's place in Mitsuba's shape list (0 on a miss): the exactly intersected shapes
+(sphere, disk, cylinder: one primitive, index 0) first in the file's order, then the meshes
+(rectangle and cube are meshes in Mitsuba 3.9)."""
 from __future__ import annotations
 
 import numpy as np
@@ -48,9 +49,9 @@ def test_indices_of_two_shapes(tmp_path):
     img = result.image
     ok = whole(img)
     prim, shape = img[..., 0][ok], img[..., 1][ok]
-    # the rectangle behind (shape 1) is one primitive; the grid in front (shape 2) has 32
+    # the rectangle behind (shape 1) has two triangles; the grid in front (shape 2) has 32
     assert set(np.unique(shape)) == {1.0, 2.0}
-    assert np.all(prim[shape == 1] == 0)
+    assert set(np.unique(prim[shape == 1])) == {0.0, 1.0}
     grid = prim[shape == 2]
     assert grid.min() == 0 and grid.max() == 31 and len(np.unique(grid)) > 20
     # pixel (row 12, column 12) looks just below and right of the centre: x in [0, 0.5] is
@@ -71,4 +72,39 @@ def test_indices_are_mitsubas_on_a_mesh_file(tmp_path):
     ours = renderer.render(load_string(text, base_dir=tmp_path), spp=16, seed=0).image
     both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0)
     assert both.sum() > 100
+    np.testing.assert_array_equal(ours[both], theirs[both])
+
+
+EXACT_FIRST = ('<shape type="rectangle"><transform name="to_world"><scale value="3"/>'
+               '<translate z="-0.5"/></transform></shape>'
+               '<shape type="cylinder"><point name="p0" x="0.1" y="-0.6" z="0"/>'
+               '<point name="p1" x="1.1" y="-0.6" z="0"/><float name="radius" value="0.25"/>'
+               '</shape>'
+               '<shape type="sphere"><point name="center" x="-0.6" y="0.5" z="0"/>'
+               '<float name="radius" value="0.4"/></shape>'
+               '<shape type="disk"><transform name="to_world"><scale value="0.35"/>'
+               '<translate x="0.5" y="0.6" z="0.2"/></transform></shape>')
+
+
+def test_exactly_intersected_shapes_come_before_the_meshes():
+    scene = load_string(SCENE.format(shapes=EXACT_FIRST))
+    img = renderer.render(scene, spp=16, seed=2).image
+    ok = whole(img)
+    # cylinder, sphere, disk as written, then the rectangle written first
+    assert set(np.unique(img[..., 1][ok])) == {1.0, 2.0, 3.0, 4.0}
+    assert (img[16, 16, 1], img[7, 6, 1], img[6, 16, 1], img[20, 3, 1]) == (1, 2, 3, 4)
+    assert set(np.unique(img[..., 0][ok & (img[..., 1] < 4)])) == {0.0}
+    assert set(np.unique(img[..., 0][ok & (img[..., 1] == 4)])) == {0.0, 1.0}
+
+
+@pytest.mark.mitsuba
+def test_shape_order_and_rectangle_triangles_are_mitsubas():
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    text = SCENE.format(shapes=EXACT_FIRST)
+    theirs = np.array(mi.render(mi.load_string(text), spp=16))
+    ours = renderer.render(load_string(text), spp=16, seed=0).image
+    both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0) & (ours[..., 1] > 0)
+    assert both.sum() > 300
+    assert set(np.unique(theirs[..., 1][both])) == {1.0, 2.0, 3.0, 4.0}
     np.testing.assert_array_equal(ours[both], theirs[both])
