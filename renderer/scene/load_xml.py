@@ -31,15 +31,14 @@ import re
 from pathlib import Path
 from xml.parsers import expat
 
-import numpy as np
 
 from . import spectra
-from . import transform as tf
 from .errors import SceneError
 from .load_dict import build_scene
 from .overrides import MITSUBA_OVERRIDES, apply_overrides
 from .properties import Located, Where
 from .resolver import FileResolver
+from .xml_transform import TransformElements
 
 __all__ = ["load_file", "load_string"]
 
@@ -47,7 +46,6 @@ OBJECT_TAGS = ("shape", "bsdf", "emitter", "sensor", "film", "rfilter", "sampler
                "texture", "medium", "phase", "volume")
 PROPERTY_TAGS = ("integer", "float", "boolean", "string", "rgb", "spectrum", "point", "vector",
                  "transform")
-TRANSFORM_TAGS = ("translate", "rotate", "scale", "matrix", "lookat")
 
 _INT = re.compile(r"[+-]?[0-9]+")
 _FLOAT = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
@@ -94,7 +92,7 @@ def _parse(data: bytes, source: str) -> _Element:
     return roots[0]
 
 
-class _Converter:
+class _Converter(TransformElements):
     """Turns XML elements into `Located` dicts, substituting parameters on the way."""
 
     def __init__(self, overrides: dict, resolver: FileResolver):
@@ -388,74 +386,6 @@ class _Converter:
         except SceneError as e:
             raise self.fail(el, e.detail) from None
         return name, {"type": "spectrum", "value": pairs}
-
-    def vector(self, el: _Element, default) -> np.ndarray:
-        """A 3-vector from `value="x, y, z"` or from the x, y, z attributes (missing: `default`)."""
-        if "value" in el.attrib:
-            if any(k in el.attrib for k in "xyz"):
-                raise self.fail(el, "give either value or x, y, z, not both")
-            counts = (3,) if default is None else (1, 3)
-            values = self.numbers(el, self.attr(el, "value"), f"<{el.tag}> value", counts)
-            return np.broadcast_to(np.array(values, np.float64), (3,)).copy()
-        out = []
-        for axis in "xyz":
-            text = self.attr(el, axis)
-            if text is None:
-                if default is None:
-                    raise self.fail(el, f"missing the attribute '{axis}' (or give "
-                                        "value=\"x, y, z\")")
-                out.append(default)
-            else:
-                out.append(self.number(el, text, axis))
-        return np.array(out, np.float64)
-
-    def transform(self, el: _Element) -> np.ndarray:
-        """Compose the steps of a `<transform>` in document order: M ← step · M."""
-        m = np.eye(4)
-        for step in el.children:
-            if step.tag not in TRANSFORM_TAGS:
-                raise self.fail(step, f"unknown tag <{step.tag}> inside <transform> (supported: "
-                                      f"{', '.join(TRANSFORM_TAGS)})")
-            try:
-                m = self.step(step) @ m
-            except SceneError:
-                raise
-            except ValueError as e:
-                raise self.fail(step, str(e)) from None
-            if not np.all(np.isfinite(m)):
-                raise self.fail(step, "the transform is no longer finite after this step")
-        return m
-
-    def step(self, el: _Element) -> np.ndarray:
-        tag = el.tag
-        if el.children:
-            raise self.fail(el, f"<{tag}> cannot have child elements")
-        if tag == "translate":
-            self.check_attrs(el, ("value", "x", "y", "z"))
-            return tf.translate(self.vector(el, 0.0))
-        if tag == "scale":
-            self.check_attrs(el, ("value", "x", "y", "z"))
-            return tf.scale(self.vector(el, 1.0))
-        if tag == "rotate":
-            self.check_attrs(el, ("value", "x", "y", "z", "angle"))
-            angle = self.number(el, self.attr(el, "angle", required=True), "angle")
-            axis = self.vector(el, 0.0)
-            length = float(np.linalg.norm(axis))
-            if length > 0 and abs(length - 1) > 1e-3:
-                raise self.fail(el, f"the rotation axis {tuple(axis.tolist())} is not a unit "
-                                    f"vector (length {length:.4g}): Mitsuba 3 uses the axis as "
-                                    "given, so it would also scale and shear; normalise it")
-            return tf.rotate(axis, angle)
-        if tag == "matrix":
-            self.check_attrs(el, ("value",))
-            values = self.numbers(el, self.attr(el, "value", required=True), "<matrix> value",
-                                  (16, 9))
-            return tf.as_matrix(np.array(values).reshape((4, 4) if len(values) == 16 else (3, 3)))
-        self.check_attrs(el, ("origin", "target", "up"))
-        origin, target = (self.numbers(el, self.attr(el, k, required=True), k, (3,))
-                          for k in ("origin", "target"))
-        up = self.attr(el, "up")
-        return tf.look_at(origin, target, None if up is None else self.numbers(el, up, "up", (3,)))
 
     def check_overrides(self, source: str) -> dict:
         """The overrides the file never used that Mitsuba users pass anyway (spp, resx, ...:
