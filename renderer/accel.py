@@ -166,9 +166,46 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
     toward = ng * side
     origin = (p + toward * d).astype(np.float32)
     # one float further from the surface on every axis the normal has a component along
-    away = np.copysign(np.float32(np.inf), toward)
-    np.nextafter(origin, away, out=origin, where=toward != 0)
+    step_one_float(origin, toward)
     return origin
+
+
+#: the bits of a float32 other than its sign
+_MAGNITUDE_BITS = np.int32(0x7FFFFFFF)
+#: the largest finite magnitude's bits: patterns above it are inf or NaN
+_MAX_FINITE_BITS = np.uint32(0x7F7FFFFF)
+
+
+def step_one_float(x: np.ndarray, toward: np.ndarray) -> None:
+    """Move each float32 of x (in place) to its next representable neighbour in the direction
+    of the sign of `toward` (float32, same shape), and leave it where toward is 0: the result of
+    `np.nextafter(x, copysign(inf, toward), where=toward != 0)` bit for bit, several times
+    faster than numpy's nextafter, which steps one element at a time.
+
+    Floats of one sign are ordered like their bit patterns read as integers, so adding 1 to the
+    pattern gives the next float away from zero and subtracting 1 the next one toward zero: the
+    step is +1 where x and toward have the same sign bit, −1 where they differ. Zeros (from the
+    wrong side the step would land on a NaN pattern), infinities and NaNs are rare: those few
+    go to np.nextafter itself.
+    """
+    bits = x.view(np.int32)
+    # (bits ^ toward's bits) >> 31 is −1 where the sign bits differ, else 0: step = 1 + 2·that
+    step = np.bitwise_xor(bits, toward.view(np.int32))
+    np.right_shift(step, 31, out=step)
+    step <<= 1
+    step += 1
+    # no step where toward is ±0 (the normal has no component along that axis)
+    step *= toward != 0
+    # magnitude − 1, unsigned: zero wraps to the top, so one comparison finds ±0, inf and NaN
+    magnitude = np.bitwise_and(bits, _MAGNITUDE_BITS)
+    magnitude -= 1
+    special = np.flatnonzero(magnitude.view(np.uint32) >= _MAX_FINITE_BITS)
+    before = x.flat[special]
+    bits += step
+    if special.size:
+        along = toward.flat[special]
+        x.flat[special] = np.where(along != 0, np.nextafter(before, np.copysign(np.float32(np.inf), along)),
+                                   before)
 
 
 #: how far a shadow ray toward the environment may go

@@ -43,9 +43,6 @@ class SurfaceInteraction:
     #: the (rays, bsdf) of each material group among these hits, once worked out
     #: (`integrators.dispatch.bsdf_batches`)
     bsdf_batches: list | None = None
-    #: the (rays, bsdf) of each material group among these hits, once worked out
-    #: (`integrators.dispatch.bsdf_batches`)
-    bsdf_batches: list | None = None
 
 
 def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
@@ -55,15 +52,16 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
     # which with intp indices halves their cost
     prim = prim.astype(np.intp, copy=False)
     take = lambda a: np.take(a, prim, axis=1, mode="clip")
+    # the hit triangles' first vertex, edges and flat frame, gathered in one call from the rows
+    # of the scene's table (about three times faster than six gathers)
+    p0, e1, e2, ng, s, t = np.split(take(scene.tri_hit_table), 6)
     # BEGIN EXERCISE ch01.first-hit
     # p = p0 + u·(p1 − p0) + v·(p2 − p0): Embree's barycentrics weight the triangle's two edges
-    p0, e1, e2 = take(scene.tri_p0), take(scene.tri_e1), take(scene.tri_e2)
     p = p0 + e1 * u
     p += e2 * v
     # END EXERCISE
     p_error = barycentric_error(p0, e1, e2, u, v)
     # flat triangles: the shading frame is the geometric one, computed once per triangle
-    ng, s, t = take(scene.tri_ng), take(scene.tri_s), take(scene.tri_t)
     n = ng
     if scene.has_smooth:
         smooth = np.flatnonzero(np.take(scene.tri_smooth, prim))

@@ -308,8 +308,12 @@ def _mis_edge_cases(a, b, w):
     - one density infinite (a delta strategy, e.g. a point light): it takes the whole weight;
     - both infinite: split evenly, so the two weights still sum to 1.
     """
+    # every case the fix-ups change makes the formula's w NaN (0/0, inf/inf); a finite density
+    # against an infinite one already gives 0. Most batches have none: one test over w then
+    # saves the four passes over the densities
+    if not np.isnan(w).any():
+        return w.astype(np.float32)
     a_inf, b_inf = np.isinf(a), np.isinf(b)
-    # most batches have neither case: the fix-ups run only where they change something
     if a_inf.any() or b_inf.any():
         w = np.where(a_inf & b_inf, 0.5, np.where(a_inf, 1.0, np.where(b_inf, 0.0, w)))
     both_zero = (a == 0) & (b == 0)

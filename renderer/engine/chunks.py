@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..film import Film
+from .heap import keep_freed_memory
 
 #: camera samples per chunk (and per wavefront, the batch one numpy call shades): large enough
 #: that numpy's per-call overhead is small, small enough that a wavefront's arrays stay in memory
@@ -144,6 +145,8 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     """
     if getattr(job.integrator, "splats", False):
         return render_splat_chunk(job, start, stop, wavefront)
+    # once per process: the bounces' temporaries reuse freed memory (heap.py), same numbers
+    keep_freed_memory()
     t0, cpu0 = time.perf_counter(), time.thread_time()
     scene, integrator = job.scene, job.integrator
     with _build_lock:
@@ -173,6 +176,7 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
 def render_splat_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) -> ChunkSums:
     """The light paths [start, stop) of a particle tracer, splatted into a film of the whole
     image (see the module docstring); wavefronts and their streams as in `render_chunk`."""
+    keep_freed_memory()
     t0, cpu0 = time.perf_counter(), time.thread_time()
     scene, integrator = job.scene, job.integrator
     with _build_lock:

@@ -187,11 +187,13 @@ def depth_limit(max_depth: int) -> float:
 def accumulate(L: np.ndarray, paths: np.ndarray, values: np.ndarray) -> None:
     """L[:, paths] += values for distinct camera-sample indices paths (k,) and values (3, k).
 
-    One channel at a time: numpy's scatter along the last axis of a (3, n) array is about
-    twice as slow as three one-dimensional ones; the sums are the same.
+    One channel at a time, each through its own row: numpy's scatter along the last axis of a
+    (3, n) array, and even `L[channel, paths]`, are about twice as slow as a one-dimensional
+    scatter into the row; the sums are the same.
     """
     for channel in range(L.shape[0]):
-        L[channel, paths] += values[channel]
+        row = L[channel]
+        row[paths] += values[channel]
 
 
 def continue_rays(scene, si, wi_world: np.ndarray):

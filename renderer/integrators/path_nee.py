@@ -54,7 +54,7 @@ class NEEPathIntegrator(Integrator):
         """MIS weight of a strategy with density p_this against the other's p_other."""
         if self.heuristic == "none":
             return None
-        return HEURISTICS[self.heuristic](p_this, p_other).astype(np.float32)
+        return HEURISTICS[self.heuristic](p_this, p_other)
 
     def radiance(self, scene, origins, directions, sampler):
         lights = scene.light_sampler(self.light_selection, self.light_sampling)

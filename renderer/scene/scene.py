@@ -120,7 +120,8 @@ class Scene:
 
     After `build()` the triangle soup is available as structure-of-arrays float32 fields:
     `tri_p0`, `tri_e1`, `tri_e2` (3, T) (first vertex and the two edges), `tri_ng` (3, T) unit
-    geometric normals with `tri_s`, `tri_t` the tangents of their frame, `tri_material` (T,) int32 index into `bsdfs`, `tri_emitter` (T,) int32 index
+    geometric normals with `tri_s`, `tri_t` the tangents of their frame (the six are the rows of
+    `tri_hit_table` (18, T)), `tri_material` (T,) int32 index into `bsdfs`, `tri_emitter` (T,) int32 index
     into `area_emitters` or -1, `tri_area` (T,) float32, and, for smooth shading, `tri_n0/1/2`;
     `bsdf_groups` and `area_emitter_groups` list the materials and area emitters that can be
     shaded in one call (`integrators.dispatch.Group`); `emitters` is every emitter (area ones,
@@ -215,6 +216,12 @@ class Scene:
         self.tri_smooth = np.concatenate(smooth)
         self.has_smooth = bool(self.tri_smooth.any())
         self.tri_s, self.tri_t = coordinate_system(self.tri_ng)
+        # what a hit reads of its triangle, stacked in one (18, T) table whose rows the six
+        # fields are (views, no copy): a batch of hits gathers it in one call instead of six
+        self.tri_hit_table = np.concatenate([self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng,
+                                             self.tri_s, self.tri_t]).astype(np.float32, copy=False)
+        (self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng,
+         self.tri_s, self.tri_t) = np.split(self.tri_hit_table, 6)
         self.tri_material = np.concatenate(mat)
         self.tri_emitter = np.concatenate(emi)
         self.tri_area = (0.5 * np.linalg.norm(np.concatenate([np.cross(x, y) for x, y in zip(e1, e2)]),

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from renderer.accel import Accel, barycentric_error, spawn_origin
+from renderer.accel import Accel, barycentric_error, spawn_origin, step_one_float
 
 
 @pytest.fixture(scope="module")
@@ -77,3 +77,24 @@ def test_spawn_offset_prevents_self_hits(quad):
     # leaving toward the back side offsets to the back
     below = spawn_origin(p, ng, -d, err)
     assert (below[2] < 0).all() and not quad.intersect(below, -d).valid.any()
+
+
+def test_step_one_float_is_nextafter_bit_for_bit():
+    """The integer-bit step equals np.nextafter toward ±inf (by the sign of `toward`, no step
+    where it is ±0) on every kind of float32: normal and subnormal of both signs, ±0, the
+    largest finite, ±inf and NaN, against both signs of `toward` and its zeros."""
+    rng = np.random.default_rng(5)
+    special = np.array([0.0, -0.0, 1e-45, -1e-45, 1.1754942e-38, -1.1754942e-38, 3.4028235e38,
+                        -3.4028235e38, np.inf, -np.inf, np.nan, 1.0, -1.0], np.float32)
+    along = np.array([1.0, -1.0, 0.0, -0.0, 1e-30, -1e-30], np.float32)
+    # every special value against every kind of direction, then random magnitudes over the whole range
+    xs, ts = np.meshgrid(special, along)
+    n = 30_000
+    x = np.concatenate([xs.ravel(), (rng.standard_normal(n) * 10.0 ** rng.uniform(-45, 38, n)).astype(np.float32)])
+    t = np.concatenate([ts.ravel(), rng.choice(along, n)])
+    x, t = np.tile(x, (3, 1)), np.tile(t, (3, 1))
+    expected = x.copy()
+    with np.errstate(over="ignore"):
+        np.nextafter(expected, np.copysign(np.float32(np.inf), t), out=expected, where=t != 0)
+        step_one_float(x, t)
+    assert np.array_equal(x.view(np.int32), expected.view(np.int32))
