@@ -18,8 +18,22 @@ def coordinate_system(n: np.ndarray):
 
 
 def to_local(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """World directions v (3, n) into the frame (s, t, n): (3, n)."""
-    return np.stack([(v * s).sum(0), (v * t).sum(0), (v * n).sum(0)])
+    """World directions v (3, n) into the frame (s, t, n): (3, n), the dot products v·s, v·t, v·n.
+
+    Each dot product is summed row by row into its row of the result, in the order
+    (x + y) + z that `(v * s).sum(0)` adds them (the same floats), without the (3, n)
+    temporary of the products or the copy `np.stack` makes: about twice as fast.
+    """
+    shape = np.broadcast_shapes(v.shape, s.shape, t.shape, n.shape)
+    if len(shape) != 2:
+        # one direction (3,): no rows to fill in place
+        return np.stack([(v * s).sum(0), (v * t).sum(0), (v * n).sum(0)])
+    local = np.empty(shape, np.result_type(v, s, t, n))
+    for row, axis in zip(local, (s, t, n)):
+        np.multiply(v[0], axis[0], out=row)
+        row += v[1] * axis[1]
+        row += v[2] * axis[2]
+    return local
 
 
 def to_world(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.ndarray:
