@@ -74,13 +74,19 @@ def test_ctrl_c_while_a_chunk_is_being_merged_keeps_that_chunk(monkeypatch):
 
     monkeypatch.setattr(render_loop, "reduce_chunks", reduce_after_ctrl_c)
     scene, integrator = _box(), make_integrator("path")
-    with pytest.raises(RenderInterrupted) as stop:
-        render_samples(scene, integrator, spp=32, seed=1, chunk=2048, group=1)
+    # Python's own handler, as in a terminal: a process started in the background by a shell
+    # without job control inherits SIGINT ignored
+    outside = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(RenderInterrupted) as stop:
+            render_samples(scene, integrator, spp=32, seed=1, chunk=2048, group=1)
+        # the default handler is back once the render returned
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, outside)
     h = stop.value.result.history
     assert 2048 <= h["samples"] < h["target_samples"] and h["runs"][-1]["stopped"] == "interrupted"
     assert h["samples"] == sum(b - a for a, b in h["done"])
-    # the default handler is back once the render returned
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
 
 def test_time_limit_stops_between_chunks():
@@ -235,7 +241,11 @@ def test_ctrl_c_on_the_command_line_writes_the_partial_image_and_exits_130(tmp_p
     out = tmp_path / "cb.exr"
     cmd = [str(Path(sys.executable).parent / "renderer"), "render", "cornell-box", "-D",
            f"res={RES}", "--spp", "100000", "--out", str(out)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # the command as started from a terminal: SIGINT at its default disposition (a test run
+    # started in the background by a shell without job control has it ignored, and an ignored
+    # signal stays ignored across exec)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         # the progress bar shows a first chunk done (a count such as "65.5k/")
         seen, ok = _read_until(proc.stderr, rb"\| *[1-9][0-9.]*k?/", timeout=120)
