@@ -45,10 +45,31 @@ def _errors(image, reference, mask) -> dict:
             "rmse_masked": metrics.rmse_masked(image, reference, mask), "_mse": mse}
 
 
+def integrator_spec(text: str) -> tuple[str, dict]:
+    """`NAME` or `NAME:key=value:key=value` (e.g. `path:light_sampling=solid_angle`): the
+    integrator's name and its settings (integers, floats and true/false are converted)."""
+    name, *settings = text.split(":")
+    params = {}
+    for item in settings:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise ValueError(f"integrator setting '{item}' in '{text}' is not key=value")
+        for convert in (int, float):
+            try:
+                params[key] = convert(value)
+                break
+            except ValueError:
+                pass
+        else:
+            params[key] = {"true": True, "false": False}.get(value.lower(), value)
+    return name, params
+
+
 class _Ours:
     def __init__(self, scene, integrator: str, threads: int, seed: int, backend=None,
                  sampler: str | None = None):
         self.scene, self.integrator, self.threads, self.seed = scene, integrator, threads, seed
+        self.name, self.params = integrator_spec(integrator)
         self.backend, self.sampler = backend, sampler
         self.curve = f"ours {integrator}" + (f" {sampler}" if sampler else "")
 
@@ -66,8 +87,8 @@ class _Ours:
                 sampler = make_sampler(self.sampler, spp, randomizations=1)
         t0 = time.perf_counter()
         result = renderer.render(self.scene, spp=None if sampler else spp, seed=self.seed + spp,
-                                 integrator=self.integrator, threads=self.threads,
-                                 backend=self.backend, sampler=sampler)
+                                 integrator=self.name, threads=self.threads,
+                                 backend=self.backend, sampler=sampler, **self.params)
         wall = time.perf_counter() - t0
         self.spp = int(result.stats["spp"])
         return result.image, wall, result.stats.get("rays", float("nan"))
@@ -321,9 +342,21 @@ def cmd_bench(args) -> int:
     from .integrators import ALIASES, integrator_names
     from .reference import mitsuba as mt
 
-    integrators = [ALIASES.get(x.strip(), x.strip()) for x in args.integrators.split(",")
-                   if x.strip()]
-    unknown = sorted(set(integrators) - set(integrator_names()))
+    integrators = []
+    for x in (x.strip() for x in args.integrators.split(",")):
+        if x:
+            name, _, settings = x.partition(":")
+            integrators.append(ALIASES.get(name, name) + (":" + settings if settings else ""))
+    try:
+        names = {integrator_spec(x)[0] for x in integrators}
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if (args.plans or args.scaling) and any(":" in x for x in integrators):
+        print("error: integrator settings (NAME:key=value) are for the ladder, not --plans or "
+              "--scaling", file=sys.stderr)
+        return 2
+    unknown = sorted(names - set(integrator_names()))
     if unknown:
         print(f"error: unknown integrator {', '.join(unknown)}; choose from "
               f"{', '.join(integrator_names())}", file=sys.stderr)
@@ -421,7 +454,9 @@ def add_subparsers(sub) -> None:
     p.add_argument("--reference-spp", type=int, default=1024, metavar="N",
                    help="samples per pixel of a reference rendered now (default 1024)")
     p.add_argument("--integrators", default="path",
-                   help="comma-separated integrator names (default path, Mitsuba's path tracer)")
+                   help="comma-separated integrator names (default path, Mitsuba's path tracer), "
+                        "each optionally with settings NAME:key=value:... (e.g. "
+                        "path:light_sampling=solid_angle)")
     p.add_argument("--spp-ladder", default=",".join(map(str, DEFAULT_LADDER)),
                    help="comma-separated samples per pixel (default 1,4,16,64,256)")
     p.add_argument("--mitsuba", action="store_true",

@@ -12,22 +12,9 @@ from ..sampling import uniform_triangle_barycentric
 from ..scene.export import rgb
 from ..textures.base import ConstantTexture, Texture, texture_to_mitsuba
 from .base import DirectionSample, Emitter, EmitterFlags, EmitterRay, SurfacePoints, surface_points
-from .spherical_triangle import MIN_SOLID_ANGLE, sample_spherical_triangle, solid_angle
+from . import solid_angle
+from .emitter_shapes import EmitterShapes
 from .uv_sampling import UVPointSampler, tiles_unit_square, uv_triangles
-
-
-def _barycentrics(q: np.ndarray, e1: np.ndarray, e2: np.ndarray):
-    """(b1, b2) (m,) float64 of points p0 + q in the planes of triangles with edges e1, e2
-    (3, m), clamped into the triangle (q = b1·e1 + b2·e2, solved by the normal equations)."""
-    d11, d12, d22 = (e1 * e1).sum(0), (e1 * e2).sum(0), (e2 * e2).sum(0)
-    q1, q2 = (q * e1).sum(0), (q * e2).sum(0)
-    det = d11 * d22 - d12 * d12
-    with np.errstate(divide="ignore", invalid="ignore"):
-        b1 = (d22 * q1 - d12 * q2) / det
-        b2 = (d11 * q2 - d12 * q1) / det
-    b1 = np.clip(np.nan_to_num(b1), 0.0, 1.0)
-    b2 = np.clip(np.nan_to_num(b2), 0.0, 1.0 - b1)
-    return b1, b2
 
 
 class EmitterTriangles:
@@ -52,6 +39,8 @@ class EmitterTriangles:
         self.last = np.searchsorted(owner, np.arange(n), side="right") - 1
         self.start = self.cum[self.first] - self.tri_area[self.first]
         self.scene = scene
+        #: the rectangles and spheres among the emitters (solid-angle sampling takes them whole)
+        self.shapes = EmitterShapes(scene)
 
     def sample_points(self, e, u: np.ndarray):
         """Points uniform in area on the emitters e (m,) (or one emitter, an int, for every ray):
@@ -282,46 +271,27 @@ class AreaEmitter(Emitter):
         return EmitterRay(y, d, weight.astype(np.float32), ng_y, y_error)
 
     def sample_direction_solid_angle(self, x, u):
-        """A direction uniform in the solid angle of one of the emitter's triangles, seen from x
-        (3, m); u (2, m). The triangle is chosen in proportion to its area (u₀, then rescaled and
-        reused); inside it the direction is uniform over its spherical triangle
-        (`spherical_triangle`), so the density per steradian is (A_k/A)/Ω_k(x). Triangles whose
-        Ω_k is below `MIN_SOLID_ANGLE` are sampled by area there, as `sample_direction` does.
+        """A direction uniform in the solid angle of the emitter, or of one of its triangles,
+        seen from x (3, m); u (2, m) (`solid_angle`): a rectangle by its spherical rectangle
+        (density 1/S), a sphere by the cone it subtends (1/(2π(1 − cos θ_max))), any other
+        mesh a triangle by area and then its spherical triangle ((A_k/A)/Ω_k); by area where
+        the construction would be inaccurate (`emitter_shapes`), as `sample_direction` does.
         """
         t = self.table
-        sc = t.scene
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
-        k, u0 = t.choose_triangles(e, u)
-        tri = t.tris[k]
-        take = lambda a: np.take(a, tri, axis=1, mode="clip").astype(np.float64)
-        p0, e1, e2 = take(sc.tri_p0), take(sc.tri_e1), take(sc.tri_e2)
+        tri, b, p_solid, carries, entry = solid_angle.sample(t, e, x, u)
+        y, n_y, ng_y, y_error, at = t.points_on(tri, b.astype(np.float32))
         x64 = x.astype(np.float64)
-        w, omega = sample_spherical_triangle(x64, p0, p0 + e1, p0 + e2,
-                                             np.stack([u0, u[1].astype(np.float64)]))
-        # the point where the direction meets the triangle's plane, as barycentrics
-        n = np.cross(e1, e2, axis=0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            dist = (n * (p0 - x64)).sum(0) / (n * w).sum(0)
-        q = x64 + w * dist - p0
-        b1, b2 = _barycentrics(q, e1, e2)
-        by_solid_angle = (omega >= MIN_SOLID_ANGLE) & np.isfinite(dist) & (dist > 0)
-        # where the spherical triangle is too small: uniform by area, with u₀ and u₁ as usual
-        b_area = uniform_triangle_barycentric(np.stack([u0.astype(np.float32), u[1]])).astype(np.float64)
-        b1 = np.where(by_solid_angle, b1, b_area[1])
-        b2 = np.where(by_solid_angle, b2, b_area[2])
-        b = np.stack([1 - b1 - b2, b1, b2]).astype(np.float32)
-        y, n_y, ng_y, y_error, at = t.points_on(tri, b)
-        to_light = y.astype(np.float64) - x64
+        y = np.where(np.isnan(entry), y, entry)
+        to_light = y - x64
         d2 = (to_light * to_light).sum(0)
         r = np.sqrt(d2)
         wi = to_light / np.maximum(r, 1e-30)
         cos_light = -(n_y * wi).sum(0)
-        share = t.tri_area[k] / t.area[e]
         pdf_area = d2 / (t.area[e] * np.maximum(np.abs(cos_light), 1e-12))
-        with np.errstate(divide="ignore"):
-            p = np.where(by_solid_angle, share / omega, pdf_area).astype(np.float32)
+        p = np.where(p_solid > 0, p_solid, pdf_area).astype(np.float32)
         Le = self.emitted(cos_light) * self.radiance_at(at)
-        weight = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
+        weight = np.where(carries & (p > 0), Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
         return DirectionSample(wi.astype(np.float32), r.astype(np.float32),
                                weight.astype(np.float32), p, np.zeros(x.shape[1], bool),
                                y.astype(np.float32), ng_y, y_error, at)
@@ -329,19 +299,8 @@ class AreaEmitter(Emitter):
     def pdf_direction_solid_angle(self, x, y, n_y, prim):
         """Per steradian, the density of `sample_direction_solid_angle` from points x (3, m) for
         the directions that hit the emitter at y (3, m) (normal n_y) on triangles prim (m,)."""
-        t = self.table
-        sc = t.scene
-        e = np.broadcast_to(np.asarray(self.index), (x.shape[1],))
-        take = lambda a: np.take(a, prim, axis=1, mode="clip").astype(np.float64)
-        p0, e1, e2 = take(sc.tri_p0), take(sc.tri_e1), take(sc.tri_e2)
-        omega = solid_angle(x, p0, p0 + e1, p0 + e2)
-        to_y = y.astype(np.float64) - x.astype(np.float64)
-        d2 = (to_y * to_y).sum(0)
-        cos_light = np.abs((n_y * to_y).sum(0)) / np.maximum(np.sqrt(d2), 1e-30)
-        share = sc.tri_area[prim].astype(np.float64) / t.area[e]
-        pdf_area = d2 / (t.area[e] * np.maximum(cos_light, 1e-12))
-        with np.errstate(divide="ignore"):
-            return np.where(omega >= MIN_SOLID_ANGLE, share / omega, pdf_area).astype(np.float32)
+        e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
+        return solid_angle.pdf(self.table, e, x, y, n_y, prim).astype(np.float32)
 
     def pdf_direction(self, wi, distance, n_y, at=None):
         """Per steradian: r² / (A·|cos θ_light|) for directions wi that hit the emitter (the

@@ -31,9 +31,14 @@ class NEEPathIntegrator(Integrator):
     """Iterative path tracer with next-event estimation (no MIS).
 
     Same settings as `path_bsdf` plus `light_selection` ("uniform", as Mitsuba, or "power") and
-    `light_sampling` for area lights: "area" (a point uniform by area, as Mitsuba) or
-    "solid_angle" (a triangle by area, then a direction uniform in its solid angle: lower
-    variance under large or nearby lights; not a Mitsuba parameter).
+    `light_sampling` for area lights: "area" (a point uniform by area: Mitsuba's rule for
+    rectangles and meshes, and the course's) or "solid_angle" (not a Mitsuba parameter;
+    `renderer/emitters/solid_angle.py`): a rectangle by its spherical rectangle near it, a
+    sphere by the cone it subtends (Mitsuba's rule for spheres), other meshes a triangle by
+    area and then its spherical triangle. Solid angle lowers the variance under large or
+    nearby lights and on spheres, whose area sampling wastes the far half (measured: 13× under
+    a 1 × 1 light one unit above a plane, 17× under a sphere light just above one, 1.0× on the
+    Cornell box, whose small light is sampled by area either way); each sample costs more.
     """
 
     name = "path_nee"

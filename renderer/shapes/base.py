@@ -61,7 +61,7 @@ class Shape:
         return Mesh(name, v, f, bsdf, n, emitter, uv=getattr(shape, "vertex_uv", None), uv_map=uv_map,
                     interior=interior, exterior=exterior,
                     attributes=dict(getattr(shape, "mesh_attributes", None) or {}),
-                    analytic=cls.analytic)
+                    analytic=cls.analytic, sphere=shape.world_sphere(to_world))
 
     @classmethod
     def read(cls, props) -> "Shape":
@@ -73,6 +73,10 @@ class Shape:
     object_triangles = None
     #: the name of the shape's parameterisation in `renderer.uv_maps` (None: per-vertex uv)
     uv_name = None
+
+    def world_sphere(self, to_world):
+        """(centre (3,), radius) in world space for a sphere shape, else None."""
+        return None
 
     def object_to_world(self, to_world):
         """The matrix that places the shape's object space (where `uv_maps` apply)."""

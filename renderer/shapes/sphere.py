@@ -38,6 +38,11 @@ class Sphere(Shape):
     def object_to_world(self, to_world):
         return to_world @ tf.translate(self.center) @ tf.scale(self.radius)
 
+    def world_sphere(self, to_world):
+        # a similarity: every column of the linear part has the length of the world radius
+        m = self.object_to_world(to_world)
+        return m[:3, 3].astype(np.float64), float(np.linalg.norm(m[:3, 0]))
+
     def __init__(self, center=(0.0, 0.0, 0.0), radius: float = 1.0,
                  segments: int = geo.SPHERE_SEGMENTS):
         self.center = np.asarray(center, np.float64)

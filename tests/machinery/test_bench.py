@@ -176,3 +176,20 @@ def test_target_rmse_stops_each_curve_once_it_is_reached(tiny):
     rows = bench.run_bench(scene, reference, ["path_bsdf", "emission"], [1, 2, 4], target=1e9)
     # every curve is below any error after its first rung
     assert [(r["curve"], r["spp"]) for r in rows] == [("ours path_bsdf", 1), ("ours emission", 1)]
+
+
+def test_integrator_settings_reach_the_render(tiny):
+    """`NAME:key=value` is parsed (numbers and booleans converted) and handed to the render:
+    the solid-angle curve draws other light samples than the area one, with the same seed."""
+    assert bench.integrator_spec("path") == ("path", {})
+    assert bench.integrator_spec("path_nee:light_sampling=solid_angle:max_depth=3:hide_emitters=true") == (
+        "path_nee", {"light_sampling": "solid_angle", "max_depth": 3, "hide_emitters": True})
+    with pytest.raises(ValueError, match="key=value"):
+        bench.integrator_spec("path:solid_angle")
+    scene, reference = tiny
+    rows = bench.run_bench(scene, reference, ["path_nee", "path_nee:light_sampling=solid_angle"], [2])
+    assert [r["curve"] for r in rows] == ["ours path_nee", "ours path_nee:light_sampling=solid_angle"]
+    assert rows[0]["rmse"] != rows[1]["rmse"]
+    assert main(["bench", "cornell-box", "--integrators", "path:nope", "--spp-ladder", "1"]) == 2
+    assert main(["bench", "cornell-box", "--integrators", "path:light_sampling=cone",
+                 "--plans"]) == 2

@@ -5,6 +5,9 @@ Mitsuba's `path` samples lights and BSDFs and combines them with the power heuri
 light: NEE), mirror and glass spheres (delta BSDFs: emission after a delta bounce weighs 1), a
 rough gold sphere under a sky (glossy BSDF sampling against environment sampling) and Veach's
 plates (every mix of roughness and light size). `path_nee` must agree on the Cornell box too.
+With `light_sampling = "solid_angle"` (the Cornell box's rectangle by its spherical rectangle
+near it, Veach's spheres by their cones; Mitsuba samples the rectangle by area and the spheres
+by cone) `path` must agree on both: a wrong density would bias NEE or unbalance MIS.
 The statistical image test is `renderer.verify.metrics.image_z_test`, at α = 0.01 Šidák-corrected over
 the N_TESTS comparisons of this file; nothing here needs Mitsuba, only the EXR files.
 """
@@ -19,14 +22,14 @@ from renderer.verify import sidak
 
 pytestmark = pytest.mark.chapter(9)
 
-N_TESTS = 5
+N_TESTS = 7
 ALPHA = sidak(0.01, N_TESTS)
 
 
-def _render_and_compare(name: str, integrator: str, spp: int, seed: int, request):
+def _render_and_compare(name: str, integrator: str, spp: int, seed: int, request, **params):
     ref = load_reference(name)
     scene = ref.scene()
-    result = renderer.render(scene, spp=spp, seed=seed, integrator=integrator)
+    result = renderer.render(scene, spp=spp, seed=seed, integrator=integrator, **params)
     return assert_images_agree(result.image, result.variance, ref.image, ref.variance,
                                name=request.node.name, alpha=ALPHA, request=request)
 
@@ -51,3 +54,10 @@ def test_mis_matches_mitsuba_on_a_rough_gold_sphere_under_a_sky(request):
 @pytest.mark.item("ch09.mis-weights")
 def test_mis_matches_mitsuba_on_veach_plates(request):
     _render_and_compare("veach-mis", "path", spp=64, seed=24, request=request)
+
+
+@pytest.mark.item("ch09.light-sampling")
+@pytest.mark.parametrize("name, spp, seed", [("cornell-box", 16, 25), ("veach-mis", 32, 26)])
+def test_solid_angle_light_sampling_matches_mitsuba(name, spp, seed, request):
+    _render_and_compare(name, "path", spp=spp, seed=seed, request=request,
+                        light_sampling="solid_angle")
