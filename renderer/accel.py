@@ -75,8 +75,12 @@ def _checked(name: str, a: np.ndarray, n: int | None = None) -> np.ndarray:
         raise ValueError(f"{name} must be a (3, n) array, got shape {a.shape}")
     if n is not None and a.shape[1] != n:
         raise ValueError(f"{name} has {a.shape[1]} rays, expected {n}")
-    # Embree wants (n, 3) contiguous float32
-    return np.ascontiguousarray(a.T, dtype=np.float32)
+    # Embree wants (n, 3) contiguous float32: three strided copies, one per coordinate, are
+    # about three times faster than numpy's general transposing copy for this shape
+    rows = np.empty((a.shape[1], 3), np.float32)
+    for axis in range(3):
+        rows[:, axis] = a[axis]
+    return rows
 
 
 class Accel:

@@ -36,7 +36,8 @@ class Group:
         if len(self.members) == 1:
             return ids == self.members[0], self.objects[0]
         on = self.in_group[ids]
-        which = self.position[ids[on]]
+        # every ray in the group (a scene of one material kind): no boolean gather of the ids
+        which = self.position[ids if on.all() else ids[on]]
         return on, type(self.objects[0]).gather(self.objects, which)
 
 

@@ -79,6 +79,32 @@ def _mask_for(n: int) -> int:
     return w
 
 
+def _kensler_hash(x: np.ndarray, p: np.ndarray, w: np.uint32) -> np.ndarray:
+    """One pass of Kensler's bijective hash of x on [0, w] (w = 2^k − 1) with keys p, both (m,)
+    uint32: x is overwritten and returned. The steps are written in place through one scratch
+    array t (each line is `x = x op (...)` of the paper), so a pass makes no temporaries."""
+    t = np.empty_like(x)
+    x ^= p
+    x *= U32(0xE170893D)
+    x ^= np.right_shift(p, U32(16), out=t)
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(4), out=t)
+    x ^= np.right_shift(p, U32(8), out=t)
+    x *= U32(0x0929EB3F)
+    x ^= np.right_shift(p, U32(23), out=t)
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(1), out=t)
+    x *= np.bitwise_or(np.right_shift(p, U32(27), out=t), U32(1), out=t)
+    x *= U32(0x6935FA69)
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(11), out=t)
+    x *= U32(0x74DCB303)
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(2), out=t)
+    x *= U32(0x9E501CC3)
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(2), out=t)
+    x *= U32(0xC860A3DF)
+    x &= w
+    x ^= np.right_shift(x, U32(5), out=t)
+    return x
+
+
 def permute(i: np.ndarray, n: int, key: np.ndarray) -> np.ndarray:
     """A pseudo-random permutation of {0, …, n−1}, one per key: element i of permutation `key`.
 
@@ -87,39 +113,25 @@ def permute(i: np.ndarray, n: int, key: np.ndarray) -> np.ndarray:
     range that holds n, walked in cycles until it lands below n (so the result stays a bijection
     of [0, n)), then rotated by the key.
     """
-    i = np.asarray(i, U32).copy()
+    i = np.asarray(i, U32)
     key = np.broadcast_to(np.asarray(key, U32), i.shape)
     if n <= 1:
         return np.zeros(i.shape, U32)
     w = U32(_mask_for(n))
-    todo = np.arange(i.size)
-    out = i
-    p_all = key
+    # the first pass hashes every lane; only the lanes that land at or above n go round again
+    out = _kensler_hash(i.copy(), key, w)
+    todo = np.flatnonzero(out >= U32(n))
     while todo.size:
-        x = out[todo]
-        p = p_all[todo]
-        x = x ^ p
-        x = x * U32(0xE170893D)
-        x = x ^ (p >> U32(16))
-        x = x ^ ((x & w) >> U32(4))
-        x = x ^ (p >> U32(8))
-        x = x * U32(0x0929EB3F)
-        x = x ^ (p >> U32(23))
-        x = x ^ ((x & w) >> U32(1))
-        x = x * (U32(1) | (p >> U32(27)))
-        x = x * U32(0x6935FA69)
-        x = x ^ ((x & w) >> U32(11))
-        x = x * U32(0x74DCB303)
-        x = x ^ ((x & w) >> U32(2))
-        x = x * U32(0x9E501CC3)
-        x = x ^ ((x & w) >> U32(2))
-        x = x * U32(0xC860A3DF)
-        x = x & w
-        x = x ^ (x >> U32(5))
-        out[todo] = x
         # cycle walking: a value outside [0, n) is hashed again until it falls inside
+        x = _kensler_hash(out[todo], key[todo], w)
+        out[todo] = x
         todo = todo[x >= U32(n)]
-    return ((out.astype(np.uint64) + p_all.astype(np.uint64)) % np.uint64(n)).astype(U32)
+    # the rotation (out + key) mod n in uint32: out < n, so out + (key mod n) < 2n; then
+    # subtract n where that sum reached n — min(s, s − n) does it, since s − n wraps around to
+    # a value above s exactly where s < n
+    out += key % U32(n)
+    np.minimum(out, out - U32(n), out=out)
+    return out
 
 
 def scramble_reversed(v: np.ndarray, key) -> np.ndarray:
