@@ -5,9 +5,15 @@ Each pair of images is one BSDF on a sphere over a grey floor, lit only by the r
 (`reference/scenes/maps/sky.exr`, with its sun): left our `path` (NEE + MIS), right Mitsuba's
 `path` on the very scene we loaded (exported by `to_mitsuba`, rendered in 4 chunks so that its
 variance is known), both at the same spp. The title gives the relative difference of the mean
-pixel value; the printed table adds the share of pixels whose z (our variance and Mitsuba's)
-exceeds 3.29 (0.1 % for Gaussian noise; the sun makes both estimators heavy-tailed at low spp).
-A picture, not a test: the committed image tests are in tests/references.
+pixel value; the printed table adds the z of that difference of means (from both per-pixel
+variances; approximate, the sun makes both estimators heavy-tailed at low spp) and the share of
+pixels whose own z exceeds 3.29 (0.1 % for Gaussian noise).
+Every material has its own seeds (ours and Mitsuba's): with one seed for all, the floor and the
+sky, half of every image, carry the same noise in every material, and the means all lean the
+same way (an earlier version of this figure: 23 of 25 above Mitsuba at 32 spp, for that reason;
+with independent seeds at 64 spp × 16 chunks, 7 of 25 above, all within ±0.4 %).
+A picture, not a test: the committed image tests are in tests/references, and the floor's
+lighting has a closed-form test (tests/materials/test_envmap.py, the diffuse plane).
 
 Run:  .venv/bin/python chapters/09-variance-reduction/materials_grid.py [out.png] [--spp N]
       [--res R] [--columns C] [--only SUBSTRING]
@@ -106,16 +112,21 @@ def scene_dict(bsdf: dict, res: int, spp: int) -> dict:
                 "bsdf": {"type": "diffuse", "reflectance": rgb(0.4, 0.4, 0.4)}}}
 
 
-def mitsuba_render(scene, spp: int, seed: int = 7):
-    from renderer.reference.mitsuba import import_mitsuba, scene_to_mitsuba
+MITSUBA_CHUNKS = 8
 
-    from renderer.reference.mitsuba import choose_variant
+
+def mitsuba_render(scene, spp: int, seed: int = 7):
+    """Mitsuba's mean image and the variance of that mean, from MITSUBA_CHUNKS renders with the
+    seeds seed, seed + 1, ...."""
+    from renderer.reference.mitsuba import choose_variant, import_mitsuba, scene_to_mitsuba
 
     mi = import_mitsuba(choose_variant("auto")[0])
     with tempfile.TemporaryDirectory() as tmp:
         d = scene_to_mitsuba(scene, tmp, spp=spp)
         d["integrator"] = {"type": "path", "max_depth": 8}
-        images = [np.array(mi.render(mi.load_dict(d), seed=seed + k, spp=spp // 4)) for k in range(4)]
+        chunk = max(spp // MITSUBA_CHUNKS, 1)
+        images = [np.array(mi.render(mi.load_dict(d), seed=seed + k, spp=chunk))
+                  for k in range(MITSUBA_CHUNKS)]
     stack = np.stack(images)
     return stack.mean(0), stack.var(0, ddof=1) / len(images)
 
@@ -129,14 +140,21 @@ def main():
     ap.add_argument("--only", default="", help="only the materials whose label contains this")
     args = ap.parse_args()
     rows = []
-    for label, bsdf in [m for m in MATERIALS if args.only in m[0]]:
+    for k, (label, bsdf) in enumerate(MATERIALS):
+        if args.only not in label:
+            continue
         scene = renderer.load_dict(scene_dict(bsdf, args.res, args.spp))
-        ours = renderer.render(scene, spp=args.spp, seed=3, integrator="path")
-        theirs, theirs_var = mitsuba_render(scene, args.spp)
-        z = (ours.image - theirs) / np.sqrt(ours.variance + theirs_var + 1e-8)
+        # seeds of their own per material (see the module docstring)
+        ours = renderer.render(scene, spp=args.spp, seed=3 + 1000 * k, integrator="path")
+        theirs, theirs_var = mitsuba_render(scene, args.spp, seed=7 + 1000 * k)
+        pixel_var = ours.variance + theirs_var
+        z = (ours.image - theirs) / np.sqrt(pixel_var + 1e-8)
         rel = ours.image.mean() / max(theirs.mean(), 1e-12) - 1
+        # the mean over channels of a pixel has at most the mean of their variances
+        z_mean = (ours.image.mean() - theirs.mean()) / np.sqrt(pixel_var.mean(-1).sum() / z[..., 0].size ** 2)
         rows.append((label, ours.image, theirs, rel, float(np.mean(np.abs(z) > 3.29))))
-        print(f"{label:36s} mean ours/Mitsuba − 1 = {rel:+.4f}, |z| > 3.29 in {rows[-1][4]:.2%} of pixels")
+        print(f"{label:36s} mean ours/Mitsuba − 1 = {rel:+.4f} (z {z_mean:+.2f}), "
+              f"|z| > 3.29 in {rows[-1][4]:.2%} of pixels")
     cols = min(args.columns, len(rows))
     lines = -(-len(rows) // cols)
     fig, axes = plt.subplots(lines, 2 * cols, figsize=(2.0 * cols, 1.25 * lines), squeeze=False)

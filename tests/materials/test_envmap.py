@@ -235,3 +235,39 @@ def test_sampler_chi2_on_the_sphere():
                     alpha=0.01, m=CHI2_M, quad=(6, 4), integral_tol=2e-3)
     print(f"envmap on the sphere: {r.message}")
     assert r.passed, r.message
+
+
+PLANE_STRATEGIES = ["path", "path_nee", "path_bsdf"]
+
+
+@pytest.mark.parametrize("integrator", PLANE_STRATEGIES)
+def test_diffuse_plane_under_the_sky_matches_quadrature(integrator):
+    """A diffuse plane alone under the reference sky (with its sun): every pixel's expectation
+    is ρ/π·E, E = ∫ L cos θ dω over the upper hemisphere (midpoint quadrature of the
+    map's own bilinear lookup, 2048 × 512 cells, converged to 4e-5). The pixels' mean at 256 spp
+    must agree for MIS, environment sampling alone and BSDF sampling alone (z-test over the 256
+    independent pixels, α = 0.01 Šidák over strategies × channels; standard error 0.2 % with
+    MIS). The closed-form judge of the materials grid's floor, which is lit the same way."""
+    import renderer
+    from renderer.scene.transform import look_at
+
+    rho, scale = 0.5, 0.8
+    env = EnvironmentMap(SKY, scale=scale)
+    U, V = np.meshgrid((np.arange(2048) + 0.5) / 2048, (np.arange(512) + 0.5) / 1024)
+    d, sin_t = uv_to_direction(U.ravel(), V.ravel())
+    E = (env.eval(d).astype(np.float64) * d[1] * sin_t).sum(1) * 2 * np.pi ** 2 / (2048 * 1024)
+    scene = renderer.load_dict({
+        "type": "scene", "integrator": {"type": "path", "max_depth": 2},
+        "sensor": {"type": "perspective", "fov": 30, "to_world": look_at([0, 2, 0.01], [0, 0, 0], [0, 1, 0]),
+                   "film": {"type": "hdrfilm", "width": 16, "height": 16, "rfilter": {"type": "box"}}},
+        "sky": {"type": "envmap", "filename": str(SKY), "scale": scale},
+        "plane": {"type": "rectangle", "to_world": np.array(
+            [[30, 0, 0, 0], [0, 0, 30, 0], [0, -30, 0, 0], [0, 0, 0, 1]], np.float64),
+            "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [rho] * 3}}}})
+    image = renderer.render(scene, spp=256, seed=17, integrator=integrator, max_depth=2).image
+    want = rho / np.pi * E
+    for c in range(3):
+        r = z_test_mean(image[..., c].ravel().astype(np.float64), want[c], alpha=0.01,
+                        m=3 * len(PLANE_STRATEGIES))
+        print(f"diffuse plane under the sky, {integrator}, channel {c}: {r.message}")
+        assert r.passed, f"{integrator} channel {c}: {r.message}"
