@@ -39,9 +39,9 @@ from ..scene.properties import located
 from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from .fresnel import fresnel_dielectric
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
-from .principled_lobes import (GTR1, DisneyParameters, compatible, diffuse_factor, ggx, hue,
-                               main_lobe_alphas, read_parameters, reflect_about, schlick_fresnel,
-                               schlick_r0, sheen_colour)
+from .principled_lobes import (DisneyParameters, GTR1, compatible, diffuse_factor, ggx, hue,
+                               main_lobe_alphas, read_parameters, reflect_about, sampling_rates,
+                               schlick_fresnel, schlick_r0, sheen_colour)
 
 #: the texture parameters and their defaults
 DEFAULTS = {"base_color": 0.5, "roughness": 0.5, "anisotropic": 0.0, "metallic": 0.0,
@@ -86,10 +86,7 @@ class Principled(BSDF):
         if unknown:
             raise ValueError(f"principled has no parameter {sorted(unknown)}")
         self.params = DisneyParameters(parameters, DEFAULTS)
-        self.rates = {**RATES, **(rates or {})}
-        for name, r in self.rates.items():
-            if not (np.isfinite(r) and r >= 0):
-                raise ValueError(f"{name} must be a finite number ≥ 0, got {r!r}")
+        self.rates = sampling_rates(rates, RATES)
         if eta is not None and specular is not None:
             raise ValueError("give either eta or specular, not both (one sets the other)")
         has_trans = self.params.given["spec_trans"]

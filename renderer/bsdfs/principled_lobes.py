@@ -195,6 +195,19 @@ def read_parameters(props, names) -> dict:
     return kwargs
 
 
+def sampling_rates(given, defaults: dict) -> dict:
+    """The lobe-selection weights: the defaults updated by `given` (name → float), each finite
+    and ≥ 0 and not all 0 (then no lobe could be drawn: Mitsuba's pdf is NaN there, its sampler
+    draws nothing, and every path would end at the surface)."""
+    rates = {**defaults, **(given or {})}
+    for name, r in rates.items():
+        if not (np.isfinite(r) and r >= 0):
+            raise ValueError(f"{name} must be a finite number ≥ 0, got {r!r}")
+    if not any(r > 0 for r in rates.values()):
+        raise ValueError(f"the sampling rates ({', '.join(rates)}) cannot all be 0: no lobe could be sampled")
+    return rates
+
+
 def _is_zero_float(value) -> bool:
     """Mitsuba's test for an absent lobe: the property is the float 0 (not an rgb, not a texture)."""
     if isinstance(value, Texture):

@@ -34,8 +34,8 @@ from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from .fresnel import fresnel_dielectric
 from .microfacet import _normalize, _uniforms
 from .principled_lobes import (DisneyParameters, compatible, diffuse_factor, ggx, hue,
-                               main_lobe_alphas, read_parameters, reflect_about, schlick_fresnel,
-                               schlick_r0, sheen_colour)
+                               main_lobe_alphas, read_parameters, reflect_about, sampling_rates,
+                               schlick_fresnel, schlick_r0, sheen_colour)
 
 #: the texture parameters and their defaults
 DEFAULTS = {"base_color": 0.5, "roughness": 0.5, "anisotropic": 0.0, "spec_trans": 0.0,
@@ -72,10 +72,7 @@ class PrincipledThin(BSDF):
         if unknown:
             raise ValueError(f"principledthin has no parameter {sorted(unknown)}")
         self.params = DisneyParameters(parameters, DEFAULTS)
-        self.rates = {**RATES, **(rates or {})}
-        for name, r in self.rates.items():
-            if not (np.isfinite(r) and r >= 0):
-                raise ValueError(f"{name} must be a finite number ≥ 0, got {r!r}")
+        self.rates = sampling_rates(rates, RATES)
         self.flags = BSDFFlags.DIFFUSE | BSDFFlags.GLOSSY | BSDFFlags.TRANSMISSION
         if self.params.spatially_varying:
             self.flags |= BSDFFlags.SPATIALLY_VARYING

@@ -2,7 +2,8 @@
 
 - eval and pdf against Mitsuba 3's own `eval`/`pdf` (scalar_rgb) on random direction pairs
   (half from our sampler, half spread; both sides where there is a glass part) over a grid of
-  parameter sets, textured parameters included: float32 agreement (rtol 1e-4 plus 1e-6 of the
+  parameter sets (sampling rates ≠ 1 and a rate of 0 among them: they shape the pdf), textured
+  parameters included: float32 agreement (rtol 1e-4 plus 1e-6 of the
   largest value, and near total internal reflection the 1 − F tolerance of roughdielectric's
   test). Seen from inside without a glass part f = 0 on both sides; there Mitsuba's pdf is the
   reflection lobe's density, ours 0 (the sampler draws nothing): checked as such.
@@ -25,7 +26,7 @@ from scipy import stats as sps
 
 from renderer.bsdfs.base import HitAttributes
 from renderer.bsdfs.fresnel import fresnel_dielectric
-from renderer.bsdfs.principled import Principled
+from renderer.bsdfs.principled import RATES, Principled
 from renderer.verify import sidak, z_test_estimate
 
 from .chi2_family import case_id, case_params, result_of, run_selected, sampler_chi2
@@ -56,8 +57,15 @@ CASES = {
     # η < 1: Schlick's approximations take the refracted angle on the front side
     "eta-below-one": {"spec_trans": 0.8, "eta": 0.75, "roughness": 0.25, "metallic": 0.2,
                       "spec_tint": 0.5, "clearcoat": 0.5},
+    # sampling rates ≠ 1 change the lobe probabilities (the pdf), never the value
+    "rates": {"base_color": RED, "metallic": 0.2, "roughness": 0.4, "clearcoat": 0.6,
+              "spec_trans": 0.5, "eta": 1.45, "diffuse_reflectance_sampling_rate": 0.3,
+              "main_specular_sampling_rate": 2.5, "clearcoat_sampling_rate": 0.6},
+    # a rate of 0 leaves its lobe out of the sampler (the others still cover its support)
+    "rates-no-clearcoat": {"clearcoat": 0.7, "clearcoat_gloss": 0.4, "roughness": 0.6,
+                           "clearcoat_sampling_rate": 0.0, "diffuse_reflectance_sampling_rate": 2.0},
 }
-GLASSY = {"glass", "half-glass", "everything", "eta-below-one"}
+GLASSY = {"glass", "half-glass", "everything", "eta-below-one", "rates"}
 
 
 def build(name_or_dict):
@@ -160,7 +168,8 @@ CHI2_CASES = [("defaults", 30, True), ("metal-tint", 70, False), ("sheen-flat", 
               ("clearcoat", 50, True), ("aniso-metal", 60, False), ("glass", 40, True),
               ("glass", 150, True), ("half-glass", 75, False), ("half-glass", 120, False),
               ("everything", 45, True), ("everything", 160, False), ("eta-below-one", 30, False),
-              ("eta-below-one", 125, False)]
+              ("eta-below-one", 125, False), ("rates", 40, True), ("rates", 140, False),
+              ("rates-no-clearcoat", 35, False)]
 CHI2_M = len(CHI2_CASES)
 _BUILT = {}
 
@@ -316,6 +325,25 @@ def test_principled_refuses_eta_with_specular():
         Principled(eta=1.5, specular=0.5)
     with pytest.raises(ValueError, match="no parameter"):
         Principled(alpha=0.1)
+
+
+def test_sampling_rates_all_zero_or_negative_are_refused():
+    """With every rate 0 no lobe can be drawn (Mitsuba's pdf is NaN, its sampler draws nothing);
+    one rate 0 is fine ("rates-no-clearcoat" above), a negative one is not."""
+    from renderer.scene.errors import SceneError
+    from renderer.scene.load_xml import load_string
+
+    zero = {name: 0.0 for name in RATES}
+    with pytest.raises(ValueError, match="cannot all be 0"):
+        Principled(rates=zero)
+    with pytest.raises(ValueError, match="≥ 0"):
+        Principled(rates={"clearcoat_sampling_rate": -1.0})
+    rates = "".join(f'<float name="{name}" value="0"/>' for name in zero)
+    with pytest.raises(SceneError, match="cannot all be 0") as info:
+        load_string(f'<scene version="3.0.0"><bsdf type="principled" id="m">{rates}</bsdf>'
+                             '<shape type="sphere"><ref id="m"/></shape></scene>', source="rates.xml")
+    assert "rates.xml" in str(info.value) and "principled" in str(info.value)
+    Principled(rates={**zero, "clearcoat_sampling_rate": 0.5})
 
 
 def test_specular_sets_eta_and_spec_trans_avoids_one():

@@ -1,7 +1,8 @@
 """`principledthin` (Mitsuba's thin-sheet Disney BSDF) checked as chapter 9's BSDFs are.
 
 - eval and pdf against Mitsuba 3's own (scalar_rgb) on random pairs, both sides, over a grid of
-  parameter sets and with every parameter (η included) a checkerboard: rtol 1e-4 + 1e-6·max.
+  parameter sets (one with all four sampling rates ≠ 1) and with every parameter (η included)
+  a checkerboard: rtol 1e-4 + 1e-6·max.
 - χ² of the sampler against its own pdf (4e5 samples, 32 × 64 cells, lobe number drawn with
   the direction), from above and below; α = 0.01, Šidák over the family.
 - the sample's pdf and weight eval·|cos|/pdf; η = 1 (a sheet does not bend light).
@@ -37,6 +38,10 @@ CASES = {
                      "spec_tint": 0.1, "anisotropic": 0.5, "spec_trans": 0.8, "diff_trans": 0.3,
                      "eta": 1.33},
     "lambert-transmitter": {"diff_trans": 2.0},
+    # sampling rates ≠ 1 change the lobe probabilities (the pdf), never the value
+    "rates": {"base_color": RED, "roughness": 0.3, "spec_trans": 0.5, "diff_trans": 0.6, "eta": 1.4,
+              "specular_reflectance_sampling_rate": 0.5, "specular_transmittance_sampling_rate": 2.0,
+              "diffuse_reflectance_sampling_rate": 0.25, "diffuse_transmittance_sampling_rate": 3.0},
 }
 
 
@@ -97,7 +102,8 @@ def test_textured_principledthin_matches_mitsuba():
 # (case, θ_o — > 90 from below —, in the default run?)
 CHI2_CASES = [("defaults", 40, False), ("sheen-flat", 130, False), ("leaf", 30, True),
               ("leaf", 160, False), ("tinted-aniso", 60, True), ("mitsuba-docs", 110, True),
-              ("mitsuba-docs", 20, False), ("lambert-transmitter", 70, False)]
+              ("mitsuba-docs", 20, False), ("lambert-transmitter", 70, False), ("rates", 60, True),
+              ("rates", 120, False)]
 CHI2_M = len(CHI2_CASES)
 _BUILT = {}
 
@@ -210,3 +216,11 @@ def test_principledthin_white_furnace(case):
         p = float(sps.norm.sf((mean - 1.0) / np.sqrt(var)))
         assert p >= sidak(0.01, FURNACE_M), f"{name}: albedo {mean:.5f} exceeds 1 (p = {p:.3g})"
         assert expected <= 1 + 1e-6
+
+
+def test_principledthin_refuses_all_zero_sampling_rates():
+    from renderer.bsdfs.principledthin import RATES, PrincipledThin
+
+    with pytest.raises(ValueError, match="cannot all be 0"):
+        PrincipledThin(rates={name: 0.0 for name in RATES})
+    PrincipledThin(rates={**{name: 0.0 for name in RATES}, "diffuse_transmittance_sampling_rate": 1.0})
