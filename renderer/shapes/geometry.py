@@ -61,19 +61,23 @@ def rectangle():
     return v, f, None
 
 
+#: Mitsuba's cube, face by face in its order (−y, +y, +x, +z, −x, −z): the outward normal and
+#: the face's first in-plane axis (measured from Mitsuba 3.9.1's cube mesh)
+CUBE_FACES = (((0, -1, 0), (1, 0, 0)), ((0, 1, 0), (0, 0, -1)), ((1, 0, 0), (0, 0, -1)),
+              ((0, 0, 1), (1, 0, 0)), ((-1, 0, 0), (0, 0, 1)), ((0, 0, -1), (1, 0, 0)))
+
+
 def cube():
-    """[-1, 1]³ with outward normals: 4 vertices per face (flat shading), 12 triangles."""
+    """[-1, 1]³ with outward normals: 4 vertices per face (flat shading), 12 triangles, in
+    Mitsuba's layout (its face order, each face cut along the same diagonal), so that a hit's
+    triangle index (the aov prim_index) is Mitsuba's."""
     vertices, faces = [], []
-    for axis in range(3):
-        for sign in (-1.0, 1.0):
-            n = np.zeros(3)
-            n[axis] = sign
-            u = np.zeros(3)
-            u[(axis + 1) % 3] = 1.0
-            w = np.cross(n, u)                      # (u, w) spans the face, cross(u, w) = n
-            base = len(vertices)
-            vertices += [n - u - w, n + u - w, n + u + w, n - u + w]
-            faces += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
+    for n, u in CUBE_FACES:
+        n, u = np.array(n, np.float64), np.array(u, np.float64)
+        w = np.cross(n, u)                      # (u, w) spans the face, cross(u, w) = n
+        base = len(vertices)
+        vertices += [n + u - w, n + u + w, n - u + w, n - u - w]
+        faces += [[base, base + 1, base + 2], [base + 3, base, base + 2]]
     return np.array(vertices), np.array(faces, np.int64), None
 
 

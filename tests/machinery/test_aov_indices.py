@@ -108,3 +108,19 @@ def test_shape_order_and_rectangle_triangles_are_mitsubas():
     assert both.sum() > 300
     assert set(np.unique(theirs[..., 1][both])) == {1.0, 2.0, 3.0, 4.0}
     np.testing.assert_array_equal(ours[both], theirs[both])
+
+
+@pytest.mark.mitsuba
+def test_a_cubes_triangles_are_numbered_as_mitsubas():
+    """Our cube is Mitsuba's layout (face order and diagonals), so prim_index agrees."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    text = SCENE.format(shapes='<shape type="cube"><transform name="to_world">'
+                               '<rotate x="1" y="1" z="0.3" angle="37"/><scale value="0.6"/>'
+                               '</transform></shape>').replace('x="1" y="1" z="0.3"',
+                                                               'value="0.6917, 0.6917, 0.2075"')
+    theirs = np.array(mi.render(mi.load_string(text), spp=16))
+    ours = renderer.render(load_string(text), spp=16, seed=0).image
+    both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0)
+    assert both.sum() > 60 and len(np.unique(theirs[..., 0][both])) >= 4
+    np.testing.assert_array_equal(ours[both], theirs[both])
