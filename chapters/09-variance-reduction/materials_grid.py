@@ -17,7 +17,7 @@ lighting has a closed-form test (tests/materials/test_envmap.py, the diffuse pla
 
 Run:  .venv/bin/python chapters/09-variance-reduction/materials_grid.py [out.png] [--spp N]
       [--res R] [--columns C] [--only SUBSTRING]
-(docs/materials-grid.png is `... docs/materials-grid.png --spp 64 --res 48`.)
+(docs/materials-grid.png is `... docs/materials-grid.png --spp 32 --res 40 --columns 5`.)
 """
 
 import argparse
