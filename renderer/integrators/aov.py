@@ -51,15 +51,15 @@ class AOVIntegrator(Integrator):
     escaped to a visible environment) followed by its own AOVs, and the first one's colour is
     the image's R, G, B; without one the image is black (as Mitsuba writes it).
 
-    prim_index (`name.I`) is the triangle's index within its shape, 0 on the shapes Mitsuba
-    intersects exactly (sphere, disk, cylinder); shape_index (`name.I`) is 1 + the shape's
-    place in Mitsuba's order (`shape_order`: those shapes first, then the meshes), 0 where
-    the ray misses. dp_du, dp_dv (`name.X/Y/Z`): the world-space tangents ∂p/∂u, ∂p/∂v (the
-    built-in shapes' exact parameterisations, a mesh triangle's from its uv, or from its
-    barycentrics without uv: its edges, as Mitsuba). duv_dx, duv_dy (`name.U/V`): how uv
-    changes one pixel to the right and down, from the camera's ray differentials scaled by
-    1/√spp as Mitsuba's (`uv_partials`); the perspective and orthographic sensors have them,
-    the thin lens refuses.
+    prim_index (`name.I`) is the triangle's index within its shape (within the group's shape
+    inside an instance), 0 on the shapes Mitsuba intersects exactly (sphere, disk, cylinder);
+    shape_index (`name.I`) is 1 + the shape's place in Mitsuba's order (`shape_order`: those
+    shapes and the instances first, then the meshes), 0 where the ray misses. dp_du, dp_dv
+    (`name.X/Y/Z`): the world-space tangents ∂p/∂u, ∂p/∂v (the built-in shapes' exact
+    parameterisations, a mesh triangle's from its uv, or from its barycentrics without uv: its
+    edges, as Mitsuba). duv_dx, duv_dy (`name.U/V`): how uv changes one pixel to the right and
+    down, from the camera's ray differentials scaled by 1/√spp as Mitsuba's (`uv_partials`); the
+    perspective and orthographic sensors have them, the thin lens refuses.
 
     Differences from Mitsuba: `aovs` is optional here (default "albedo:albedo,nn:sh_normal,
     depth:depth", the chapter 1 picture); with two or more meshes Mitsuba's shape_index of
@@ -192,17 +192,26 @@ class AOVIntegrator(Integrator):
 
 
 def shape_order(meshes) -> np.ndarray:
-    """(len(meshes),) int: each shape's place in Mitsuba's list of the scene's shapes, which
-    puts the shapes it intersects exactly (sphere, disk, cylinder) first, in the file's order,
-    then the meshes. Measured with Mitsuba 3.9.1 (30 loads of one file, serial and parallel):
-    the first part never changed, the meshes' order did (four orders for four meshes, most
-    often the reverse of the file's), so it is no function of the file; ours keeps the file's
-    order there, and a scene with one mesh is numbered exactly as Mitsuba's."""
-    analytic = np.array([bool(m.analytic) for m in meshes], bool)
-    order = np.concatenate([np.flatnonzero(analytic), np.flatnonzero(~analytic)])
-    place = np.empty(len(meshes), np.int64)
-    place[order] = np.arange(len(meshes))
-    return place
+    """(len(meshes),) int: each mesh's shape's place in Mitsuba's list of the scene's shapes,
+    which puts the shapes it intersects exactly (sphere, disk, cylinder) and the instances (one
+    shape each, whatever their group holds) first, in the file's order, then the meshes.
+    Measured with Mitsuba 3.9.1 (30 loads of one file, serial and parallel): the first part
+    never changed, the meshes' order did (four orders for four meshes, most often the reverse
+    of the file's), so it is no function of the file; ours keeps the file's order there, and a
+    scene with one mesh is numbered exactly as Mitsuba's."""
+    units, first_mesh = [], {}          # a shape = an instance's meshes, or one mesh
+    of_mesh = np.empty(len(meshes), np.int64)
+    for i, mesh in enumerate(meshes):
+        key = id(mesh.instance) if mesh.instance is not None else ("mesh", i)
+        if key not in first_mesh:
+            first_mesh[key] = len(units)
+            units.append(mesh.instance is not None or bool(mesh.analytic))
+        of_mesh[i] = first_mesh[key]
+    exact = np.array(units, bool)
+    order = np.concatenate([np.flatnonzero(exact), np.flatnonzero(~exact)])
+    place = np.empty(len(units), np.int64)
+    place[order] = np.arange(len(units))
+    return place[of_mesh]
 
 def uv_partials(p, n, dp_du, dp_dv, rays, scale: float):
     """∂uv/∂x and ∂uv/∂y (2, m) each, float32: how the texture coordinates change from a hit

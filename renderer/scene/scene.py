@@ -46,6 +46,9 @@ class Mesh:
     #: one of Mitsuba's exactly intersected shapes (sphere, disk, cylinder), triangulated
     #: here; Mitsuba's other shapes are meshes (obj, ply, serialized, rectangle, cube)
     analytic: bool = False
+    #: the instance this mesh is a part of (one token shared by its meshes), or None: Mitsuba
+    #: counts an instance as one shape
+    instance: object | None = None
     #: (world centre (3,), radius) of a sphere shape: solid-angle light sampling draws its
     #: emitter by the cone of directions the sphere subtends (None for every other shape)
     sphere: tuple | None = None

@@ -40,6 +40,7 @@ class Instance:
         group = groups[0][0]
         name = props.ident or "instance"
         meshes = []
+        token = object()                # what marks this copy's meshes as one shape
         for i, mesh in enumerate(group.meshes):
             v, f, n = geo.place(mesh.vertices, mesh.faces, mesh.normals, to_world, False)
             uv_map = None
@@ -49,5 +50,6 @@ class Instance:
                 uv_map = (fn, world_to_object @ np.linalg.inv(to_world), *rest)
             meshes.append(Mesh(f"{name}.{mesh.name or i}", v, f, mesh.bsdf, n, None, uv=mesh.uv,
                                uv_map=uv_map, interior=mesh.interior, exterior=mesh.exterior,
-                               attributes=mesh.attributes))
+                               attributes=mesh.attributes, analytic=mesh.analytic,
+                               instance=token))
         return cls(name, meshes)

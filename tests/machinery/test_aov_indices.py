@@ -124,3 +124,32 @@ def test_a_cubes_triangles_are_numbered_as_mitsubas():
     both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0)
     assert both.sum() > 60 and len(np.unique(theirs[..., 0][both])) >= 4
     np.testing.assert_array_equal(ours[both], theirs[both])
+
+
+INSTANCES = ('<shape type="rectangle"><transform name="to_world"><scale value="3"/>'
+             '<translate z="-0.5"/></transform></shape>'
+             '<shape type="shapegroup" id="group">'
+             '<shape type="sphere"><float name="radius" value="0.3"/></shape>'
+             '<shape type="cube"><transform name="to_world"><scale value="0.2"/>'
+             '<translate y="0.6"/></transform></shape></shape>'
+             '<shape type="instance"><ref id="group"/><transform name="to_world">'
+             '<translate x="-0.6"/></transform></shape>'
+             '<shape type="disk"><transform name="to_world"><scale value="0.3"/>'
+             '<translate x="0.1" y="-0.6" z="0.2"/></transform></shape>'
+             '<shape type="instance"><ref id="group"/><transform name="to_world">'
+             '<translate x="0.6"/></transform></shape>')
+
+
+@pytest.mark.mitsuba
+def test_an_instance_is_one_shape_and_keeps_its_groups_primitives_as_mitsuba():
+    """Mitsuba lists each instance as one shape among the exactly intersected ones (file order:
+    instance, disk, instance, then the floor) and gives the group shape's own prim_index."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    text = SCENE.format(shapes=INSTANCES)
+    theirs = np.array(mi.render(mi.load_string(text), spp=16))
+    ours = renderer.render(load_string(text), spp=16, seed=0).image
+    both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0) & (ours[..., 1] > 0)
+    assert set(np.unique(theirs[..., 1][both])) == {1.0, 2.0, 3.0, 4.0}
+    assert len(np.unique(theirs[..., 0][both & (theirs[..., 1] == 1)])) >= 3
+    np.testing.assert_array_equal(ours[both], theirs[both])
