@@ -17,10 +17,14 @@ COLUMNS = ("curve", "renderer", "integrator", "variant", "sampler", "spp", "time
            "samples_per_s", "rays_per_s", "rmse", "relmse", "ssim", "rmse_masked", "efficiency")
 
 
-def time_to_reach(times, errors, target: float, extrapolate: bool = False) -> float | None:
+def time_to_reach(times, errors, target: float, extrapolate: bool = False,
+                  samples=None) -> float | None:
     """The time at which a curve first reaches `target` error, by log-log interpolation.
 
-    times, errors: the curve's points (any order; sorted by time here). Between two points
+    times, errors: the curve's points (any order). They are put in the order of `samples` (each
+    point's sample count) when given, else of their times. A bench's rungs go by sample count:
+    on a loaded machine a cheap rung can take longer than the next one, and ordered by time the
+    curve's points would bracket the target between the wrong rungs. Between two points
     log(time) is linear in log(error), which is exact for error = c · time^(-k). Returns None
     when the curve never gets down to `target`, or starts below it (no bracketing points).
     extrapolate: when the curve ends above `target`, continue the line through its last two
@@ -28,7 +32,7 @@ def time_to_reach(times, errors, target: float, extrapolate: bool = False) -> fl
     """
     t = np.asarray(times, np.float64)
     e = np.asarray(errors, np.float64)
-    order = np.argsort(t)
+    order = np.argsort(t if samples is None else np.asarray(samples, np.float64), kind="stable")
     t, e = t[order], e[order]
     if target <= 0 or t.size < 2:
         return None
@@ -51,13 +55,16 @@ def _log_line(t0, e0, t1, e1, target) -> float:
     return float(math.exp(math.log(t0) + s * (math.log(t1) - math.log(t0))))
 
 
-def _curves(rows) -> dict[str, tuple[list, list]]:
-    out: dict[str, tuple[list, list]] = {}
+def _curves(rows) -> dict[str, tuple[list, list, list]]:
+    """Each curve's (times, RMSEs, sample counts), in the order of the rows; the sample counts
+    are None for a curve whose rows do not all give one."""
+    out: dict[str, tuple[list, list, list]] = {}
     for r in rows:
-        ts, es = out.setdefault(r["curve"], ([], []))
+        ts, es, ns = out.setdefault(r["curve"], ([], [], []))
         ts.append(r["time_s"])
         es.append(r["rmse"])
-    return out
+        ns.append(r.get("spp"))
+    return {c: (ts, es, None if None in ns else ns) for c, (ts, es, ns) in out.items()}
 
 
 def _comparable(sampler_a, sampler_b) -> bool:
@@ -85,15 +92,16 @@ def crossing_report(rows, fixed=(0.01,)) -> list[str]:
         for b in theirs:
             if not _comparable(sampler[a], sampler[b]):
                 continue
-            ta, ea = curves[a]
-            tb, eb = curves[b]
+            ta, ea, na = curves[a]
+            tb, eb, nb = curves[b]
             low = max(min(ea), min(eb))
             high = min(max(ea), max(eb))
             targets = ([low] if low < high else []) + [x for x in fixed if low <= x < high]
             if not targets:
                 lines.append(f"{a} and {b}: their RMSE ranges do not overlap")
             for x in targets:
-                t_a, t_b = time_to_reach(ta, ea, x), time_to_reach(tb, eb, x)
+                t_a = time_to_reach(ta, ea, x, samples=na)
+                t_b = time_to_reach(tb, eb, x, samples=nb)
                 if t_a is None or t_b is None:
                     continue
                 lines.append(f"time to reach RMSE {x:.4g}: {a} {t_a:.3g} s / {b} {t_b:.3g} s "
@@ -117,9 +125,10 @@ def target_table(rows, target: float) -> str:
     variants = list(dict.fromkeys(r["variant"] for r in first.values() if r["renderer"] != "ours"))
     reach, guessed = {}, set()
     for c in curves:
-        reach[c] = time_to_reach(*curves[c], target)
+        ts, es, ns = curves[c]
+        reach[c] = time_to_reach(ts, es, target, samples=ns)
         if reach[c] is None:
-            reach[c] = time_to_reach(*curves[c], target, extrapolate=True)
+            reach[c] = time_to_reach(ts, es, target, extrapolate=True, samples=ns)
             if reach[c] is not None:
                 guessed.add(c)
 
@@ -196,8 +205,7 @@ def plot_bench(rows, path, title: str = "", reference_sigma: float | None = None
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=120)
-    for name, (ts, es) in _curves(rows).items():
-        spps = [r["spp"] for r in rows if r["curve"] == name]
+    for name, (ts, es, spps) in _curves(rows).items():
         ax.loglog(ts, es, "o-", label=name)
         for t, e, s in zip(ts, es, spps):
             ax.annotate(str(s), (t, e), textcoords="offset points", xytext=(3, 3), fontsize=7)

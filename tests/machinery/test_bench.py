@@ -137,6 +137,25 @@ def test_a_scene_without_a_committed_reference_gets_one_rendered_now(capsys):
     assert "no committed reference" in out and "(just now)" in out and "ours path" in out
 
 
+def test_a_rung_slowed_by_load_keeps_its_place_by_sample_count():
+    """A bench's rungs are in sample-count order even when a load spike makes a cheap rung take
+    longer than the next (measured: orthogonal's 25-spp rung 66.4 s, its 121-spp one 40.1 s).
+    Ordered by time, the curve's points would bracket the target between the wrong rungs."""
+    times, errors, spp = [66.4, 40.1, 150.0], [0.012, 0.0082, 0.004], [25, 121, 529]
+    # log-log between the 25- and 121-spp rungs, where the error crosses 0.01
+    s = math.log(0.01 / 0.012) / math.log(0.0082 / 0.012)
+    expected = math.exp(math.log(66.4) + s * math.log(40.1 / 66.4))
+    assert bench_curves.time_to_reach(times, errors, 0.01, samples=spp) == pytest.approx(expected)
+    assert bench_curves.time_to_reach(times, errors, 0.01) > 66.4   # by time: the wrong pair
+    rows = [{"curve": "ours path orthogonal", "renderer": "ours", "variant": "numpy+embree",
+             "sampler": "orthogonal", "integrator": "path", "time_s": t, "rmse": e, "spp": n}
+            for t, e, n in zip(times, errors, spp)]
+    rows += [dict(r, curve="mitsuba scalar_rgb orthogonal", renderer="mitsuba",
+                  variant="scalar_rgb") for r in rows]
+    line = bench_curves.target_table(rows, 0.01).splitlines()[2].split()
+    assert line[:2] == ["path", "orthogonal"] and float(line[2]) == pytest.approx(expected, rel=0.01)
+
+
 def test_time_to_reach_extrapolates_only_when_asked():
     times, errors = [1.0, 4.0], [0.2, 0.1]          # error = 0.2 / sqrt(t)
     assert bench_curves.time_to_reach(times, errors, 0.05) is None
