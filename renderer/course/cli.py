@@ -7,7 +7,8 @@
                                [--visibility ITEM=WHEN ...] [--force] [--root REPO] DEST
     renderer course list [--root REPO]
     renderer course mutants [--chapter N] [--mutant ID] [--slow] [--timeout S] [--root REPO]
-    renderer course mutants --library [--mutant ID] [--jobs J] [--slow] [--timeout S] [--root REPO]
+    renderer course mutants --library [--mutant ID | --changed-since REV] [--jobs J] [--slow]
+                                      [--timeout S] [--root REPO]
     renderer course restore [--from SOURCE] [--chapter N] DEST
     renderer grade [--chapter N] [--item ID] [--json results.json] [--html report.html]
                    [--slow] [--root REPO]
@@ -208,7 +209,20 @@ def cmd_library_mutants(args) -> int:
 
     start = time.perf_counter()
     try:
-        results = run_library_mutants(_root(args), ids=args.mutant or None, slow=args.slow,
+        ids = args.mutant or None
+        if args.changed_since is not None:
+            from .mutants_changed import mutants_changed_since
+
+            if ids:
+                print("error: --mutant and --changed-since exclude each other", file=sys.stderr)
+                return 2
+            ids = mutants_changed_since(_root(args), args.changed_since)
+            print(f"{len(ids)} library mutants whose code, tests or table changed since "
+                  f"{args.changed_since}", file=sys.stderr)
+            if not ids:
+                print("no library mutant is touched by the change")
+                return 0
+        results = run_library_mutants(_root(args), ids=ids, slow=args.slow,
                                       timeout=args.timeout, jobs=args.jobs, progress=progress)
     except LibraryMutantError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -237,6 +251,9 @@ def cmd_mutants(args) -> int:
                   "to no chapter)", file=sys.stderr)
             return 2
         return cmd_library_mutants(args)
+    if args.changed_since is not None:
+        print("error: --changed-since selects library mutants: add --library", file=sys.stderr)
+        return 2
 
     def progress(result):
         print(f"  {result.mutant.id}: {result.outcome}", file=sys.stderr, flush=True)
@@ -337,6 +354,9 @@ def add_subparsers(subparsers) -> None:
                    help="the library's mutants (tests/mutants/*.toml) instead of the course's")
     p.add_argument("--mutant", action="append", default=[], metavar="ID",
                    help="only this mutant (repeatable)")
+    p.add_argument("--changed-since", default=None, metavar="REV",
+                   help="with --library: only the mutants whose file, tests or table changed "
+                        "since the commit REV (working-tree edits included)")
     p.add_argument("--slow", action="store_true", help="include the tests marked slow")
     p.add_argument("--timeout", type=float, default=600.0, metavar="S",
                    help="seconds allowed per pytest run (default 600)")

@@ -120,3 +120,53 @@ def test_every_library_mutant_ends_as_documented(request):
     print("\n".join(format_library_table(results) + format_library_summary(results)))
     wrong = [f"{r.mutant.id}: {r.outcome} {r.detail}" for r in results if not r.as_expected]
     assert not wrong, "library mutants that did not end as documented:\n  " + "\n  ".join(wrong)
+
+
+def _mutant_table(mid, file, test, find="a = 1"):
+    return (f'[[mutant]]\nid = "{mid}"\ndescription = "d"\nfile = "{file}"\nfind = "{find}"\n'
+            f'replace = "a = 2"\ntests = ["{test}"]\n')
+
+
+def test_changed_since_selects_the_mutants_a_change_touches(tmp_path):
+    """--changed-since REV: the mutants whose file, test (a file, a folder or a node id) or
+    table changed since REV, and the new ones; the others are left out."""
+    import subprocess
+
+    from renderer.course.mutants_changed import mutants_changed_since
+
+    def git(*args):
+        subprocess.run(["git", "-C", str(tmp_path), *args], check=True, capture_output=True)
+
+    for name in ("lib/code.py", "lib/other.py", "lib/third.py", "tests/t/test_a.py",
+                 "tests/u/test_b.py", "tests/v/test_c.py"):
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text("a = 1\n", encoding="utf-8")
+    (tmp_path / "pyproject.toml").write_text("")
+    (tmp_path / "tests" / "mutants").mkdir()
+    toml = tmp_path / "tests" / "mutants" / "m.toml"
+    tables = [_mutant_table("code", "lib/code.py", "tests/t/test_a.py"),
+              _mutant_table("by-test", "lib/other.py", "tests/u/test_b.py::test_x"),
+              _mutant_table("by-folder", "lib/other.py", "tests/v"),
+              _mutant_table("edited", "lib/other.py", "tests/t/test_a.py"),
+              _mutant_table("untouched", "lib/third.py", "tests/t/test_a.py")]
+    toml.write_text("\n".join(tables), encoding="utf-8")
+    git("init", "-q")
+    git("add", "-A")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "start")
+    assert mutants_changed_since(tmp_path, "HEAD") == []
+    # a commit changes the code of one mutant, an uncommitted edit the test of another, an
+    # untracked file appears in a third's test folder; a table is edited and one is added
+    (tmp_path / "lib" / "code.py").write_text("a = 1\nb = 2\n", encoding="utf-8")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qam", "code")
+    (tmp_path / "tests" / "u" / "test_b.py").write_text("a = 1\n\n", encoding="utf-8")
+    (tmp_path / "tests" / "v" / "test_new.py").write_text("", encoding="utf-8")
+    (tmp_path / "tests" / "t" / "test_a.py").touch()
+    tables[3] = _mutant_table("edited", "lib/other.py", "tests/t/test_a.py", find="a = 1\\n")
+    tables.append(_mutant_table("added", "lib/third.py", "tests/t/test_a.py"))
+    toml.write_text("\n".join(tables), encoding="utf-8")
+    assert mutants_changed_since(tmp_path, "HEAD~1") == ["code", "by-test", "by-folder",
+                                                         "edited", "added"]
+    # since the newer commit, the committed code change is no longer part of the change
+    assert mutants_changed_since(tmp_path, "HEAD") == ["by-test", "by-folder", "edited", "added"]
+    with pytest.raises(LibraryMutantError, match="not a commit"):
+        mutants_changed_since(tmp_path, "no-such-rev")
