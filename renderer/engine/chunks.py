@@ -14,7 +14,7 @@ numbers because no two start at the same sample.
 A particle tracer (an integrator with `splats = True`, integrators/ptracer.py) numbers its
 light paths the same way — sample s is one light path, drawn with the stream of sample s — but
 each path may land anywhere on the film: its chunk's sums cover the whole image, every pixel
-counting every path of the chunk (`render_splat_chunk`). They reduce by summation like any
+counting every path of the chunk (`render_chunk` gives it a film of the whole image). They reduce by summation like any
 other chunk's, in the same fixed order.
 
 `render_chunk` reads nothing but its arguments and returns plain arrays, so that the same
@@ -142,9 +142,9 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     A chunk longer than `wavefront` is traced as consecutive wavefronts cut at multiples of
     `wavefront`, each seeded by its own first sample and added to the chunk's film in order: the
     samples drawn do not depend on the chunk size, only the grouping of the float64 sums does.
+    A particle tracer's chunk is the light paths [start, stop), splatted into a film of the
+    whole image (see the module docstring), with the same wavefronts and streams.
     """
-    if getattr(job.integrator, "splats", False):
-        return render_splat_chunk(job, start, stop, wavefront)
     # once per process: the bounces' temporaries reuse freed memory (heap.py), same numbers
     keep_freed_memory()
     t0, cpu0 = time.perf_counter(), time.thread_time()
@@ -154,48 +154,33 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
         scene.build()
     cam = scene.camera
     n_pixels = cam.width * cam.height
-    m = min(stop - start, n_pixels)
-    first = start % n_pixels
     # this thread's own counts: other chunks may be traced by other threads of the process
     rays0, embree0 = scene.accel.thread_counts()
     sampler = job_sampler(job)
     K = sampler.randomizations
-    # the chunk's own film over its m pixels, indexed from first_pixel
-    film = Film(m, 1, len(integrator.channels), K)
+    splats = getattr(integrator, "splats", False)
+    if splats:
+        # a light path may land on any pixel: the film of the whole image
+        first = 0
+        film = Film(cam.width, cam.height, len(integrator.channels), K)
+    else:
+        # the chunk's own film over its m pixels, indexed from first_pixel
+        first = start % n_pixels
+        film = Film(min(stop - start, n_pixels), 1, len(integrator.channels), K)
     for a, b, stream in wavefront_streams(job, sampler, start, stop, wavefront, n_pixels):
-        pixels, o, d = cam.pixel_rays(stream, stream.pixel)
-        film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, stream),
-                 stream.replicate)
+        if splats:
+            path, pixels, values = integrator.splat(scene, stream, b - a)
+            film.add_splats(b - a, path, pixels, values, stream.replicate)
+        else:
+            pixels, o, d = cam.pixel_rays(stream, stream.pixel)
+            film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, stream),
+                     stream.replicate)
     rays1, embree1 = scene.accel.thread_counts()
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
                      rays1 - rays0, embree1 - embree0,
                      time.perf_counter() - t0, time.thread_time() - cpu0,
-                     film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None)
-
-
-def render_splat_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) -> ChunkSums:
-    """The light paths [start, stop) of a particle tracer, splatted into a film of the whole
-    image (see the module docstring); wavefronts and their streams as in `render_chunk`."""
-    keep_freed_memory()
-    t0, cpu0 = time.perf_counter(), time.thread_time()
-    scene, integrator = job.scene, job.integrator
-    with _build_lock:
-        scene.build()
-    cam = scene.camera
-    n_pixels = cam.width * cam.height
-    rays0, embree0 = scene.accel.thread_counts()
-    sampler = job_sampler(job)
-    K = sampler.randomizations
-    film = Film(cam.width, cam.height, len(integrator.channels), K)
-    for a, b, stream in wavefront_streams(job, sampler, start, stop, wavefront, n_pixels):
-        path, pixels, values = integrator.splat(scene, stream, b - a)
-        film.add_splats(b - a, path, pixels, values, stream.replicate)
-    rays1, embree1 = scene.accel.thread_counts()
-    return ChunkSums(start, stop, 0, film.sum, film.sum_sq, film.count, film.non_finite,
-                     rays1 - rays0, embree1 - embree0,
-                     time.perf_counter() - t0, time.thread_time() - cpu0,
                      film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None,
-                     splatted=True, image_sum_sq=film.image_sum_sq)
+                     splatted=splats, image_sum_sq=film.image_sum_sq if splats else None)
 
 
 def group_chunks(n_chunks: int, fan_in: int = GROUP) -> list[range]:

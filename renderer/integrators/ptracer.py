@@ -14,7 +14,7 @@ is added to the pixels around the film position x projects to (films/splatting.p
 the path's weight from the emitter to x, the cosines are Veach's correction for shading
 normals (|cos| of the shading normal where the path tracer would have one, geometric where
 the density came from). Every path is a sample of every pixel, so the film divides each
-pixel's sum by the number of light paths (the engine's `render_splat_chunk`). Emitters seen
+pixel's sum by the number of light paths (the engine's `render_chunk`). Emitters seen
 directly are a separate connection: a point on an emitter (or a direction of the sky, from the
 camera) joined to the camera (depth 0; `hide_emitters` turns it off).
 
