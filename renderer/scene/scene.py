@@ -164,51 +164,51 @@ class Scene:
         return state
 
     # -- flattening ---------------------------------------------------------------------------
+    #: triangles whose float64 temporaries are computed at once: bounds the memory of a build
+    #: (a few MiB per step) without a Python step per triangle
+    BUILD_STEP = 1 << 16
+
     def build(self) -> "Scene":
-        """Flatten meshes into per-triangle arrays and build the ray-query structure (once)."""
+        """Flatten meshes into per-triangle arrays and build the ray-query structure (once).
+
+        Every per-triangle array is allocated once at its final size and filled mesh by mesh
+        (in steps of `BUILD_STEP` triangles): the edges, normals and areas are computed in
+        float64 from the float32 vertices and rounded to float32 once, as they are stored.
+        """
         if self._accel is not None:
             return self
         if not self.meshes:
             raise SceneError("the scene has no shapes; add at least one <shape>", self.source)
         bsdfs, bsdf_index = [], {}
         emitters, emitter_meshes = [], []
-        p0, e1, e2, ng, n0, n1, n2, mat, emi, smooth = [], [], [], [], [], [], [], [], [], []
-        vertices, faces, offset = [], [], 0
+        count = sum(len(mesh.faces) for mesh in self.meshes)
+        # the rows of one (18, T) table: p0, e1, e2, ng, s, t (each (3, T), views of it), so
+        # that a batch of hits gathers what it reads of its triangles in one call
+        self.tri_hit_table = np.empty((18, count), np.float32)
+        (self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng,
+         self.tri_s, self.tri_t) = np.split(self.tri_hit_table, 6)
+        self.tri_n0, self.tri_n1, self.tri_n2 = np.split(np.empty((9, count), np.float32), 3)
+        self.tri_area = np.empty(count, np.float32)
+        self.tri_smooth = np.empty(count, bool)
+        self.tri_material = np.empty(count, np.int32)
+        self.tri_emitter = np.empty(count, np.int32)
+        start = 0
         for mesh in self.meshes:
             if id(mesh.bsdf) not in bsdf_index:
                 bsdf_index[id(mesh.bsdf)] = len(bsdfs)
                 bsdfs.append(mesh.bsdf)
-            v = mesh.vertices.astype(np.float64)
-            f = mesh.faces
-            a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
-            cross = np.cross(b - a, c - a)
-            length = np.linalg.norm(cross, axis=1)
-            if np.any(length <= 0):
-                bad = int(np.argmin(length))
-                raise SceneError(f"shape '{mesh.name}' has a degenerate (zero-area) triangle "
-                                 f"(face {bad})", self.source)
-            p0.append(a); e1.append(b - a); e2.append(c - a); ng.append(cross / length[:, None])
-            if mesh.normals is not None:
-                nv = mesh.normals.astype(np.float64)
-                n0.append(nv[f[:, 0]]); n1.append(nv[f[:, 1]]); n2.append(nv[f[:, 2]])
-                smooth.append(np.ones(len(f), bool))
-            else:
-                geo = cross / length[:, None]
-                n0.append(geo); n1.append(geo); n2.append(geo)
-                smooth.append(np.zeros(len(f), bool))
-            mat.append(np.full(len(f), bsdf_index[id(mesh.bsdf)], np.int32))
+            stop = start + len(mesh.faces)
+            self.tri_material[start:stop] = bsdf_index[id(mesh.bsdf)]
+            self.tri_smooth[start:stop] = mesh.normals is not None
             if mesh.emitter is not None:
-                emi.append(np.full(len(f), len(emitters), np.int32))
+                self.tri_emitter[start:stop] = len(emitters)
                 emitters.append(mesh.emitter)
                 emitter_meshes.append(mesh)
             else:
-                emi.append(np.full(len(f), -1, np.int32))
-            vertices.append(mesh.vertices)
-            faces.append(f + offset)
-            offset += len(mesh.vertices)
-
-        def soa(parts):
-            return np.ascontiguousarray(np.concatenate(parts).T, np.float32)
+                self.tri_emitter[start:stop] = -1
+            for first in range(0, len(mesh.faces), self.BUILD_STEP):
+                self._fill_triangles(mesh, first, start + first)
+            start = stop
 
         from ..integrators.dispatch import make_groups
 
@@ -217,24 +217,15 @@ class Scene:
         self.area_emitters = emitters
         self.area_emitter_groups = make_groups(emitters)
         self.emitter_meshes = emitter_meshes
-        self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng = soa(p0), soa(e1), soa(e2), soa(ng)
-        self.tri_n0, self.tri_n1, self.tri_n2 = soa(n0), soa(n1), soa(n2)
-        self.tri_smooth = np.concatenate(smooth)
         self.has_smooth = bool(self.tri_smooth.any())
-        self.tri_s, self.tri_t = coordinate_system(self.tri_ng)
-        # what a hit reads of its triangle, stacked in one (18, T) table whose rows the six
-        # fields are (views, no copy): a batch of hits gathers it in one call instead of six
-        self.tri_hit_table = np.concatenate([self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng,
-                                             self.tri_s, self.tri_t]).astype(np.float32, copy=False)
-        (self.tri_p0, self.tri_e1, self.tri_e2, self.tri_ng,
-         self.tri_s, self.tri_t) = np.split(self.tri_hit_table, 6)
-        self.tri_material = np.concatenate(mat)
-        self.tri_emitter = np.concatenate(emi)
-        self.tri_area = (0.5 * np.linalg.norm(np.concatenate([np.cross(x, y) for x, y in zip(e1, e2)]),
-                                              axis=1)).astype(np.float32)
         self._media_arrays()
-        self.all_vertices = np.concatenate(vertices).astype(np.float32)
-        self.all_faces = np.concatenate(faces).astype(np.int32)
+        if len(self.meshes) == 1:
+            self.all_vertices, self.all_faces = self.meshes[0].vertices, self.meshes[0].faces
+        else:
+            offsets = np.cumsum([0] + [len(mesh.vertices) for mesh in self.meshes[:-1]])
+            self.all_vertices = np.concatenate([mesh.vertices for mesh in self.meshes])
+            self.all_faces = np.concatenate([mesh.faces + np.int32(offset) for mesh, offset
+                                             in zip(self.meshes, offsets)])
         lo, hi = self.all_vertices.min(0), self.all_vertices.max(0)
         self.bbox = (lo, hi)
         self._build_uv()
@@ -246,6 +237,37 @@ class Scene:
         from ..accel import Accel
         self._accel = Accel(self.all_vertices, self.all_faces)
         return self
+
+    def _fill_triangles(self, mesh: Mesh, first: int, at: int) -> None:
+        """The hit table, vertex normals and areas of `mesh`'s faces first … first + BUILD_STEP,
+        stored from triangle `at` on: edges e1 = p1 − p0, e2 = p2 − p0, the geometric normal
+        n_g = (e1 × e2)/|e1 × e2| and the area |e1 × e2|/2, each computed in float64 and
+        rounded to float32 once."""
+        f = mesh.faces[first:first + self.BUILD_STEP]
+        end = at + len(f)
+        v = mesh.vertices
+        a = v[f[:, 0]].astype(np.float64)
+        e1 = v[f[:, 1]].astype(np.float64)
+        e1 -= a
+        e2 = v[f[:, 2]].astype(np.float64)
+        e2 -= a
+        cross = np.cross(e1, e2)
+        length = np.linalg.norm(cross, axis=1)
+        if np.any(length <= 0):
+            bad = first + int(np.argmin(length))
+            raise SceneError(f"shape '{mesh.name}' has a degenerate (zero-area) triangle "
+                             f"(face {bad})", self.source)
+        ng = self.tri_ng[:, at:end]
+        self.tri_p0[:, at:end] = a.T
+        self.tri_e1[:, at:end] = e1.T
+        self.tri_e2[:, at:end] = e2.T
+        ng[:] = (cross / length[:, None]).T
+        self.tri_area[at:end] = 0.5 * length
+        s, t = coordinate_system(ng)
+        self.tri_s[:, at:end], self.tri_t[:, at:end] = s, t
+        for k, n in enumerate((self.tri_n0, self.tri_n1, self.tri_n2)):
+            # smooth shading interpolates the vertex normals; flat shading uses n_g at every corner
+            n[:, at:end] = ng if mesh.normals is None else mesh.normals[f[:, k]].T
 
     def require_uv(self):
         """Build the texture coordinates even if no BSDF reads them (the `uv` AOV)."""
