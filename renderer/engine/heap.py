@@ -9,7 +9,8 @@ kernel. Raising the trim threshold keeps that memory mapped for the next bounce;
 the mmap threshold (huge scene tables) still get their own mapping and go back when freed.
 
 This changes where numpy's buffers live, never a number in them: images are the same bit for
-bit. On a C library without `mallopt` (macOS, musl) it does nothing.
+bit. On a C library without `mallopt` (macOS, musl) or without a C library that ctypes can open
+by name (Windows, where `CDLL(None)` is a TypeError) it does nothing.
 """
 from __future__ import annotations
 
@@ -36,7 +37,8 @@ def keep_freed_memory() -> bool:
     try:
         libc = ctypes.CDLL(ctypes.util.find_library("c") or None)
         mallopt = libc.mallopt
-    except (OSError, AttributeError):
+    except (OSError, AttributeError, TypeError):
+        # no C library to open, or one without mallopt: keep the allocator's defaults
         return False
     mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
     ok = bool(mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD)) and bool(mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD))
