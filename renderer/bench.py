@@ -91,6 +91,8 @@ class _Ours:
                                  backend=self.backend, sampler=sampler, **self.params)
         wall = time.perf_counter() - t0
         self.spp = int(result.stats["spp"])
+        # Embree's seconds over the workers' wall seconds: how much of the render is ray queries
+        self.embree_share = float(result.stats.get("embree_share", float("nan")))
         return result.image, wall, result.stats.get("rays", float("nan"))
 
     def row(self):
@@ -120,6 +122,7 @@ class _Mitsuba:
         wall = time.perf_counter() - t0
         # Mitsuba rounds the count for its stratified samplers, as ours does
         self.spp = int(self.mi_scene.sensors()[0].sampler().sample_count())
+        self.embree_share = float("nan")      # Mitsuba does not report it
         return image, wall, float("nan")
 
     def row(self):
@@ -171,6 +174,7 @@ def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAUL
                 err = _errors(image, reference, mask)
                 row = {"curve": runner.curve, **runner.row(), "spp": runner.spp, "time_s": wall,
                        "samples_per_s": samples / wall, "rays_per_s": rays / wall,
+                       "embree_share": runner.embree_share,
                        **{k: v for k, v in err.items() if not k.startswith("_")},
                        "efficiency": 1.0 / (err["_mse"] * wall) if err["_mse"] > 0 else math.inf}
                 rows.append(row)

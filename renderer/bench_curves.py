@@ -14,7 +14,8 @@ __all__ = ["COLUMNS", "time_to_reach", "crossing_report", "target_table", "forma
 
 #: the columns of the table and of the CSV file, in order
 COLUMNS = ("curve", "renderer", "integrator", "variant", "sampler", "spp", "time_s",
-           "samples_per_s", "rays_per_s", "rmse", "relmse", "ssim", "rmse_masked", "efficiency")
+           "samples_per_s", "rays_per_s", "embree_share", "rmse", "relmse", "ssim", "rmse_masked",
+           "efficiency")
 
 
 def time_to_reach(times, errors, target: float, extrapolate: bool = False,

@@ -45,6 +45,8 @@ def test_rows_have_every_column_and_consistent_values(rows):
         assert r["efficiency"] == pytest.approx(1 / (r["rmse"] ** 2 * r["time_s"]))
         assert r["rmse_masked"] <= r["rmse"] + 1e-12
         assert -1 <= r["ssim"] <= 1 and r["relmse"] > 0
+        # Embree's share of our wall time: ray queries are part of every render, never all of it
+        assert 0 < r["embree_share"] < 1
 
 
 def test_table_and_csv_list_the_columns(rows, tmp_path):
