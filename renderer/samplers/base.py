@@ -37,19 +37,31 @@ class SampleStream:
         self.sampler = sampler
         self.sample_index = np.asarray(sample_index, np.int64)
         self.n = self.sample_index.size
-        self.pixel = self.sample_index % n_pixels
+        # i mod P as i − (i div P)·P, and likewise mod K: numpy's % divides slowly
         k = self.sample_index // n_pixels
+        self.pixel = self.sample_index - k * n_pixels
         K = sampler.randomizations
-        self.replicate = k % K
-        self.j = (k // K).astype(U32)
+        j = k // K
+        self.replicate = k - j * K
+        self.j = j.astype(U32)
         # one key per (seed, pixel, randomisation): which scramble / permutation of the pattern
         self.key = mix32((self.pixel * K + self.replicate).astype(U32) ^ U32(mix_scalar(seed, 0x5A3)))
         self.dimension = 0
+        # the lanes of the last draw and their (j, key): the integrators draw several times
+        # a bounce for the same lanes, and gathering costs more than checking they are the same
+        self._last = None
 
     def _lanes(self, lanes):
         if lanes is None:
             return self.j, self.key
-        return np.take(self.j, lanes), np.take(self.key, lanes)
+        lanes = np.asarray(lanes)
+        last = self._last
+        # compared by value (an index array changed in place is not the old one)
+        if last is not None and lanes.shape == last[0].shape and np.array_equal(lanes, last[0]):
+            return last[1], last[2]
+        j, key = self.j[lanes], self.key[lanes]
+        self._last = (lanes.copy(), j, key)
+        return j, key
 
     def next_1d(self, lanes: np.ndarray | None = None) -> np.ndarray:
         """One number in [0, 1) per lane: (m,) float32 (m = len(lanes), or all samples)."""
@@ -213,8 +225,10 @@ class Sampler:
 
 
 def unit(x: np.ndarray) -> np.ndarray:
-    """float32 values clamped below 1 (stratum + jitter divided by the strata may round to 1)."""
-    return np.minimum(x.astype(np.float32, copy=False), ONE_MINUS)
+    """float32 values clamped below 1 (stratum + jitter divided by the strata may round to 1).
+    A float32 x is clamped in place (the samplers pass their own temporaries)."""
+    x = x.astype(np.float32, copy=False)
+    return np.minimum(x, ONE_MINUS, out=x)
 
 
 def draw_1d(source, lanes, n: int) -> np.ndarray:

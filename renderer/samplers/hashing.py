@@ -21,14 +21,28 @@ def mix32(x) -> np.ndarray:
     """A bijective avalanche hash of uint32 values (Wellons' "lowbias32" mixer).
 
     Every input bit affects every output bit with probability close to 1/2, so consecutive
-    counters give unrelated outputs.
+    counters give unrelated outputs. Returns a new array; x is not changed.
     """
-    x = np.asarray(x, U32)
-    x = x ^ (x >> U32(16))
-    x = x * U32(0x7FEB352D)
-    x = x ^ (x >> U32(15))
-    x = x * U32(0x846CA68B)
-    return x ^ (x >> U32(16))
+    return mix32_inplace(np.array(x, U32))
+
+
+def mix32_inplace(x: np.ndarray) -> np.ndarray:
+    """`mix32` overwriting x, a uint32 array of its own (no temporaries but one scratch)."""
+    t = np.empty_like(x)
+    x ^= np.right_shift(x, U32(16), out=t)
+    x *= U32(0x7FEB352D)
+    x ^= np.right_shift(x, U32(15), out=t)
+    x *= U32(0x846CA68B)
+    x ^= np.right_shift(x, U32(16), out=t)
+    return x
+
+
+def mod_u32(x: np.ndarray, n: int) -> np.ndarray:
+    """x mod n for uint32 x and a constant n ≥ 1, as x − (x div n)·n: numpy divides an integer
+    array by a constant with a multiply and a shift, but its `%` takes the slow division."""
+    q = np.floor_divide(x, U32(n))
+    q *= U32(n)
+    return np.subtract(x, q, out=q)
 
 
 def _mix_int(x: int) -> int:
@@ -51,24 +65,31 @@ def mix_scalar(*keys: int) -> int:
 
 def combine(lane_key: np.ndarray, key: int) -> np.ndarray:
     """Hash per-lane keys (n,) uint32 together with one scalar key: (n,) uint32."""
-    return mix32(lane_key ^ U32(key & 0xFFFFFFFF))
+    return mix32_inplace(np.bitwise_xor(lane_key, U32(key & 0xFFFFFFFF), dtype=U32))
 
 
 def to_unit_float(x: np.ndarray) -> np.ndarray:
     """uint32 → float32 in [0, 1): the top 24 bits, so every value is exact and below 1."""
-    return (x >> U32(8)).astype(np.float32) * _INV_2_24
+    f = (x >> U32(8)).astype(np.float32)
+    f *= _INV_2_24
+    return f
 
 
 def reverse_bits(x: np.ndarray) -> np.ndarray:
     """Reverse the 32 bits of each value (the base-2 radical inverse as a fixed-point number).
 
     Swap neighbouring bits, pairs and nibbles inside each byte, then reverse the byte order.
+    Returns a new array (in place on a copy, through one scratch array).
     """
-    x = np.asarray(x, U32)
-    x = ((x >> U32(1)) & U32(0x55555555)) | ((x & U32(0x55555555)) << U32(1))
-    x = ((x >> U32(2)) & U32(0x33333333)) | ((x & U32(0x33333333)) << U32(2))
-    x = ((x >> U32(4)) & U32(0x0F0F0F0F)) | ((x & U32(0x0F0F0F0F)) << U32(4))
-    return x.byteswap()
+    x = np.array(x, U32)
+    t = np.empty_like(x)
+    for shift, mask in ((1, 0x55555555), (2, 0x33333333), (4, 0x0F0F0F0F)):
+        m = U32(mask)
+        np.bitwise_and(np.right_shift(x, U32(shift), out=t), m, out=t)    # high halves down
+        x &= m
+        x <<= U32(shift)                                                  # low halves up
+        x |= t
+    return x.byteswap(inplace=True)
 
 
 def _mask_for(n: int) -> int:
@@ -79,29 +100,56 @@ def _mask_for(n: int) -> int:
     return w
 
 
-def _kensler_hash(x: np.ndarray, p: np.ndarray, w: np.uint32) -> np.ndarray:
-    """One pass of Kensler's bijective hash of x on [0, w] (w = 2^k − 1) with keys p, both (m,)
-    uint32: x is overwritten and returned. The steps are written in place through one scratch
-    array t (each line is `x = x op (...)` of the paper), so a pass makes no temporaries."""
+#: Kensler's multipliers (in the order of the hash's steps)
+_KENSLER = (0xE170893D, 0x0929EB3F, 0x6935FA69, 0x74DCB303, 0x9E501CC3, 0xC860A3DF)
+_KENSLER_32 = tuple(U32(k) for k in _KENSLER)
+_KENSLER_16 = tuple(np.uint16(k & 0xFFFF) for k in _KENSLER)
+
+
+def _key_terms(p: np.ndarray, dtype) -> tuple:
+    """The parts of the key that Kensler's hash mixes in (p, p >> 16, p >> 8, p >> 23 and
+    p >> 27 | 1), truncated to the working type."""
+    if dtype is U32:
+        return p, p >> U32(16), p >> U32(8), p >> U32(23), (p >> U32(27)) | U32(1)
+    low, high = p.astype(np.uint16), (p >> U32(16)).astype(np.uint16)
+    # p >> 23 and p >> 27 have at most 9 and 5 bits: shifts of the high half
+    return (low, high, (p >> U32(8)).astype(np.uint16), high >> np.uint16(7),
+            (high >> np.uint16(11)) | np.uint16(1))
+
+
+def _kensler_hash(x: np.ndarray, terms: tuple, w) -> np.ndarray:
+    """One pass of Kensler's bijective hash of x on [0, w] (w = 2^k − 1) with the key's terms
+    (`_key_terms`): x is overwritten and returned. The steps are written in place through one
+    scratch array t (each line is `x = x op (...)` of the paper), so a pass makes no temporaries.
+
+    Every step maps the low k bits of x to low k bits that depend on nothing above them
+    (products and sums carry only upwards; each right shift acts on x & w), and the result is
+    masked to [0, w]: so the hash may run in any unsigned type of at least k bits, with its
+    constants truncated to that type, and give the same values. A 16-bit type halves the work.
+    """
+    dt = x.dtype.type
+    c = _KENSLER_16 if dt is np.uint16 else _KENSLER_32
+    p, p16, p8, p23, p27 = terms
+    w = dt(w)
     t = np.empty_like(x)
     x ^= p
-    x *= U32(0xE170893D)
-    x ^= np.right_shift(p, U32(16), out=t)
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(4), out=t)
-    x ^= np.right_shift(p, U32(8), out=t)
-    x *= U32(0x0929EB3F)
-    x ^= np.right_shift(p, U32(23), out=t)
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(1), out=t)
-    x *= np.bitwise_or(np.right_shift(p, U32(27), out=t), U32(1), out=t)
-    x *= U32(0x6935FA69)
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(11), out=t)
-    x *= U32(0x74DCB303)
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(2), out=t)
-    x *= U32(0x9E501CC3)
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), U32(2), out=t)
-    x *= U32(0xC860A3DF)
+    x *= c[0]
+    x ^= p16
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(4), out=t)
+    x ^= p8
+    x *= c[1]
+    x ^= p23
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(1), out=t)
+    x *= p27
+    x *= c[2]
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(11), out=t)
+    x *= c[3]
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(2), out=t)
+    x *= c[4]
+    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(2), out=t)
+    x *= c[5]
     x &= w
-    x ^= np.right_shift(x, U32(5), out=t)
+    x ^= np.right_shift(x, dt(5), out=t)
     return x
 
 
@@ -111,38 +159,45 @@ def permute(i: np.ndarray, n: int, key: np.ndarray) -> np.ndarray:
     i: (m,) values in [0, n); key: (m,) uint32 (or a scalar). Kensler's hash-based permutation
     ("Correlated multi-jittered sampling", 2013): a bijective hash on the smallest power-of-two
     range that holds n, walked in cycles until it lands below n (so the result stays a bijection
-    of [0, n)), then rotated by the key.
+    of [0, n)), then rotated by the key. Returns (m,) uint32.
     """
-    i = np.asarray(i, U32)
+    i = np.asarray(i)
     key = np.broadcast_to(np.asarray(key, U32), i.shape)
     if n <= 1:
         return np.zeros(i.shape, U32)
-    w = U32(_mask_for(n))
+    w = _mask_for(n)
+    # the hash and the rotation below stay under 2n: 16 bits hold them for n ≤ 2^15
+    dt = np.uint16 if n <= 1 << 15 else U32
     # the first pass hashes every lane; only the lanes that land at or above n go round again
-    out = _kensler_hash(i.copy(), key, w)
-    todo = np.flatnonzero(out >= U32(n))
-    while todo.size:
-        # cycle walking: a value outside [0, n) is hashed again until it falls inside
-        x = _kensler_hash(out[todo], key[todo], w)
-        out[todo] = x
-        todo = todo[x >= U32(n)]
-    # the rotation (out + key) mod n in uint32: out < n, so out + (key mod n) < 2n; then
-    # subtract n where that sum reached n — min(s, s − n) does it, since s − n wraps around to
-    # a value above s exactly where s < n
-    out += key % U32(n)
-    np.minimum(out, out - U32(n), out=out)
-    return out
+    out = _kensler_hash(i.astype(dt), _key_terms(key, dt), w)
+    if n <= w:
+        todo = np.flatnonzero(out >= n)
+        while todo.size:
+            # cycle walking: a value outside [0, n) is hashed again until it falls inside
+            x = _kensler_hash(out[todo], _key_terms(key[todo], dt), w)
+            out[todo] = x
+            todo = todo[x >= n]
+    # the rotation (out + key) mod n: out < n, so out + (key mod n) < 2n; then subtract n
+    # where that sum reached n — min(s, s − n) does it, since s − n wraps around to a value
+    # above s exactly where s < n
+    out += mod_u32(key, n).astype(dt)
+    np.minimum(out, out - dt(n), out=out)
+    return out.astype(U32)
 
 
 def scramble_reversed(v: np.ndarray, key) -> np.ndarray:
     """Burley's hash on bit-reversed values v: each bit flipped by a hash of the bits below it
-    (multiplications carry information only from low bits to high bits)."""
+    (multiplications carry information only from low bits to high bits). Returns a new array."""
     key = np.asarray(key, U32)
-    v = v ^ (v * U32(0x3D20ADEA))
-    v = v + key
-    v = v * ((key >> U32(16)) | U32(1))
-    v = v ^ (v * U32(0x05526C56))
-    return v ^ (v * U32(0x53A22864))
+    v = np.array(v, U32)
+    t = np.empty_like(v)
+    v ^= np.multiply(v, U32(0x3D20ADEA), out=t)
+    v += key
+    v *= np.bitwise_or(np.right_shift(key, U32(16), out=t), U32(1), out=t) if key.shape == v.shape \
+        else (key >> U32(16)) | U32(1)
+    v ^= np.multiply(v, U32(0x05526C56), out=t)
+    v ^= np.multiply(v, U32(0x53A22864), out=t)
+    return v
 
 
 def owen_scramble(x: np.ndarray, key: np.ndarray) -> np.ndarray:

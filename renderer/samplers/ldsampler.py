@@ -48,10 +48,17 @@ class LowDiscrepancySampler(Sampler):
     def sample_1d(self, j, key, d):
         kd = combine(key, mix_scalar(d, 0x81))
         i = permute(j, self.pattern_count, kd)
-        return unit(to_unit_float(np.take(self.vdc, i) ^ combine(kd, 0x82)))
+        return unit(to_unit_float(self._shifted(self.vdc, i, combine(kd, 0x82))))
 
     def sample_2d(self, j, key, d):
         kd = combine(key, mix_scalar(d, 0x81))
         i = permute(j, self.pattern_count, kd)
-        return unit(np.stack([to_unit_float(np.take(self.vdc, i) ^ combine(kd, 0x83)),
-                              to_unit_float(np.take(self.sobol, i) ^ combine(kd, 0x84))]))
+        return unit(np.stack([to_unit_float(self._shifted(self.vdc, i, combine(kd, 0x83))),
+                              to_unit_float(self._shifted(self.sobol, i, combine(kd, 0x84)))]))
+
+    @staticmethod
+    def _shifted(table, i, shift):
+        """Point i of a table XORed with the digital shift (the shift's array is overwritten);
+        i < N, the table's size, so the gather needs no bounds check."""
+        shift ^= np.take(table, i, mode="clip")
+        return shift

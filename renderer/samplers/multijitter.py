@@ -58,7 +58,9 @@ class MultijitterSampler(Sampler):
         rx, ry = self.cols, self.rows
         kd = combine(key, mix_scalar(d, 0x62))
         s = permute(j, rx * ry, kd)
-        x, y = s % rx, s // rx
+        # the cell: column s mod rx, row s div rx (x = s − y·rx: numpy's % is a slow division)
+        y = s // rx
+        x = s - y * rx
         # the sub-stratum inside the cell: the same permutation for every cell of a row/column
         sx = permute(x, rx, combine(kd, 0x63))
         sy = permute(y, ry, combine(kd, 0x64))

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..registry import register
 from .base import Sampler, unit
-from .hashing import combine, mix_scalar, permute
+from .hashing import combine, mix_scalar, mod_u32, permute
 from .jitter import jitter
 
 
@@ -62,8 +62,9 @@ class OrthogonalSampler(Sampler):
         block, c = divmod(d, self.pairs)
         kb = combine(key, mix_scalar(block, 0x71))
         i = permute(j, p * p, kb)
-        a0, a1 = i // p, i % p
-        col = lambda t: a1 if t == p else (a0 + t * a1) % p
+        a0 = i // p
+        a1 = i - a0 * p
+        col = lambda t: a1 if t == p else mod_u32(a0 + t * a1, p)
         return kb, col, 2 * c
 
     def _value(self, kb, col, t, partner, j, axis):

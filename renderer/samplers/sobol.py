@@ -47,15 +47,22 @@ class SobolSampler(Sampler):
         self.x_rev = s.astype(U32)                      # reverse(van der Corput(s)) = s
         self.y_rev = reverse_bits(sobol_second(s))
         self.j_shift = U32(32 - k) if k else None
+        # the 32-bit reversal of every point index j < 2^k (a gather is cheaper than reversing)
+        self.j_rev = reverse_bits(np.arange(1 << k, dtype=U32))
 
     def _index(self, j, kd):
         """u (m,): the point's shuffled index, as the top bits of a nested scramble of j."""
         if self.j_shift is None:
             return np.zeros(j.shape, U32)
-        return scramble_reversed(reverse_bits(j), combine(kd, 0x91)) >> self.j_shift
+        j_rev = (np.take(self.j_rev, j, mode="clip") if j.size and int(j.max()) < self.j_rev.size
+                 else reverse_bits(j))
+        u = scramble_reversed(j_rev, combine(kd, 0x91))
+        u >>= self.j_shift
+        return u
 
     def _coordinate(self, table, u, key):
-        return to_unit_float(reverse_bits(scramble_reversed(np.take(table, u), key)))
+        # u < 2^k, the table's size: no bounds check needed
+        return to_unit_float(reverse_bits(scramble_reversed(np.take(table, u, mode="clip"), key)))
 
     def sample_1d(self, j, key, d):
         kd = combine(key, mix_scalar(d, 0x90))
