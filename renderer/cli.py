@@ -167,6 +167,8 @@ def choose_sampler(scene, name, spp, randomizations):
     from renderer.samplers import BEST, make_sampler
 
     named = scene.camera.sampler
+    if named is not None and named.implied:
+        named = None            # made for -D spp=N: the scene itself names no sampler
     if name:
         why = "from --sampler"
     elif named is not None:

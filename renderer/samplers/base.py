@@ -134,6 +134,8 @@ class Sampler:
     #: the Mitsuba properties this sampler reads, with their defaults
     defaults: dict = {}
     default_randomizations = 1
+    #: True for a sampler the scene file did not name (made by the loader for an spp override)
+    implied = False
 
     def __init__(self, sample_count: int = 4, seed: int = 0, randomizations: int | None = None,
                  warn: bool = True, where: str = "", **props):
@@ -174,7 +176,9 @@ class Sampler:
         for key, default in cls.defaults.items():
             extra[key] = props.bool(key, default) if isinstance(default, bool) else \
                 props.int(key, default, minimum=2)
-        return cls(n, seed, where=str(props.where), **extra)
+        sampler = cls(n, seed, where=str(props.where), **extra)
+        sampler.implied = bool(getattr(props.d, "implied", False))
+        return sampler
 
     def to_mitsuba(self) -> dict:
         """The Mitsuba `load_dict` fragment of this sampler (its type, count, seed and options)."""

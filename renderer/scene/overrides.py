@@ -6,7 +6,9 @@ reports "unused parameters" otherwise), so scripts written for it pass `spp`, `r
 scene: a file that uses `$name` gets the value there, as in Mitsuba; a file that does not gets it
 applied where the name means it (below). Any other unused parameter is still an error.
 
-    spp          the sensor's sampler `sample_count` (an independent sampler if it has none)
+    spp          the sensor's sampler `sample_count` (an independent sampler if it has none,
+                 marked `implied`: the scene still names no sampler, so the command line's
+                 default applies)
     resx, resy   the sensor's film `width`, `height`
     max_depth    the integrator's `max_depth` (a `path` integrator if the file has none)
     integrator   the integrator's Mitsuba type (e.g. "path", "aov"), keeping its parameters
@@ -57,7 +59,7 @@ def apply_overrides(scene: dict, overrides: dict, source: str) -> None:
                 if name == "spp":
                     samplers = _children(sensor, "sampler")
                     if not samplers:
-                        samplers = [{"type": "independent"}]
+                        samplers = [_ImpliedSampler(type="independent")]
                         sensor["sampler"] = samplers[0]
                     for sampler in samplers:
                         sampler["sample_count"] = value
@@ -87,3 +89,9 @@ def apply_overrides(scene: dict, overrides: dict, source: str) -> None:
 class _IntegratorEntry(dict):
     """An `<integrator>` the file did not have, made for a `max_depth` or `integrator` override."""
     tag = "integrator"
+
+
+class _ImpliedSampler(dict):
+    """A `<sampler>` the file did not have, made for an `spp` override (`Sampler.implied`)."""
+    tag = "sampler"
+    implied = True
