@@ -40,7 +40,7 @@ class EmitterTriangles:
         self.start = self.cum[self.first] - self.tri_area[self.first]
         self.scene = scene
         #: the rectangles and spheres among the emitters (solid-angle sampling takes them whole)
-        self.shapes = EmitterShapes(scene)
+        self.shapes = EmitterShapes(scene, lambda e: order[self.first[e]:self.last[e] + 1])
 
     def sample_points(self, e, u: np.ndarray):
         """Points uniform in area on the emitters e (m,) (or one emitter, an int, for every ray):

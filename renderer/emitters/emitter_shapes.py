@@ -10,9 +10,11 @@ whole light:
 - a sphere (Mitsuba's `sphere`, tessellated here) by the cone of directions the true sphere
   subtends from an outside point: density 1/(2π(1 − cos θ_max)), sin θ_max = r/d. The cone
   holds the whole tessellation (its vertices lie on the sphere, its faces inside); a direction
-  is cast against the scene to find the triangle it meets, and one that meets something else
-  or misses the tessellation near the rim carries nothing. Area sampling of a sphere puts half
-  of its points on the far side, which the shading point cannot see.
+  is cast against the sphere emitters' own triangles (`SphereTessellations`: a small BVH of
+  them alone, so that occluders and medium boundaries are left to the shadow ray) to find the
+  triangle it meets; one that misses the tessellation near the rim carries nothing. Area
+  sampling of a sphere puts half of its points on the far side, which the shading point
+  cannot see. This is the default for spheres (`light_sampling = "auto"`, Mitsuba's rule).
 
 Each rule falls back to area sampling where it is inaccurate, undefined or no better, and
 `pdf_direction_solid_angle` applies the same rule: a rectangle farther than A/d² < `NEAR` (the
@@ -70,12 +72,37 @@ def column(a: np.ndarray, e) -> np.ndarray:
     return a[:, e] if np.ndim(e) else a[:, e:e + 1]
 
 
+class SphereTessellations:
+    """The triangles of a scene's sphere emitters alone, in their own BVH: a direction drawn in
+    a sphere's cone is cast against them to find the triangle of the tessellation it meets.
+
+    meshes: the sphere emitters' meshes (world space); tris: for each, its scene triangle ids
+    in face order. `hit(origins, directions)` returns (valid (m,), the scene triangle ids
+    (m,) (0 on a miss), u, v (m,) float32 barycentrics).
+    """
+
+    def __init__(self, meshes, tris):
+        from ..accel import Accel
+
+        offsets = np.cumsum([0] + [len(m.vertices) for m in meshes[:-1]])
+        self.tris = np.concatenate(tris).astype(np.int64)
+        self.accel = Accel(np.concatenate([m.vertices for m in meshes]).astype(np.float32),
+                           np.concatenate([m.faces + o for m, o in zip(meshes, offsets)]))
+
+    def hit(self, origins: np.ndarray, directions: np.ndarray):
+        h = self.accel.intersect(origins, directions)
+        return h.valid, np.take(self.tris, np.where(h.valid, h.prim, 0)), h.u, h.v
+
+
 class EmitterShapes:
     """Per area emitter of a built scene (E of them): `kind` (E,) TRIANGLES, RECTANGLE or
     SPHERE; for rectangles `corner`, `ex`, `ey` (3, E) float64 (zeros elsewhere); for spheres
-    `centre` (3, E) and `radius` (E,) float64."""
+    `centre` (3, E) and `radius` (E,) float64, and `spheres` their `SphereTessellations`
+    (None without spheres). `tris_of(e)`: the scene triangle ids of emitter e, in face order.
+    An untextured sphere emitter is `by_cone` (E,) bool: the default light sampling draws it
+    by its cone."""
 
-    def __init__(self, scene):
+    def __init__(self, scene, tris_of):
         n = len(scene.area_emitters)
         self.kind = np.zeros(n, np.int8)
         self.corner, self.ex, self.ey, self.centre = (np.zeros((3, n)) for _ in range(4))
@@ -90,6 +117,15 @@ class EmitterShapes:
             if sphere is not None:
                 self.kind[i] = SPHERE
                 self.centre[:, i], self.radius[i] = sphere
+        self.by_cone = (self.kind == SPHERE) & np.array(
+            [getattr(e, "texture", None) is None for e in scene.area_emitters], bool)
+        spheres = np.flatnonzero(self.kind == SPHERE)
+        self.spheres = SphereTessellations([scene.emitter_meshes[i] for i in spheres],
+                                           [tris_of(i) for i in spheres]) if spheres.size else None
+
+    def __getstate__(self):
+        # an Embree BVH cannot be pickled: a scene sent to a worker builds its emitter table anew
+        return {**self.__dict__, "spheres": None}
 
     def near_rectangle(self, x: np.ndarray, e, area: np.ndarray) -> np.ndarray:
         """(m,) where the rectangles e ((m,) or an int) of areas `area` are near enough to x (3, m) to
@@ -106,7 +142,7 @@ class EmitterShapes:
         d = np.sqrt((to_c * to_c).sum(0))
         r = self.radius[e]
         outside = d > r * (1.0 + OUTSIDE)
-        sin2 = np.where(outside, (r / np.maximum(d, 1e-300)) ** 2, 1.0)
+        sin2 = np.where(outside, (r / np.maximum(d, r)) ** 2, 1.0)
         # 1 − cos θ_max = sin²/(1 + cos): no cancellation for a small cap
         h = sin2 / (1.0 + np.sqrt(np.maximum(1.0 - sin2, 0.0)))
         usable = outside & (2.0 * np.pi * h >= MIN_CAP_SOLID_ANGLE)

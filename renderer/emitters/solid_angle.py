@@ -8,8 +8,8 @@ emitter, its shape (`emitter_shapes.EmitterShapes`) picks the construction:
 - RECTANGLE: a direction uniform in the whole spherical rectangle (`spherical_rectangle`,
   Ureña et al. 2013): density 1/S(x), from points near it (A/d² ≥ `emitter_shapes.NEAR`);
 - SPHERE: a direction uniform in the cone the sphere subtends (`sampling.uniform_cone`):
-  density 1/(2π(1 − cos θ_max)), the direction cast against the scene to find the triangle of
-  the tessellation it meets.
+  density 1/(2π(1 − cos θ_max)), the direction cast against the sphere emitters' triangles
+  (`emitter_shapes.SphereTessellations`) to find the triangle of the tessellation it meets.
 
 Each falls back to area sampling (density r²/(A·|cos θ_light|)) where its rule says so (see
 `emitter_shapes`, `MIN_SOLID_ANGLE`); the density functions apply the same rules, so MIS sees
@@ -117,19 +117,19 @@ def _spheres(table, e, x, u):
     s, t = coordinate_system(axis)
     w = to_world(local.astype(np.float64), s, t, axis)
     w /= np.sqrt((w * w).sum(0))
-    # cast from just before the true sphere (the tessellation lies inside it): nothing at the
-    # shading point can be hit, and the integrator's shadow ray checks the stretch before
+    # cast against the spheres' own triangles from just before the true sphere (the
+    # tessellation lies inside it): occluders, medium boundaries and the stretch before are
+    # the shadow ray's business
     r = sh.radius[e]
     b_ = d * (w * axis).sum(0)
     c_ = np.maximum(d * d - r * r, 0.0)
     t_in = c_ / np.maximum(b_ + np.sqrt(np.maximum(b_ * b_ - c_, 0.0)), 1e-300)
     origin = (x.astype(np.float64) + w * (0.999 * t_in)).astype(np.float32)
-    hit = scene.accel.intersect(origin, w.astype(np.float32))
-    prim = np.where(hit.valid, hit.prim, 0)
+    valid, prim, hu, hv = sh.spheres.hit(origin, w.astype(np.float32))
     # a direction carries light only where it meets this emitter first (not the rim's gap
-    # between the tessellation and the sphere, nor an occluder, which the shadow ray would find)
-    carries = hit.valid & (np.take(scene.tri_emitter, prim) == e)
-    bu, bv = hit.u.astype(np.float64), hit.v.astype(np.float64)
+    # between the tessellation and the sphere, nor another sphere emitter in front)
+    carries = valid & (np.take(scene.tri_emitter, prim) == e)
+    bu, bv = hu.astype(np.float64), hv.astype(np.float64)
     b_hit = np.stack([1 - bu - bv, bu, bv])
     tri_area, b_area = _by_area(table, e, u)
     tri = np.where(usable, np.where(carries, prim, tri_area), tri_area)

@@ -41,12 +41,16 @@ class Group:
         return on, type(self.objects[0]).gather(self.objects, which)
 
 
-def make_groups(objects: list) -> list[Group]:
-    """Partition plugins into groups that can be served in one call each (by `batch_key()`)."""
+def make_groups(objects: list, apart=None) -> list[Group]:
+    """Partition plugins into groups that can be served in one call each (by `batch_key()`).
+    apart (len(objects),) bool, optional: the plugins to serve apart from the others of their
+    key (the light sampler's sphere emitters, sampled by their cone)."""
     by_key: dict = {}
     groups = []
     for i, obj in enumerate(objects):
         key = obj.batch_key()
+        if key is not None and apart is not None:
+            key = (key, bool(apart[i]))
         if key is None:
             groups.append([i])
         elif key in by_key:

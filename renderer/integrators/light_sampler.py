@@ -5,6 +5,13 @@ emitters, then point and spot lights, then the environment), uniformly (as Mitsu
 proportion to power. The chosen emitter samples a direction toward itself with its own density
 per steradian (`Emitter.sample_direction`, `renderer/emitters/`); the density of the whole
 strategy is p_select · p_emitter.
+
+Chapter 9's lesson is area sampling: a point uniform by area on the light, its density 1/A
+converted to solid angle by r²/|cos θ_y| (`AreaEmitter.sample_direction`, the "area"
+strategy). The library's default ("auto") refines it for one shape, as Mitsuba does: a sphere
+is drawn by the cone of directions it subtends (density 1/(2π(1 − cos θ_max)), every direction
+toward its visible side; area sampling wastes the half of its points on the far side). Every
+other emitter stays by area.
 """
 from __future__ import annotations
 
@@ -16,9 +23,14 @@ from ..emitters.base import luminance
 from .dispatch import ALL, each_group, make_groups
 
 SELECTION = ("uniform", "power")
-#: how a point on an area emitter is drawn: uniformly by area (Mitsuba's), or a triangle by area
-#: and then a direction uniform in its solid angle (`emitters/spherical_triangle.py`)
-STRATEGIES = ("area", "solid_angle")
+#: how a direction toward an area emitter is drawn:
+#: - "auto" (the default): by the emitter's shape, as Mitsuba's shapes do: a sphere (untextured)
+#:   by the cone it subtends (`emitters/solid_angle.py`), every other emitter by area;
+#: - "area": every emitter by area (`AreaEmitter.sample_direction`: chapter 9's lesson);
+#: - "solid_angle": every emitter by the solid angle it subtends where that is accurate (a
+#:   rectangle by its spherical rectangle near it, a sphere by its cone, a mesh a triangle by
+#:   area and then its spherical triangle; `emitters/solid_angle.py`).
+STRATEGIES = ("auto", "area", "solid_angle")
 
 
 @dataclass
@@ -46,13 +58,13 @@ class LightSample:
 class LightSampler:
     """Chooses emitters for a built scene, and asks the chosen one for a direction."""
 
-    def __init__(self, scene, selection: str = "uniform", strategy: str = "area"):
+    def __init__(self, scene, selection: str = "uniform", strategy: str = "auto"):
         if selection not in SELECTION:
             raise ValueError(f"light selection '{selection}' is not one of {', '.join(SELECTION)}")
         if strategy not in STRATEGIES:
             raise ValueError(f"light sampling '{strategy}' is not one of {', '.join(STRATEGIES)}")
         self.scene = scene
-        self.by_solid_angle = strategy == "solid_angle"
+        self.strategy = strategy
         self.emitters = list(scene.emitters)
         self.n_lights = len(self.emitters)
         if self.n_lights == 0:
@@ -66,11 +78,28 @@ class LightSampler:
         self.cdf = np.cumsum(self.select)
         if self.cdf.size:
             self.cdf /= self.cdf[-1]
-        self.groups = make_groups(self.emitters)
         n_area = len(scene.area_emitters)
-        self.area_groups = scene.area_emitter_groups
+        #: (E,) the area emitters drawn by solid angle (`sample_direction_solid_angle`)
+        if strategy == "auto" and n_area:
+            self.by_solid_angle = scene.emitter_triangles.shapes.by_cone
+        else:
+            self.by_solid_angle = np.full(n_area, strategy == "solid_angle")
+        # emitters drawn by solid angle among others drawn by area are served apart
+        mixed = self.by_solid_angle.any() and not self.by_solid_angle.all()
+        self.groups = make_groups(self.emitters, np.concatenate(
+            [self.by_solid_angle, np.zeros(self.n_lights - n_area, bool)]) if mixed else None)
+        self.area_groups = make_groups(scene.area_emitters, self.by_solid_angle) if mixed \
+            else scene.area_emitter_groups
         self.p_area = self.select[:n_area]
         self.p_env = float(self.select[-1]) if scene.environment is not None else 0.0
+
+    def _drawn_by_solid_angle(self, emitter) -> bool:
+        """Whether an emitter (one, or a gathered group of the same strategy) is drawn by solid
+        angle."""
+        if not hasattr(emitter, "sample_direction_solid_angle"):
+            return False
+        index = np.ravel(emitter.index)
+        return index.size > 0 and bool(self.by_solid_angle[index[0]])
 
     @property
     def empty(self) -> bool:
@@ -96,7 +125,7 @@ class LightSampler:
         delta = np.zeros(m, bool)
         point, point_ng, point_error = (np.zeros((3, m), np.float32) for _ in range(3))
         for rays, emitter in each_group(self.groups, chosen):
-            if self.by_solid_angle and hasattr(emitter, "sample_direction_solid_angle"):
+            if self._drawn_by_solid_angle(emitter):
                 s = emitter.sample_direction_solid_angle(x[:, rays], u[1:, rays])
             else:
                 s = emitter.sample_direction(x[:, rays], u[1:, rays])
@@ -123,29 +152,25 @@ class LightSampler:
         strategy needs (its density depends on the triangle); at: the hits' `SurfacePoints`
         (`dispatch.emitter_points`), which emitters drawing points by their texture need.
         Returns (m,) per steradian."""
-        if self.by_solid_angle:
-            if prim is None:
-                raise ValueError("pdf_area_hit needs the triangles hit (prim) for solid-angle sampling")
-            return self._pdf_solid_angle_hit(x_prev, y, n_y, emitter, prim)
-        to_y = y - x_prev
-        distance = np.sqrt((to_y * to_y).sum(0))
-        # at distance 0 (y on the previous vertex, to float precision) the density is 0
-        wi = to_y / np.maximum(distance, 1e-30)
+        if self.strategy == "solid_angle" and prim is None:
+            raise ValueError("pdf_area_hit needs the triangles hit (prim) for solid-angle sampling")
+        wi = distance = None
         pdf = np.zeros(y.shape[1], np.float32)
         for rays, area in each_group(self.area_groups, emitter):
-            p = self.p_area[emitter[rays]] * area.pdf_direction(
-                wi[:, rays], distance[rays], n_y[:, rays],
-                None if at is None else (at if rays is ALL else at.take(rays)))
-            if rays is ALL:
-                return p.astype(np.float32)
-            pdf[rays] = p
-        return pdf
-
-    def _pdf_solid_angle_hit(self, x_prev, y, n_y, emitter, prim):
-        pdf = np.zeros(y.shape[1], np.float32)
-        for rays, area in each_group(self.area_groups, emitter):
-            p = self.p_area[emitter[rays]] * area.pdf_direction_solid_angle(
-                x_prev[:, rays], y[:, rays], n_y[:, rays], prim[rays])
+            if self._drawn_by_solid_angle(area):
+                sub = (lambda a: a) if rays is ALL else (lambda a: a[..., rays])
+                p = area.pdf_direction_solid_angle(sub(x_prev), sub(y), sub(n_y),
+                                                   None if prim is None else sub(prim))
+            else:
+                if wi is None:
+                    to_y = y - x_prev
+                    distance = np.sqrt((to_y * to_y).sum(0))
+                    # at distance 0 (y on the previous vertex, to float precision) the density is 0
+                    wi = to_y / np.maximum(distance, 1e-30)
+                p = area.pdf_direction(
+                    wi[:, rays], distance[rays], n_y[:, rays],
+                    None if at is None else (at if rays is ALL else at.take(rays)))
+            p = self.p_area[emitter[rays]] * p
             if rays is ALL:
                 return p.astype(np.float32)
             pdf[rays] = p

@@ -31,24 +31,25 @@ class NEEPathIntegrator(Integrator):
     """Iterative path tracer with next-event estimation (no MIS).
 
     Same settings as `path_bsdf` plus `light_selection` ("uniform", as Mitsuba, or "power") and
-    `light_sampling` for area lights: "area" (a point uniform by area: Mitsuba's rule for
-    rectangles and meshes, and the course's) or "solid_angle" (not a Mitsuba parameter;
-    `renderer/emitters/solid_angle.py`): a rectangle by its spherical rectangle near it, a
-    sphere by the cone it subtends (Mitsuba's rule for spheres), other meshes a triangle by
-    area and then its spherical triangle. Solid angle lowers the variance under large or
-    nearby lights and on spheres, whose area sampling wastes the far half (measured: 13× under
-    a 1 × 1 light one unit above a plane, 17× under a sphere light just above one, 1.0× on the
-    Cornell box, whose small light is sampled by area either way); each sample costs more.
+    `light_sampling` for area lights (not a Mitsuba parameter; `light_sampler.STRATEGIES`):
+    "auto" (the default: Mitsuba's rules, a sphere by the cone it subtends and every other
+    emitter by a point uniform by area), "area" (every emitter by area: the course's lesson) or
+    "solid_angle" (`renderer/emitters/solid_angle.py`): a rectangle by its spherical rectangle
+    near it, a sphere by its cone, other meshes a triangle by area and then its spherical
+    triangle. Solid angle lowers the variance under large or nearby lights and on spheres,
+    whose area sampling wastes the far half (measured: 13× under a 1 × 1 light one unit above
+    a plane, 17× under a sphere light just above one, 1.0× on the Cornell box, whose small
+    light is sampled by area either way); each sample costs more.
     """
 
     name = "path_nee"
     chapter = 9
     defaults = {"max_depth": -1, "rr_depth": 5, "rr": "mitsuba", "hide_emitters": False,
-                "light_sampling": "area",
+                "light_sampling": "auto",
                 "light_selection": "uniform"}
     heuristic = "none"
     #: area-light sampling for integrators built on this one that do not list it (direct)
-    light_sampling = "area"
+    light_sampling = "auto"
 
     def __init__(self, **params):
         super().__init__(**params)

@@ -417,9 +417,10 @@ class Scene:
         for i, emitter in enumerate(self.emitters):
             emitter.bind(self, i)
 
-    def light_sampler(self, selection: str = "uniform", strategy: str = "area"):
+    def light_sampler(self, selection: str = "uniform", strategy: str = "auto"):
         """The NEE light sampler of this scene for a selection rule and an area-light sampling
-        strategy ("area" or "solid_angle"), built once per pair."""
+        strategy ("auto", "area" or "solid_angle": `integrators/light_sampler.STRATEGIES`),
+        built once per pair."""
         from ..integrators.light_sampler import LightSampler
 
         key = (selection, strategy)

@@ -160,7 +160,8 @@ def test_triangles_of_a_sphere_are_chosen_in_proportion_to_their_area():
                               "emitter": {"type": "area", "radiance": rgb(1.0)}})
     scene.build()
     assert scene.has_smooth
-    sampler = scene.light_sampler("uniform")
+    # the lesson's strategy (by default a sphere is drawn by its cone, by area only from inside)
+    sampler = scene.light_sampler("uniform", "area")
     n = 1_000_000
     x = column([0, 0, 0], n)
     ls = draw(sampler, [0, 0, 0], n, seed=2)

@@ -8,10 +8,17 @@ Checked here:
   S equals the two triangles' solid angles (so ∫ 1/S dω over it is 1) and the closed form of a
   square seen on its axis, and is 0 from a point in its plane;
 - the whole light sampler on a rectangle and a sphere (one group of gathered emitters, so the
-  kinds are told apart per ray), near and far: its directions binned on the sphere against the
-  density MIS uses for a direction (`pdf_area_hit` at the first emitter the direction meets),
-  its per-sample pdf equal to that density (MIS weights sum to one), the sphere's samples at
-  the cone density 1/(2π(1 − cos θ_max)) of the closed form (`radiometry.sphere_solid_angle`);
+  kinds are told apart per ray), near and far, under "solid_angle" and under the default
+  ("auto": the sphere by its cone, the rectangle by area, served as two groups): its
+  directions binned on the sphere against the density MIS uses for a direction
+  (`pdf_area_hit` at the first emitter the direction meets), its per-sample pdf equal to that
+  density (MIS weights sum to one), the sphere's samples at the cone density
+  1/(2π(1 − cos θ_max)) of the closed form (`radiometry.sphere_solid_angle`);
+- the default's densities exactly: the sphere's samples at p_select/Ω_cap, the rectangle's at
+  p_select·r²/(A·|cos θ_y|), `pdf_area_hit` equal to both at the recast hits; "area" draws the
+  sphere by area too (the lesson's density); an occluder between the shading point and the
+  sphere does not change the cone's samples (the shadow ray, not the light sample, finds it:
+  what the volumetric loop's medium boundaries need);
 - degenerate shading points (in the rectangle's plane, grazing, 10⁴ away, inside and on the
   sphere, 10⁵ radii away): finite, non-negative pdfs and weights, the same density from the
   sampler and from `pdf_area_hit`;
@@ -51,7 +58,8 @@ BALL = ([0.3, 0.9, 0.1], 0.35)
 POINTS = {"near": (0.2, -0.1, 0.3), "far": (-2.5, 0.4, -1.5)}
 # (the pdf comparisons are exact, not statistical: they do not count)
 # χ² per rectangle, χ² per point, degenerate cases, the two-sample test and the F-test
-M = len(RECTANGLES) + len(POINTS) + 1 + 1 + 1
+STRATEGIES = ("solid_angle", "auto")
+M = len(RECTANGLES) + len(STRATEGIES) * len(POINTS) + 1 + 1 + 1
 PARTS = 8
 
 
@@ -138,9 +146,10 @@ def _density(scene, sampler, x, w):
     return out + np.where(in_cap, 0.5 / float(sphere_solid_angle(BALL[1], d)), 0.0)
 
 
+@pytest.mark.parametrize("strategy", STRATEGIES)
 @pytest.mark.parametrize("where", POINTS)
-def test_light_directions_follow_the_density_mis_uses(lights, where):
-    sampler = lights.light_sampler("uniform", "solid_angle")
+def test_light_directions_follow_the_density_mis_uses(lights, where, strategy):
+    sampler = lights.light_sampler("uniform", strategy)
     x = np.asarray(POINTS[where], np.float64)
     cone = 0.5 / float(sphere_solid_angle(BALL[1], np.linalg.norm(x - BALL[0])))   # p_select/Ω
 
@@ -152,9 +161,76 @@ def test_light_directions_follow_the_density_mis_uses(lights, where):
         return ls.wi, ls.pdf
 
     r = chi2_sphere(sample, lambda w: _density(lights, sampler, x, w), n=200_000,
-                    res=(24, 48), seed=[12, len(where)], u_dim=3, quad=(8, 3), alpha=ALPHA, m=M)
-    print(f"{where}: cap 1/Ω = {2 * cone:.4g}, {r.message}")
+                    res=(24, 48), seed=[12, len(where), len(strategy)], u_dim=3,
+                    # the cap's rim cuts the cells: 24 pieces per axis keep the expected counts
+                    # of its cells accurate (at 8 the far cap's χ² was 45 against 27 converged)
+                    quad=(24, 3), alpha=ALPHA, m=M)
+    print(f"{strategy}, {where}: cap 1/Ω = {2 * cone:.4g}, {r.message}")
     assert r.passed, f"{where}: {r.message}"
+
+
+def _on_ball(ls):
+    return np.linalg.norm(ls.point.astype(np.float64) - np.reshape(BALL[0], (3, 1)), axis=0) < 0.36
+
+
+def _area_density(ls, x, area):
+    """p_select · r²/(A·|cos θ_y|) of light samples ls from x (3,) on a light of area A whose
+    normal is −z (the panel)."""
+    to_y = ls.point.astype(np.float64) - np.reshape(x, (3, 1))
+    d2 = (to_y * to_y).sum(0)
+    return 0.5 * d2 / (area * np.abs(to_y[2]) / np.sqrt(d2))
+
+
+def test_by_default_the_sphere_is_drawn_by_its_cone_and_the_rectangle_by_area(lights):
+    """Exact densities (no statistics): under "auto" the sphere's samples have p_select/Ω_cap
+    and the rectangle's the area density; `pdf_area_hit` at the recast hits equals them; under
+    "area" the sphere's samples have the area density too (chapter 9's lesson)."""
+    x = np.asarray(POINTS["near"], np.float64)
+    k = 20_000
+    xs = np.repeat(x.reshape(3, 1), k, axis=1).astype(np.float32)
+    u = np.random.default_rng(16).random((3, k)).astype(np.float32)
+    cone = 0.5 / float(sphere_solid_angle(BALL[1], np.linalg.norm(x - BALL[0])))
+    auto = lights.light_sampler("uniform", "auto")
+    ls = auto.sample(xs, u)
+    ball = _on_ball(ls)
+    assert 0.3 < ball.mean() < 0.7
+    np.testing.assert_allclose(ls.pdf[ball], cone, rtol=2e-5)
+    np.testing.assert_allclose(ls.pdf[~ball], _area_density(ls, x, float(lights.emitter_triangles.area[0]))[~ball], rtol=1e-4)
+    _recast_matches(lights, auto, xs, ls, "auto")
+    by_area = lights.light_sampler("uniform", "area").sample(xs, u)
+    ball = _on_ball(by_area)
+    to_y = by_area.point.astype(np.float64)[:, ball] - x[:, None]
+    normal = by_area.point.astype(np.float64)[:, ball] - np.reshape(BALL[0], (3, 1))
+    d2 = (to_y * to_y).sum(0)
+    cos_y = np.abs((to_y * normal).sum(0)) / np.sqrt(d2) / np.linalg.norm(normal, axis=0)
+    sphere_area = float(lights.emitter_triangles.area[1])
+    np.testing.assert_allclose(by_area.pdf[ball], 0.5 * d2 / (sphere_area * cos_y), rtol=2e-3)
+
+
+def test_an_occluder_does_not_change_the_cones_samples():
+    """A black plate between the shading point and the sphere: the default's light samples are
+    the same as without it (the same points, pdfs and L_e/p), every direction of the cone that
+    meets the tessellation carries light, and the shadow ray is what finds the plate."""
+    def scene(plate):
+        extra = {"plate": {"type": "rectangle", "to_world": facing([0.3, 0.3, 0.1], [0, 1, 0], (2.0, 2.0)),
+                           "bsdf": diffuse(0.0)}} if plate else {}
+        return renderer.load_dict({
+            "type": "scene", "sensor": sensor([0, -3, 0.5], [0, 0, 0.5], [0, 0, 1], 40, 8),
+            "ball": {"type": "sphere", "center": BALL[0], "radius": BALL[1], "bsdf": diffuse(0.0),
+                     "emitter": {"type": "area", "radiance": rgb(5.0)}}, **extra},
+            source="<sphere light behind a plate>").build()
+
+    k = 20_000
+    x = np.repeat(np.asarray(POINTS["near"], np.float32).reshape(3, 1), k, axis=1)
+    u = np.random.default_rng(17).random((3, k)).astype(np.float32)
+    open_, hidden = scene(False), scene(True)
+    a, b = (s.light_sampler("uniform").sample(x, u) for s in (open_, hidden))
+    carries = b.radiance_over_pdf[0] > 0
+    assert carries.mean() > 0.99, f"only {carries.mean():.4f} of the cone's samples carry light"
+    for name in ("point", "pdf", "radiance_over_pdf"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    hit = hidden.accel.intersect(x, b.wi)
+    assert (hidden.tri_emitter[hit.prim] < 0).mean() > 0.99, "the plate does not hide the sphere"
 
 
 def test_degenerate_shading_points_give_finite_matching_densities(lights):

@@ -5,9 +5,10 @@ Mitsuba's `path` samples lights and BSDFs and combines them with the power heuri
 light: NEE), mirror and glass spheres (delta BSDFs: emission after a delta bounce weighs 1), a
 rough gold sphere under a sky (glossy BSDF sampling against environment sampling) and Veach's
 plates (every mix of roughness and light size). `path_nee` must agree on the Cornell box too.
-With `light_sampling = "solid_angle"` (the Cornell box's rectangle by its spherical rectangle
-near it, Veach's spheres by their cones; Mitsuba samples the rectangle by area and the spheres
-by cone) `path` must agree on both: a wrong density would bias NEE or unbalance MIS.
+Mitsuba samples the rectangle by area and the spheres by cone, as our default ("auto") does;
+the other strategies must agree too, a wrong density would bias NEE or unbalance MIS: the
+Cornell box with `light_sampling = "solid_angle"` (its rectangle by its spherical rectangle
+near it) and Veach's plates with "area" (the spheres by area: chapter 9's lesson).
 The statistical image test is `renderer.verify.metrics.image_z_test`, at α = 0.01 Šidák-corrected over
 the N_TESTS comparisons of this file; nothing here needs Mitsuba, only the EXR files.
 """
@@ -57,7 +58,8 @@ def test_mis_matches_mitsuba_on_veach_plates(request):
 
 
 @pytest.mark.item("ch09.light-sampling")
-@pytest.mark.parametrize("name, spp, seed", [("cornell-box", 16, 25), ("veach-mis", 32, 26)])
-def test_solid_angle_light_sampling_matches_mitsuba(name, spp, seed, request):
+@pytest.mark.parametrize("name, strategy, spp, seed", [("cornell-box", "solid_angle", 16, 25),
+                                                       ("veach-mis", "area", 32, 26)])
+def test_each_light_sampling_strategy_matches_mitsuba(name, strategy, spp, seed, request):
     _render_and_compare(name, "path", spp=spp, seed=seed, request=request,
-                        light_sampling="solid_angle")
+                        light_sampling=strategy)
