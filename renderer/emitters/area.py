@@ -275,8 +275,39 @@ class AreaEmitter(Emitter):
         seen from x (3, m); u (2, m) (`solid_angle`): a rectangle by its spherical rectangle
         (density 1/S), a sphere by the cone it subtends (1/(2π(1 − cos θ_max))), any other
         mesh a triangle by area and then its spherical triangle ((A_k/A)/Ω_k); by area where
-        the construction would be inaccurate (`emitter_shapes`), as `sample_direction` does.
+        the construction would be inaccurate or no better (`emitter_shapes`): those rays go
+        to `sample_direction` itself.
         """
+        e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
+        if self.uv_sampler is not None:
+            return self._sample_solid_angle(x, u)
+        by_area = solid_angle.drawn_by_area(self.table, e, x)
+        if not by_area.any():
+            return self._sample_solid_angle(x, u)
+        if by_area.all():
+            return self.sample_direction(x, u)
+        # some rays of each: each its own way, then scattered back in ray order
+        parts = [(np.flatnonzero(by_area), AreaEmitter.sample_direction),
+                 (np.flatnonzero(~by_area), AreaEmitter._sample_solid_angle)]
+        m = x.shape[1]
+        out = {k: np.zeros((3, m), np.float32) for k in ("wi", "weight", "point", "ng", "point_error")}
+        out.update(distance=np.zeros(m, np.float32), pdf=np.zeros(m, np.float32))
+        for rays, method in parts:
+            part = method(self._subset(rays), x[:, rays], u[:, rays])
+            for k, a in out.items():
+                a[..., rays] = getattr(part, k)
+        return DirectionSample(out["wi"], out["distance"], out["weight"], out["pdf"],
+                               np.zeros(m, bool), out["point"], out["ng"], out["point_error"])
+
+    def _subset(self, rays):
+        """This (gathered) emitter for the rays `rays` only."""
+        if np.ndim(self.index) == 0:
+            return self
+        rad = self.rad if self.rad.shape[1] == 1 else self.rad[:, rays]
+        return AreaEmitter(rad, self.index[rays], self.table)
+
+    def _sample_solid_angle(self, x, u):
+        """`sample_direction_solid_angle` for every ray (its rules' area fallback inside)."""
         t = self.table
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
         tri, b, p_solid, carries, entry = solid_angle.sample(t, e, x, u)

@@ -117,11 +117,32 @@ class EmitterShapes:
             if sphere is not None:
                 self.kind[i] = SPHERE
                 self.centre[:, i], self.radius[i] = sphere
+        self._rectangle_triangles(scene, tris_of)
         self.by_cone = (self.kind == SPHERE) & np.array(
             [getattr(e, "texture", None) is None for e in scene.area_emitters], bool)
         spheres = np.flatnonzero(self.kind == SPHERE)
         self.spheres = SphereTessellations([scene.emitter_meshes[i] for i in spheres],
                                            [tris_of(i) for i in spheres]) if spheres.size else None
+
+    def _rectangle_triangles(self, scene, tris_of):
+        """`rect_tris` (2, E): each rectangle's two scene triangles; `rect_bary` (2, 2, 3, E):
+        per triangle the affine map from a point's fractions (s, t, 1) along the edges ex, ey
+        from the corner to its barycentrics (b1, b2) in that triangle."""
+        n = self.kind.size
+        self.rect_tris = np.zeros((2, n), np.int64)
+        self.rect_bary = np.zeros((2, 2, 3, n))
+        rects = np.flatnonzero(self.kind == RECTANGLE)
+        if rects.size == 0:
+            return
+        self.rect_tris[:, rects] = np.stack([tris_of(i)[:2] for i in rects], 1)
+        for j in range(2):
+            k = self.rect_tris[j, rects]
+            p0, e1, e2 = (a[:, k].astype(np.float64).T for a in (scene.tri_p0, scene.tri_e1, scene.tri_e2))
+            # (b1, b2) = P·(y − p0) with P the pseudo-inverse of the edge matrix [e1 e2]
+            P = np.linalg.pinv(np.stack([e1, e2], 2))
+            for col, v in enumerate((self.ex[:, rects].T, self.ey[:, rects].T,
+                                     self.corner[:, rects].T - p0)):
+                self.rect_bary[j, :, col, rects] = np.einsum("rij,rj->ri", P, v)
 
     def __getstate__(self):
         # an Embree BVH cannot be pickled: a scene sent to a worker builds its emitter table anew

@@ -86,28 +86,43 @@ def _triangles(table, e, x, u):
 
 def _rectangles(table, e, x, u):
     sh = table.shapes
-    tri, b = _by_area(table, e, u)
-    p = np.zeros(tri.size)
-    near = np.flatnonzero(sh.near_rectangle(x, e, table.area[e]))
-    if near.size == 0:
-        return tri, b, p, np.ones(tri.size, bool), None
-    en = _sub(e, near)
-    q = SphericalRectangles(x[:, near], column(sh.corner, en), column(sh.ex, en), column(sh.ey, en))
-    y = q.sample(u[:, near])
-    # the rectangle's two triangles: the point lies in the first, or else in the second
-    first, second = table.tris[table.first[en]], table.tris[table.first[en] + 1]
-    p0, e1, e2 = _take(table.scene, first)
-    b1, b2 = barycentrics(y - p0, e1, e2, clamp=False)
+    m = x.shape[1]
+    tri, b, p = np.zeros(m, np.int64), np.zeros((3, m)), np.zeros(m)
+    near = sh.near_rectangle(x, e, table.area[e])
+    whole = bool(near.all())
+    if whole:
+        en, xn, un = e, x, u
+    else:
+        far = np.flatnonzero(~near)
+        tri[far], b[:, far] = _by_area(table, _sub(e, far), u[:, far])
+        near = np.flatnonzero(near)
+        if near.size == 0:
+            return tri, b, p, np.ones(m, bool), None
+        en, xn, un = _sub(e, near), x[:, near], u[:, near]
+    q = SphericalRectangles(xn, column(sh.corner, en), column(sh.ex, en), column(sh.ey, en))
+    s_, t_ = q.sample_fractions(un)
+    # the point's barycentrics in the rectangle's first triangle, or else in its second
+    maps = sh.rect_bary[..., en] if np.ndim(en) else sh.rect_bary[..., en:en + 1]
+    bary = lambda j: (maps[j, 0, 0] * s_ + maps[j, 0, 1] * t_ + maps[j, 0, 2],
+                      maps[j, 1, 0] * s_ + maps[j, 1, 1] * t_ + maps[j, 1, 2])
+    b1, b2 = bary(0)
     in_first = (b1 >= 0) & (b2 >= 0) & (b1 + b2 <= 1)
-    tri_q = np.where(in_first, first, second)
-    p0, e1, e2 = _take(table.scene, tri_q)
-    b1, b2 = barycentrics(y - p0, e1, e2)
+    c1, c2 = bary(1)
+    b1 = np.clip(np.where(in_first, b1, c1), 0.0, 1.0)
+    b2 = np.clip(np.where(in_first, b2, c2), 0.0, 1.0 - b1)
+    tri_q = np.where(in_first, sh.rect_tris[0, en], sh.rect_tris[1, en])
+    b_q = np.stack([1 - b1 - b2, b1, b2])
     usable = q.usable()
-    tri[near] = np.where(usable, tri_q, tri[near])
-    b[:, near] = np.where(usable, np.stack([1 - b1 - b2, b1, b2]), b[:, near])
     with np.errstate(divide="ignore"):
-        p[near] = np.where(usable, 1.0 / q.solid_angle, 0.0)
-    return tri, b, p, np.ones(tri.size, bool), None
+        p_q = np.where(usable, 1.0 / q.solid_angle, 0.0)
+    if not usable.all():
+        # too small a spherical rectangle (edge-on, or o in its plane): by area
+        bad = np.flatnonzero(~usable)
+        tri_q[bad], b_q[:, bad] = _by_area(table, _sub(en, bad), un[:, bad])
+    if whole:
+        return tri_q, b_q, p_q, np.ones(m, bool), None
+    tri[near], b[:, near], p[near] = tri_q, b_q, p_q
+    return tri, b, p, np.ones(m, bool), None
 
 
 def _spheres(table, e, x, u):
@@ -131,10 +146,15 @@ def _spheres(table, e, x, u):
     carries = valid & (np.take(scene.tri_emitter, prim) == e)
     bu, bv = hu.astype(np.float64), hv.astype(np.float64)
     b_hit = np.stack([1 - bu - bv, bu, bv])
-    tri_area, b_area = _by_area(table, e, u)
-    tri = np.where(usable, np.where(carries, prim, tri_area), tri_area)
-    b = np.where(usable & carries, b_hit, b_area)
+    # a direction that carries nothing keeps a stand-in point of the emitter (its first
+    # triangle's centre), replaced by its entry point below
+    tri = np.where(carries, prim, table.tris[table.first[e]])
+    b = np.where(carries, b_hit, 1.0 / 3.0)
     p = np.where(usable, 1.0 / (2.0 * np.pi * h), 0.0)
+    if not usable.all():
+        # from inside or on the sphere, or too small a cap: by area
+        bad = np.flatnonzero(~usable)
+        tri[bad], b[:, bad] = _by_area(table, _sub(e, bad), u[:, bad])
     # a direction that carries nothing still reports where it was drawn: the point where it
     # enters the true sphere (NaN: the triangle point stands)
     entry = np.where(usable & ~carries, x.astype(np.float64) + w * t_in, np.nan)
@@ -156,6 +176,30 @@ def _each_kind(table, e, m):
         yield int(k), (slice(None) if rays.size == m else rays)
 
 
+def drawn_by_area(table, e, x: np.ndarray) -> np.ndarray:
+    """(m,) bool: the rays from x (3, m) toward the emitters e (an int, or (m,)) that the rules
+    draw by area whatever the triangle: a rectangle too far (A/d² < `NEAR`), a sphere seen
+    from inside or too small a cap. (A mesh's rule depends on its chosen triangle: False.)"""
+    m = x.shape[1]
+    sh = table.shapes
+    out = np.zeros(m, bool)
+    for kind, rays in _each_kind(table, e, m):
+        er, xr = _one(_sub(e, rays)), x[:, rays]
+        if kind == RECTANGLE:
+            out[rays] = ~sh.near_rectangle(xr, er, table.area[er])
+        elif kind == SPHERE:
+            out[rays] = ~sh.cap(xr, er)[3]
+    return out
+
+
+def _one(e):
+    """e itself, or the one emitter (an int) when every ray's is the same: per-emitter values
+    then broadcast instead of being gathered per ray."""
+    if np.ndim(e) == 0 or e.size == 0 or e[0] != e[-1] or not (e == e[0]).all():
+        return e
+    return int(e[0])
+
+
 def sample(table, e, x: np.ndarray, u: np.ndarray):
     """Points on the area emitters e (an int, or (m,)) for shading points x (3, m), u (2, m):
     (tri (m,) scene triangle ids, b (3, m) float64 barycentrics, p (m,) float64 the density per
@@ -169,7 +213,7 @@ def sample(table, e, x: np.ndarray, u: np.ndarray):
     for kind, rays in _each_kind(table, e, m):
         fn = dict(_SAMPLERS)[kind]
         tri[rays], b[:, rays], p[rays], carries[rays], at_entry = fn(
-            table, _sub(e, rays), x[:, rays], u[:, rays])
+            table, _one(_sub(e, rays)), x[:, rays], u[:, rays])
         if at_entry is not None:
             entry[:, rays] = at_entry
     return tri, b, p, carries, entry
@@ -186,7 +230,7 @@ def pdf(table, e, x: np.ndarray, y: np.ndarray, n_y: np.ndarray, prim: np.ndarra
     out = d2 / (table.area[e] * np.maximum(cos_light, 1e-12))
     sh = table.shapes
     for kind, rays in _each_kind(table, e, m):
-        er, xr = _sub(e, rays), x64[:, rays]
+        er, xr = _one(_sub(e, rays)), x64[:, rays]
         if kind == TRIANGLES:
             p0, e1, e2 = _take(table.scene, prim[rays])
             omega = solid_angle(xr, p0, p0 + e1, p0 + e2)

@@ -85,6 +85,18 @@ class SphericalRectangles:
     def sample(self, u: np.ndarray) -> np.ndarray:
         """Points (3, m) float64 on the rectangles, uniform in the solid angle seen from o
         (density 1/S per steradian) for u (2, m) in [0, 1). Only meaningful where `usable`."""
+        xu, yv = self.sample_plane(u)
+        return self.o + xu * self.x + yv * self.y + self.z0 * self.z
+
+    def sample_fractions(self, u: np.ndarray):
+        """The points of `sample` as fractions (s, t) (m,) in [0, 1] of the two edges from the
+        corner: the point is corner + s·ex + t·ey."""
+        xu, yv = self.sample_plane(u)
+        return (xu - self.x0) / self.len_x, (yv - self.y0) / self.len_y
+
+    def sample_plane(self, u: np.ndarray):
+        """The points of `sample` in the rectangle's frame around o: (x, y) (m,) float64, in
+        [x₀, x₁] × [y₀, y₁] at height z₀."""
         u0, u1 = u[0].astype(np.float64), u[1].astype(np.float64)
         z0 = self.z0
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -103,4 +115,4 @@ class SphericalRectangles:
             yv = np.where(hv2 < 1.0 - 1e-12, hv * dist / np.sqrt(np.maximum(1.0 - hv2, 1e-300)),
                           self.y1)
         yv = np.clip(np.nan_to_num(yv, nan=self.y0), self.y0, self.y1)
-        return self.o + xu * self.x + yv * self.y + z0 * self.z
+        return xu, yv

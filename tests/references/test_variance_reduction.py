@@ -8,7 +8,9 @@ plates (every mix of roughness and light size). `path_nee` must agree on the Cor
 Mitsuba samples the rectangle by area and the spheres by cone, as our default ("auto") does;
 the other strategies must agree too, a wrong density would bias NEE or unbalance MIS: the
 Cornell box with `light_sampling = "solid_angle"` (its rectangle by its spherical rectangle
-near it) and Veach's plates with "area" (the spheres by area: chapter 9's lesson).
+near it), Veach's plates with "area" (the spheres by area: chapter 9's lesson), and the
+near-lights scene (a large panel and a sphere light just above a floor) with the default and
+with "solid_angle".
 The statistical image test is `renderer.verify.metrics.image_z_test`, at α = 0.01 Šidák-corrected over
 the N_TESTS comparisons of this file; nothing here needs Mitsuba, only the EXR files.
 """
@@ -23,7 +25,7 @@ from renderer.verify import sidak
 
 pytestmark = pytest.mark.chapter(9)
 
-N_TESTS = 7
+N_TESTS = 9
 ALPHA = sidak(0.01, N_TESTS)
 
 
@@ -59,7 +61,9 @@ def test_mis_matches_mitsuba_on_veach_plates(request):
 
 @pytest.mark.item("ch09.light-sampling")
 @pytest.mark.parametrize("name, strategy, spp, seed", [("cornell-box", "solid_angle", 16, 25),
-                                                       ("veach-mis", "area", 32, 26)])
+                                                       ("veach-mis", "area", 32, 26),
+                                                       ("near-lights", "auto", 64, 27),
+                                                       ("near-lights", "solid_angle", 64, 28)])
 def test_each_light_sampling_strategy_matches_mitsuba(name, strategy, spp, seed, request):
     _render_and_compare(name, "path", spp=spp, seed=seed, request=request,
                         light_sampling=strategy)
