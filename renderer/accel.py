@@ -75,12 +75,10 @@ def _checked(name: str, a: np.ndarray, n: int | None = None) -> np.ndarray:
         raise ValueError(f"{name} must be a (3, n) array, got shape {a.shape}")
     if n is not None and a.shape[1] != n:
         raise ValueError(f"{name} has {a.shape[1]} rays, expected {n}")
-    # Embree wants (n, 3) contiguous float32: three strided copies, one per coordinate, are
-    # about three times faster than numpy's general transposing copy for this shape
-    rows = np.empty((a.shape[1], 3), np.float32)
-    for axis in range(3):
-        rows[:, axis] = a[axis]
-    return rows
+    # Embree reads (n, 3) float32 rows; embreex takes them with any strides, so the transposed
+    # view of our (3, n) batch goes in as it is, without a copy (a float32 copy only when the
+    # batch is of another type)
+    return np.asarray(a, np.float32).T
 
 
 class Accel:
@@ -164,11 +162,14 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
     exactly) still leaves its plane.
     Embree's rays start at t = 0: without the offset most of them would hit their own triangle.
     """
-    d = (np.abs(ng) * p_error).sum(0)
+    # (the products are made in one scratch array each, and summed as `.sum(0)` sums them)
+    d = np.multiply(np.abs(ng), p_error).sum(0)
     # the side the ray leaves to: ±1 (a ray in the tangent plane leaves on the front)
-    side = np.where((ng * direction).sum(0) < 0, np.float32(-1), np.float32(1))
+    side = np.where(np.multiply(ng, direction).sum(0) < 0, np.float32(-1), np.float32(1))
     toward = ng * side
-    origin = (p + toward * d).astype(np.float32)
+    origin = p + toward * d
+    if origin.dtype != np.float32:
+        origin = origin.astype(np.float32)
     # one float further from the surface on every axis the normal has a component along
     step_one_float(origin, toward)
     return origin
@@ -193,11 +194,11 @@ def step_one_float(x: np.ndarray, toward: np.ndarray) -> None:
     go to np.nextafter itself.
     """
     bits = x.view(np.int32)
-    # (bits ^ toward's bits) >> 31 is −1 where the sign bits differ, else 0: step = 1 + 2·that
+    # (bits ^ toward's bits) >> 31 is −1 where the sign bits differ, else 0: or-ing in the
+    # lowest bit makes it −1 or +1
     step = np.bitwise_xor(bits, toward.view(np.int32))
     np.right_shift(step, 31, out=step)
-    step <<= 1
-    step += 1
+    step |= 1
     # no step where toward is ±0 (the normal has no component along that axis)
     step *= toward != 0
     # magnitude − 1, unsigned: zero wraps to the top, so one comparison finds ±0, inf and NaN

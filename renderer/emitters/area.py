@@ -72,10 +72,12 @@ class EmitterTriangles:
         sc = self.scene
         # valid triangle ids: the gathers skip numpy's bounds check
         take = lambda a: np.take(a, tri, axis=1, mode="clip")
-        p0, e1, e2 = take(sc.tri_p0), take(sc.tri_e1), take(sc.tri_e2)
-        y = p0 + e1 * b[1] + e2 * b[2]
+        # the first vertex, edges and geometric normal in one gather from the first twelve rows
+        # of the scene's triangle table (`Scene.tri_hit_table`), as a hit gathers them
+        p0, e1, e2, ng_y = np.split(take(sc.tri_hit_table[:12]), 4)
+        y = p0 + e1 * b[1]
+        y += e2 * b[2]
         y_error = barycentric_error(p0, e1, e2, b[1], b[2])
-        ng_y = take(sc.tri_ng)
         if sc.has_smooth:
             n_y = take(sc.tri_n0) * b[0] + take(sc.tri_n1) * b[1] + take(sc.tri_n2) * b[2]
             n_y /= np.sqrt((n_y * n_y).sum(0))
@@ -231,7 +233,9 @@ class AreaEmitter(Emitter):
             # drawn by the texture: its density per unit area at the point
             pdf_area = np.where(inv_density > 0, 1.0 / np.maximum(inv_density, 1e-30), 0.0)
             p = (pdf_area * d2 / np.maximum(np.abs(cos_light), 1e-12)).astype(np.float32)
-        Le = self.emitted(cos_light) * self.radiance_at(at)
+        Le = self.emitted(cos_light)
+        if self.texture is not None:
+            Le = Le * self.radiance_at(at)
         weight = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
         f32 = lambda a: a.astype(np.float32, copy=False)
         return DirectionSample(f32(wi), f32(dist), f32(weight), p, np.zeros(x.shape[1], bool),
@@ -254,7 +258,7 @@ class AreaEmitter(Emitter):
             # (0 where the uv fell between the uv triangles: float rounding on an edge)
             pdf = np.where(drawn > 0, self.uv_sampler.pdf_area(at.prim, at.uv), 0.0)
             area = np.where(pdf > 0, 1.0 / np.maximum(pdf, 1e-300), 0.0).astype(np.float32)
-        return y.astype(np.float32), n_y, ng_y, y_error, area, at
+        return y.astype(np.float32, copy=False), n_y, ng_y, y_error, area, at
 
     def sample_ray(self, u_pos, u_dir):
         """A point uniform in area (u_pos; by the texture where `sample_position` draws so), then

@@ -127,11 +127,14 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None, 
     """
     m = si.prim.size
     wo = to_local(wo_world, si.s, si.t, si.n) if wo_local is None else wo_local
-    wi = np.zeros((3, m), np.float32)
-    weight = np.zeros((3, m), np.float32)
-    pdf = np.zeros(m, np.float32)
-    is_delta = np.zeros(m, bool)
-    for rays, bsdf in bsdf_batches(scene, si):
+    batches = bsdf_batches(scene, si)
+    if len(batches) != 1 or batches[0][0] is not ALL:
+        # several groups: each fills its rays of the whole batch
+        wi = np.zeros((3, m), np.float32)
+        weight = np.zeros((3, m), np.float32)
+        pdf = np.zeros(m, np.float32)
+        is_delta = np.zeros(m, bool)
+    for rays, bsdf in batches:
         s = bsdf.sample(wo[:, rays], u[1:3, rays], u[0, rays], hit_attributes(si, rays))
         if eta_squared is not None and s.eta is not None:
             eta_squared[rays] *= np.square(s.eta)
@@ -147,12 +150,14 @@ def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray, with_pdf: 
     Delta BSDFs are skipped: their f and pdf are 0 for every pair of directions.
     """
     m = si.prim.size
+    batches = bsdf_batches(scene, si, skip_delta=True)
+    if batches and batches[0][0] is ALL:
+        wo, wi, hit = wo_local, wi_local, hit_attributes(si)
+        return batches[0][1].eval(wo, wi, hit), (batches[0][1].pdf(wo, wi, hit) if with_pdf else None)
     f = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32) if with_pdf else None
-    for rays, bsdf in bsdf_batches(scene, si, skip_delta=True):
+    for rays, bsdf in batches:
         wo, wi, hit = wo_local[:, rays], wi_local[:, rays], hit_attributes(si, rays)
-        if rays is ALL:
-            return bsdf.eval(wo, wi, hit), (bsdf.pdf(wo, wi, hit) if with_pdf else None)
         f[:, rays] = bsdf.eval(wo, wi, hit)
         if with_pdf:
             pdf[rays] = bsdf.pdf(wo, wi, hit)

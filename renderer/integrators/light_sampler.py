@@ -55,6 +55,15 @@ class LightSample:
     point_error: np.ndarray
 
 
+def _empty_sample(m: int) -> LightSample:
+    """m light samples that carry nothing (zero radiance, density 0, direction +z)."""
+    wi = np.zeros((3, m), np.float32)
+    wi[2] = 1
+    return LightSample(wi, np.zeros(m, np.float32), np.zeros((3, m), np.float32),
+                       np.zeros(m, np.float32), np.zeros(m, bool),
+                       *(np.zeros((3, m), np.float32) for _ in range(3)))
+
+
 class LightSampler:
     """Chooses emitters for a built scene, and asks the chosen one for a direction."""
 
@@ -115,33 +124,34 @@ class LightSampler:
         m = x.shape[1]
         if choose or self.n_lights > 1:
             chosen = np.minimum(np.searchsorted(self.cdf, u[0], side="right"), self.n_lights - 1)
+            batches = each_group(self.groups, chosen)
         else:
-            chosen = np.zeros(m, np.int64)
-        wi = np.zeros((3, m), np.float32)
-        wi[2] = 1
-        dist = np.zeros(m, np.float32)
-        value = np.zeros((3, m), np.float32)
-        pdf = np.zeros(m, np.float32)
-        delta = np.zeros(m, bool)
-        point, point_ng, point_error = (np.zeros((3, m), np.float32) for _ in range(3))
-        for rays, emitter in each_group(self.groups, chosen):
+            # the one emitter serves every ray, with one selection probability for all
+            chosen = None
+            batches = [(ALL, self.emitters[0])]
+        out = None
+        for rays, emitter in batches:
             if self._drawn_by_solid_angle(emitter):
                 s = emitter.sample_direction_solid_angle(x[:, rays], u[1:, rays])
             else:
                 s = emitter.sample_direction(x[:, rays], u[1:, rays])
-            p_select = self.select[chosen[rays]].astype(np.float32)
+            p_select = (self.select[:1] if chosen is None else self.select[chosen[rays]]).astype(np.float32)
             # the strategy's density: choose this light, then this direction on it
             # BEGIN EXERCISE ch09.light-sampling
             p = p_select * s.pdf
             over_pdf = s.weight / p_select
             # END EXERCISE
             if rays is ALL:
-                return LightSample(s.wi, s.distance, over_pdf.astype(np.float32),
-                                   p.astype(np.float32), s.is_delta, s.point, s.ng, s.point_error)
-            wi[:, rays], dist[rays], value[:, rays] = s.wi, s.distance, over_pdf
-            pdf[rays], delta[rays] = p, s.is_delta
-            point[:, rays], point_ng[:, rays], point_error[:, rays] = s.point, s.ng, s.point_error
-        return LightSample(wi, dist, value, pdf, delta, point, point_ng, point_error)
+                return LightSample(s.wi, s.distance, over_pdf.astype(np.float32, copy=False),
+                                   p.astype(np.float32, copy=False), s.is_delta, s.point, s.ng,
+                                   s.point_error)
+            if out is None:
+                # several groups: each fills its rays of the whole batch
+                out = _empty_sample(m)
+            out.wi[:, rays], out.distance[rays], out.radiance_over_pdf[:, rays] = s.wi, s.distance, over_pdf
+            out.pdf[rays], out.is_delta[rays] = p, s.is_delta
+            out.point[:, rays], out.ng[:, rays], out.point_error[:, rays] = s.point, s.ng, s.point_error
+        return _empty_sample(m) if out is None else out
 
     def pdf_area_hit(self, x_prev: np.ndarray, y: np.ndarray, n_y: np.ndarray,
                      emitter: np.ndarray, prim: np.ndarray | None = None,

@@ -77,30 +77,36 @@ class NEEPathIntegrator(Integrator):
         prev_delta = np.ones(n, bool)         # camera rays and delta bounces: no NEE competed
         max_depth = depth_limit(self.max_depth)
         depth = 0
+        # the lanes of o, d whose paths are still live (None: all); the paths that ended at
+        # the last bounce ride along to this one's compaction when they are few (`plan.carry`)
+        live = None
         while alive.size and depth < max_depth:
             hit = scene.accel.intersect(o, d)
+            found = hit.valid if live is None else hit.valid & live
             show = not (self.hide_emitters and depth == 0)
             # --- L_i from the sky for escaping paths, weighted against NEE's environment samples ---
             if plan.miss_shading:
-                miss = np.flatnonzero(~hit.valid)
+                miss = np.flatnonzero(~hit.valid if live is None else ~hit.valid & live)
                 if scene.environment is not None and miss.size and show:
                     w = self._emission_weight(prev_delta[miss], prev_pdf[miss],
                                               lights.pdf_environment(d[:, miss]))
                     L[:, alive[miss]] += w * beta[:, miss] * scene.environment.eval(d[:, miss])
-            keep = np.flatnonzero(hit.valid)
-            alive, beta, d, eta_squared, prev_p, prev_pdf, prev_delta, prim, u, v, t = plan.compact(
-                keep, alive.size, alive, beta, d, eta_squared, prev_p, prev_pdf, prev_delta,
-                hit.prim, hit.u, hit.v, hit.t)
+            # the hits: what the previous vertex left (prev_p, prev_pdf, prev_delta) stays in
+            # the lanes of the rays traced, read through `hits` where an emitter is hit
+            hits = np.flatnonzero(found)
+            alive, beta, d, eta_squared, prim, u, v, t = plan.compact(
+                hits, alive.size, alive, beta, d, eta_squared, hit.prim, hit.u, hit.v, hit.t)
             si = surface_interaction(scene, prim, u, v, t)
             wo = -d
             # --- L_e found by the BSDF sample, weighted against NEE's density for the same point ---
             if plan.emitter_hits and show:
                 lit, Le = emitter_hits(scene, si, wo)
                 if lit.size:
-                    p_light = lights.pdf_area_hit(np.take(prev_p, lit, axis=1), np.take(si.p, lit, axis=1),
+                    before = hits[lit]
+                    p_light = lights.pdf_area_hit(np.take(prev_p, before, axis=1), np.take(si.p, lit, axis=1),
                                                   np.take(si.n, lit, axis=1), si.emitter[lit],
                                                   si.prim[lit], emitter_points(si, lit))
-                    w = self._emission_weight(prev_delta[lit], prev_pdf[lit], p_light)
+                    w = self._emission_weight(prev_delta[before], prev_pdf[before], p_light)
                     L[:, alive[lit]] += w * beta[:, lit] * Le
             depth += 1
             if depth >= max_depth:
@@ -115,11 +121,10 @@ class NEEPathIntegrator(Integrator):
             beta = beta * weight
             survive, beta = russian_roulette(beta, depth, sampler, self.rr, self.rr_depth, lanes=alive,
                                              eta_squared=eta_squared)
-            keep = np.flatnonzero(survive & (beta.max(0) > 0))
             # the next rays, and what MIS needs of this vertex: its point, BSDF pdf and delta flag
-            alive, beta, eta_squared, prev_p, prev_pdf, prev_delta, d, o = plan.compact(
-                keep, alive.size, alive, beta, eta_squared, si.p, pdf, is_delta, wi,
-                continue_rays(scene, si, wi))
+            live, (alive, beta, eta_squared, prev_p, prev_pdf, prev_delta, d, o) = plan.carry(
+                survive & (beta.max(0) > 0), alive, beta, eta_squared, si.p, pdf, is_delta, wi,
+                continue_rays(scene, si, wi), direction=6)
         return L
 
     def _emission_weight(self, prev_delta, prev_pdf, p_light):

@@ -15,12 +15,21 @@ test_specialisation.py` checks scene by scene.
 | emitter hits | the scene has area emitters | the per-hit emitter lookup and the MIS pdf of hits |
 | light choice | more than one emitter to choose from | the CDF search of u₀ per light sample |
 | compaction | some paths ended (missed, or the roulette) | gathering every per-path array |
+| compaction after the roulette | more than `CARRY_FRACTION` of the paths ended | gathering every per-path array a second time in the bounce |
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
 
 import numpy as np
+
+#: after the roulette the path arrays are compacted only when more than this fraction of the
+#: paths ended; otherwise the ended paths' rays are traced with the others and dropped at the
+#: next hit compaction (tracing a tenth more rays costs about what gathering every per-path
+#: array once more does)
+CARRY_FRACTION = 0.1
+#: the direction the rays of ended paths are given (theirs may be NaN, which Embree must not see)
+_PARKED = np.array([[0], [0], [1]], np.float32)
 
 
 @dataclass(frozen=True)
@@ -54,6 +63,28 @@ class BouncePlan:
     def compact(self, keep: np.ndarray, n: int, *arrays):
         """`compact` under this plan."""
         return compact(keep, n, *arrays, always=self.always_compact)
+
+    def carry(self, live: np.ndarray, *arrays, direction: int):
+        """The per-path arrays (last axis n) for the next bounce, after the roulette, and the
+        mask of their live lanes: (live (n,) bool, or None when every lane is live; arrays).
+
+        live: (n,) bool, the paths that go on. When more than `CARRY_FRACTION` of them ended
+        (or under `always_compact`), the arrays are compacted to the live paths and the mask is
+        None. Otherwise they stay as they are: the ended paths' rays are traced with the others
+        and dropped at the next hit compaction, which gathers the arrays anyway, so that most
+        bounces gather them once instead of twice. The image is the same bit for bit: the
+        ended lanes draw no numbers (every draw of a bounce follows its hit compaction).
+        arrays[direction] (3, n), the rays' directions, is given a unit direction in the
+        ended lanes, in place.
+        """
+        n = live.size
+        ended = n - np.count_nonzero(live)
+        if ended == 0 and not self.always_compact:
+            return None, arrays
+        if self.always_compact or ended > CARRY_FRACTION * n:
+            return None, compact(np.flatnonzero(live), n, *arrays, always=True)
+        arrays[direction][:, ~live] = _PARKED
+        return live, arrays
 
 
 def compact(keep: np.ndarray, n: int, *arrays, always: bool = False):

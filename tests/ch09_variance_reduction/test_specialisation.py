@@ -89,6 +89,47 @@ def test_compact_keeps_arrays_when_no_path_ended_and_gathers_otherwise():
     np.testing.assert_array_equal(kept[1], [0, 3])
 
 
+def test_carry_keeps_the_arrays_when_few_paths_ended_and_compacts_when_many_did():
+    plan = BouncePlan.for_scene(sc.cornell_box(res=4, spp=1).build())
+    n = 20
+    d, beta = np.arange(3.0 * n).reshape(3, n), np.arange(n)
+    live = np.ones(n, bool)
+    assert plan.carry(live, beta, d, direction=1) == (None, (beta, d))
+    live[3] = False   # one in twenty ended: it rides along, its ray aimed along +z
+    mask, (kept_beta, kept_d) = plan.carry(live, beta, d.copy(), direction=1)
+    assert mask is live and kept_beta is beta
+    np.testing.assert_array_equal(kept_d[:, 3], [0, 0, 1])
+    np.testing.assert_array_equal(np.delete(kept_d, 3, 1), np.delete(d, 3, 1))
+    live[:5] = False  # a quarter ended: compacted
+    mask, (kept_beta, kept_d) = plan.carry(live, beta, d, direction=1)
+    assert mask is None
+    np.testing.assert_array_equal(kept_beta, np.arange(5, n))
+    np.testing.assert_array_equal(kept_d, d[:, 5:])
+    # the general plan compacts whatever ended, even nothing
+    mask, (kept_beta,) = BouncePlan.general().carry(np.ones(n, bool), beta, direction=0)
+    assert mask is None and kept_beta is not beta and np.array_equal(kept_beta, beta)
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_carrying_every_ended_path_renders_the_compacted_image_bit_for_bit(name, monkeypatch):
+    """The NEE tracer with every path that ends carried to the next bounce (never compacted
+    after the roulette, which starts at the first bounce so that many end with β > 0) against
+    the general plan, which compacts them at once."""
+    from renderer.integrators import plan as plan_module
+
+    scene = SCENES[name]()
+    images = []
+    for plan, fraction in ((None, 1.0), (BouncePlan.general(), plan_module.CARRY_FRACTION)):
+        monkeypatch.setattr(plan_module, "CARRY_FRACTION", fraction)
+        tracer = from_scene(scene.integrator, "path", max_depth=12, rr_depth=1)
+        tracer.plan = plan
+        result = renderer.render(scene, integrator=tracer, seed=3, threads=1)
+        images.append((np.asarray(result.image), np.asarray(result.variance)))
+    assert np.isfinite(images[0][0]).all() and images[0][0].max() > 0
+    np.testing.assert_array_equal(images[0][0], images[1][0])
+    np.testing.assert_array_equal(images[0][1], images[1][1])
+
+
 def test_the_plan_bench_reports_the_same_image_and_what_it_skipped():
     from renderer.bench_plans import plan_table
 
