@@ -149,8 +149,14 @@ class Accel:
         return res == 0
 
 
+def surface_offset(ng: np.ndarray, p_error: np.ndarray) -> np.ndarray:
+    """(n,) how far rays leaving points with error bounds p_error (3, n) step along their unit
+    geometric normals ng (3, n): |ng|·p_error, the projection of the error box on the normal."""
+    return np.multiply(np.abs(ng), p_error).sum(0)
+
+
 def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
-                 p_error: np.ndarray) -> np.ndarray:
+                 p_error: np.ndarray | None, offset: np.ndarray | None = None) -> np.ndarray:
     """Origins (3, n) float32 for rays leaving surface points p (3, n) along `direction` (3, n).
 
     ng: (3, n) unit geometric normals; p_error: (3, n) per-axis absolute error bound of p (see
@@ -161,9 +167,10 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
     rounding cannot pull the origin back onto it, and a point without error (a floor at y = 0
     exactly) still leaves its plane.
     Embree's rays start at t = 0: without the offset most of them would hit their own triangle.
+    offset: (n,) that distance d when the caller has it (`surface_offset`; p_error is then not
+    read), as a hit point's rays share it.
     """
-    # (the products are made in one scratch array each, and summed as `.sum(0)` sums them)
-    d = np.multiply(np.abs(ng), p_error).sum(0)
+    d = surface_offset(ng, p_error) if offset is None else offset
     # the side the ray leaves to: ±1 (a ray in the tangent plane leaves on the front)
     side = np.where(np.multiply(ng, direction).sum(0) < 0, np.float32(-1), np.float32(1))
     toward = ng * side
@@ -217,20 +224,22 @@ def step_one_float(x: np.ndarray, toward: np.ndarray) -> None:
 _FAR = np.float32(3.0e38)
 
 
-def shadow_rays(p: np.ndarray, ng: np.ndarray, p_error: np.ndarray, wi: np.ndarray,
-                distance: np.ndarray, y: np.ndarray, ng_y: np.ndarray, y_error: np.ndarray):
+def shadow_rays(p: np.ndarray, ng: np.ndarray, p_error: np.ndarray | None, wi: np.ndarray,
+                distance: np.ndarray, y: np.ndarray, ng_y: np.ndarray, y_error: np.ndarray,
+                p_offset: np.ndarray | None = None):
     """Shadow rays from surface points p (3, m) toward light samples.
 
     ng, p_error: the points' geometric normals and error bounds (3, m); wi: (3, m) unit
     directions toward the samples; distance: (m,) to the sampled point (inf for the environment);
     y, ng_y, y_error: (3, m) the sampled light points, their geometric normals and error bounds
-    (zeros for point lights, whose position is exact, and for the environment).
+    (zeros for point lights, whose position is exact, and for the environment). p_offset: (m,)
+    the points' `surface_offset`, when the caller has it (p_error is then not read).
     Returns (origins, directions, t_max) for `Accel.occluded`. Both ends are offset off their
     surfaces by their error bounds and the ray joins the two offset points, so neither the
     shading point's triangle nor the light's (even seen at a grazing angle) can block it; t_max
     stops SHADOW_EPSILON of the length short of the offset light point.
     """
-    origin = spawn_origin(p, ng, wi, p_error)
+    origin = spawn_origin(p, ng, wi, p_error, p_offset)
     distance = np.asarray(distance, np.float32)
     finite = np.flatnonzero(np.isfinite(distance))
     if finite.size == 0:

@@ -37,5 +37,17 @@ def to_local(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.n
 
 
 def to_world(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """Local directions v (3, n) back to world space: (3, n)."""
-    return s * v[0] + t * v[1] + n * v[2]
+    """Local directions v (3, n) back to world space: (3, n), s·v₀ + t·v₁ + n·v₂.
+
+    Each world axis is summed into its row of the result in that order (the same floats as
+    the expression on whole arrays), without its three (3, n) temporaries.
+    """
+    shape = np.broadcast_shapes(v.shape, s.shape, t.shape, n.shape)
+    if len(shape) != 2:
+        return s * v[0] + t * v[1] + n * v[2]
+    world = np.empty(shape, np.result_type(v, s, t, n))
+    for axis, row in enumerate(world):
+        np.multiply(s[axis], v[0], out=row)
+        row += t[axis] * v[1]
+        row += n[axis] * v[2]
+    return world

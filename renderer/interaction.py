@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .accel import barycentric_error
+from .accel import barycentric_error, surface_offset
 from .frame import coordinate_system
 
 
@@ -17,8 +17,9 @@ class SurfaceInteraction:
     offsets must clear); ng: (3, m) unit geometric normal (front side of the triangle);
     n, s, t: (3, m) the shading frame (n is the interpolated vertex normal on smooth meshes);
     prim: (m,) triangle index; material: (m,) BSDF index; emitter: (m,) area-emitter index or -1;
-    distance: (m,) distance from the ray origin; uv: (2, m) texture coordinates (None when no
-    BSDF of the scene reads a texture); dp_du, dp_dv: (3, m) world-space surface tangents
+    distance: (m,) distance from the ray origin; p_offset: (m,) how far rays leaving p step
+    off the surface along ±ng, |ng|·p_error (`accel.spawn_origin`; None: worked out there);
+    uv: (2, m) texture coordinates (None when no BSDF of the scene reads a texture); dp_du, dp_dv: (3, m) world-space surface tangents
     ∂p/∂u, ∂p/∂v (None unless a BSDF reads them: bump and normal maps); bary: (2, m) the
     hits' barycentrics and attribute_tables the scene's `mesh_attributes`, when its meshes carry
     attributes (for `mesh_attribute` textures). bsdf_batches caches the material groups of
@@ -35,6 +36,7 @@ class SurfaceInteraction:
     material: np.ndarray
     emitter: np.ndarray
     distance: np.ndarray
+    p_offset: np.ndarray | None = None
     uv: np.ndarray | None = None
     dp_du: np.ndarray | None = None
     dp_dv: np.ndarray | None = None
@@ -61,6 +63,8 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
     p += e2 * v
     # END EXERCISE
     p_error = barycentric_error(p0, e1, e2, u, v)
+    # the offset of every ray that leaves p: the BSDF's and the shadow ray's share it
+    p_offset = surface_offset(ng, p_error)
     # flat triangles: the shading frame is the geometric one, computed once per triangle
     n = ng
     if scene.has_smooth:
@@ -83,7 +87,7 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
     return SurfaceInteraction(p, p_error, ng, n, s, t, prim,
                               np.take(scene.tri_material, prim, mode="clip"),
                               np.take(scene.tri_emitter, prim, mode="clip"),
-                              distance, uv, dp_du, dp_dv, bary, tables)
+                              distance, p_offset, uv, dp_du, dp_dv, bary, tables)
 
 
 def texture_coordinates(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray, p: np.ndarray):

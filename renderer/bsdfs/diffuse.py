@@ -88,5 +88,7 @@ class Diffuse(BSDF):
         wi, pdf = cosine_hemisphere(u)
         valid = (wo[2] > 0) & (pdf > 0)
         # weight = f·cos/pdf = (ρ/π)·cos θ / (cos θ/π) = ρ: the cosine and 1/π cancel
-        weight = np.where(valid, self._rho(hit), np.float32(0)).astype(np.float32, copy=False)
+        weight = np.array(np.broadcast_to(self._rho(hit), wi.shape), np.float32)
+        # no weight where the sample is invalid: zeroed in place, few lanes (faster than np.where)
+        weight[:, ~valid] = 0
         return BSDFSample(wi, weight, np.where(valid, pdf, np.float32(0)), np.zeros(wi.shape[1], bool))

@@ -17,6 +17,10 @@ from .emitter_shapes import EmitterShapes
 from .uv_sampling import UVPointSampler, tiles_unit_square, uv_triangles
 
 
+#: an emitter with at most this many triangles is sampled by comparisons with each bin edge
+FEW_TRIANGLES = 8
+
+
 class EmitterTriangles:
     """The emitting triangles of a built scene, grouped by area emitter, for sampling by area.
 
@@ -59,7 +63,15 @@ class EmitterTriangles:
         (k (m,) positions into `tris`, u₀ rescaled to [0, 1) inside the chosen triangle's bin,
         float64, free to be used again)."""
         target = self.start[e] + u[0].astype(np.float64) * self.area[e]
-        k = np.clip(np.searchsorted(self.cum, target, side="right"), self.first[e], self.last[e])
+        if np.ndim(e) == 0 and self.last[e] - self.first[e] < FEW_TRIANGLES:
+            # one emitter of a few triangles (a rectangle has two): count the bin edges at or
+            # below the target, one comparison per edge, instead of a binary search per ray;
+            # the same k as the clipped search (NaN targets included: they go to the last)
+            k = np.full(target.shape, self.last[e], np.intp)
+            for edge in self.cum[self.first[e]:self.last[e]]:
+                k -= target < edge
+        else:
+            k = np.clip(np.searchsorted(self.cum, target, side="right"), self.first[e], self.last[e])
         below = self.cum[k] - self.tri_area[k]
         u0 = np.clip((target - below) / self.tri_area[k], 0.0, 1.0 - 2.0 ** -24)
         return k, u0
@@ -236,7 +248,9 @@ class AreaEmitter(Emitter):
         Le = self.emitted(cos_light)
         if self.texture is not None:
             Le = Le * self.radiance_at(at)
-        weight = np.where(p > 0, Le / np.maximum(p, np.float32(1e-30)), np.float32(0))
+        weight = Le / np.maximum(p, np.float32(1e-30))
+        # no density, no weight: zeroed in place, a few lanes (faster than a (3, m) np.where)
+        weight[:, ~(p > 0)] = 0
         f32 = lambda a: a.astype(np.float32, copy=False)
         return DirectionSample(f32(wi), f32(dist), f32(weight), p, np.zeros(x.shape[1], bool),
                                f32(y), ng_y, y_error, at)

@@ -198,7 +198,7 @@ def accumulate(L: np.ndarray, paths: np.ndarray, values: np.ndarray) -> None:
 
 def continue_rays(scene, si, wi_world: np.ndarray):
     """Origins for rays leaving the hit points along wi, offset off the surface."""
-    return spawn_origin(si.p, si.ng, wi_world, si.p_error)
+    return spawn_origin(si.p, si.ng, wi_world, si.p_error, getattr(si, "p_offset", None))
 
 
 #: directions an integrator can draw from the hemisphere, instead of asking the BSDF

@@ -158,9 +158,11 @@ class NEEPathIntegrator(Integrator):
         if useful.size == 0:
             return
         # shadow rays from the offset hit points, aimed at the sampled light points
-        origin, direction, t_max = shadow_rays(*plan.compact(
-            useful, contrib.shape[1], si.p, si.ng, si.p_error, ls.wi, ls.distance, ls.point, ls.ng,
-            ls.point_error))
+        p, ng, p_offset, wi, distance, y, ng_y, y_error = plan.compact(
+            useful, contrib.shape[1], si.p, si.ng, si.p_offset, ls.wi, ls.distance, ls.point, ls.ng,
+            ls.point_error)
+        origin, direction, t_max = shadow_rays(p, ng, None, wi, distance, y, ng_y, y_error,
+                                               p_offset=p_offset)
         blocked = scene.accel.occluded(origin, direction, t_max)
         visible = useful[~blocked]
         accumulate(L, alive[visible], np.take(contrib, visible, axis=1, mode="clip"))

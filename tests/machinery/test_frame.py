@@ -28,3 +28,18 @@ def test_to_local_and_to_world_are_inverse_in_an_orthonormal_frame():
     local = to_local(v, s, t, n)
     np.testing.assert_allclose(local[2], (v * n).sum(0), rtol=1e-6)
     np.testing.assert_allclose(to_world(local, s, t, n), v, rtol=1e-4, atol=1e-5)
+
+
+def test_to_world_is_the_weighted_sum_of_the_frame_bit_for_bit():
+    rng = np.random.default_rng(5)
+    v, s, t, n = (rng.standard_normal((3, 5000)).astype(np.float32) for _ in range(4))
+    expected = s * v[0] + t * v[1] + n * v[2]
+    world = to_world(v, s, t, n)
+    assert world.dtype == np.float32
+    assert np.array_equal(world.view(np.int32), expected.view(np.int32))
+    # one local direction in many frames, one frame for many directions, and (3,) vectors
+    for args in ((v[:, :1], s, t, n), (v, s[:, :1], t[:, :1], n[:, :1])):
+        a, b, c, d = args
+        assert np.array_equal(to_world(*args), b * a[0] + c * a[1] + d * a[2])
+    np.testing.assert_array_equal(to_world(v[:, 0], s[:, 0], t[:, 0], n[:, 0]),
+                                  s[:, 0] * v[0, 0] + t[:, 0] * v[1, 0] + n[:, 0] * v[2, 0])

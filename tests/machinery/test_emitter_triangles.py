@@ -1,0 +1,57 @@
+"""Choosing an emitter's triangle in proportion to its area: the comparisons with each bin edge
+that an emitter of a few triangles uses give the triangles and rescaled numbers of the binary
+search (`EmitterTriangles.choose_triangles`), bit for bit, at the bin edges too."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from renderer.emitters import area
+from renderer.emitters.area import EmitterTriangles
+from tests import scenes_for_tests as sc
+
+
+def _table(tri_area, owner):
+    """An EmitterTriangles over triangles of the given areas (float64) and emitters."""
+    t = EmitterTriangles.__new__(EmitterTriangles)
+    owner = np.asarray(owner)
+    n = owner.max() + 1
+    t.tri_area = np.asarray(tri_area, np.float64)
+    t.cum = np.cumsum(t.tri_area)
+    t.area = np.bincount(owner, weights=t.tri_area, minlength=n)
+    t.first = np.searchsorted(owner, np.arange(n), side="left")
+    t.last = np.searchsorted(owner, np.arange(n), side="right") - 1
+    t.start = t.cum[t.first] - t.tri_area[t.first]
+    return t
+
+
+def _both(t, e, u, monkeypatch):
+    monkeypatch.setattr(area, "FEW_TRIANGLES", 1000)
+    few = t.choose_triangles(e, u)
+    monkeypatch.setattr(area, "FEW_TRIANGLES", 0)
+    searched = t.choose_triangles(e, u)
+    return few, searched
+
+
+@pytest.mark.parametrize("e", [0, 1, 2])
+def test_few_triangles_are_chosen_as_the_binary_search_chooses_them(e, monkeypatch):
+    # emitter 0: one triangle; 1: three of areas 1/4, 1/4, 1/2 (bin edges exact in float32);
+    # 2: five of uneven areas
+    t = _table([2.0, 0.25, 0.25, 0.5, 0.1, 0.7, 0.05, 1.3, 0.2], [0, 1, 1, 1, 2, 2, 2, 2, 2])
+    rng = np.random.default_rng(7)
+    u = rng.random((2, 20000)).astype(np.float32)
+    # the ends of [0, 1), the exact bin edges of emitter 1, and a NaN
+    u[0, :6] = [0, np.float32(1 - 2 ** -24), 0.25, 0.5, np.nextafter(np.float32(0.25), 0), np.nan]
+    (k_few, u_few), (k_searched, u_searched) = _both(t, e, u, monkeypatch)
+    assert k_few.dtype == k_searched.dtype
+    np.testing.assert_array_equal(k_few, k_searched)
+    assert np.array_equal(u_few, u_searched, equal_nan=True)
+    assert set(np.unique(k_few)) == set(range(t.first[e], t.last[e] + 1))
+
+
+def test_the_cornell_light_samples_the_same_points_either_way(monkeypatch):
+    scene = sc.cornell_box(res=4, spp=1).build()
+    u = np.random.default_rng(8).random((2, 5000)).astype(np.float32)
+    (k_few, u_few), (k_searched, u_searched) = _both(scene.emitter_triangles, 0, u, monkeypatch)
+    np.testing.assert_array_equal(k_few, k_searched)
+    np.testing.assert_array_equal(u_few, u_searched)
