@@ -171,8 +171,9 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
     read), as a hit point's rays share it.
     """
     d = surface_offset(ng, p_error) if offset is None else offset
-    # the side the ray leaves to: ±1 (a ray in the tangent plane leaves on the front)
-    side = np.where(np.multiply(ng, direction).sum(0) < 0, np.float32(-1), np.float32(1))
+    # the side the ray leaves to: ±1 (a ray in the tangent plane leaves on the front), as
+    # 1 − 2·[ng·ω < 0] (exact, and several times faster than np.where with two numbers)
+    side = np.float32(1) - np.float32(2) * (np.multiply(ng, direction).sum(0) < 0)
     toward = ng * side
     origin = p + toward * d
     if origin.dtype != np.float32:

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..frame import to_local, to_world
 
-__all__ = ["Group", "make_groups", "each_group", "bsdf_batches", "hit_attributes", "sample_bsdfs", "eval_bsdfs",
+__all__ = ["Group", "make_groups", "each_group", "take_rays", "put_rays", "bsdf_batches", "hit_attributes", "sample_bsdfs", "eval_bsdfs",
            "emitter_hits", "emitter_points", "emitted_radiance"]
 
 ALL = slice(None)
@@ -30,9 +30,16 @@ class Group:
         self.in_group[self.members] = True
         self.position = np.zeros(n_objects, np.int64)
         self.position[self.members] = np.arange(len(members))
+        #: every plugin of the list is in this group, in order (a scene of one material kind):
+        #: every ray is in it and a ray's id is its position
+        self.holds_all = np.array_equal(self.members, np.arange(n_objects))
 
     def select(self, ids: np.ndarray):
-        """For per-ray ids (m,): (mask of the rays in this group, the object to call)."""
+        """For per-ray ids (m,): (mask of the rays in this group, or None when the group holds
+        every plugin and so every ray; the object to call)."""
+        if self.holds_all:
+            return None, (self.objects[0] if len(self.members) == 1
+                          else type(self.objects[0]).gather(self.objects, ids))
         if len(self.members) == 1:
             return ids == self.members[0], self.objects[0]
         on = self.in_group[ids]
@@ -72,12 +79,31 @@ def each_group(groups: list[Group], ids: np.ndarray, skip_delta: bool = False):
         if skip_delta and group.is_delta:
             continue
         on, obj = group.select(ids)
-        if on.all():
+        if on is None or on.all():
             yield ALL, obj
             return
         rays = np.flatnonzero(on)
         if rays.size:
             yield rays, obj
+
+
+def take_rays(a: np.ndarray, rays) -> np.ndarray:
+    """a[..., rays]: the per-ray values (last axis) of a group's rays, an index array from
+    `each_group` (np.take without the bounds check: about five times faster than numpy's
+    fancy indexing a[:, rays] of a (3, m) array) or ALL (a itself)."""
+    return a if rays is ALL else np.take(a, rays, axis=-1, mode="clip")
+
+
+def put_rays(out: np.ndarray, rays, values) -> None:
+    """out[..., rays] = values for a group's rays (an index array), one row at a time: a
+    one-dimensional scatter into each row of a (k, m) array is about twice as fast as numpy's
+    scatter along its last axis."""
+    if out.ndim == 1:
+        out[rays] = values
+        return
+    values = np.broadcast_to(values, out.shape[:-1] + (len(rays),))
+    for row, value in zip(out, values):
+        row[rays] = value
 
 
 # -- BSDFs ---------------------------------------------------------------------------------
@@ -135,12 +161,15 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None, 
         pdf = np.zeros(m, np.float32)
         is_delta = np.zeros(m, bool)
     for rays, bsdf in batches:
-        s = bsdf.sample(wo[:, rays], u[1:3, rays], u[0, rays], hit_attributes(si, rays))
+        s = bsdf.sample(take_rays(wo, rays), take_rays(u[1:3], rays), take_rays(u[0], rays),
+                        hit_attributes(si, rays))
         if eta_squared is not None and s.eta is not None:
             eta_squared[rays] *= np.square(s.eta)
         if rays is ALL:
             return to_world(s.wi, si.s, si.t, si.n), s.weight, s.pdf, s.is_delta
-        wi[:, rays], weight[:, rays], pdf[rays], is_delta[rays] = s.wi, s.weight, s.pdf, s.is_delta
+        put_rays(wi, rays, s.wi)
+        put_rays(weight, rays, s.weight)
+        pdf[rays], is_delta[rays] = s.pdf, s.is_delta
     return to_world(wi, si.s, si.t, si.n), weight, pdf, is_delta
 
 
@@ -157,8 +186,8 @@ def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray, with_pdf: 
     f = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32) if with_pdf else None
     for rays, bsdf in batches:
-        wo, wi, hit = wo_local[:, rays], wi_local[:, rays], hit_attributes(si, rays)
-        f[:, rays] = bsdf.eval(wo, wi, hit)
+        wo, wi, hit = take_rays(wo_local, rays), take_rays(wi_local, rays), hit_attributes(si, rays)
+        put_rays(f, rays, bsdf.eval(wo, wi, hit))
         if with_pdf:
             pdf[rays] = bsdf.pdf(wo, wi, hit)
     return f, pdf

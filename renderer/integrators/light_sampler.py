@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..emitters.base import luminance
-from .dispatch import ALL, each_group, make_groups
+from .dispatch import ALL, each_group, make_groups, put_rays, take_rays
 
 SELECTION = ("uniform", "power")
 #: how a direction toward an area emitter is drawn:
@@ -132,9 +132,9 @@ class LightSampler:
         out = None
         for rays, emitter in batches:
             if self._drawn_by_solid_angle(emitter):
-                s = emitter.sample_direction_solid_angle(x[:, rays], u[1:, rays])
+                s = emitter.sample_direction_solid_angle(take_rays(x, rays), take_rays(u[1:], rays))
             else:
-                s = emitter.sample_direction(x[:, rays], u[1:, rays])
+                s = emitter.sample_direction(take_rays(x, rays), take_rays(u[1:], rays))
             p_select = (self.select[:1] if chosen is None else self.select[chosen[rays]]).astype(np.float32)
             # the strategy's density: choose this light, then this direction on it
             # BEGIN EXERCISE ch09.light-sampling
@@ -148,9 +148,11 @@ class LightSampler:
             if out is None:
                 # several groups: each fills its rays of the whole batch
                 out = _empty_sample(m)
-            out.wi[:, rays], out.distance[rays], out.radiance_over_pdf[:, rays] = s.wi, s.distance, over_pdf
-            out.pdf[rays], out.is_delta[rays] = p, s.is_delta
-            out.point[:, rays], out.ng[:, rays], out.point_error[:, rays] = s.point, s.ng, s.point_error
+            for field, value in ((out.wi, s.wi), (out.distance, s.distance),
+                                 (out.radiance_over_pdf, over_pdf), (out.pdf, p),
+                                 (out.is_delta, s.is_delta), (out.point, s.point), (out.ng, s.ng),
+                                 (out.point_error, s.point_error)):
+                put_rays(field, rays, value)
         return _empty_sample(m) if out is None else out
 
     def pdf_area_hit(self, x_prev: np.ndarray, y: np.ndarray, n_y: np.ndarray,

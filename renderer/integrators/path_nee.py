@@ -153,7 +153,8 @@ class NEEPathIntegrator(Integrator):
         w = self._weight(ls.pdf, bsdf_pdf)
         if w is not None:
             # a delta light cannot be found by a BSDF sample: its sample keeps all the weight
-            contrib *= np.where(ls.is_delta, np.float32(1), w)
+            w[ls.is_delta] = 1
+            contrib *= w
         useful = np.flatnonzero(contrib.max(0) > 0)
         if useful.size == 0:
             return
