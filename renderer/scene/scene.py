@@ -179,6 +179,17 @@ class Scene:
             return self
         if not self.meshes:
             raise SceneError("the scene has no shapes; add at least one <shape>", self.source)
+        if len(self.meshes) == 1:
+            self.all_vertices, self.all_faces = self.meshes[0].vertices, self.meshes[0].faces
+        else:
+            offsets = np.cumsum([0] + [len(mesh.vertices) for mesh in self.meshes[:-1]])
+            self.all_vertices = np.concatenate([mesh.vertices for mesh in self.meshes])
+            self.all_faces = np.concatenate([mesh.faces + np.int32(offset) for mesh, offset
+                                             in zip(self.meshes, offsets)])
+        from ..accel import Accel
+
+        # the BVH first: Embree's build memory is freed before the triangle tables exist
+        accel = Accel(self.all_vertices, self.all_faces)
         bsdfs, bsdf_index = [], {}
         emitters, emitter_meshes = [], []
         count = sum(len(mesh.faces) for mesh in self.meshes)
@@ -219,13 +230,6 @@ class Scene:
         self.emitter_meshes = emitter_meshes
         self.has_smooth = bool(self.tri_smooth.any())
         self._media_arrays()
-        if len(self.meshes) == 1:
-            self.all_vertices, self.all_faces = self.meshes[0].vertices, self.meshes[0].faces
-        else:
-            offsets = np.cumsum([0] + [len(mesh.vertices) for mesh in self.meshes[:-1]])
-            self.all_vertices = np.concatenate([mesh.vertices for mesh in self.meshes])
-            self.all_faces = np.concatenate([mesh.faces + np.int32(offset) for mesh, offset
-                                             in zip(self.meshes, offsets)])
         lo, hi = self.all_vertices.min(0), self.all_vertices.max(0)
         self.bbox = (lo, hi)
         self._build_uv()
@@ -234,8 +238,7 @@ class Scene:
 
         self.emitter_triangles = EmitterTriangles(self)
         self.bind_emitters()
-        from ..accel import Accel
-        self._accel = Accel(self.all_vertices, self.all_faces)
+        self._accel = accel
         return self
 
     def _fill_triangles(self, mesh: Mesh, first: int, at: int) -> None:

@@ -48,7 +48,7 @@ class Shape:
         what = f"shape '{name}' ({props.type})"
         with located(props.where):
             v, f, n = shape.triangles(props, to_world, flip, what)
-            geo.check_mesh(v, f, what)
+            shape.check(v, f, what)
         if bsdf is None:
             # Mitsuba's default: diffuse 0.5, black on an emitter (a lamp does not reflect)
             bsdf = props.builder.default_bsdf(black=emitter is not None)
@@ -85,3 +85,7 @@ class Shape:
     def triangles(self, props, to_world, flip: bool, what: str):
         """World-space (vertices (V, 3), faces (F, 3), normals (V, 3) or None)."""
         return geo.place(*type(self).object_triangles(), to_world, flip)
+
+    def check(self, v, f, what: str) -> None:
+        """Refuse the placed triangles unless finite and of positive area (`check_mesh`)."""
+        geo.check_mesh(v, f, what)

@@ -136,30 +136,53 @@ def sphere(segments: int = SPHERE_SEGMENTS):
 
 
 # -- meshes from files -------------------------------------------------------------------------
+#: faces whose float64 temporaries are computed at once in the per-face passes below (a few
+#: MiB each), so that a file of millions of triangles needs no (F, 3, 3) float64 copies
+FACE_STEP = 1 << 16
+
+
 def angle_weighted_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """Vertex normals: adjacent unit face normals weighted by the corner angle (Mitsuba's rule)."""
+    """Vertex normals: adjacent unit face normals weighted by the corner angle (Mitsuba's rule).
+
+    v: (V, 3) float64; f: (F, 3). The unit face normals (F, 3) and the corner angles (3, F)
+    are computed FACE_STEP faces at a time; each vertex then sums its faces' weighted normals
+    in face order (one `np.bincount` per corner and axis)."""
+    face_n = np.empty((len(f), 3))
+    angles = np.empty((3, len(f)))
+    for first in range(0, len(f), FACE_STEP):
+        _face_normals_and_angles(v, f[first:first + FACE_STEP], face_n[first:first + FACE_STEP],
+                                 angles[:, first:first + FACE_STEP])
+    out = np.zeros((len(v), 3))
+    for corner in range(3):
+        index = f[:, corner]
+        for k in range(3):
+            out[:, k] += np.bincount(index, face_n[:, k] * angles[corner], minlength=len(v))
+    length = np.linalg.norm(out, axis=1, keepdims=True)
+    unused = length[:, 0] == 0
+    out[unused] = [0.0, 0.0, 1.0]                   # vertices no face uses: any unit vector
+    length[unused] = 1.0
+    out /= length
+    return out
+
+
+def _face_normals_and_angles(v, f, face_n, angles) -> None:
+    """Unit normals (F, 3) (zero for a degenerate face) and the angle at each corner (3, F) of
+    faces f, written into face_n and angles."""
     p = v[f]                                        # (F, 3 corners, 3)
     # edge c runs from corner c to corner c + 1; corner c's angle lies between edge c and
     # the reversed edge c + 2 (a − b is exactly −(b − a), so each edge is computed once)
     edge = [p[:, 1] - p[:, 0], p[:, 2] - p[:, 1], p[:, 0] - p[:, 2]]
     edge_length = [np.linalg.norm(e, axis=1) for e in edge]
-    face_n = np.cross(edge[0], -edge[2])
-    length = np.linalg.norm(face_n, axis=1, keepdims=True)
-    face_n = np.divide(face_n, length, out=np.zeros_like(face_n), where=length > 0)
-    out = np.zeros((len(v), 3))
+    n = np.cross(edge[0], -edge[2])
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    face_n[:] = 0.0
+    np.divide(n, length, out=face_n, where=length > 0)
     for corner in range(3):
         d0, d1 = edge[corner], edge[(corner + 2) % 3]
         l0, l1 = edge_length[corner], edge_length[(corner + 2) % 3]
         ok = (l0 > 0) & (l1 > 0)
         cos = np.divide(-(d0 * d1).sum(1), l0 * l1, out=np.zeros(len(f)), where=ok)
-        angle = np.where(ok, np.arccos(np.clip(cos, -1, 1)), 0.0)
-        for k in range(3):
-            out[:, k] += np.bincount(f[:, corner], face_n[:, k] * angle, minlength=len(v))
-    length = np.linalg.norm(out, axis=1, keepdims=True)
-    unused = length[:, 0] == 0
-    out[unused] = [0.0, 0.0, 1.0]                   # vertices no face uses: any unit vector
-    length[unused] = 1.0
-    return out / length
+        angles[corner] = np.where(ok, np.arccos(np.clip(cos, -1, 1)), 0.0)
 
 
 def read_mesh_file(path: Path, fmt: str, shown: str, face_normals: bool,
@@ -273,12 +296,15 @@ def place(v, f, n, to_world, flip_normals: bool, normals_define_front: bool = Tr
     return v, f, n
 
 
-def check_mesh(v: np.ndarray, f: np.ndarray, what: str) -> None:
-    """Reject non-finite vertices and zero-area triangles (in the float32 the renderer uses)."""
-    v32 = np.asarray(v, np.float32).astype(np.float64)
+def check_mesh(v: np.ndarray, f: np.ndarray, what: str, areas: np.ndarray | None = None) -> None:
+    """Reject non-finite vertices and zero-area triangles (in the float32 the renderer uses).
+
+    areas: the triangles' `triangle_areas` of the float32 vertices, when the caller has them."""
+    v32 = np.asarray(v, np.float32)
     if not np.all(np.isfinite(v32)):
         raise SceneError(f"{what} has non-finite vertex positions (NaN or Inf, or beyond float32)")
-    areas = triangle_areas(v32, f)
+    if areas is None:
+        areas = triangle_areas(v32, f)
     if areas.sum() <= 0:
         raise SceneError(f"{what} has zero area")
     if np.any(areas <= 0):
@@ -286,12 +312,24 @@ def check_mesh(v: np.ndarray, f: np.ndarray, what: str) -> None:
         raise SceneError(f"{what} has {bad.size} zero-area triangle(s) (first: face {int(bad[0])})")
 
 
+def cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for rows of 3-vectors (n, 3): `np.cross`'s floats (the same products and
+    differences), without its general-shape overhead on the few triangles of a small shape."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
 def triangle_areas(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """|(p1 − p0) × (p2 − p0)|/2 of each face (F,) in float64, FACE_STEP faces at a time."""
     v = np.asarray(v, np.float64)
-    return 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
-
-
-def drop_degenerate(v: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, int]:
-    """Faces of a file mesh without its zero-area triangles, and how many were dropped."""
-    keep = triangle_areas(np.asarray(v, np.float32), f) > 0
-    return f[keep], int((~keep).sum())
+    out = np.empty(len(f))
+    for first in range(0, len(f), FACE_STEP):
+        g = f[first:first + FACE_STEP]
+        p0 = v[g[:, 0]]
+        c = cross_rows(v[g[:, 1]] - p0, v[g[:, 2]] - p0)
+        c *= c
+        out[first:first + FACE_STEP] = 0.5 * np.sqrt(c[:, 0] + c[:, 1] + c[:, 2])
+    return out

@@ -44,9 +44,14 @@ class MeshFile(Shape):
         with located(props.at("filename")):
             v, f, n = self.load(path, props)
         v, f, n = geo.place(v, f, n, to_world, flip, normals_define_front=n is not None)
-        kept = geo.triangle_areas(np.asarray(v, np.float32), f) > 0
-        f, dropped = f[kept], int((~kept).sum())
-        for name in [k for k in self.mesh_attributes if k.startswith("face_")]:
+        areas = geo.triangle_areas(np.asarray(v, np.float32), f)
+        kept = areas > 0
+        dropped = int((~kept).sum())
+        if dropped:
+            f, areas = f[kept], areas[kept]
+        #: the kept triangles' areas, which `check` reuses
+        self.areas = areas
+        for name in [k for k in self.mesh_attributes if k.startswith("face_") and dropped]:
             self.mesh_attributes[name] = self.mesh_attributes[name][kept]
         if dropped and len(f):
             warnings.warn(f"{props.where}: {what}: dropped {dropped} zero-area triangle(s)",
@@ -55,6 +60,9 @@ class MeshFile(Shape):
             # like Mitsuba: smooth normals from the world-space mesh the file lacked
             n = geo.angle_weighted_normals(v, f)
         return v, f, n
+
+    def check(self, v, f, what):
+        geo.check_mesh(v, f, what, self.areas)
 
 
 @register("shape", "obj")

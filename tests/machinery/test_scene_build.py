@@ -94,3 +94,29 @@ def test_a_degenerate_triangle_is_named_by_its_face_in_its_mesh(monkeypatch):
     with pytest.raises(SceneError, match=r"shape 'sliver' has a degenerate \(zero-area\) "
                                          r"triangle \(face 10\)"):
         scene.build()
+
+
+def a_mesh_with_slivers():
+    """A perturbed sphere's vertices (float64) and faces, with three zero-area faces."""
+    from renderer.shapes import geometry
+
+    v, f, _ = geometry.sphere(16)
+    v = v * (1 + 0.1 * np.sin(7 * v[:, :1]))
+    f = np.concatenate([f, [[0, 1, 1], [5, 5, 5], [2, 3, 2]]])
+    return v, f
+
+
+def test_the_face_passes_give_the_same_floats_in_any_step(monkeypatch):
+    """Vertex normals and areas computed 2 or 7 faces at a time equal those of one pass, and
+    the areas equal |np.cross| / 2 exactly."""
+    from renderer.shapes import geometry
+
+    v, f = a_mesh_with_slivers()
+    whole_n, whole_a = geometry.angle_weighted_normals(v, f), geometry.triangle_areas(v, f)
+    e1, e2 = v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]
+    assert whole_a.tobytes() == (0.5 * np.linalg.norm(np.cross(e1, e2), axis=1)).tobytes()
+    assert np.count_nonzero(whole_a == 0) == 3 and np.all(np.isfinite(whole_n))
+    for step in (2, 7):
+        monkeypatch.setattr(geometry, "FACE_STEP", step)
+        assert geometry.angle_weighted_normals(v, f).tobytes() == whole_n.tobytes()
+        assert geometry.triangle_areas(v, f).tobytes() == whole_a.tobytes()
