@@ -22,15 +22,35 @@ def _index(token: str, count: int, what: str, path, line: int) -> int:
 
 
 def read_obj(path, flip_tex_coords: bool = True):
-    """(vertices (V, 3) float64, faces (F, 3) int64, normals (V, 3) or None, uv (V, 2) or None)."""
+    """(vertices (V, 3) float64, faces (F, 3) int64, normals (V, 3) or None, uv (V, 2) or None).
+
+    A regular file is read by `obj_bulk` (numpy, no Python step per line), any other line by
+    line (`read_obj_lines`); both give the same arrays."""
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read()
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read the OBJ file ({exc.strerror})") from None
+    from .obj_bulk import read_regular_obj
+
+    bulk = read_regular_obj(data, flip_tex_coords)
+    if bulk is not None:
+        return bulk
+    return read_obj_lines(path, flip_tex_coords, data.decode("utf-8", errors="replace"))
+
+
+def read_obj_lines(path, flip_tex_coords: bool = True, text: str | None = None):
+    """`read_obj` line by line, for every file (and the errors, with their line numbers).
+    text: the file's contents, when already read."""
     positions, texcoords, normals = [], [], []
     corners: dict[tuple, int] = {}
     order: list[tuple] = []
     faces = []
-    try:
-        text = open(path, encoding="utf-8", errors="replace").read()
-    except OSError as exc:
-        raise SceneError(f"{path}: cannot read the OBJ file ({exc.strerror})") from None
+    if text is None:
+        try:
+            text = open(path, encoding="utf-8", errors="replace").read()
+        except OSError as exc:
+            raise SceneError(f"{path}: cannot read the OBJ file ({exc.strerror})") from None
     for line_no, line in enumerate(text.splitlines(), 1):
         parts = line.split()
         if not parts or parts[0].startswith("#"):

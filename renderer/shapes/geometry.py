@@ -35,7 +35,8 @@ the far view peaks). The exact area and solid angle are always larger than the t
 All scale as 1/N². The `segments` property (ours, not Mitsuba's) raises the tessellation of a
 disk or a sphere.
 
-File meshes (`obj`, `ply`) are read by trimesh. With `face_normals` the mesh is flat shaded;
+File meshes: `obj` by `renderer.obj_reader`, binary `ply` of triangles by `ply_reader` (numpy),
+other `ply` files by trimesh. With `face_normals` the mesh is flat shaded;
 otherwise the file's vertex normals are used, and when the file has none they are computed as
 Mitsuba does, on the world-space mesh: the average of the adjacent face normals weighted by the
 angle of each face at the vertex.
