@@ -51,11 +51,10 @@ def read_regular_obj(data: bytes, flip_tex_coords: bool = True):
     module's docstring)."""
     if b"\r" in data:
         data = data.replace(b"\r\n", b"\n")
-    if not data.endswith(b"\n"):
-        data += b"\n"
     if len(data) >= 2 ** 31 - 2:
         return None
-    data += b" "                      # so that the two bytes after every key can be read
+    # a last newline, and a space after it so that the two bytes after every key can be read
+    data += b" " if data.endswith(b"\n") else b"\n "
     arr = np.frombuffer(data, np.uint8)
     if np.any(_LINE_BREAKS[arr]) or any(b in data for b in _UNICODE_BREAKS):
         return None
@@ -65,11 +64,12 @@ def read_regular_obj(data: bytes, flip_tex_coords: bool = True):
     starts = np.flatnonzero(flag).astype(np.int32)          # each token's first byte
     newlines = np.flatnonzero(arr == _NEWLINE).astype(np.int32)
     line_start = np.concatenate([np.zeros(1, np.int32), newlines[:-1] + 1])
-    tokens = np.add.reduceat(flag.view(np.uint8), line_start, dtype=np.int32)  # per line
     flag = ~space
     flag[:-1] &= space[1:]
     ends = np.flatnonzero(flag).astype(np.int32) + 1        # one past each token's last byte
     del flag, space
+    # tokens per line: the lines' first tokens are where their starts fall among the tokens'
+    tokens = np.diff(np.searchsorted(starts, line_start), append=len(starts)).astype(np.int32)
     line = np.repeat(np.arange(len(newlines), dtype=np.int32), tokens)  # each token's line
     has_key = tokens > 0
     key = (np.cumsum(tokens) - tokens)[has_key]             # each line's first token
@@ -81,6 +81,7 @@ def read_regular_obj(data: bytes, flip_tex_coords: bool = True):
     if unusual.size and np.any(line_kind[np.searchsorted(newlines, unusual)] != _COMMENT):
         return None
     token_kind = line_kind[line]
+    del line
     is_value = np.ones(len(starts), bool)
     is_value[key] = False
     lines_of = {k: np.flatnonzero(line_kind == k) for k in (_V, _VT, _VN, _F)}
@@ -111,31 +112,39 @@ def read_regular_obj(data: bytes, flip_tex_coords: bool = True):
     defined = {k: np.cumsum(line_kind == k, dtype=np.int64)[lines_of[_F]]
                for k in (_V, _VT, _VN)}
 
-    corners = _face_corners(arr, starts, ends, is_value & (token_kind == _F),
-                            tokens[lines_of[_F]] - 1, defined)
+    corner = is_value & (token_kind == _F)
+    first, last = starts[corner], ends[corner]
+    del starts, ends, corner, is_value, token_kind, numbers, values, value_kind
+    corners = _face_corners(arr, first, last, tokens[lines_of[_F]] - 1, defined)
     if corners is None:
         return None
     c, per_face = corners, tokens[lines_of[_F]] - 1
     # one vertex per distinct (v, vt, vn) corner, numbered in order of first use
-    sizes = [len(tables[_V]), len(tables[_VT]) + 1, len(tables[_VN]) + 1]
-    if float(sizes[0]) * sizes[1] * sizes[2] < 2 ** 62:
-        key = (c[:, 0] * sizes[1] + (c[:, 1] + 1)) * sizes[2] + (c[:, 2] + 1)
-        _, first_use, which = np.unique(key, return_index=True, return_inverse=True)
+    used = [(i, len(tables[k])) for i, k in zip(c, (_V, _VT, _VN)) if i is not None]
+    key = used[0][0]
+    for i, size in used[1:]:
+        key = key * size + i if float(key.max() + 1) * size < 2 ** 62 else None
+        if key is None:
+            break
+    if key is None:
+        _, first_use, which = np.unique(np.stack([i for i, _ in used], 1), axis=0,
+                                        return_index=True, return_inverse=True)
     else:
-        _, first_use, which = np.unique(c, axis=0, return_index=True, return_inverse=True)
+        _, first_use, which = np.unique(key, return_index=True, return_inverse=True)
+    del key
     rank = np.empty(len(first_use), np.int64)
     rank[np.argsort(first_use, kind="stable")] = np.arange(len(first_use))
-    ids = rank[which.reshape(-1)]
-    order = c[np.sort(first_use)]
-    faces = _fans(ids, per_face)
-    v = tables[_V][order[:, 0]]
+    faces = _fans(rank[which.reshape(-1)], per_face)
+    del which, rank
+    first_use.sort()
+    v = tables[_V][c[0][first_use]]
     uv = n = None
-    if np.all(order[:, 1] >= 0):
-        uv = tables[_VT][order[:, 1]]
+    if c[1] is not None:
+        uv = tables[_VT][c[1][first_use]]
         if flip_tex_coords:
             uv[:, 1] = 1 - uv[:, 1]
-    if np.all(order[:, 2] >= 0):
-        n = tables[_VN][order[:, 2]]
+    if c[2] is not None:
+        n = tables[_VN][c[2][first_use]]
         n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
     return v, faces, n, uv
 
@@ -164,35 +173,42 @@ def _parse(arr, starts, ends, allowed, dtype, per_token: int = 1):
     inside[starts] += 1
     inside[ends] -= 1
     keep = np.cumsum(inside[:-1], dtype=np.int8).view(bool)
+    del inside
     text = np.where(keep, arr, np.uint8(_SPACE))
-    del keep, inside
+    del keep
     if dtype == np.int64:
         text[text == _SLASH] = _SPACE
     if not np.all(allowed[text]):
         return None
+    raw = text.tobytes()
+    del text
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         try:
-            values = np.fromstring(text.tobytes(), dtype=dtype, sep=" ")
+            values = np.fromstring(raw, dtype=dtype, sep=" ")
         except (ValueError, DeprecationWarning):
             return None
     # each token holds `per_token` numbers: "1-2" read as 1 and -2 is refused by the count
     return values if values.size == starts.size * per_token else None
 
 
-def _face_corners(arr, starts, ends, corner, per_face, defined):
-    """Every face corner's (v, vt, vn) 0-based indices (N, 3) int64 (−1 where the form has
-    none), or None (see the module's docstring). per_face: each face's number of corners;
-    defined: {kind: (faces,)} how many lines of that kind come before each face's line."""
+def _face_corners(arr, first, last, per_face, defined):
+    """Every face corner's 0-based v, vt and vn indices, three (N,) int64 arrays (None where
+    the form has none), or None (see the module's docstring). first, last: the bounds of the
+    corner tokens; per_face: each face's number of corners; defined: {kind: (faces,)} how
+    many lines of that kind come before each face's line."""
     if np.any(per_face < 3):
         return None
-    first, last = starts[corner], ends[corner]
     # the slashes and the '//' pairs inside each corner token: sums over [first, last), the
     # even entries of a reduceat over the interleaved bounds
     bounds = np.stack([first, last], 1).reshape(-1)
     slash = (arr == _SLASH).view(np.uint8)
-    slashes = np.add.reduceat(slash, bounds, dtype=np.int32)[::2]
-    doubles = np.add.reduceat(slash[:-1] & slash[1:], bounds, dtype=np.int32)[::2]
+    # (uint8 sums, no wider copy of the file: a corner of 256 slashes wraps to another form,
+    # whose count of indices then cannot match)
+    slashes = np.add.reduceat(slash, bounds, dtype=np.uint8)[::2]
+    slash[:-1] &= slash[1:]                                 # the first of each '//' pair
+    doubles = np.add.reduceat(slash, bounds, dtype=np.uint8)[::2]
+    del slash, bounds
     s, d = int(slashes[0]), int(doubles[0])
     if np.any(slashes != s) or np.any(doubles != d) or s > 2 or d > 1 or (d and s != 2):
         return None
@@ -201,15 +217,15 @@ def _face_corners(arr, starts, ends, corner, per_face, defined):
     if indices is None:
         return None
     indices = indices.reshape(-1, len(columns))
-    c = np.full((first.size, 3), -1, np.int64)
+    c = [None, None, None]
     face_start = np.cumsum(per_face) - per_face
     for j, column in enumerate(columns):
-        i = indices[:, j]
+        i = indices[:, j] - 1
         # a face may use only the vertices defined on the lines before its own
-        if np.any(i < 1) or np.any(np.maximum.reduceat(i, face_start)
-                                   > defined[(_V, _VT, _VN)[column]]):
+        if np.any(i < 0) or np.any(np.maximum.reduceat(i, face_start)
+                                   >= defined[(_V, _VT, _VN)[column]]):
             return None
-        c[:, column] = i - 1
+        c[column] = i
     return c
 
 
