@@ -217,9 +217,8 @@ class Scene:
                 emitter_meshes.append(mesh)
             else:
                 self.tri_emitter[start:stop] = -1
-            for first in range(0, len(mesh.faces), self.BUILD_STEP):
-                self._fill_triangles(mesh, first, start + first)
             start = stop
+        self._fill_meshes()
 
         from ..integrators.dispatch import make_groups
 
@@ -241,14 +240,54 @@ class Scene:
         self._accel = accel
         return self
 
-    def _fill_triangles(self, mesh: Mesh, first: int, at: int) -> None:
-        """The hit table, vertex normals and areas of `mesh`'s faces first … first + BUILD_STEP,
-        stored from triangle `at` on: edges e1 = p1 − p0, e2 = p2 − p0, the geometric normal
-        n_g = (e1 × e2)/|e1 × e2| and the area |e1 × e2|/2, each computed in float64 and
-        rounded to float32 once."""
-        f = mesh.faces[first:first + self.BUILD_STEP]
+    def _fill_meshes(self) -> None:
+        """Fill the per-triangle arrays in pieces of at most BUILD_STEP triangles: a large
+        mesh in steps, and consecutive small meshes of one kind (all flat or all smooth
+        shaded) together, so that a thousand small lights cost a few passes, not a thousand."""
+        at, run, run_faces = 0, [], 0
+        for mesh in self.meshes + [None]:
+            joins = (mesh is not None and len(mesh.faces) + run_faces <= self.BUILD_STEP
+                     and (not run or (mesh.normals is None) == (run[0].normals is None)))
+            if run and not joins:
+                self._fill_run(run, at)
+                at, run, run_faces = at + run_faces, [], 0
+            if mesh is None:
+                break
+            if len(mesh.faces) > self.BUILD_STEP:
+                for first in range(0, len(mesh.faces), self.BUILD_STEP):
+                    self._fill_run([mesh], at + first, first)
+                at += len(mesh.faces)
+            else:
+                run.append(mesh)
+                run_faces += len(mesh.faces)
+
+    def _fill_run(self, meshes: list, at: int, first: int = 0) -> None:
+        """Fill the triangles of `meshes` (consecutive, all flat or all smooth), or of one
+        mesh's faces first … first + BUILD_STEP, from triangle `at` on; a degenerate triangle
+        is a SceneError naming its shape and its face there."""
+        if len(meshes) == 1:
+            mesh = meshes[0]
+            v, f, n = mesh.vertices, mesh.faces[first:first + self.BUILD_STEP], mesh.normals
+        else:
+            offsets = np.cumsum([0] + [len(mesh.vertices) for mesh in meshes[:-1]])
+            v = np.concatenate([mesh.vertices for mesh in meshes])
+            f = np.concatenate([mesh.faces + np.int32(o) for mesh, o in zip(meshes, offsets)])
+            n = None if meshes[0].normals is None else np.concatenate([m.normals for m in meshes])
+        bad = self._fill_triangles(v, f, n, at)
+        if bad >= 0:
+            ends = np.cumsum([len(mesh.faces) for mesh in meshes])
+            k = int(np.searchsorted(ends, bad, side="right")) if len(meshes) > 1 else 0
+            face = first + bad - (int(ends[k]) - len(meshes[k].faces))
+            raise SceneError(f"shape '{meshes[k].name}' has a degenerate (zero-area) triangle "
+                             f"(face {face})", self.source)
+
+    def _fill_triangles(self, v, f, normals, at: int) -> int:
+        """The hit table, vertex normals and areas of the triangles f (F, 3) of vertices v
+        (V, 3) float32 with vertex normals (V, 3) or None (flat), stored from triangle `at` on:
+        edges e1 = p1 − p0, e2 = p2 − p0, the geometric normal n_g = (e1 × e2)/|e1 × e2| and
+        the area |e1 × e2|/2, each computed in float64 and rounded to float32 once. Returns
+        the index in f of the first zero-area triangle (nothing stored), or −1."""
         end = at + len(f)
-        v = mesh.vertices
         a = v[f[:, 0]].astype(np.float64)
         e1 = v[f[:, 1]].astype(np.float64)
         e1 -= a
@@ -257,9 +296,7 @@ class Scene:
         cross = np.cross(e1, e2)
         length = np.linalg.norm(cross, axis=1)
         if np.any(length <= 0):
-            bad = first + int(np.argmin(length))
-            raise SceneError(f"shape '{mesh.name}' has a degenerate (zero-area) triangle "
-                             f"(face {bad})", self.source)
+            return int(np.argmin(length))
         ng = self.tri_ng[:, at:end]
         self.tri_p0[:, at:end] = a.T
         self.tri_e1[:, at:end] = e1.T
@@ -270,7 +307,8 @@ class Scene:
         self.tri_s[:, at:end], self.tri_t[:, at:end] = s, t
         for k, n in enumerate((self.tri_n0, self.tri_n1, self.tri_n2)):
             # smooth shading interpolates the vertex normals; flat shading uses n_g at every corner
-            n[:, at:end] = ng if mesh.normals is None else mesh.normals[f[:, k]].T
+            n[:, at:end] = ng if normals is None else normals[f[:, k]].T
+        return -1
 
     def require_uv(self):
         """Build the texture coordinates even if no BSDF reads them (the `uv` AOV)."""

@@ -120,3 +120,14 @@ def test_the_face_passes_give_the_same_floats_in_any_step(monkeypatch):
         monkeypatch.setattr(geometry, "FACE_STEP", step)
         assert geometry.angle_weighted_normals(v, f).tobytes() == whole_n.tobytes()
         assert geometry.triangle_areas(v, f).tobytes() == whole_a.tobytes()
+
+
+def test_a_degenerate_triangle_among_small_shapes_filled_together_names_its_shape():
+    """The cube, the lamp and the sliver (all flat, all small) are filled in one piece."""
+    scene = three_shapes()
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], np.float32)
+    faces = np.array([[0, 1, 2], [1, 3, 2], [0, 1, 2], [2, 2, 3], [1, 3, 2]])
+    scene.meshes.append(Mesh("sliver", v, faces, scene.meshes[0].bsdf))
+    with pytest.raises(SceneError, match=r"shape 'sliver' has a degenerate \(zero-area\) "
+                                         r"triangle \(face 3\)"):
+        scene.build()
