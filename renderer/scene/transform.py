@@ -24,7 +24,7 @@ def _vec3(v, what: str) -> np.ndarray:
         a = np.repeat(a, 3)
     if a.size != 3:
         raise ValueError(f"{what} needs 3 components, got {a.size}")
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():
         raise ValueError(f"{what} is not finite: {a.tolist()}")
     return a
 
@@ -130,7 +130,7 @@ def as_matrix(value) -> np.ndarray:
         m = m.reshape(4, 4)
     else:
         raise ValueError(f"expected a 4x4 matrix (16 numbers), got shape {m.shape}")
-    if not np.all(np.isfinite(m)):
+    if not np.isfinite(m).all():
         raise ValueError("the matrix has non-finite entries (NaN or Inf)")
     return m
 
@@ -144,17 +144,25 @@ def check_affine(m: np.ndarray) -> None:
     Singular means the 3×3 linear part squashes space onto a plane, a line or a point (a scale
     of 0, say): normals are then undefined and surfaces lose their area.
     """
-    if not np.all(np.isfinite(m)):
+    if not np.isfinite(m).all():
         raise ValueError("the matrix has non-finite entries (NaN or Inf)")
     # |m[3] − (0 0 0 1)| ≤ 1e-9 entry by entry (np.allclose costs 40× more: once per shape)
     if np.abs(m[3] - _LAST_ROW).max() > 1e-9:
         raise ValueError(f"the last row must be 0 0 0 1 (an affine transform), got {m[3].tolist()}")
     linear = m[:3, :3]
     size = float(np.abs(linear).max())
-    det = float(np.linalg.det(linear))
+    det = determinant3(linear)
     if size == 0 or abs(det) <= 1e-12 * size ** 3:
         raise ValueError(f"the matrix is singular (determinant {det:.3g}): it flattens space, "
                          "for example a scale of 0")
+
+
+def determinant3(a: np.ndarray) -> float:
+    """det of a 3×3 matrix by cofactors along its first row, in Python floats (a fifth of
+    np.linalg.det's cost on one small matrix; its sign and size are what the loader tests)."""
+    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = a.tolist()
+    return (a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20)
+            + a02 * (a10 * a21 - a11 * a20))
 
 
 def normal_matrix(m: np.ndarray) -> np.ndarray:

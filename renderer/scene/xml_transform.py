@@ -28,7 +28,7 @@ class TransformElements:
                 raise self.fail(el, "give either value or x, y, z, not both")
             counts = (3,) if default is None else (1, 3)
             values = self.numbers(el, self.attr(el, "value"), f"<{el.tag}> value", counts)
-            return np.broadcast_to(np.array(values, np.float64), (3,)).copy()
+            return np.array(values * 3 if len(values) == 1 else values, np.float64)
         out = []
         for axis in "xyz":
             text = self.attr(el, axis)
@@ -54,7 +54,7 @@ class TransformElements:
                 raise
             except ValueError as e:
                 raise self.fail(step, str(e)) from None
-            if not np.all(np.isfinite(m)):
+            if not np.isfinite(m).all():
                 raise self.fail(step, "the transform is no longer finite after this step")
         return m
 

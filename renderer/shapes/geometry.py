@@ -287,7 +287,7 @@ def place(v, f, n, to_world, flip_normals: bool, normals_define_front: bool = Tr
     tf.check_affine(m)
     v = tf.apply_points(m, np.asarray(v, np.float64))
     f = np.asarray(f, np.int64)
-    mirrored = np.linalg.det(m[:3, :3]) < 0
+    mirrored = tf.determinant3(m[:3, :3]) < 0
     if n is not None:
         n = tf.apply_normals(m, np.asarray(n, np.float64))
     if (mirrored and (n is not None or normals_define_front)) != bool(flip_normals):
@@ -302,7 +302,7 @@ def check_mesh(v: np.ndarray, f: np.ndarray, what: str, areas: np.ndarray | None
 
     areas: the triangles' `triangle_areas` of the float32 vertices, when the caller has them."""
     v32 = np.asarray(v, np.float32)
-    if not np.all(np.isfinite(v32)):
+    if not np.isfinite(v32).all():
         raise SceneError(f"{what} has non-finite vertex positions (NaN or Inf, or beyond float32)")
     if areas is None:
         areas = triangle_areas(v32, f)

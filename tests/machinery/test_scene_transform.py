@@ -158,3 +158,12 @@ def test_xml_transform_errors_name_the_step(steps, needle):
         xml_to_world(steps)
     assert needle in str(info.value)
     assert "<string>:" in str(info.value)
+
+
+def test_the_loaders_determinant_is_numpys_on_rotations_shears_and_mirrors():
+    from renderer.scene.transform import determinant3
+
+    rng = np.random.default_rng(3)
+    for a in list(rng.normal(size=(50, 3, 3))) + [np.diag([1.0, 1.0, -1.0]),
+                                                  np.array([[0, 1, 0], [1, 0, 0], [0, 0, 2.0]])]:
+        assert determinant3(a) == pytest.approx(np.linalg.det(a), rel=1e-12, abs=1e-14)
