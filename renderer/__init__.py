@@ -25,7 +25,11 @@ def _version() -> str:
         return "0+unknown"
 
 
-__version__ = _version()
+def __getattr__(name):
+    # the installed version is looked up when asked for: importlib.metadata costs start-up time
+    if name == "__version__":
+        return _version()
+    raise AttributeError(f"module 'renderer' has no attribute '{name}'")
 
 
 def load_file(path, **params):

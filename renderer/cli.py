@@ -197,16 +197,35 @@ def cmd_survey(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    import renderer
+#: the commands this module defines: their parsers need none of the other parts' modules
+OWN_COMMANDS = ("render", "scenes", "survey")
+
+
+class _Version(argparse.Action):
+    """--version: the installed version, looked up only when asked for."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
+                 help="show the version and exit"):
+        super().__init__(option_strings, dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        import renderer
+
+        print(f"renderer {renderer.__version__}")
+        parser.exit()
+
+
+def build_parser(argv=None) -> argparse.ArgumentParser:
+    """The command line's parser. With `argv` naming one of OWN_COMMANDS first, the other
+    parts' commands are left out (their modules are not imported): they cannot be asked for
+    on that command line."""
     from renderer.engine import CHUNK, GROUP
     from renderer.integrators import ALIASES, integrator_names
     from renderer.tonemap import TONEMAPS
     from renderer.samplers import sampler_names
 
     parser = argparse.ArgumentParser(prog="renderer", description=__doc__.splitlines()[0])
-    parser.add_argument("--version", action="version",
-                        version=f"renderer {renderer.__version__}")
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("render", help="render a built-in scene or a Mitsuba 3 XML file")
@@ -268,6 +287,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", type=int, default=16, help="the rendered window's side in pixels")
     p.set_defaults(func=cmd_survey)
 
+    if argv and argv[0] in OWN_COMMANDS:
+        return parser
     for module in ("renderer.plugin_list", "renderer.compare", "renderer.reference", "renderer.bench",
                    "renderer.course.cli", "renderer.stress.cli"):
         try:
@@ -281,20 +302,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    from renderer.engine import ClusterUnavailable
-    from renderer.course.exercise import find_exercise_not_implemented, todo_line
-    from renderer.imageio import ImageError
-    from renderer.scene.errors import SceneError
-
     # warnings are for the user of the command line: one line each, without source locations
     warnings.formatwarning = lambda message, category, *rest, **kw: f"warning: {message}\n"
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser(argv).parse_args(argv)
     try:
         return args.func(args)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
     except Exception as exc:
+        from renderer.engine import ClusterUnavailable
+        from renderer.course.exercise import find_exercise_not_implemented, todo_line
+        from renderer.imageio import ImageError
+        from renderer.scene.errors import SceneError
+
         # a student's unfinished exercise: one line naming it and how to check it, exit 2
         stub = find_exercise_not_implemented(exc)
         if stub is not None:

@@ -15,7 +15,6 @@ by name (Windows, where `CDLL(None)` is a TypeError) it does nothing.
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 
 #: glibc's mallopt parameters (malloc.h)
 _M_TRIM_THRESHOLD = -1
@@ -35,7 +34,9 @@ def keep_freed_memory() -> bool:
     if _done:
         return True
     try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or None)
+        # the process's own symbols, where the C library's mallopt is (no ctypes.util: it
+        # imports shutil, subprocess and tempfile, a tenth of a second at start-up)
+        libc = ctypes.CDLL(None)
         mallopt = libc.mallopt
     except (OSError, AttributeError, TypeError):
         # no C library to open, or one without mallopt: keep the allocator's defaults

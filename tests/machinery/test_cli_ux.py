@@ -111,3 +111,24 @@ def test_render_result_unpacks_and_indexes_like_a_pair():
     assert len(result) == 2 and image.shape == (8, 8, 3)
     with pytest.raises(IndexError):
         result[2]
+
+
+def test_a_render_loads_none_of_the_other_commands_modules():
+    """`renderer render` builds its own parser only: the modules of compare, reference, bench,
+    the course and the stress cases (and importlib.metadata, ctypes.util) stay unimported;
+    without a command of its own the whole parser is built."""
+    probe = ("import sys; from renderer import cli; cli.build_parser(sys.argv[1:]); "
+             "print(' '.join(sorted(m for m in sys.modules if m in ("
+             "'renderer.compare', 'renderer.reference', 'renderer.bench', 'renderer.course.cli', "
+             "'renderer.stress.cli', 'renderer.plugin_list', 'importlib.metadata', "
+             "'ctypes.util'))))")
+    for argv, loaded in ((["render", "--help"], ""),
+                         (["compare", "a.exr"], "renderer.bench renderer.compare "
+                                                "renderer.course.cli renderer.plugin_list "
+                                                "renderer.reference renderer.stress.cli")):
+        done = subprocess.run([sys.executable, "-c", probe, *argv], capture_output=True,
+                              text=True, timeout=120)
+        assert done.returncode == 0, done.stderr
+        assert done.stdout.strip() == loaded
+    with pytest.raises(SystemExit):
+        cli.build_parser(["render"]).parse_args(["compare", "a.exr"])

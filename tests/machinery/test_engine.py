@@ -7,6 +7,7 @@ their sums are folded into the film in chunk order.
 from __future__ import annotations
 
 import pickle
+import sys
 import time
 
 import numpy as np
@@ -201,3 +202,10 @@ def test_each_chunk_counts_its_own_rays_while_other_threads_trace():
     job = RenderJob(scene, make_integrator("path"), seed=3)
     alone = sum(render_chunk(job, a, b).rays for a, b in split_ranges(16 * 256, chunk=256))
     assert result.stats["rays"] == alone
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallopt")
+def test_the_allocator_thresholds_are_set_through_the_processs_own_c_library():
+    from renderer.engine import heap
+
+    assert heap.keep_freed_memory() is True
