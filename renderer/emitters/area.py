@@ -330,9 +330,11 @@ class AreaEmitter(Emitter):
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
         tri, b, p_solid, carries, entry = solid_angle.sample(t, e, x, u)
         y, n_y, ng_y, y_error, at = t.points_on(tri, b.astype(np.float32))
-        x64 = x.astype(np.float64)
-        y = np.where(np.isnan(entry), y, entry)
-        to_light = y - x64
+        if entry is not None:
+            # a sphere's direction that met no triangle: its entry point into the true sphere
+            y = np.where(np.isnan(entry), y, entry)
+            x = x.astype(np.float64)
+        to_light = y - x
         d2 = (to_light * to_light).sum(0)
         r = np.sqrt(d2)
         wi = to_light / np.maximum(r, 1e-30)

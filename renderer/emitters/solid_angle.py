@@ -171,7 +171,7 @@ def _each_kind(table, e, m):
     if np.ndim(kind) == 0:
         yield int(kind), slice(None)
         return
-    for k in np.unique(kind):
+    for k in np.flatnonzero(np.bincount(kind, minlength=3)):
         rays = np.flatnonzero(kind == k)
         yield int(k), (slice(None) if rays.size == m else rays)
 
@@ -206,11 +206,15 @@ def sample(table, e, x: np.ndarray, u: np.ndarray):
     steradian where drawn by solid angle and 0 where drawn by area (the caller's r²/(A·|cos|)),
     carries (m,) bool: False where a sphere's direction met no point of the emitter, entry
     (3, m) float64: where such a direction enters the true sphere (NaN elsewhere), the point
-    to report for it)."""
+    to report for it; None without spheres)."""
     m = x.shape[1]
+    kinds = list(_each_kind(table, e, m))
+    if len(kinds) == 1:
+        return dict(_SAMPLERS)[kinds[0][0]](table, _one(e), x, u)
     tri, p = np.zeros(m, np.int64), np.zeros(m)
-    b, carries, entry = np.zeros((3, m)), np.ones(m, bool), np.full((3, m), np.nan)
-    for kind, rays in _each_kind(table, e, m):
+    b, carries = np.zeros((3, m)), np.ones(m, bool)
+    entry = np.full((3, m), np.nan) if any(k == SPHERE for k, _ in kinds) else None
+    for kind, rays in kinds:
         fn = dict(_SAMPLERS)[kind]
         tri[rays], b[:, rays], p[rays], carries[rays], at_entry = fn(
             table, _one(_sub(e, rays)), x[:, rays], u[:, rays])
