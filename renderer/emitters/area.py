@@ -304,18 +304,24 @@ class AreaEmitter(Emitter):
             return self._sample_solid_angle(x, u)
         if by_area.all():
             return self.sample_direction(x, u)
-        # some rays of each: each its own way, then scattered back in ray order
-        parts = [(np.flatnonzero(by_area), AreaEmitter.sample_direction),
-                 (np.flatnonzero(~by_area), AreaEmitter._sample_solid_angle)]
-        m = x.shape[1]
-        out = {k: np.zeros((3, m), np.float32) for k in ("wi", "weight", "point", "ng", "point_error")}
-        out.update(distance=np.zeros(m, np.float32), pdf=np.zeros(m, np.float32))
+        # some rays of each: the few drawn by solid angle replace the area samples of all
+        # (when most are far, as in the Cornell box), or each part is drawn its own way
+        solid = np.flatnonzero(~by_area)
+        if 2 * solid.size <= x.shape[1]:
+            parts, out = [(solid, AreaEmitter._sample_solid_angle)], self.sample_direction(x, u)
+        else:
+            m = x.shape[1]
+            parts = [(np.flatnonzero(by_area), AreaEmitter.sample_direction),
+                     (solid, AreaEmitter._sample_solid_angle)]
+            z3 = lambda: np.zeros((3, m), np.float32)
+            out = DirectionSample(z3(), np.zeros(m, np.float32), z3(), np.zeros(m, np.float32),
+                                  np.zeros(m, bool), z3(), z3(), z3())
         for rays, method in parts:
             part = method(self._subset(rays), x[:, rays], u[:, rays])
-            for k, a in out.items():
-                a[..., rays] = getattr(part, k)
-        return DirectionSample(out["wi"], out["distance"], out["weight"], out["pdf"],
-                               np.zeros(m, bool), out["point"], out["ng"], out["point_error"])
+            for k in ("wi", "distance", "weight", "pdf", "point", "ng", "point_error"):
+                getattr(out, k)[..., rays] = getattr(part, k)
+        out.at = None
+        return out
 
     def _subset(self, rays):
         """This (gathered) emitter for the rays `rays` only."""

@@ -13,7 +13,9 @@ emitter, its shape (`emitter_shapes.EmitterShapes`) picks the construction:
 
 Each falls back to area sampling (density r²/(A·|cos θ_light|)) where its rule says so (see
 `emitter_shapes`, `MIN_SOLID_ANGLE`); the density functions apply the same rules, so MIS sees
-the density the sampler really has. Everything geometric is float64.
+the density the sampler really has. The rays whose rule is known before drawing (a far
+rectangle, a sphere seen from inside: `drawn_by_area`) go to `AreaEmitter.sample_direction`
+itself. The constructions are float64.
 """
 from __future__ import annotations
 
