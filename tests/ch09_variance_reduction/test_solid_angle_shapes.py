@@ -18,7 +18,9 @@ Checked here:
   p_select·r²/(A·|cos θ_y|), `pdf_area_hit` equal to both at the recast hits; "area" draws the
   sphere by area too (the lesson's density); an occluder between the shading point and the
   sphere does not change the cone's samples (the shadow ray, not the light sample, finds it:
-  what the volumetric loop's medium boundaries need);
+  what the volumetric loop's medium boundaries need); and in the volumetric loop, a sphere
+  light inside a fog cube (a null boundary) over a floor gives the same image average by
+  cone and by area (two-sample test);
 - degenerate shading points (in the rectangle's plane, grazing, 10⁴ away, inside and on the
   sphere, 10⁵ radii away): finite, non-negative pdfs and weights, the same density from the
   sampler and from `pdf_area_hit`;
@@ -57,9 +59,10 @@ RECTANGLES = {
 BALL = ([0.3, 0.9, 0.1], 0.35)
 POINTS = {"near": (0.2, -0.1, 0.3), "far": (-2.5, 0.4, -1.5)}
 # (the pdf comparisons are exact, not statistical: they do not count)
-# χ² per rectangle, χ² per point, degenerate cases, the two-sample test and the F-test
+# χ² per rectangle, χ² per point and strategy, degenerate cases, the two-sample test and the
+# F-test, the volumetric two-sample test
 STRATEGIES = ("solid_angle", "auto")
-M = len(RECTANGLES) + len(STRATEGIES) * len(POINTS) + 1 + 1 + 1
+M = len(RECTANGLES) + len(STRATEGIES) * len(POINTS) + 1 + 1 + 1 + 1
 PARTS = 8
 
 
@@ -312,3 +315,28 @@ def test_a_mesh_light_sample_has_the_density_of_its_hit(tmp_path):
     for name, p in {"near": (0.1, 0.2, FAN_HEIGHT - 0.3), "far": (2.0, -1.0, FAN_HEIGHT - 40.0)}.items():
         x = np.repeat(np.asarray(p, np.float32).reshape(3, 1), u.shape[1], axis=1)
         _recast_matches(scene, sampler, x, sampler.sample(x, u), name)
+
+
+def test_the_volumetric_loop_draws_a_sphere_in_fog_by_its_cone_without_bias():
+    """A sphere light inside a cube of thin fog (a null boundary) over a diffuse floor outside
+    it: volpath's default (the sphere by its cone, cast against the sphere's own triangles, so
+    the boundary does not hide it) and area sampling give the same image average over
+    independent renders (two-sample test)."""
+    fog = {"type": "homogeneous", "sigma_t": 0.6, "albedo": 0.8}
+    scene = renderer.load_dict({
+        "type": "scene",
+        "sensor": sensor([0.0, -3.0, 2.0], [0.0, 0.0, 0.3], [0, 0, 1], 45, 8, spp=4),
+        "floor": {"type": "rectangle", "to_world": np.diag([4.0, 4.0, 1.0, 1.0]), "bsdf": diffuse(0.8)},
+        "box": {"type": "cube", "to_world": np.array([[0.6, 0, 0, 0], [0, 0.6, 0, 0], [0, 0, 0.5, 1.0],
+                                                        [0, 0, 0, 1.0]]),
+                "bsdf": {"type": "null"}, "interior": fog},
+        "ball": {"type": "sphere", "center": [0.0, 0.0, 1.0], "radius": 0.3, "bsdf": diffuse(0.0),
+                 "emitter": {"type": "area", "radiance": rgb(4.0)}},
+    }, source="<sphere light in a fog cube>")
+    k = 24
+    by_area, _ = replicate(scene, "volpath", k, 4, 3500, max_depth=3, light_sampling="area", threads=1)
+    by_cone, _ = replicate(scene, "volpath", k, 4, 3700, max_depth=3, threads=1)
+    same = two_sample_test(by_area[:, 0], by_cone[:, 0], ALPHA, M)
+    print(f"sphere light in fog: {same.message}; Var[area]/Var[cone] = "
+          f"{by_area[:, 0].var(ddof=1) / by_cone[:, 0].var(ddof=1):.3g}")
+    assert same.passed, same.message
