@@ -17,10 +17,10 @@ Checked here:
 - the default's densities exactly: the sphere's samples at p_select/Ω_cap, the rectangle's at
   p_select·r²/(A·|cos θ_y|), `pdf_area_hit` equal to both at the recast hits; "area" draws the
   sphere by area too (the lesson's density); an occluder between the shading point and the
-  sphere does not change the cone's samples (the shadow ray, not the light sample, finds it:
-  what the volumetric loop's medium boundaries need); and in the volumetric loop, a sphere
-  light inside a fog cube (a null boundary) over a floor gives the same image average by
-  cone and by area (two-sample test);
+  sphere (a null shell hugging it) does not change the cone's samples (the shadow ray, not the
+  light sample, finds it: what the volumetric loop's medium boundaries need); and in the
+  volumetric loop, a sphere light inside such a shell of fog over a floor gives the same image
+  average by cone and by area (two-sample test);
 - degenerate shading points (in the rectangle's plane, grazing, 10⁴ away, inside and on the
   sphere, 10⁵ radii away): finite, non-negative pdfs and weights, the same density from the
   sampler and from `pdf_area_hit`;
@@ -211,17 +211,19 @@ def test_by_default_the_sphere_is_drawn_by_its_cone_and_the_rectangle_by_area(li
 
 
 def test_an_occluder_does_not_change_the_cones_samples():
-    """A black plate between the shading point and the sphere: the default's light samples are
-    the same as without it (the same points, pdfs and L_e/p), every direction of the cone that
-    meets the tessellation carries light, and the shadow ray is what finds the plate."""
-    def scene(plate):
-        extra = {"plate": {"type": "rectangle", "to_world": facing([0.3, 0.3, 0.1], [0, 1, 0], (2.0, 2.0)),
-                           "bsdf": diffuse(0.0)}} if plate else {}
+    """A null shell hugging the sphere light (radius 1.001 r: a medium's boundary, inside the
+    stretch just before the true sphere from which the cone's direction is cast): the default's
+    light samples are the same as without it (the same points, pdfs and L_e/p), every
+    direction of the cone that meets the tessellation carries light, and the shadow ray is
+    what meets the shell."""
+    def scene(shell):
+        extra = {"shell": {"type": "sphere", "center": BALL[0], "radius": 1.001 * BALL[1],
+                           "bsdf": {"type": "null"}}} if shell else {}
         return renderer.load_dict({
             "type": "scene", "sensor": sensor([0, -3, 0.5], [0, 0, 0.5], [0, 0, 1], 40, 8),
             "ball": {"type": "sphere", "center": BALL[0], "radius": BALL[1], "bsdf": diffuse(0.0),
                      "emitter": {"type": "area", "radiance": rgb(5.0)}}, **extra},
-            source="<sphere light behind a plate>").build()
+            source="<sphere light in a null shell>").build()
 
     k = 20_000
     x = np.repeat(np.asarray(POINTS["near"], np.float32).reshape(3, 1), k, axis=1)
@@ -233,7 +235,7 @@ def test_an_occluder_does_not_change_the_cones_samples():
     for name in ("point", "pdf", "radiance_over_pdf"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
     hit = hidden.accel.intersect(x, b.wi)
-    assert (hidden.tri_emitter[hit.prim] < 0).mean() > 0.99, "the plate does not hide the sphere"
+    assert (hidden.tri_emitter[hit.prim] < 0).mean() > 0.99, "the shell does not enclose the sphere"
 
 
 def test_degenerate_shading_points_give_finite_matching_densities(lights):
@@ -318,21 +320,20 @@ def test_a_mesh_light_sample_has_the_density_of_its_hit(tmp_path):
 
 
 def test_the_volumetric_loop_draws_a_sphere_in_fog_by_its_cone_without_bias():
-    """A sphere light inside a cube of thin fog (a null boundary) over a diffuse floor outside
-    it: volpath's default (the sphere by its cone, cast against the sphere's own triangles, so
-    the boundary does not hide it) and area sampling give the same image average over
-    independent renders (two-sample test)."""
+    """A sphere light inside a shell of fog hugging it (a null boundary of radius 1.001 r)
+    over a diffuse floor: volpath's default (the sphere by its cone, cast against the sphere's
+    own triangles, so the boundary does not hide it) and area sampling give the same image
+    average over independent renders (two-sample test)."""
     fog = {"type": "homogeneous", "sigma_t": 0.6, "albedo": 0.8}
     scene = renderer.load_dict({
         "type": "scene",
         "sensor": sensor([0.0, -3.0, 2.0], [0.0, 0.0, 0.3], [0, 0, 1], 45, 8, spp=4),
         "floor": {"type": "rectangle", "to_world": np.diag([4.0, 4.0, 1.0, 1.0]), "bsdf": diffuse(0.8)},
-        "box": {"type": "cube", "to_world": np.array([[0.6, 0, 0, 0], [0, 0.6, 0, 0], [0, 0, 0.5, 1.0],
-                                                        [0, 0, 0, 1.0]]),
-                "bsdf": {"type": "null"}, "interior": fog},
+        "shell": {"type": "sphere", "center": [0.0, 0.0, 1.0], "radius": 1.001 * 0.3,
+                  "bsdf": {"type": "null"}, "interior": fog},
         "ball": {"type": "sphere", "center": [0.0, 0.0, 1.0], "radius": 0.3, "bsdf": diffuse(0.0),
                  "emitter": {"type": "area", "radiance": rgb(4.0)}},
-    }, source="<sphere light in a fog cube>")
+    }, source="<sphere light in a shell of fog>")
     k = 24
     by_area, _ = replicate(scene, "volpath", k, 4, 3500, max_depth=3, light_sampling="area", threads=1)
     by_cone, _ = replicate(scene, "volpath", k, 4, 3700, max_depth=3, threads=1)
