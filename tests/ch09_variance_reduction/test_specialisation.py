@@ -67,9 +67,16 @@ def test_the_plan_skips_exactly_the_absent_features(name):
 @pytest.mark.parametrize("name", SCENES)
 def test_the_specialised_bounce_renders_the_general_image_bit_for_bit(name, integrator):
     scene = SCENES[name]()
+    _assert_same_image(scene, [(None, from_scene(scene.integrator, integrator, max_depth=12)),
+                               (BouncePlan.general(),
+                                from_scene(scene.integrator, integrator, max_depth=12))])
+
+
+def _assert_same_image(scene, runs):
+    """Render `scene` once per (plan, tracer) of `runs` (a plan of None: the scene's own) and
+    check that the images and their variances are equal bit for bit, and not all black."""
     images = []
-    for plan in (None, BouncePlan.general()):
-        tracer = from_scene(scene.integrator, integrator, max_depth=12)
+    for plan, tracer in runs:
         tracer.plan = plan
         result = renderer.render(scene, integrator=tracer, seed=3, threads=1)
         images.append((np.asarray(result.image), np.asarray(result.variance)))
@@ -118,16 +125,12 @@ def test_carrying_every_ended_path_renders_the_compacted_image_bit_for_bit(name,
     from renderer.integrators import plan as plan_module
 
     scene = SCENES[name]()
-    images = []
-    for plan, fraction in ((None, 1.0), (BouncePlan.general(), plan_module.CARRY_FRACTION)):
-        monkeypatch.setattr(plan_module, "CARRY_FRACTION", fraction)
-        tracer = from_scene(scene.integrator, "path", max_depth=12, rr_depth=1)
-        tracer.plan = plan
-        result = renderer.render(scene, integrator=tracer, seed=3, threads=1)
-        images.append((np.asarray(result.image), np.asarray(result.variance)))
-    assert np.isfinite(images[0][0]).all() and images[0][0].max() > 0
-    np.testing.assert_array_equal(images[0][0], images[1][0])
-    np.testing.assert_array_equal(images[0][1], images[1][1])
+    # CARRY_FRACTION 1: the scene's plan never compacts after the roulette; the general plan
+    # compacts at once whatever the fraction
+    monkeypatch.setattr(plan_module, "CARRY_FRACTION", 1.0)
+    _assert_same_image(scene, [
+        (plan, from_scene(scene.integrator, "path", max_depth=12, rr_depth=1))
+        for plan in (None, BouncePlan.general())])
 
 
 def test_the_plan_bench_reports_the_same_image_and_what_it_skipped():
