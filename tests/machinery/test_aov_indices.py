@@ -38,6 +38,14 @@ def whole(img):
     return np.all(img == np.round(img), axis=-1)
 
 
+def render_in_both(text):
+    """(Mitsuba scalar_rgb's image, ours) of the scene XML `text`, 16 spp each."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    theirs = np.array(mi.render(mi.load_string(text), spp=16))
+    return theirs, renderer.render(load_string(text), spp=16, seed=0).image
+
+
 def test_indices_of_two_shapes(tmp_path):
     grid_obj(tmp_path / "grid.obj", z=0.5)
     shapes = ('<shape type="rectangle"><transform name="to_world"><scale value="3"/>'
@@ -99,11 +107,7 @@ def test_exactly_intersected_shapes_come_before_the_meshes():
 
 @pytest.mark.mitsuba
 def test_shape_order_and_rectangle_triangles_are_mitsubas():
-    mi = pytest.importorskip("mitsuba")
-    mi.set_variant("scalar_rgb")
-    text = SCENE.format(shapes=EXACT_FIRST)
-    theirs = np.array(mi.render(mi.load_string(text), spp=16))
-    ours = renderer.render(load_string(text), spp=16, seed=0).image
+    theirs, ours = render_in_both(SCENE.format(shapes=EXACT_FIRST))
     both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0) & (ours[..., 1] > 0)
     assert both.sum() > 300
     assert set(np.unique(theirs[..., 1][both])) == {1.0, 2.0, 3.0, 4.0}
@@ -113,14 +117,11 @@ def test_shape_order_and_rectangle_triangles_are_mitsubas():
 @pytest.mark.mitsuba
 def test_a_cubes_triangles_are_numbered_as_mitsubas():
     """Our cube is Mitsuba's layout (face order and diagonals), so prim_index agrees."""
-    mi = pytest.importorskip("mitsuba")
-    mi.set_variant("scalar_rgb")
     text = SCENE.format(shapes='<shape type="cube"><transform name="to_world">'
                                '<rotate x="1" y="1" z="0.3" angle="37"/><scale value="0.6"/>'
                                '</transform></shape>').replace('x="1" y="1" z="0.3"',
                                                                'value="0.6917, 0.6917, 0.2075"')
-    theirs = np.array(mi.render(mi.load_string(text), spp=16))
-    ours = renderer.render(load_string(text), spp=16, seed=0).image
+    theirs, ours = render_in_both(text)
     both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0)
     assert both.sum() > 60 and len(np.unique(theirs[..., 0][both])) >= 4
     np.testing.assert_array_equal(ours[both], theirs[both])
@@ -144,11 +145,7 @@ INSTANCES = ('<shape type="rectangle"><transform name="to_world"><scale value="3
 def test_an_instance_is_one_shape_and_keeps_its_groups_primitives_as_mitsuba():
     """Mitsuba lists each instance as one shape among the exactly intersected ones (file order:
     instance, disk, instance, then the floor) and gives the group shape's own prim_index."""
-    mi = pytest.importorskip("mitsuba")
-    mi.set_variant("scalar_rgb")
-    text = SCENE.format(shapes=INSTANCES)
-    theirs = np.array(mi.render(mi.load_string(text), spp=16))
-    ours = renderer.render(load_string(text), spp=16, seed=0).image
+    theirs, ours = render_in_both(SCENE.format(shapes=INSTANCES))
     both = whole(theirs) & whole(ours) & (theirs[..., 1] > 0) & (ours[..., 1] > 0)
     assert set(np.unique(theirs[..., 1][both])) == {1.0, 2.0, 3.0, 4.0}
     assert len(np.unique(theirs[..., 0][both & (theirs[..., 1] == 1)])) >= 3
