@@ -265,6 +265,25 @@ def _ladder(text: str) -> list[int]:
     return values
 
 
+def _names_reference(name: str) -> bool:
+    """Whether `renderer bench NAME` means a committed (or defined) reference, not a file."""
+    from .reference import reference_names
+    from .reference import manifest as mf
+
+    return name in reference_names() or name in mf.load_definitions(mf.default_dir())
+
+
+def _bench_scene(args):
+    """The scene `renderer bench SCENE --plans` times: a reference's scene, a built-in or a file."""
+    from .cli import _parse_defines, load_scene
+    from .reference import load_reference
+
+    params = _parse_defines(args.define)
+    if _names_reference(args.scene):
+        return load_reference(args.scene).scene(**params)
+    return load_scene(args.scene, params)
+
+
 def _bench_reference(args, backend=None):
     """(scene, reference image, its variance, a note) for `renderer bench SCENE`.
 
@@ -275,11 +294,10 @@ def _bench_reference(args, backend=None):
     """
     from .cli import _parse_defines, load_scene
     from .reference import load_reference, reference_names
-    from .reference import manifest as mf
     from .reference import mitsuba as mt
 
     params = _parse_defines(args.define)
-    if args.scene in reference_names() or args.scene in mf.load_definitions(mf.default_dir()):
+    if _names_reference(args.scene):
         # a committed reference (or one defined but never built: the error says how to build it)
         ref = load_reference(args.scene)
         return (ref.scene(**params), ref.image, ref.variance,
@@ -310,9 +328,8 @@ def _bench_reference(args, backend=None):
 def _cmd_plans(args, integrators) -> int:
     """`renderer bench SCENE --plans`: the general against the specialised bounce."""
     from .bench_plans import plan_table
-    from .cli import _parse_defines, load_scene
 
-    scene = load_scene(args.scene, _parse_defines(args.define))
+    scene = _bench_scene(args)
     spp = _ladder(args.spp_ladder)[-1]
     cam = scene.camera
     print(f"bench {args.scene} --plans: {cam.width}x{cam.height}, {spp} spp, "

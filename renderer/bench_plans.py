@@ -20,12 +20,12 @@ def _one(scene, name, plan, spp, seed, threads):
 
     integrator = from_scene(scene.integrator, name)
     integrator.plan = plan
-    embree0 = scene.accel.seconds
     start = time.perf_counter()
     result = render(scene, spp=spp, seed=seed, integrator=integrator, threads=threads,
                     sampler="independent")
     wall = time.perf_counter() - start
-    return wall, scene.accel.seconds - embree0, np.asarray(result.image)
+    # the engine's share: Embree's seconds summed over the workers, over workers x wall time
+    return wall, float(result.stats["embree_share"]), np.asarray(result.image)
 
 
 def plan_table(scene, integrators, spp: int, repeats: int = 3, seed: int = 0, threads: int = 1,
@@ -42,9 +42,9 @@ def plan_table(scene, integrators, spp: int, repeats: int = 3, seed: int = 0, th
         images = {}
         for _ in range(repeats):
             for key, plan in (("general", BouncePlan.general()), ("plan", None)):
-                wall, inside, image = _one(scene, name, plan, spp, seed, threads)
+                wall, share, image = _one(scene, name, plan, spp, seed, threads)
                 times[key].append(wall)
-                embree[key].append(inside / wall)
+                embree[key].append(share)
                 images[key] = image
         row = {"integrator": name, "skipped": ", ".join(own.skipped()) or "nothing",
                "general_s": statistics.median(times["general"]),

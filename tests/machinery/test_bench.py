@@ -214,3 +214,30 @@ def test_integrator_settings_reach_the_render(tiny):
     assert main(["bench", "cornell-box", "--integrators", "path:nope", "--spp-ladder", "1"]) == 2
     assert main(["bench", "cornell-box", "--integrators", "path:light_sampling=cone",
                  "--plans"]) == 2
+
+
+def test_plans_takes_a_committed_reference_name_as_the_ladder_does(capsys):
+    """`renderer bench NAME --plans` times the reference's scene (it used to want a file)."""
+    assert main(["bench", "bump-plates", "--plans", "--integrators", "path", "--spp-ladder", "1",
+                 "--repeats", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "bench bump-plates --plans: 96x48, 1 spp" in out and "same image: yes" in out
+
+
+def test_the_plan_table_reports_the_engines_embree_share(monkeypatch):
+    """The share is Embree's seconds over workers x wall, as the engine reports it: not the
+    seconds summed over threads over the wall time, which reads 2x with two threads."""
+    import renderer.bench_plans as bp
+
+    class Result:
+        image = np.zeros((2, 2, 3), np.float32)
+        stats = {"embree_share": 0.25}
+
+    def fake_render(scene, **kw):
+        scene.accel.seconds += 10.0       # thread-summed seconds that must not be read
+        return Result()
+
+    monkeypatch.setattr(renderer, "render", fake_render)
+    rows = bp.plan_table(renderer.load_builtin("cornell-box", res=4), ["path"], spp=1, repeats=1,
+                         log=None)
+    assert rows[0]["embree_general"] == rows[0]["embree_plan"] == 0.25
