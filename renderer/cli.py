@@ -242,8 +242,10 @@ def build_parser(argv=None) -> argparse.ArgumentParser:
                         "sobol, ours, when it names none)")
     p.add_argument("--randomizations", type=int, metavar="K",
                    help="K independent randomisations per pixel, from whose spread the variance "
-                        "of a correlated sampler's pixel mean is estimated (default: 4 for "
-                        "sobol, 1 for Mitsuba's samplers, as Mitsuba renders them)")
+                        "of a correlated sampler's pixel mean is estimated (default 1: Mitsuba's "
+                        "samplers as Mitsuba renders them, with a per-sample variance that "
+                        "misstates their error; sobol, whose one randomisation gives a "
+                        "conservative variance from four blocks of its sequence)")
     p.add_argument("--max-depth", type=int, help="Mitsuba's max_depth (-1: unlimited)")
     p.add_argument("--rr-depth", type=int, help="depth at which Russian roulette starts")
     p.add_argument("--threads", type=int, default=2)

@@ -157,7 +157,8 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     # this thread's own counts: other chunks may be traced by other threads of the process
     rays0, embree0 = scene.accel.thread_counts()
     sampler = job_sampler(job)
-    K = sampler.randomizations
+    # the film keeps the sampler's variance groups apart (randomisations, or sobol's blocks)
+    K = sampler.variance_groups
     splats = getattr(integrator, "splats", False)
     if splats:
         # a light path may land on any pixel: the film of the whole image
@@ -170,11 +171,11 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     for a, b, stream in wavefront_streams(job, sampler, start, stop, wavefront, n_pixels):
         if splats:
             path, pixels, values = integrator.splat(scene, stream, b - a)
-            film.add_splats(b - a, path, pixels, values, stream.replicate)
+            film.add_splats(b - a, path, pixels, values, stream.group)
         else:
             pixels, o, d = cam.pixel_rays(stream, stream.pixel)
             film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, stream),
-                     stream.replicate)
+                     stream.group)
     rays1, embree1 = scene.accel.thread_counts()
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
                      rays1 - rays0, embree1 - embree0,

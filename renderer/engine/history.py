@@ -19,7 +19,8 @@ from .chunks import samples_per_pixel
 from .render import Partial
 
 HEADER_KEY = "renderer.history"
-#: the EXR layers randomisation0, randomisation1, … hold a correlated sampler's K pixel means
+#: the EXR layers randomisation0, randomisation1, … hold the pixel means of a sampler's G variance
+#: groups (its randomisations, or sobol's blocks of one randomisation)
 RANDOMISATION_LAYER = "randomisation"
 
 
@@ -57,26 +58,29 @@ def load_partial(path) -> Partial:
     count = np.full(w * h, sum(b - a for a, b in done)) if splatted else \
         samples_per_pixel(done, w * h)
     film = Film.from_mean(w, h, image, variance, count)
-    K = int(history.get("randomizations", 1))
+    # images from before variance groups were recorded: the groups are the randomisations
+    K = int(history.get("variance_groups", history.get("randomizations", 1)))
+    L = int(history.get("group_block", 1))
     if K > 1:
         names = [f"{RANDOMISATION_LAYER}{r}" for r in range(K)]
         if not all(n in layers for n in names):
-            raise ImageError(f"{path}: its history says {K} randomisations but the layers "
+            raise ImageError(f"{path}: its history says {K} variance groups but the layers "
                              f"{', '.join(names)} are not all there")
-        counts = randomisation_counts(done, w * h, K)
+        counts = randomisation_counts(done, w * h, K, L)
         if splatted:
             counts = np.broadcast_to(counts.sum(1, keepdims=True), counts.shape).copy()
         film.restore_randomisations(np.stack([layers[n] for n in names]), counts)
     return Partial(film, history)
 
 
-def randomisation_counts(done, n_pixels: int, K: int) -> np.ndarray:
-    """(K, P) samples of each randomisation per pixel in the sample ranges `done` (sample s is
-    sample s div P of pixel s mod P, which belongs to randomisation (s div P) mod K)."""
+def randomisation_counts(done, n_pixels: int, K: int, block: int = 1) -> np.ndarray:
+    """(K, P) samples of each variance group per pixel in the sample ranges `done` (sample s is
+    sample k = s div P of pixel s mod P, which belongs to group (k div block) mod K)."""
     count = np.zeros(K * n_pixels, np.int64)
     for a, b in done:
         s = np.arange(a, b)
-        count += np.bincount(((s // n_pixels) % K) * n_pixels + s % n_pixels, minlength=K * n_pixels)
+        count += np.bincount(((s // n_pixels // block) % K) * n_pixels + s % n_pixels,
+                             minlength=K * n_pixels)
     return count.reshape(K, n_pixels)
 
 
@@ -97,3 +101,31 @@ def check_resumable(history: dict, scene, integrator, sampler=None) -> None:
         if found != value:
             raise ValueError(f"cannot resume: the image was rendered with {key} "
                              f"{found}, this render has {value}")
+
+
+def match_variance_groups(film: Film, history: dict, sampler) -> None:
+    """Bring a resumed film's variance groups to those of `sampler` (in place).
+
+    sobol's blocks grow with the sample count: resumed to more samples per pixel, each old
+    block (k div L0) lies inside one new block (k div L1) when L1 is a multiple of L0, and its
+    sums are added there. ValueError when the old groups do not fit inside the new ones."""
+    G0 = int(history.get("variance_groups", history.get("randomizations", 1)))
+    L0 = int(history.get("group_block", 1))
+    G1, L1 = sampler.variance_groups, sampler.group_block
+    if (G0, L0) == (G1, L1):
+        return
+    if G0 < 2 or L1 % L0 or G0 * L0 > G1 * L1:
+        raise ValueError(f"cannot resume: the image's variance groups ({G0} of {L0} samples) do "
+                         f"not fit inside this render's ({G1} of {L1} samples); resume with the "
+                         "sample count it was rendered for")
+    target = (np.arange(G0) * L0 // L1) % G1
+    n = film.width * film.height
+    rep_sum = np.zeros((G1, film.channels, n))
+    rep_count = np.zeros((G1, n))
+    np.add.at(rep_sum, target, film.rep_sum)
+    np.add.at(rep_count, target, film.rep_count)
+    film.replicates = G1
+    if G1 > 1:
+        film.rep_sum, film.rep_count = rep_sum, rep_count
+    else:
+        del film.rep_sum, film.rep_count

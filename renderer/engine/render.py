@@ -31,8 +31,9 @@ class RenderResult:
     """image: (H, W, C) float32 per-pixel mean; variance: (H, W, C) float32 variance of that mean;
     channels: the names of the C channels; stats: timing and throughput figures; history: what
     the image holds (seed, sample ranges done, one entry per run), stored in its EXR header;
-    randomisations: (K, H, W, C) float32 the pixel mean of each of a sampler's K ≥ 2
-    randomisations (None for one), stored as layers so that such a render can be resumed.
+    randomisations: (G, H, W, C) float32 the pixel mean of each of a sampler's G ≥ 2 variance
+    groups (its randomisations, or sobol's blocks; None for one), stored as layers so that such
+    a render can be resumed.
     """
 
     image: np.ndarray
@@ -146,14 +147,15 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
     total = n_pixels * spp
     channels = len(integrator.channels)
     if resume is not None:
-        from .history import check_resumable
+        from .history import check_resumable, match_variance_groups
 
         check_resumable(resume.history, scene, integrator, sampler)
         seed, film = int(resume.history["seed"]), resume.film
+        match_variance_groups(film, resume.history, sampler)
         done = [tuple(r) for r in resume.history["done"]]
         runs = list(resume.history.get("runs", []))
     else:
-        film, done, runs = Film(cam.width, cam.height, channels, sampler.randomizations), [], []
+        film, done, runs = Film(cam.width, cam.height, channels, sampler.variance_groups), [], []
     before = sum(b - a for a, b in done)
     ranges = split_ranges(total, done, chunk)
     job = RenderJob(scene, integrator, int(seed), sampler)
@@ -272,10 +274,12 @@ def render_samples(scene, integrator, spp: int | None = None, seed: int = 0, thr
              "busy_s": busy_s, "cpu_s": cpu_s,
              "overhead_per_chunk_s": (workers * elapsed - busy_s) / len(ranges) if ranges else 0.0,
              "sampler": sampler.name, "randomizations": sampler.randomizations,
-             "variance": ("per-sample" if sampler.randomizations == 1 else
-                          f"from {sampler.randomizations} randomisations"),
+             "variance": sampler.variance_method(),
              "honest_variance": sampler.honest_variance}
     history["randomizations"] = sampler.randomizations
+    # the film's variance groups: sample k of a pixel is in group (k div L) mod G
+    history["variance_groups"] = sampler.variance_groups
+    history["group_block"] = sampler.group_block
     if getattr(integrator, "splats", False):
         # light paths: every pixel counts every sample (history.load_partial)
         history["splatted"] = True

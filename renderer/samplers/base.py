@@ -6,6 +6,12 @@ pixel); sample i belongs to pixel p = i mod P and is that pixel's k-th sample, k
 K independent randomisations (`randomizations`), sample k of a pixel belongs to randomisation
 r = k mod K and is point j = k div K of that randomisation's pattern of M = N / K points.
 
+Variance groups. The film estimates the variance of a pixel mean from the spread of the means
+of G groups of the pixel's samples: sample k is in group (k div L) mod G (`variance_groups` G,
+`group_block` L). With K ≥ 2 randomisations the groups are the randomisations (G = K, L = 1);
+a sampler whose single randomisation splits into blocks that are each a randomised net of their
+own (sobol) sets G and L to them; G = 1 means the per-sample variance.
+
 Dimensions. Each call of `next_1d` or `next_2d` on a stream takes the next dimension (one call, one
 dimension, whether it returns one number or two). All lanes of a stream are at the same point of
 their paths when a call is made (the integrators are wavefronts), so the dimension is one counter
@@ -30,7 +36,8 @@ class SampleStream:
 
     sample_index: (n,) int64 global indices of the chunk's camera samples; pixel: (n,) their
     flat pixel indices; replicate: (n,) which randomisation each belongs to; j: (n,) uint32 the
-    point of that randomisation's pattern. `dimension` counts the draws made so far.
+    point of that randomisation's pattern; group: (n,) the variance group of each (see the module
+    docstring), which the film keeps apart. `dimension` counts the draws made so far.
     """
 
     def __init__(self, sampler: "Sampler", sample_index: np.ndarray, n_pixels: int, seed: int):
@@ -44,6 +51,7 @@ class SampleStream:
         j = k // K
         self.replicate = k - j * K
         self.j = j.astype(U32)
+        self.group = sampler.group_of(k)
         # one key per (seed, pixel, randomisation): which scramble / permutation of the pattern
         self.key = mix32((self.pixel * K + self.replicate).astype(U32) ^ U32(mix_scalar(seed, 0x5A3)))
         self.dimension = 0
@@ -91,6 +99,8 @@ class IndependentStream:
         self.n = n
         self.pixel = pixel
         self.replicate = replicate
+        #: independent randomisations are the variance groups themselves
+        self.group = replicate
         self.dimension = 0
 
     def __getattr__(self, name):
@@ -158,6 +168,8 @@ class Sampler:
         # every randomisation gets a full pattern of the size this sampler supports
         self.pattern_count = self.round_count(-(-self.requested // K))
         self.sample_count = self.pattern_count * K
+        # the film's variance groups: the randomisations, unless `prepare` finds finer ones
+        self.variance_groups, self.group_block = K, 1
         self.prepare()
         if warn and self.sample_count != self.requested:
             per = f" ({K} randomisations of {self.pattern_count})" if K > 1 else ""
@@ -212,8 +224,24 @@ class Sampler:
 
     @property
     def honest_variance(self) -> bool:
-        """Whether the film's variance of the pixel mean is an unbiased estimate for this sampler."""
-        return not self.correlated or self.randomizations >= 2
+        """Whether the film's variance of the pixel mean is honest for this sampler: unbiased
+        (independent samples, or K ≥ 2 randomisations), or conservative (sobol's blocks)."""
+        return not self.correlated or self.variance_groups >= 2
+
+    def variance_method(self) -> str:
+        """How the film estimates the variance of a pixel mean, in words."""
+        if self.variance_groups < 2:
+            return "per-sample"
+        if self.randomizations >= 2:
+            return f"from {self.randomizations} randomisations"
+        L = self.group_block
+        return (f"from {self.variance_groups} blocks of {L} sample{'s' if L > 1 else ''} of the "
+                "sequence (conservative)")
+
+    def group_of(self, k: np.ndarray) -> np.ndarray:
+        """The variance group (k div L) mod G of a pixel's k-th samples, (n,) int64."""
+        g = np.asarray(k, np.int64) // self.group_block
+        return g - (g // self.variance_groups) * self.variance_groups
 
     def stream(self, sample_index: np.ndarray, n_pixels: int, seed: int,
                rng: np.random.Generator | None = None):

@@ -42,15 +42,17 @@ def render_test_image(sampler, width: int, seed: int):
     """(mean (W, W, 3), variance of the mean (W, W, 3)) of the test integrand."""
     P = width * width
     total = P * sampler.sample_count
-    film = Film(width, width, 3, sampler.randomizations)
+    film = Film(width, width, 3, sampler.variance_groups)
     stream = sampler.stream(np.arange(total), P, seed, np.random.default_rng(seed))
-    film.add(stream.pixel, integrand(stream, stream.pixel, width), stream.replicate)
+    film.add(stream.pixel, integrand(stream, stream.pixel, width), stream.group)
     return film.mean(), film.variance_of_mean()
 
 
 def rejection_rate(sampler, trials: int = 100, width: int = 32, alpha: float = 0.01,
-                   bias: float = 1.0, seed: int = 0) -> tuple[int, float]:
-    """(rejections among `trials` pairs, one-sided binomial p-value of that count at α)."""
+                   bias: float = 1.0, seed: int = 0, variance_scale: float = 1.0) -> tuple[int, float]:
+    """(rejections among `trials` pairs, one-sided binomial p-value of that count at α).
+    variance_scale < 1 tests with variance layers that many times the film's: an
+    anti-conservative estimate, which a calibration test must catch."""
     from scipy import stats
 
     from ..verify.metrics import image_z_test
@@ -59,7 +61,8 @@ def rejection_rate(sampler, trials: int = 100, width: int = 32, alpha: float = 0
     for t in range(trials):
         a, va = render_test_image(sampler, width, seed + 2 * t)
         b, vb = render_test_image(sampler, width, seed + 2 * t + 1)
-        if not image_z_test(a, va, b * np.float32(bias), vb * np.float32(bias**2), alpha=alpha):
+        va, vb = va * np.float32(variance_scale), vb * np.float32(variance_scale * bias**2)
+        if not image_z_test(a, va, b * np.float32(bias), vb, alpha=alpha):
             rejected += 1
     p = float(stats.binomtest(rejected, trials, alpha, alternative="greater").pvalue)
     return rejected, p
@@ -83,7 +86,8 @@ def main(argv=None) -> int:
             s = make_sampler(name, args.spp, randomizations=K)
             n_rej, p = rejection_rate(s, args.trials)
             power, _ = rejection_rate(s, args.trials, bias=args.bias)
-            kind = "per-sample" if K == 1 else f"{K} randomisations"
+            kind = ("per-sample" if s.variance_groups < 2 else
+                    f"{K} randomisations" if K > 1 else f"{s.variance_groups} blocks")
             print(f"{name:12s} {K:3d} {kind:22s} {n_rej:5d}/{args.trials:<3d} {p:11.3g} "
                   f"{power / args.trials:6.2f}")
     return 0

@@ -9,6 +9,17 @@ dimension (padding) leaves different dimensions independent of each other.
 Owen-scrambled nets converge at O(N^-3/2) in variance for smooth 2D integrands and are never
 much worse than independent sampling; any N is allowed (powers of two are best).
 Burley, "Practical hash-based Owen scrambling" (JCGT 2020).
+
+The variance of one randomisation. Bit b of the shuffled index s depends only on the bits of j
+at b and above, so the aligned blocks of j, [g·L, (g + 1)·L) with L = 2^(k−2) (k = ⌈log2 N⌉),
+map onto aligned blocks of s: in every draw each block is itself an Owen-scrambled (0, k−2, 2)-net
+of L points, with an unbiased mean, and the four blocks tile the full net. The film keeps the
+four block means apart (`variance_groups` = 4, `group_block` = L) and estimates the variance of
+the pixel mean from their spread, as it would from four randomisations of L points. That is the
+variance of four *independent* nets of L points, and the full net of 4L points does better
+whenever its variance falls at least as fast as 1/N from L to 4L points (for Owen-scrambled nets
+it falls as N^−2 … N^−3/2 on piecewise smooth integrands): the estimate is then conservative,
+about 4^{1/2} = 2 times the true variance, while the image has the error of one net of N points.
 """
 from __future__ import annotations
 
@@ -29,8 +40,8 @@ class SobolSampler(Sampler):
     """
 
     name = "sobol"
-    #: four randomisations: the variance layer of a default render is an honest estimate
-    default_randomizations = 4
+    #: one randomisation: its variance comes from the blocks of the sequence (module docstring)
+    default_randomizations = 1
 
     def to_mitsuba(self) -> dict:
         # Mitsuba has no Owen-scrambled Sobol sampler: its closest is ldsampler
@@ -49,6 +60,10 @@ class SobolSampler(Sampler):
         self.j_shift = U32(32 - k) if k else None
         # the 32-bit reversal of every point index j < 2^k (a gather is cheaper than reversing)
         self.j_rev = reverse_bits(np.arange(1 << k, dtype=U32))
+        if self.randomizations == 1:
+            # aligned blocks of 2^(k−2) points of the sequence (single points for N ≤ 4)
+            self.group_block = 1 << max(k - 2, 0)
+            self.variance_groups = -(-self.pattern_count // self.group_block)
 
     def _index(self, j, kd):
         """u (m,): the point's shuffled index, as the top bits of a nested scramble of j."""

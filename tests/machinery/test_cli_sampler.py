@@ -35,7 +35,10 @@ def test_a_scene_that_names_no_sampler_gets_ours_and_the_cli_says_so(tmp_path, c
     assert BEST != MITSUBA_DEFAULT
     scene = _scene_file(tmp_path, "")
     said = _said(capsys, scene, "--out", str(tmp_path / "a"))
-    assert said.startswith(f"sampler: {BEST}, ") and "the scene names none" in said
+    assert said.startswith(f"sampler: {BEST}, 4 spp (") and "the scene names none" in said
+    # one randomisation, whose variance comes from the blocks of the sequence, and says so
+    assert said.endswith("variance of the pixel mean: from 4 blocks of 1 sample of the "
+                         "sequence (conservative)")
     image, _ = renderer.read_exr(tmp_path / "a.exr")
     assert image.shape[:2] == (8, 8)
 

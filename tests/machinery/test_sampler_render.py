@@ -5,7 +5,10 @@
 - with a stateless sampler a sample's numbers follow its global index: cutting the image into
   other chunks (so lanes are compacted and reordered differently) gives the same image;
 - a render reports which sampler and which variance estimate it used; spp is rounded by the
-  sampler's rule.
+  sampler's rule;
+- sobol's default (one randomisation) keeps its four blocks apart through the engine: the
+  variance layer is the spread of the block means it returns, and a render resumes, also to
+  more samples per pixel (its old blocks are added into the new ones that hold them).
 """
 from __future__ import annotations
 
@@ -72,7 +75,11 @@ def test_render_reports_its_sampler_and_rounds_spp():
     assert any("25 samples per pixel instead of 20" in str(w.message) for w in caught)
     assert r.stats["variance"] == "per-sample" and not r.stats["honest_variance"]
     s = renderer.render(scene, spp=16, integrator="path_mis", sampler="sobol")
-    assert s.stats["variance"] == "from 4 randomisations" and s.stats["honest_variance"]
+    assert s.stats["variance"] == "from 4 blocks of 4 samples of the sequence (conservative)"
+    assert s.stats["honest_variance"] and s.stats["randomizations"] == 1
+    s4 = renderer.render(scene, spp=16, integrator="path_mis",
+                         sampler=make_sampler("sobol", 16, randomizations=4))
+    assert s4.stats["variance"] == "from 4 randomisations" and s4.stats["honest_variance"]
     i = renderer.render(scene, spp=4, integrator="path_mis")
     assert i.stats["sampler"] == "independent" and i.stats["honest_variance"]
 
@@ -102,13 +109,28 @@ class _StopAfter:
         self.inner.close()
 
 
-def test_a_render_with_randomisations_resumes_from_its_image(tmp_path):
+def test_sobols_variance_is_the_spread_of_its_block_means():
+    """The engine hands the film each sample's block (chunks cut across blocks and pixels):
+    the variance layer is 4/3 · Σ_g (m_g − m̄)² / 16 from the four block means it returns."""
+    scene = _scene(16)
+    r = renderer.render(scene, spp=16, seed=9, integrator="path_mis", threads=2, chunk=700,
+                        sampler="sobol")
+    m = r.randomisations.astype(np.float64)                       # (4, H, W, C)
+    assert m.shape[0] == 4 and r.history["group_block"] == 4
+    np.testing.assert_allclose(m.mean(0), r.image, rtol=1e-5, atol=1e-7)
+    expected = 4 / 3 * ((m - m.mean(0)) ** 2).sum(0) / 16
+    np.testing.assert_allclose(r.variance, expected, rtol=1e-4, atol=1e-9)
+    assert (r.variance > 0).mean() > 0.5
+
+
+@pytest.mark.parametrize("K", [4, 1])
+def test_a_render_with_randomisations_resumes_from_its_image(tmp_path, K):
     from renderer.engine import RenderInterrupted
     from renderer.engine.history import load_partial
     from renderer.engine.save import save_render
 
     scene = _scene(16)
-    sampler = make_sampler("sobol", 16, randomizations=4)
+    sampler = make_sampler("sobol", 16, randomizations=K)
     whole = renderer.render(scene, seed=5, integrator="path_mis", sampler=sampler, chunk=1024)
     with pytest.raises(RenderInterrupted) as stop:
         renderer.render(scene, seed=5, integrator="path_mis", sampler=sampler, chunk=1024,
@@ -120,3 +142,21 @@ def test_a_render_with_randomisations_resumes_from_its_image(tmp_path):
     assert resumed.complete
     np.testing.assert_allclose(resumed.image, whole.image, rtol=1e-5, atol=1e-7)
     np.testing.assert_allclose(resumed.variance, whole.variance, rtol=1e-4, atol=1e-9)
+
+
+def test_sobols_blocks_regroup_when_resumed_to_more_samples():
+    """Blocks of 2 samples (8 spp) resumed at 16 spp (blocks of 4): old blocks 0, 1 → new 0 and
+    2, 3 → new 1, sums and counts exactly."""
+    from renderer.engine.history import match_variance_groups
+
+    film = Film(2, 1, 1, replicates=4)
+    film.add(np.repeat([0, 1], 8), np.arange(16.0)[None], np.tile(np.repeat(np.arange(4), 2), 2))
+    old_sum, old_count = film.rep_sum.copy(), film.rep_count.copy()
+    match_variance_groups(film, {"variance_groups": 4, "group_block": 2}, make_sampler("sobol", 16))
+    assert film.replicates == 4
+    np.testing.assert_array_equal(film.rep_sum[:2], [old_sum[0] + old_sum[1], old_sum[2] + old_sum[3]])
+    np.testing.assert_array_equal(film.rep_count[:2], [old_count[0] + old_count[1],
+                                                       old_count[2] + old_count[3]])
+    assert not film.rep_sum[2:].any() and not film.rep_count[2:].any()
+    with pytest.raises(ValueError, match="variance groups"):
+        match_variance_groups(film, {"variance_groups": 4, "group_block": 4}, make_sampler("sobol", 8))
