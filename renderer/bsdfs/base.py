@@ -148,6 +148,13 @@ class BSDF:
         """Density of `sample` choosing wi given wo, per steradian, `(n,)` float32."""
         raise NotImplementedError(f"{type(self).__name__}.pdf")
 
+    def eval_pdf(self, wo: np.ndarray, wi: np.ndarray, hit: HitAttributes | None = None):
+        """(f(wo, wi) (3, n), pdf (n,)) together, as `eval` and `pdf` give them: next-event
+        estimation needs both for the same pair of directions. BSDFs whose value and density
+        share their terms (the microfacet ones: half vector, D, G1) override it to compute
+        those terms once."""
+        return self.eval(wo, wi, hit), self.pdf(wo, wi, hit)
+
     def sample(self, wo: np.ndarray, u: np.ndarray, u_lobe: np.ndarray | None = None,
                hit: HitAttributes | None = None) -> BSDFSample:
         """Sample wi given wo: u `(2, n)` uniform in [0, 1) places the direction, u_lobe `(n,)`

@@ -230,7 +230,16 @@ class RoughConductor(BSDF):
 
     def eval(self, wo, wi, hit=None):
         """f(wo, wi) (3, n) float32 in 1/sr, without the cosine; 0 unless both are above."""
-        upper, cos_o, cos_i, D, g1_o, g1_i, dot, _ = self._terms(wo, wi, hit=hit)
+        return self._value(self._terms(wo, wi, hit=hit), hit)
+
+    def eval_pdf(self, wo, wi, hit=None):
+        """(f (3, n), pdf (n,)) float32 of `eval` and `pdf` from one evaluation of the terms."""
+        terms = self._terms(wo, wi, hit=hit)
+        return self._value(terms, hit), self._pdf(*terms).astype(np.float32)
+
+    def _value(self, terms, hit):
+        """f (3, n) float32 from the `_terms` of (wo, wi)."""
+        upper, cos_o, cos_i, D, g1_o, g1_i, dot, _ = terms
         with np.errstate(divide="ignore", invalid="ignore"):
             # BEGIN EXERCISE ch09.microfacet
             # D G / (4 cos θ_o cos θ_i): the microfacet model without Fresnel, with Smith's

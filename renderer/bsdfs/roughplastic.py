@@ -222,6 +222,14 @@ class RoughPlastic(CoatedBase, BSDF):
         return self._pdf(np.asarray(wo, np.float64), np.asarray(wi, np.float64),
                          D, g1_o, dot, h_z, t_o).astype(np.float32)
 
+    def eval_pdf(self, wo, wi, hit=None):
+        """(f (3, n), pdf (n,)) float32 of `eval` and `pdf` from one evaluation of the terms."""
+        upper = (wo[2] > 0) & (wi[2] > 0)
+        specular, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit))
+        f = np.where(upper, np.where(D > 0, specular, 0) + diffuse, 0)
+        pdf = self._pdf(np.asarray(wo, np.float64), np.asarray(wi, np.float64), D, g1_o, dot, h_z, t_o)
+        return f.astype(np.float32), pdf.astype(np.float32)
+
     def sample(self, wo, u, u_lobe=None, hit=None):
         if u_lobe is None:
             raise ValueError("roughplastic chooses between two lobes: sample() needs u_lobe")

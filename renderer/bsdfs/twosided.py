@@ -95,6 +95,19 @@ class TwoSided(BSDF):
             p[on] = bsdf.pdf(up[:, on], wi_up[:, on], None if hit is None else hit.take(on))
         return p
 
+    def eval_pdf(self, wo, wi, hit=None):
+        """`eval` and `pdf` together, from the inner BSDFs' own `eval_pdf`."""
+        back, up = self._split(wo)
+        wi_up = _to_upper(wi, back)
+        sides = self._each_side(back)
+        if len(sides) == 1:
+            return sides[0][0].eval_pdf(up, wi_up, hit)
+        f = np.zeros((3, wo.shape[1]), np.float32)
+        p = np.zeros(wo.shape[1], np.float32)
+        for bsdf, on in sides:
+            f[:, on], p[on] = bsdf.eval_pdf(up[:, on], wi_up[:, on], None if hit is None else hit.take(on))
+        return f, p
+
     def sample(self, wo, u, u_lobe=None, hit=None):
         back, up = self._split(wo)
         sides = self._each_side(back)

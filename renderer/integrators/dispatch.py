@@ -174,22 +174,28 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None, 
 
 
 def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray, with_pdf: bool = True):
-    """f (3, m) and (with_pdf) the BSDF's sampling pdf (m,) per steradian, per BSDF group.
+    """f (3, m) and (with_pdf) the BSDF's sampling pdf (m,) per steradian, per BSDF group
+    (with_pdf: both from one `eval_pdf` call per group).
 
     Delta BSDFs are skipped: their f and pdf are 0 for every pair of directions.
     """
     m = si.prim.size
     batches = bsdf_batches(scene, si, skip_delta=True)
     if batches and batches[0][0] is ALL:
-        wo, wi, hit = wo_local, wi_local, hit_attributes(si)
-        return batches[0][1].eval(wo, wi, hit), (batches[0][1].pdf(wo, wi, hit) if with_pdf else None)
+        bsdf, hit = batches[0][1], hit_attributes(si)
+        if with_pdf:
+            return bsdf.eval_pdf(wo_local, wi_local, hit)
+        return bsdf.eval(wo_local, wi_local, hit), None
     f = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32) if with_pdf else None
     for rays, bsdf in batches:
         wo, wi, hit = take_rays(wo_local, rays), take_rays(wi_local, rays), hit_attributes(si, rays)
-        put_rays(f, rays, bsdf.eval(wo, wi, hit))
         if with_pdf:
-            pdf[rays] = bsdf.pdf(wo, wi, hit)
+            # value and density in one call: the microfacet BSDFs share their terms
+            f_rays, pdf[rays] = bsdf.eval_pdf(wo, wi, hit)
+        else:
+            f_rays = bsdf.eval(wo, wi, hit)
+        put_rays(f, rays, f_rays)
     return f, pdf
 
 
