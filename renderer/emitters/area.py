@@ -62,7 +62,9 @@ class EmitterTriangles:
         """Triangles of the emitters e chosen in proportion to their area with u₀ = u[0] (m,):
         (k (m,) positions into `tris`, u₀ rescaled to [0, 1) inside the chosen triangle's bin,
         float64, free to be used again)."""
-        target = self.start[e] + u[0].astype(np.float64) * self.area[e]
+        # per-ray gathers skip numpy's bounds check (valid ids)
+        at = (lambda a: a[e]) if np.ndim(e) == 0 else (lambda a: np.take(a, e, mode="clip"))
+        target = at(self.start) + u[0].astype(np.float64) * at(self.area)
         if np.ndim(e) == 0 and self.last[e] - self.first[e] < FEW_TRIANGLES:
             # one emitter of a few triangles (a rectangle has two): count the bin edges at or
             # below the target, one comparison per edge, instead of a binary search per ray;
@@ -70,11 +72,34 @@ class EmitterTriangles:
             k = np.full(target.shape, self.last[e], np.intp)
             for edge in self.cum[self.first[e]:self.last[e]]:
                 k -= target < edge
+        elif np.ndim(e) and self.most_edges() < FEW_TRIANGLES:
+            # emitters per ray, each of a few triangles (many small lights): the same count of
+            # the edges above the target, each edge gathered per ray from a table padded with
+            # -inf (no target is below it)
+            k = np.take(self.last, e, mode="clip")
+            for row in self.edge_rows():
+                k -= target < np.take(row, e, mode="clip")
         else:
             k = np.clip(np.searchsorted(self.cum, target, side="right"), self.first[e], self.last[e])
-        below = self.cum[k] - self.tri_area[k]
-        u0 = np.clip((target - below) / self.tri_area[k], 0.0, 1.0 - 2.0 ** -24)
+        tri_area = np.take(self.tri_area, k, mode="clip")
+        below = np.take(self.cum, k, mode="clip") - tri_area
+        u0 = np.clip((target - below) / tri_area, 0.0, 1.0 - 2.0 ** -24)
         return k, u0
+
+    def most_edges(self) -> int:
+        """The most inner bin edges of any emitter (its triangles less one)."""
+        return int((self.last - self.first).max(initial=0))
+
+    def edge_rows(self) -> np.ndarray:
+        """(J, E) float64: row j holds each emitter's inner bin edge j, cum[first + j] for
+        j < last − first, and -inf past its last (J = `most_edges`). Built on first use."""
+        rows = getattr(self, "_edge_rows", None)
+        if rows is None:
+            j = np.arange(self.most_edges())[:, None]
+            inner = j < (self.last - self.first)[None]
+            at = np.where(inner, self.first[None] + j, 0)
+            rows = self._edge_rows = np.where(inner, self.cum[at], -np.inf)
+        return rows
 
     def points_on(self, tri: np.ndarray, b: np.ndarray):
         """The points of triangles tri (m,) (scene triangle ids) with barycentrics b (3, m)
@@ -199,9 +224,18 @@ class AreaEmitter(Emitter):
     def gather(emitters, which):
         if emitters[0].texture is not None:
             return emitters[0]
-        rad = np.concatenate([e.rad for e in emitters], 1)
-        index = np.array([e.index for e in emitters])
-        return AreaEmitter(np.take(rad, which, axis=1), np.take(index, which), emitters[0].table)
+        # the group's radiances and indices side by side, stacked again only when the list, an
+        # emitter's radiance array or its index (`bind`) is not the one stacked
+        key = [(e, e.rad, e.index) for e in emitters]
+        stacked = getattr(emitters[0], "_stacked", None)
+        if stacked is None or len(stacked[0]) != len(key) or not all(
+                a is b and r is s and i == j for (a, r, i), (b, s, j) in zip(key, stacked[0])):
+            stacked = (key, np.concatenate([e.rad for e in emitters], 1),
+                       np.array([e.index for e in emitters]))
+            emitters[0]._stacked = stacked
+        _, rad, index = stacked
+        return AreaEmitter(np.take(rad, which, axis=1, mode="clip"),
+                           np.take(index, which, mode="clip"), emitters[0].table)
 
     def emitted(self, cos_theta_o: np.ndarray) -> np.ndarray:
         """L_e toward directions with cosine `cos_theta_o` (n,) to the normal: `(3, n)`."""

@@ -31,6 +31,10 @@ SELECTION = ("uniform", "power")
 #:   rectangle by its spherical rectangle near it, a sphere by its cone, a mesh a triangle by
 #:   area and then its spherical triangle; `emitters/solid_angle.py`).
 STRATEGIES = ("auto", "area", "solid_angle")
+#: up to this many lights chosen uniformly, u₀·n in float32 is within one bin of the bin u₀
+#: falls in (its rounding error is far below one bin), so one comparison with each of the
+#: guessed bin's edges finds it
+GUESSED = 1 << 16
 
 
 @dataclass
@@ -53,6 +57,19 @@ class LightSample:
     point: np.ndarray
     ng: np.ndarray
     point_error: np.ndarray
+
+
+def guessed_bin(u0: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """The bins (m,) intp, lower[i] ≤ u₀ < upper[i], of numbers u₀ (m,) in [0, 1) among n
+    bins (lower, upper (n,) float64) that are each within one bin of i/n … (i + 1)/n: the
+    guess ⌊u₀·n⌋, one bin up where u₀ is at or past the guessed bin's upper edge, then one
+    down where it is below the lower edge."""
+    n = lower.size
+    chosen = (u0 * np.float32(n)).astype(np.intp)
+    np.clip(chosen, 0, n - 1, out=chosen)
+    chosen += np.take(upper, chosen, mode="clip") <= u0
+    chosen -= u0 < np.take(lower, chosen, mode="clip")
+    return chosen
 
 
 def _empty_sample(m: int) -> LightSample:
@@ -87,6 +104,12 @@ class LightSampler:
         self.cdf = np.cumsum(self.select)
         if self.cdf.size:
             self.cdf /= self.cdf[-1]
+        #: uniform selection of at most GUESSED lights: the choice is guessed from u·n and
+        #: corrected by one step (`choose`); the bins' lower and upper edges, the last bin open
+        self.guessed = selection == "uniform" and 0 < self.n_lights <= GUESSED
+        if self.guessed:
+            self._upper = np.concatenate([self.cdf[:-1], [np.inf]])
+            self._lower = np.concatenate([[-np.inf], self.cdf[:-1]])
         n_area = len(scene.area_emitters)
         #: (E,) the area emitters drawn by solid angle (`sample_direction_solid_angle`)
         if strategy == "auto" and n_area:
@@ -114,6 +137,16 @@ class LightSampler:
     def empty(self) -> bool:
         return self.n_lights == 0
 
+    def choose(self, u0: np.ndarray) -> np.ndarray:
+        """The emitters (m,) intp chosen by u₀ (m,) float32 in [0, 1): the bin of the CDF it
+        falls in, cdf[i − 1] ≤ u₀ < cdf[i] (the last bin open above), as a binary search of
+        the CDF finds it. A uniform choice guesses the bin as ⌊u₀·n⌋ and moves it by one
+        where u₀ lies past the guessed bin's upper or below its lower edge: about a fifth of
+        the search's cost per ray."""
+        if not self.guessed:
+            return np.minimum(np.searchsorted(self.cdf, u0, side="right"), self.n_lights - 1)
+        return guessed_bin(u0, self._lower, self._upper)
+
     def sample(self, x: np.ndarray, u: np.ndarray, choose: bool = True) -> LightSample:
         """Sample a light for shading points x (3, m) with uniform numbers u (3, m).
 
@@ -123,7 +156,7 @@ class LightSampler:
         """
         m = x.shape[1]
         if choose or self.n_lights > 1:
-            chosen = np.minimum(np.searchsorted(self.cdf, u[0], side="right"), self.n_lights - 1)
+            chosen = self.choose(u[0])
             batches = each_group(self.groups, chosen)
         else:
             # the one emitter serves every ray, with one selection probability for all

@@ -143,7 +143,7 @@ class ParticleTracer(Integrator):
         u_light = sampler.next_1d(all_lanes)
         u_point = sampler.next_2d(all_lanes)
         u_lens = sampler.next_2d(all_lanes)
-        chosen = np.minimum(np.searchsorted(lights.cdf, u_light, side="right"), lights.n_lights - 1)
+        chosen = lights.choose(u_light)
         for rays, emitter in each_group(lights.groups, chosen):
             lanes = all_lanes[rays]
             p_select = lights.select[chosen[rays]].astype(np.float32)
@@ -179,7 +179,7 @@ class ParticleTracer(Integrator):
         u_light = sampler.next_1d(alive)
         u_pos = sampler.next_2d(alive)
         u_dir = sampler.next_2d(alive)
-        chosen = np.minimum(np.searchsorted(lights.cdf, u_light, side="right"), lights.n_lights - 1)
+        chosen = lights.choose(u_light)
         o = np.zeros((3, n), np.float32)
         d = np.zeros((3, n), np.float32)
         beta = np.zeros((3, n), np.float32)

@@ -55,3 +55,36 @@ def test_the_cornell_light_samples_the_same_points_either_way(monkeypatch):
     (k_few, u_few), (k_searched, u_searched) = _both(scene.emitter_triangles, 0, u, monkeypatch)
     np.testing.assert_array_equal(k_few, k_searched)
     np.testing.assert_array_equal(u_few, u_searched)
+
+
+def test_triangles_of_emitters_per_ray_are_chosen_as_the_binary_search_chooses_them(monkeypatch):
+    # emitters of 1, 3 and 5 triangles, chosen per ray (many small lights): the table of bin
+    # edges, padded where an emitter has fewer, gives the search's triangles and numbers
+    t = _table([2.0, 0.25, 0.25, 0.5, 0.1, 0.7, 0.05, 1.3, 0.2], [0, 1, 1, 1, 2, 2, 2, 2, 2])
+    rng = np.random.default_rng(9)
+    u = rng.random((2, 30000)).astype(np.float32)
+    u[0, :6] = [0, np.float32(1 - 2 ** -24), 0.25, 0.5, np.nextafter(np.float32(0.25), 0), np.nan]
+    e = rng.integers(0, 3, u.shape[1])
+    e[:18] = np.repeat([0, 1, 2], 6)
+    u[0, 6:18] = np.tile(u[0, :6], 2)
+    (k_few, u_few), (k_searched, u_searched) = _both(t, e, u, monkeypatch)
+    assert k_few.dtype == k_searched.dtype
+    np.testing.assert_array_equal(k_few, k_searched)
+    assert np.array_equal(u_few, u_searched, equal_nan=True)
+    for emitter in range(3):
+        assert set(np.unique(k_few[e == emitter])) == set(range(t.first[emitter], t.last[emitter] + 1))
+
+
+def test_gathered_area_emitters_follow_their_radiances_and_indices():
+    # a gathered group of area emitters carries, per ray, the radiance and index of each ray's
+    # own emitter, also after an emitter is bound again under another index
+    lights = [area.AreaEmitter([1.0 + i, 2.0, 3.0 * i], index=i) for i in range(5)]
+    which = np.array([4, 0, 2, 2, 1, 3])
+    g = area.AreaEmitter.gather(lights, which)
+    np.testing.assert_array_equal(g.rad, np.stack([[1.0 + i, 2.0, 3.0 * i] for i in which], 1))
+    np.testing.assert_array_equal(g.index, which)
+    lights[2].index = 7
+    np.testing.assert_array_equal(area.AreaEmitter.gather(lights, which).index, [4, 0, 7, 7, 1, 3])
+    lights[3] = area.AreaEmitter([9.0, 9.0, 9.0], index=3)
+    np.testing.assert_array_equal(area.AreaEmitter.gather(lights, which).rad[:, 5], [9.0, 9.0, 9.0])
+    np.testing.assert_array_equal(area.AreaEmitter.gather(lights[:3], which[1:4]).index, [0, 7, 7])
