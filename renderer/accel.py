@@ -81,6 +81,16 @@ def _checked(name: str, a: np.ndarray, n: int | None = None) -> np.ndarray:
     return np.asarray(a, np.float32).T
 
 
+#: the calling thread's rays and seconds inside Embree over every BVH (the scene's, and the
+#: small ones of emitter sampling: the sphere emitters' cone casts, a texture's uv lookup)
+_every_bvh = threading.local()
+
+
+def thread_counts() -> tuple[int, float]:
+    """(rays traced, seconds inside Embree) by the calling thread so far, over every BVH."""
+    return getattr(_every_bvh, "rays", 0), getattr(_every_bvh, "seconds", 0.0)
+
+
 class Accel:
     """An Embree BVH over a triangle soup, built once at construction.
 
@@ -109,13 +119,13 @@ class Accel:
         with self._lock:
             self.rays_traced += o.shape[0]
             self.seconds += elapsed
-        mine = self._per_thread
-        mine.rays = getattr(mine, "rays", 0) + o.shape[0]
-        mine.seconds = getattr(mine, "seconds", 0.0) + elapsed
+        for mine in (self._per_thread, _every_bvh):
+            mine.rays = getattr(mine, "rays", 0) + o.shape[0]
+            mine.seconds = getattr(mine, "seconds", 0.0) + elapsed
         return result
 
     def thread_counts(self) -> tuple[int, float]:
-        """(rays traced, seconds inside Embree) by the calling thread so far."""
+        """(rays traced, seconds inside Embree) by the calling thread so far, in this BVH."""
         mine = self._per_thread
         return getattr(mine, "rays", 0), getattr(mine, "seconds", 0.0)
 

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..accel import thread_counts as embree_counts
 from ..film import Film
 from .heap import keep_freed_memory
 
@@ -154,8 +155,9 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
         scene.build()
     cam = scene.camera
     n_pixels = cam.width * cam.height
-    # this thread's own counts: other chunks may be traced by other threads of the process
-    rays0, embree0 = scene.accel.thread_counts()
+    # this thread's own counts: other chunks may be traced by other threads of the process;
+    # over every BVH, the emitters' own (a sphere light's cone cast) with the scene's
+    rays0, embree0 = embree_counts()
     sampler = job_sampler(job)
     # the film keeps the sampler's variance groups apart (randomisations, or sobol's blocks)
     K = sampler.variance_groups
@@ -176,7 +178,7 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
             pixels, o, d = cam.pixel_rays(stream, stream.pixel)
             film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, stream),
                      stream.group)
-    rays1, embree1 = scene.accel.thread_counts()
+    rays1, embree1 = embree_counts()
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
                      rays1 - rays0, embree1 - embree0,
                      time.perf_counter() - t0, time.thread_time() - cpu0,
