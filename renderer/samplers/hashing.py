@@ -104,6 +104,8 @@ def _mask_for(n: int) -> int:
 _KENSLER = (0xE170893D, 0x0929EB3F, 0x6935FA69, 0x74DCB303, 0x9E501CC3, 0xC860A3DF)
 _KENSLER_32 = tuple(U32(k) for k in _KENSLER)
 _KENSLER_16 = tuple(np.uint16(k & 0xFFFF) for k in _KENSLER)
+_KENSLER_8 = tuple(np.uint8(k & 0xFF) for k in _KENSLER)
+_CONSTANTS = {U32: _KENSLER_32, np.uint16: _KENSLER_16, np.uint8: _KENSLER_8}
 
 
 def _key_terms(p: np.ndarray, dtype) -> tuple:
@@ -111,6 +113,9 @@ def _key_terms(p: np.ndarray, dtype) -> tuple:
     p >> 27 | 1), truncated to the working type."""
     if dtype is U32:
         return p, p >> U32(16), p >> U32(8), p >> U32(23), (p >> U32(27)) | U32(1)
+    if dtype is np.uint8:
+        return (p.astype(dtype), (p >> U32(16)).astype(dtype), (p >> U32(8)).astype(dtype),
+                (p >> U32(23)).astype(dtype), ((p >> U32(27)) | U32(1)).astype(dtype))
     low, high = p.astype(np.uint16), (p >> U32(16)).astype(np.uint16)
     # p >> 23 and p >> 27 have at most 9 and 5 bits: shifts of the high half
     return (low, high, (p >> U32(8)).astype(np.uint16), high >> np.uint16(7),
@@ -125,31 +130,38 @@ def _kensler_hash(x: np.ndarray, terms: tuple, w) -> np.ndarray:
     Every step maps the low k bits of x to low k bits that depend on nothing above them
     (products and sums carry only upwards; each right shift acts on x & w), and the result is
     masked to [0, w]: so the hash may run in any unsigned type of at least k bits, with its
-    constants truncated to that type, and give the same values. A 16-bit type halves the work.
+    constants truncated to that type, and give the same values. A 16-bit type halves the work,
+    an 8-bit one saves a quarter more. A shift by s of x & w is 0 when w < 2^s: such steps
+    (the 11-bit one for n ≤ 2048, the 4- and 5-bit ones for n ≤ 16 and 32) are left out.
     """
     dt = x.dtype.type
-    c = _KENSLER_16 if dt is np.uint16 else _KENSLER_32
+    c = _CONSTANTS[dt]
     p, p16, p8, p23, p27 = terms
-    w = dt(w)
     t = np.empty_like(x)
+
+    def xor_shifted(s):
+        # x ^= (x & w) >> s, a no-op when w >> s == 0
+        if w >> s:
+            x.__ixor__(np.right_shift(np.bitwise_and(x, dt(w), out=t), dt(s), out=t))
+
     x ^= p
     x *= c[0]
     x ^= p16
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(4), out=t)
+    xor_shifted(4)
     x ^= p8
     x *= c[1]
     x ^= p23
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(1), out=t)
+    xor_shifted(1)
     x *= p27
     x *= c[2]
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(11), out=t)
+    xor_shifted(11)
     x *= c[3]
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(2), out=t)
+    xor_shifted(2)
     x *= c[4]
-    x ^= np.right_shift(np.bitwise_and(x, w, out=t), dt(2), out=t)
+    xor_shifted(2)
     x *= c[5]
-    x &= w
-    x ^= np.right_shift(x, dt(5), out=t)
+    x &= dt(w)
+    xor_shifted(5)
     return x
 
 
@@ -166,17 +178,26 @@ def permute(i: np.ndarray, n: int, key: np.ndarray) -> np.ndarray:
     if n <= 1:
         return np.zeros(i.shape, U32)
     w = _mask_for(n)
-    # the hash and the rotation below stay under 2n: 16 bits hold them for n ≤ 2^15
-    dt = np.uint16 if n <= 1 << 15 else U32
+    # the hash and the rotation below stay under 2n: 8 bits hold them for n ≤ 2^7, 16 for 2^15
+    dt = np.uint8 if n <= 1 << 7 else np.uint16 if n <= 1 << 15 else U32
     # the first pass hashes every lane; only the lanes that land at or above n go round again
-    out = _kensler_hash(i.astype(dt), _key_terms(key, dt), w)
+    terms = _key_terms(key, dt)
+    out = _kensler_hash(i.astype(dt), terms, w)
     if n <= w:
         todo = np.flatnonzero(out >= n)
-        while todo.size:
-            # cycle walking: a value outside [0, n) is hashed again until it falls inside
-            x = _kensler_hash(out[todo], _key_terms(key[todo], dt), w)
-            out[todo] = x
-            todo = todo[x >= n]
+        if todo.size:
+            # cycle walking: a value outside [0, n) is hashed again until it falls inside; the
+            # lanes still walking keep their values and key terms side by side (x, sub)
+            x = out[todo]
+            sub = tuple(term[todo] for term in terms)
+            while True:
+                _kensler_hash(x, sub, w)
+                out[todo] = x
+                again = np.flatnonzero(x >= n)
+                if not again.size:
+                    break
+                todo, x = todo[again], x[again]
+                sub = tuple(term[again] for term in sub)
     # the rotation (out + key) mod n: out < n, so out + (key mod n) < 2n; then subtract n
     # where that sum reached n — min(s, s − n) does it, since s − n wraps around to a value
     # above s exactly where s < n

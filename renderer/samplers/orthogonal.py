@@ -11,6 +11,16 @@ Only p + 1 columns are orthogonal; after them we start a new array with a fresh 
 reuses the columns modulo p, which correlates dimension t with t + p). Each draw, 1D or 2D,
 takes a pair of columns (2c, 2c + 1), so that a 2D draw never straddles two arrays.
 Mitsuba rounds N up to the square of the next prime.
+
+The levels of each column (its strata, and its sub-strata inside a partner's stratum) are
+relabelled by a random affine map x ↦ (a·x + b) mod p, a ≠ 0, not by a random permutation of
+all p! (Mitsuba uses Kensler's hashed permutation, whose cycle walking on a count that is not a
+power of two made these draws the costliest of all samplers). p is prime, so the affine maps
+are sharply 2-transitive: any two distinct levels go to a uniformly random pair of distinct
+levels, exactly as under a uniform permutation. Each point is uniform (one level) and the
+variance of the pixel mean, a sum over pairs of points, depends only on those two-level laws
+per column (the columns' maps are independent): so it is that of uniform permutations, for
+any integrand. The points themselves are still shuffled by Kensler's permutation of p² rows.
 """
 from __future__ import annotations
 
@@ -20,12 +30,24 @@ import numpy as np
 
 from ..registry import register
 from .base import Sampler, unit
-from .hashing import combine, mix_scalar, mod_u32, permute
+from .hashing import U32, combine, mix_scalar, mod_u32, permute
 from .jitter import jitter
 
 
 def is_prime(n: int) -> bool:
     return n >= 2 and all(n % q for q in range(2, math.isqrt(n) + 1))
+
+
+def relabel(level: np.ndarray, p: int, key: np.ndarray) -> np.ndarray:
+    """The levels (m,) uint32 in [0, p) of a column under the affine map of each lane's key
+    (m,) uint32: (a·level + b) mod p with a = 1 + key mod (p − 1), b = (key div (p − 1)) mod p.
+    A bijection of [0, p) for prime p; (m,) uint32."""
+    q = np.floor_divide(key, U32(p - 1))
+    a = key - q * U32(p - 1)
+    a += U32(1)
+    a *= level                                   # a·level + b < p² ≤ 2^32 for p ≤ 2^16
+    a += mod_u32(q, p)
+    return mod_u32(a, p)
 
 
 @register("sampler", "orthogonal")
@@ -70,8 +92,8 @@ class OrthogonalSampler(Sampler):
     def _value(self, kb, col, t, partner, j, axis):
         p = self.p
         kt = combine(kb, mix_scalar(t, 0x72))
-        stratum = permute(col(t), p, kt).astype(np.float32)
-        sub = permute(col(partner), p, combine(kt, 0x73)).astype(np.float32)
+        stratum = relabel(col(t), p, kt).astype(np.float32)
+        sub = relabel(col(partner), p, combine(kt, 0x73)).astype(np.float32)
         return (stratum + (sub + jitter(self.jitter, kt, j, axis)) / np.float32(p)) / np.float32(p)
 
     def sample_1d(self, j, key, d):

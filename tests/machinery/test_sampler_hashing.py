@@ -106,3 +106,27 @@ def test_a_stream_reused_for_other_lanes_gives_their_numbers(name):
         fresh.dimension = d
         want = fresh.next_2d(lanes) if d < 2 else fresh.next_1d(lanes)
         assert np.array_equal(first[d], want), d
+
+
+@pytest.mark.parametrize("p", [2, 3, 5, 11, 13])
+def test_orthogonals_relabelling_is_a_sharply_two_transitive_family(p):
+    """The keys 0 … p(p − 1) − 1 give every affine map (a ≠ 0, b) once: each is a bijection of
+    [0, p), and any two distinct levels go to every ordered pair of distinct levels exactly once
+    (so a pair of points has the two-level law of a uniform permutation)."""
+    from renderer.samplers.orthogonal import relabel
+
+    keys = np.arange(p * (p - 1), dtype=np.uint32)
+    levels = np.arange(p, dtype=np.uint32)
+    images = np.stack([relabel(np.full(keys.size, x, np.uint32), p, keys) for x in levels])
+    for k in range(keys.size):
+        assert sorted(images[:, k]) == list(range(p)), f"key {k}: not a bijection of [0, {p})"
+    for x, y in [(0, 1), (1, p - 1), (p - 1, 0)]:
+        if x != y:
+            pairs = set(zip(images[x].tolist(), images[y].tolist()))
+            assert len(pairs) == p * (p - 1), f"levels {x}, {y}: {len(pairs)} distinct image pairs"
+    # large keys: the same formula in Python integers
+    big = np.array([2**32 - 1, 2**31 + 12345, 987654321], np.uint32)
+    for key in big.tolist():
+        a, b = 1 + key % (p - 1), (key // (p - 1)) % p
+        got = relabel(levels, p, np.full(p, key, np.uint32))
+        assert got.tolist() == [(a * x + b) % p for x in range(p)]
