@@ -65,6 +65,17 @@ class MultijitterSampler(Sampler):
         sx = permute(x, rx, combine(kd, 0x63))
         sy = permute(y, ry, combine(kd, 0x64))
         u = np.empty((2, s.size), np.float32)
-        u[0] = (x + (sy + jitter(self.jitter, kd, j, 0)) / np.float32(ry)) / np.float32(rx)
-        u[1] = (y + (sx + jitter(self.jitter, kd, j, 1)) / np.float32(rx)) / np.float32(ry)
+        u[0] = _in_cell(x, sy, jitter(self.jitter, kd, j, 0), rx, ry)
+        u[1] = _in_cell(y, sx, jitter(self.jitter, kd, j, 1), ry, rx)
         return unit(u)
+
+
+def _in_cell(cell, sub, jit, cells, subs):
+    """(cell + (sub + jit) / subs) / cells in float64 (the integer strata with a float32 jitter
+    promote to it), in place on one temporary: (m,) float64."""
+    t = sub.astype(np.float64)
+    t += jit
+    t /= subs
+    t += cell
+    t /= cells
+    return t
