@@ -165,6 +165,17 @@ def surface_offset(ng: np.ndarray, p_error: np.ndarray) -> np.ndarray:
     return np.multiply(np.abs(ng), p_error).sum(0)
 
 
+def leaves_back(ng: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """(n,) bool: the rays along `direction` (3, n) leave their surface through its back,
+    ng·ω < 0, for unit geometric normals ng (3, n); a ray in the tangent plane leaves by the
+    front. The dot product is summed row by row, (x + y) + z, as `frame.to_local` sums a local
+    z: on a flat frame (n = ng) that z is the same float, and its sign the same answer."""
+    dot = ng[0] * direction[0]
+    dot += ng[1] * direction[1]
+    dot += ng[2] * direction[2]
+    return dot < 0
+
+
 def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
                  p_error: np.ndarray | None, offset: np.ndarray | None = None) -> np.ndarray:
     """Origins (3, n) float32 for rays leaving surface points p (3, n) along `direction` (3, n).
@@ -181,9 +192,15 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
     read), as a hit point's rays share it.
     """
     d = surface_offset(ng, p_error) if offset is None else offset
-    # the side the ray leaves to: ±1 (a ray in the tangent plane leaves on the front), as
-    # 1 − 2·[ng·ω < 0] (exact, and several times faster than np.where with two numbers)
-    side = np.float32(1) - np.float32(2) * (np.multiply(ng, direction).sum(0) < 0)
+    return offset_origin(p, ng, leaves_back(ng, direction), d)
+
+
+def offset_origin(p: np.ndarray, ng: np.ndarray, back: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """The origins of `spawn_origin` for rays that leave the points p (3, n) through the back
+    (back (n,) True) or the front of their surfaces: p moved by d (n,) along ∓ng, then one
+    float further on every axis ng has a component along."""
+    # ±1 as 1 − 2·back (exact, and several times faster than np.where with two numbers)
+    side = np.float32(1) - np.float32(2) * back
     toward = ng * side
     origin = p + toward * d
     if origin.dtype != np.float32:
@@ -193,10 +210,60 @@ def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
     return origin
 
 
+class Departure:
+    """The origins of the rays that leave m surface points, offset once for most of them.
+
+    A hit point's BSDF ray and its shadow ray each step off the surface to the side they leave
+    by (`spawn_origin`). After a reflection both leave by the side the viewer is on, so the
+    points are offset once, to the side of wo, and `origins` offsets again only the lanes whose
+    ray leaves by the other side (a refraction, a light behind the surface): every lane gets the
+    floats `spawn_origin` gives it, with one offset per point instead of one per ray.
+    p, ng: (3, m) the points and their unit geometric normals; offset: (m,) their
+    `surface_offset`; wo: (3, m) the directions toward the viewer; back: (m,) bool
+    `leaves_back(ng, wo)` when the caller has it (on a flat frame, the local z of wo < 0).
+    """
+
+    def __init__(self, p: np.ndarray, ng: np.ndarray, offset: np.ndarray, wo: np.ndarray,
+                 back: np.ndarray | None = None):
+        self.p, self.ng, self.offset = p, ng, offset
+        self.back = leaves_back(ng, wo) if back is None else back
+        self.origin = offset_origin(p, ng, self.back, offset)
+
+    def origins(self, direction: np.ndarray, lanes: np.ndarray | None = None,
+                back: np.ndarray | None = None) -> np.ndarray:
+        """Origins (3, k) float32 of rays along `direction` (3, m), one per point, from the
+        points `lanes` (k,) (increasing indices, as np.flatnonzero gives them; None: all m):
+        `spawn_origin` of those points along their directions, bit for bit. back: (m,)
+        `leaves_back(ng, direction)` when the caller has it."""
+        other_side = (leaves_back(self.ng, direction) if back is None else back) != self.back
+        every = lanes is None or lanes.size == other_side.size
+        if not every:
+            other_side = other_side[lanes]
+        flip = np.flatnonzero(other_side)
+        if every:
+            origin = self.origin.copy() if flip.size else self.origin
+            at = flip
+        else:
+            origin = np.take(self.origin, lanes, axis=1, mode="clip")
+            at = lanes[flip]
+        if flip.size:
+            # the rays that leave by the side the viewer is not on: offset to theirs
+            take = lambda a: np.take(a, at, axis=-1, mode="clip")
+            origin[:, flip] = offset_origin(take(self.p), take(self.ng), ~take(self.back),
+                                            take(self.offset))
+        return origin
+        at = flip if origin is self.origin else lanes[flip]
+        origin = origin.copy() if origin is self.origin else origin
+        take = lambda a: np.take(a, at, axis=-1, mode="clip")
+        origin[:, flip] = offset_origin(take(self.p), take(self.ng), ~take(self.back), take(self.offset))
+        return origin
+
+
 #: the bits of a float32 other than its sign
 _MAGNITUDE_BITS = np.int32(0x7FFFFFFF)
 #: the largest finite magnitude's bits: patterns above it are inf or NaN
 _MAX_FINITE_BITS = np.uint32(0x7F7FFFFF)
+_NO_LANES = np.zeros(0, np.intp)
 
 
 def step_one_float(x: np.ndarray, toward: np.ndarray) -> None:
@@ -222,7 +289,11 @@ def step_one_float(x: np.ndarray, toward: np.ndarray) -> None:
     # magnitude − 1, unsigned: zero wraps to the top, so one comparison finds ±0, inf and NaN
     magnitude = np.bitwise_and(bits, _MAGNITUDE_BITS)
     magnitude -= 1
-    special = np.flatnonzero(magnitude.view(np.uint32) >= _MAX_FINITE_BITS)
+    magnitude = magnitude.view(np.uint32)
+    # usually there are none: one reduction (about twice as fast as the comparison and the
+    # search) says whether to look for them
+    special = (np.flatnonzero(magnitude >= _MAX_FINITE_BITS)
+               if magnitude.size and magnitude.max() >= _MAX_FINITE_BITS else _NO_LANES)
     before = x.flat[special]
     bits += step
     if special.size:
@@ -236,21 +307,28 @@ _FAR = np.float32(3.0e38)
 
 
 def shadow_rays(p: np.ndarray, ng: np.ndarray, p_error: np.ndarray | None, wi: np.ndarray,
-                distance: np.ndarray, y: np.ndarray, ng_y: np.ndarray, y_error: np.ndarray,
-                p_offset: np.ndarray | None = None):
+                distance: np.ndarray, y: np.ndarray, ng_y: np.ndarray, y_error: np.ndarray):
     """Shadow rays from surface points p (3, m) toward light samples.
 
     ng, p_error: the points' geometric normals and error bounds (3, m); wi: (3, m) unit
     directions toward the samples; distance: (m,) to the sampled point (inf for the environment);
     y, ng_y, y_error: (3, m) the sampled light points, their geometric normals and error bounds
-    (zeros for point lights, whose position is exact, and for the environment). p_offset: (m,)
-    the points' `surface_offset`, when the caller has it (p_error is then not read).
-    Returns (origins, directions, t_max) for `Accel.occluded`. Both ends are offset off their
-    surfaces by their error bounds and the ray joins the two offset points, so neither the
-    shading point's triangle nor the light's (even seen at a grazing angle) can block it; t_max
-    stops SHADOW_EPSILON of the length short of the offset light point.
+    (zeros for point lights, whose position is exact, and for the environment).
+    Returns (origins, directions, t_max) for `Accel.occluded`: see `shadow_rays_from`, whose
+    origins are the points p offset off their surfaces by their error bounds (`spawn_origin`).
     """
-    origin = spawn_origin(p, ng, wi, p_error, p_offset)
+    return shadow_rays_from(spawn_origin(p, ng, wi, p_error), wi, distance, y, ng_y, y_error)
+
+
+def shadow_rays_from(origin: np.ndarray, wi: np.ndarray, distance: np.ndarray, y: np.ndarray,
+                     ng_y: np.ndarray, y_error: np.ndarray):
+    """Shadow rays from origins (3, m) already offset off their surfaces toward light samples
+    (`spawn_origin`, `Departure.origins`); wi, distance, y, ng_y, y_error as in `shadow_rays`.
+    Returns (origins, directions, t_max) for `Accel.occluded`. The light point is offset off
+    its surface by its error bound as well and the ray joins the two offset points, so neither
+    the shading point's triangle nor the light's (even seen at a grazing angle) can block it;
+    t_max stops SHADOW_EPSILON of the length short of the offset light point.
+    """
     distance = np.asarray(distance, np.float32)
     finite = np.flatnonzero(np.isfinite(distance))
     if finite.size == 0:

@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..accel import shadow_rays
+from ..accel import Departure, shadow_rays_from
 from ..frame import to_local
 from ..interaction import surface_interaction
 from ..samplers import as_stream, draw_1d_2d
 from ..sampling import balance_heuristic, power_heuristic
-from .base import Integrator, accumulate, continue_rays, depth_limit
+from .base import Integrator, accumulate, depth_limit
 from .dispatch import emitter_hits, emitter_points, eval_bsdfs, sample_bsdfs
 from .light_sampler import STRATEGIES
 from .russian_roulette import russian_roulette
@@ -112,9 +112,12 @@ class NEEPathIntegrator(Integrator):
             if depth >= max_depth:
                 break
             wo_local = to_local(wo, si.s, si.t, si.n)
+            # the origins of the rays leaving this vertex, offset off the surface once (on a
+            # flat frame, n = ng, the local z says which side a direction leaves by)
+            leave = Departure(si.p, si.ng, si.p_offset, wo, wo_local[2] < 0 if si.n is si.ng else None)
             # --- next-event estimation: a light sample and a shadow ray ---
             if not lights.empty:
-                self._next_event(scene, lights, si, wo_local, beta, alive, L, sampler, plan)
+                self._next_event(scene, lights, si, wo_local, beta, alive, L, sampler, plan, leave)
             # --- sample ω_i from the BSDF: β *= f·cos/pdf ---
             wi, weight, pdf, is_delta = sample_bsdfs(scene, si, wo, draw_1d_2d(sampler, alive, alive.size),
                                                      wo_local=wo_local, eta_squared=eta_squared)
@@ -124,7 +127,7 @@ class NEEPathIntegrator(Integrator):
             # the next rays, and what MIS needs of this vertex: its point, BSDF pdf and delta flag
             live, (alive, beta, eta_squared, prev_p, prev_pdf, prev_delta, d, o) = plan.carry(
                 survive & (beta.max(0) > 0), alive, beta, eta_squared, si.p, pdf, is_delta, wi,
-                continue_rays(scene, si, wi), direction=6)
+                leave.origins(wi), direction=6)
         return L
 
     def _emission_weight(self, prev_delta, prev_pdf, p_light):
@@ -139,8 +142,9 @@ class NEEPathIntegrator(Integrator):
         # END EXERCISE
         return np.where(prev_delta, np.float32(1), w)
 
-    def _next_event(self, scene, lights, si, wo_local, beta, alive, L, sampler, plan):
-        """Add β·f·cos·L_e/p_light (times its MIS weight) for one light sample per path."""
+    def _next_event(self, scene, lights, si, wo_local, beta, alive, L, sampler, plan, leave):
+        """Add β·f·cos·L_e/p_light (times its MIS weight) for one light sample per path;
+        leave: the `Departure` of the hit points si, where the shadow rays start."""
         # the light (1D: which light and triangle), then the point on it (2D)
         u = np.concatenate([sampler.next_1d(alive)[None], sampler.next_2d(alive)])
         ls = lights.sample(si.p, u, choose=plan.light_choice)
@@ -159,11 +163,11 @@ class NEEPathIntegrator(Integrator):
         if useful.size == 0:
             return
         # shadow rays from the offset hit points, aimed at the sampled light points
-        p, ng, p_offset, wi, distance, y, ng_y, y_error = plan.compact(
-            useful, contrib.shape[1], si.p, si.ng, si.p_offset, ls.wi, ls.distance, ls.point, ls.ng,
-            ls.point_error)
-        origin, direction, t_max = shadow_rays(p, ng, None, wi, distance, y, ng_y, y_error,
-                                               p_offset=p_offset)
+        wi, distance, y, ng_y, y_error = plan.compact(
+            useful, contrib.shape[1], ls.wi, ls.distance, ls.point, ls.ng, ls.point_error)
+        back = wi_local[2] < 0 if si.n is si.ng else None
+        origin, direction, t_max = shadow_rays_from(leave.origins(ls.wi, useful, back), wi, distance,
+                                                    y, ng_y, y_error)
         blocked = scene.accel.occluded(origin, direction, t_max)
         visible = useful[~blocked]
         accumulate(L, alive[visible], np.take(contrib, visible, axis=1, mode="clip"))

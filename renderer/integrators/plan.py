@@ -23,6 +23,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from .dispatch import put_rays
+
 #: after the roulette the path arrays are compacted only when more than this fraction of the
 #: paths ended; otherwise the ended paths' rays are traced with the others and dropped at the
 #: next hit compaction (tracing a tenth more rays costs about what gathering every per-path
@@ -83,7 +85,7 @@ class BouncePlan:
             return None, arrays
         if self.always_compact or ended > CARRY_FRACTION * n:
             return None, compact(np.flatnonzero(live), n, *arrays, always=True)
-        arrays[direction][:, ~live] = _PARKED
+        put_rays(arrays[direction], np.flatnonzero(~live), _PARKED)
         return live, arrays
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from renderer.accel import Accel, barycentric_error, spawn_origin, step_one_float
+from renderer.accel import (Accel, Departure, barycentric_error, leaves_back, spawn_origin, step_one_float,
+                            surface_offset)
 
 
 @pytest.fixture(scope="module")
@@ -98,3 +99,85 @@ def test_step_one_float_is_nextafter_bit_for_bit():
         np.nextafter(expected, np.copysign(np.float32(np.inf), t), out=expected, where=t != 0)
         step_one_float(x, t)
     assert np.array_equal(x.view(np.int32), expected.view(np.int32))
+
+
+@pytest.mark.parametrize("value", [0.0, -0.0, np.inf, -np.inf, np.nan, 3.4028235e38])
+def test_step_one_float_finds_a_lone_special_value(value):
+    """A batch of ordinary floats with a single ±0, ±inf, NaN or largest finite among them
+    steps exactly as np.nextafter does: the cheap test for "any special value here?" must not
+    miss one of its kinds on its own (the extremes of the unsigned comparison: 0 and inf)."""
+    x = np.full((3, 64), 1.5, np.float32)
+    x[1, 17] = value
+    t = np.ones((3, 64), np.float32)
+    expected = x.copy()
+    with np.errstate(over="ignore"):
+        np.nextafter(expected, np.float32(np.inf), out=expected)
+        step_one_float(x, t)
+    assert np.array_equal(x.view(np.int32), expected.view(np.int32))
+
+
+def _departure_inputs(rng, m):
+    """m surface points with error bounds and unit normals, and two directions per point: one
+    toward the viewer (wo) and one that leaves by its side or by the other, at random; among
+    them points at 0 exactly, axis-aligned normals, tangent and NaN directions."""
+    p = rng.uniform(-4, 4, (3, m)).astype(np.float32)
+    p[:, :8] = 0
+    ng = rng.normal(size=(3, m)).astype(np.float32)
+    ng[:, 8:40] = np.eye(3, dtype=np.float32)[:, rng.integers(0, 3, 32)]
+    ng /= np.sqrt((ng * ng).sum(0))
+    err = (np.abs(p) * np.float32(1e-6)).astype(np.float32)
+    offset = surface_offset(ng, err)
+    wo = rng.normal(size=(3, m)).astype(np.float32)
+    wi = rng.normal(size=(3, m)).astype(np.float32)
+    # a third of the rays leave by the viewer's side, as a reflection does
+    same = rng.uniform(size=m) < 1 / 3
+    wi[:, same] *= np.sign((ng * wi).sum(0) * (ng * wo).sum(0))[same]
+    # tangent directions (ng·ω = 0) for wo and wi, and a NaN direction
+    wo[:, 40:44] = np.cross(ng[:, 40:44].T, wo[:, 40:44].T).T
+    wi[:, 44:48] = np.cross(ng[:, 44:48].T, wi[:, 44:48].T).T
+    wi[:, 48] = np.nan
+    return p, ng, err, offset, wo, wi
+
+
+def test_departure_gives_every_ray_the_origin_spawn_origin_gives_it():
+    """`Departure` offsets the points once, to the viewer's side, and again only the rays that
+    leave by the other: the origins of every ray, and of a subset of the rays, are those of
+    `spawn_origin` bit for bit (both sides, tangent and NaN directions, points at 0)."""
+    rng = np.random.default_rng(12)
+    m = 4000
+    p, ng, err, offset, wo, wi = _departure_inputs(rng, m)
+    leave = Departure(p, ng, offset, wo)
+    expected = spawn_origin(p, ng, wi, err)
+    sides = leaves_back(ng, wi) != leaves_back(ng, wo)
+    assert sides.sum() > 100 and (~sides).sum() > 100  # both cases are exercised
+    got = leave.origins(wi)
+    assert got.dtype == np.float32
+    assert np.array_equal(got.view(np.int32), expected.view(np.int32))
+    lanes = np.flatnonzero(rng.uniform(size=m) < 0.6)
+    sub = leave.origins(wi, lanes)
+    assert np.array_equal(sub.view(np.int32), expected[:, lanes].view(np.int32))
+    assert np.array_equal(leave.origins(wi, np.arange(m)).view(np.int32), expected.view(np.int32))
+    # the rays along wo itself all leave by the viewer's side: the points offset once
+    assert np.array_equal(leave.origins(wo).view(np.int32), spawn_origin(p, ng, wo, err).view(np.int32))
+    # asking for origins does not change the ones already handed out
+    assert np.array_equal(leave.origins(wi).view(np.int32), expected.view(np.int32))
+
+
+def test_a_flat_frames_local_z_says_the_side_leaves_back_says():
+    """On a flat frame (n = ng) the local z of a direction (`to_local`) is ng·ω to the bit, so
+    the path tracer may hand its sign to `Departure` instead of a second dot product: the same
+    sides, the same origins."""
+    from renderer.frame import coordinate_system, to_local
+
+    rng = np.random.default_rng(13)
+    m = 4000
+    p, ng, err, offset, wo, wi = _departure_inputs(rng, m)
+    s, t = coordinate_system(ng)
+    wo_z, wi_z = to_local(wo, s, t, ng)[2], to_local(wi, s, t, ng)[2]
+    assert np.array_equal(wo_z < 0, leaves_back(ng, wo))
+    assert np.array_equal(wi_z < 0, leaves_back(ng, wi))
+    told = Departure(p, ng, offset, wo, wo_z < 0)
+    lanes = np.flatnonzero(rng.uniform(size=m) < 0.6)
+    expected = spawn_origin(p, ng, wi, err)
+    assert np.array_equal(told.origins(wi, lanes, wi_z < 0).view(np.int32),
+                          expected[:, lanes].view(np.int32))
