@@ -28,5 +28,8 @@ class IndependentSampler(Sampler):
             raise ValueError("the independent sampler draws from the chunk's Generator; pass rng")
         sample_index = np.asarray(sample_index, np.int64)
         k = sample_index // n_pixels
-        return IndependentStream(rng, sample_index.size, sample_index % n_pixels,
-                                 k % self.randomizations)
+        # i mod P as i − (i div P)·P, and likewise mod K (the indices are never negative):
+        # numpy's % on int64 is about eight times slower than the division and the product
+        K = self.randomizations
+        return IndependentStream(rng, sample_index.size, sample_index - k * n_pixels,
+                                 k - (k // K) * K)
