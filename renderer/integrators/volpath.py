@@ -134,10 +134,6 @@ class VolPathIntegrator(MISPathIntegrator):
         (2D); at a surface the lobe where a BSDF has a null one (1D + 2D), the light (1D + 2D),
         the BSDF (1D + 2D); ratio tracking on shadow rays (1D per step); roulette (1D)."""
         scene.build()
-        if self.light_sampling == "solid_angle":
-            raise ValueError(f"{self.name}: light_sampling '{self.light_sampling}' is supported on "
-                             "scenes without media only (the volumetric loop samples lights by area, and "
-                             "spheres by their cone)")
         lights = scene.light_sampler(self.light_selection, self.light_sampling)
         n = origins.shape[1]
         stream = as_stream(sampler, n)

@@ -35,14 +35,16 @@ which the image sums saw at 2–5 σ.
 """
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 import renderer
+from renderer.emitters import solid_angle
 from renderer.compare import assert_images_agree
 from renderer.reference import load_reference
 from renderer.verify import sidak
 
-ALPHA = sidak(0.01, 7)
+ALPHA = sidak(0.01, 8)
 
 
 @pytest.mark.chapter(8)
@@ -56,6 +58,49 @@ def test_volpath_matches_mitsuba_fog_box(request):
     r = assert_images_agree(result.image, result.variance, ref.image, ref.variance,
                             name=request.node.name, alpha=ALPHA, request=request)
     print(f"fog box vs Mitsuba volpath: {r.message}")
+
+
+@pytest.mark.chapter(8)
+@pytest.mark.item("ch08.nee-medium")
+def test_volpath_with_solid_angle_light_sampling_matches_mitsuba_fog_box(request):
+    """The volumetric loop draws the light by its spherical rectangle where the rule says so
+    (A/d² ≥ 0.1: in and around the fog box, under the 1.2 × 1.2 light about 2.3 above it):
+    from medium points and surfaces alike, with the density MIS uses for phase- and
+    BSDF-sampled hits. Mitsuba draws it by area: the same expectation."""
+    ref = load_reference("fog-box")
+    scene = ref.scene().build()
+    # the fog box's centre and corners (0.8 from the centre, turned 30° about y) are solid-angle
+    # points; the floor's far corner is not
+    box = np.array([[0, 0.9, 0], [0.8, 1.7, 0.8], [-0.8, 0.1, -0.8], [0.8, 0.1, -0.8]]).T
+    far = np.array([[3.9, 0.0, 3.9]]).T
+    assert not solid_angle.drawn_by_area(scene.emitter_triangles, 0, box.astype(np.float32)).any()
+    assert solid_angle.drawn_by_area(scene.emitter_triangles, 0, far.astype(np.float32)).all()
+    result = renderer.render(scene, spp=64, seed=25, integrator="volpath", light_sampling="solid_angle")
+    r = assert_images_agree(result.image, result.variance, ref.image, ref.variance,
+                            name=request.node.name, alpha=ALPHA, request=request)
+    print(f"fog box, lights by solid angle, vs Mitsuba volpath: {r.message}")
+
+
+def test_volpath_draws_lights_by_solid_angle_from_points_in_the_fog(monkeypatch):
+    """With light_sampling = "solid_angle" the volumetric loop samples the light's spherical
+    rectangle from medium points (inside the fog box, on no surface) too."""
+    scene = load_reference("fog-box").scene().build()
+    seen = []
+    sample = solid_angle.sample
+
+    def recording(table, e, x, u):
+        seen.append(np.asarray(x, np.float64).copy())
+        return sample(table, e, x, u)
+
+    monkeypatch.setattr(solid_angle, "sample", recording)
+    renderer.render(scene, spp=2, seed=26, integrator="volpath", light_sampling="solid_angle")
+    assert seen, "no light was drawn by solid angle"
+    x = np.concatenate(seen, axis=1)
+    # in the box's frame (turned 30° about y, centre 0.9 up): strictly inside, off its faces
+    c, s_ = np.cos(np.radians(30)), np.sin(np.radians(30))
+    local = np.stack([c * x[0] - s_ * x[2], x[1] - 0.9, s_ * x[0] + c * x[2]])
+    inside = (np.abs(local) < 0.79).all(0)
+    assert inside.sum() > 100, f"{inside.sum()} of {x.shape[1]} solid-angle samples from medium points"
 
 
 @pytest.mark.chapter(8)
