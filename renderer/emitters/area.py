@@ -43,6 +43,9 @@ class EmitterTriangles:
         self.last = np.searchsorted(owner, np.arange(n), side="right") - 1
         self.start = self.cum[self.first] - self.tri_area[self.first]
         self.scene = scene
+        #: whether any emitting triangle has vertex normals: if none does, a sampled point's
+        #: shading normal is its triangle's n_g, as at a hit on a flat triangle
+        self.smooth = bool(scene.tri_smooth[order].any())
         #: the rectangles and spheres among the emitters (solid-angle sampling takes them whole)
         self.shapes = EmitterShapes(scene, lambda e: order[self.first[e]:self.last[e] + 1])
 
@@ -115,7 +118,7 @@ class EmitterTriangles:
         y = p0 + e1 * b[1]
         y += e2 * b[2]
         y_error = barycentric_error(p0, e1, e2, b[1], b[2])
-        if sc.has_smooth:
+        if self.smooth:
             n_y = take(sc.tri_n0) * b[0] + take(sc.tri_n1) * b[1] + take(sc.tri_n2) * b[2]
             n_y /= np.sqrt((n_y * n_y).sum(0))
         else:

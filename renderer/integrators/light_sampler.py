@@ -106,7 +106,8 @@ class LightSampler:
             self.cdf /= self.cdf[-1]
         #: uniform selection of at most GUESSED lights: the choice is guessed from u·n and
         #: corrected by one step (`choose`); the bins' lower and upper edges, the last bin open
-        self.guessed = selection == "uniform" and 0 < self.n_lights <= GUESSED
+        self.uniform = selection == "uniform"
+        self.guessed = self.uniform and 0 < self.n_lights <= GUESSED
         if self.guessed:
             self._upper = np.concatenate([self.cdf[:-1], [np.inf]])
             self._lower = np.concatenate([[-np.inf], self.cdf[:-1]])
@@ -168,7 +169,9 @@ class LightSampler:
                 s = emitter.sample_direction_solid_angle(take_rays(x, rays), take_rays(u[1:], rays))
             else:
                 s = emitter.sample_direction(take_rays(x, rays), take_rays(u[1:], rays))
-            p_select = (self.select[:1] if chosen is None else self.select[chosen[rays]]).astype(np.float32)
+            # a uniform choice has one selection probability for every ray
+            p_select = (self.select[:1] if chosen is None or self.uniform
+                        else self.select[chosen[rays]]).astype(np.float32)
             # the strategy's density: choose this light, then this direction on it
             # BEGIN EXERCISE ch09.light-sampling
             p = p_select * s.pdf

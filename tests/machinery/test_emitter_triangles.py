@@ -88,3 +88,25 @@ def test_gathered_area_emitters_follow_their_radiances_and_indices():
     lights[3] = area.AreaEmitter([9.0, 9.0, 9.0], index=3)
     np.testing.assert_array_equal(area.AreaEmitter.gather(lights, which).rad[:, 5], [9.0, 9.0, 9.0])
     np.testing.assert_array_equal(area.AreaEmitter.gather(lights[:3], which[1:4]).index, [0, 7, 7])
+
+
+def test_a_flat_emitter_among_smooth_shapes_has_its_hits_shading_normal():
+    # a tilted rectangle light in a scene with a smooth sphere: the sampled points' shading
+    # normal is the triangle's n_g exactly, the one a hit on the flat triangle shades with
+    import renderer
+    from renderer.interaction import surface_interaction
+
+    scene = renderer.load_dict({
+        "type": "scene", "sensor": sc.sensor([0, -3, 0.5], [0, 0, 0.5], [0, 0, 1], 40, 8),
+        "ball": {"type": "sphere", "center": [0, 0, 0], "radius": 0.3},
+        "light": {"type": "rectangle", "to_world": sc.facing([0.2, 0.1, 1.3], [0.5, -0.3, -0.8], 0.4),
+                  "emitter": {"type": "area", "radiance": sc.rgb(2.0)}},
+    }, source="<flat light by a smooth sphere>").build()
+    table = scene.emitter_triangles
+    assert scene.has_smooth and not table.smooth
+    u = np.random.default_rng(12).random((2, 20000)).astype(np.float32)
+    y, n_y, ng_y, _, at = table.sample_points(0, u)
+    np.testing.assert_array_equal(n_y, ng_y)
+    b = np.random.default_rng(13).random((2, 20000)).astype(np.float32) * 0.5
+    hit = surface_interaction(scene, at.prim, b[0], b[1], np.ones(20000, np.float32))
+    np.testing.assert_array_equal(hit.n, np.take(ng_y, np.arange(20000), axis=1))
