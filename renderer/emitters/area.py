@@ -273,9 +273,10 @@ class AreaEmitter(Emitter):
         # gets direction 0, hence cos θ_light = 0 and density 0: no contribution, no NaN
         wi = to_light / np.maximum(dist, np.float32(1e-30))
         cos_light = -(n_y * wi).sum(0)
-        # area density 1/A converted to solid angle: · r² / |cos θ_light|
+        # area density 1/A converted to solid angle: · r² / |cos θ_light| (in float32, as the
+        # other per-ray values: 1/A is rounded to float32 once)
         # BEGIN EXERCISE ch09.light-sampling
-        pdf_area = 1.0 / t.area[e]
+        pdf_area = np.float32(1.0 / t.area[e])
         p = (pdf_area * d2 / np.maximum(np.abs(cos_light), 1e-12)).astype(np.float32)
         # END EXERCISE
         if self.uv_sampler is not None:
