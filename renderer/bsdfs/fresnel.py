@@ -8,11 +8,13 @@ def fresnel_conductor(cos_i: np.ndarray, eta: np.ndarray, k: np.ndarray) -> np.n
     """Unpolarised reflectance of a conductor with complex IOR η + ik, per rgb channel.
 
     cos_i: (n,) cosine of the incident angle (≥ 0); eta, k: (3,). Returns (3, n) float32.
-    Exact formula for the average of the s- and p-polarised reflectances.
+    Exact formula for the average of the s- and p-polarised reflectances, computed in float32
+    for float32 cosines (the renderer's batches) and in float64 otherwise.
     """
-    c = np.clip(cos_i, 0, 1).astype(np.float64)[None, :]
-    eta = np.asarray(eta, np.float64).reshape(3, 1)
-    k = np.asarray(k, np.float64).reshape(3, 1)
+    dtype = np.float32 if np.asarray(cos_i).dtype == np.float32 else np.float64
+    c = np.clip(np.asarray(cos_i, dtype), 0, 1)[None, :]
+    eta = np.asarray(eta, dtype).reshape(3, 1)
+    k = np.asarray(k, dtype).reshape(3, 1)
     c2 = c * c
     s2 = 1 - c2
     t0 = eta * eta - k * k - s2
@@ -51,6 +53,22 @@ def fresnel_dielectric(cos_i: np.ndarray, eta: float):
     F = np.where(tir, 1.0, 0.5 * (a_s * a_s + a_p * a_p))
     cos_t = np.where(outside, -ct, ct)
     return F.astype(np.float32), np.where(tir, 0.0, cos_t).astype(np.float32), eta_it.astype(np.float32)
+
+
+def fresnel_dielectric_reflectance(cos_i: np.ndarray, eta: float) -> np.ndarray:
+    """F alone of `fresnel_dielectric`, for light arriving from outside (cos_i ≥ 0; negative
+    cosines are taken as 0): what a coating's reflection needs. Computed in the precision of
+    cos_i (float32 for the renderer's batches). Returns F (n,) float32; 1 under total internal
+    reflection (η < 1 beyond the critical angle)."""
+    c = np.asarray(cos_i)
+    c = np.maximum(c if c.dtype == np.float32 else c.astype(np.float64), 0)
+    eta = float(eta)
+    # Snell: cos²θ_t = 1 − sin²θ_i / η²
+    cos_t2 = 1 - (1 - c * c) * (1 / (eta * eta))
+    ct = np.sqrt(np.maximum(cos_t2, 0))
+    a_s = (c - eta * ct) / np.maximum(c + eta * ct, 1e-30)
+    a_p = (eta * c - ct) / np.maximum(eta * c + ct, 1e-30)
+    return np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32)
 
 
 def fresnel_diffuse_reflectance(eta: float) -> float:

@@ -34,7 +34,14 @@ Two ways of sampling a normal are provided, each with its density per steradian 
   Heitz (2018) for GGX; for Beckmann the slope inversion of Heitz & d'Eon (2014), solved to
   float64 round-off by a safeguarded Newton iteration (so the sampler matches D_wo exactly).
 
-Everything is computed in float64 and returned as float32: directions (3, n), scalars (n,).
+The public methods compute in float64 and return float32: directions (3, n), scalars (n,).
+The private ones (`_D`, `_G1`, `_visible_normals`, ...) compute in the precision of the
+directions they are given. The BSDFs evaluate in `MicrofacetDistribution.dtype`: float32
+(Mitsuba's rgb variants' precision; a float32 pass costs about half a float64 one) unless
+the lobe is narrow. Rounding the half vector h = (wo + wi)/|wo + wi| to float32 moves its
+tangential part by about ε₃₂ ≈ 6e-8, which D reads stretched by 1/α: D's relative error is
+about 4 ε₃₂/α, 5e-6 at α = `FLOAT32_ALPHA_MIN` (0.05), 2.4e-5 at α = 0.01. Below it the
+BSDFs keep float64. The Beckmann visible-slope inversion always iterates in float64.
 """
 from __future__ import annotations
 
@@ -46,12 +53,14 @@ from ..lazy import lazy_module
 
 special = lazy_module("scipy.special")
 
-__all__ = ["MicrofacetDistribution", "ALPHA_MIN"]
+__all__ = ["MicrofacetDistribution", "ALPHA_MIN", "FLOAT32_ALPHA_MIN"]
 
 #: Mitsuba clamps α to at least 1e-4 so that D stays finite; we do the same
 ALPHA_MIN = 1e-4
+#: the narrowest roughness the BSDFs evaluate in float32 (see the module docstring)
+FLOAT32_ALPHA_MIN = 0.05
 
-_SQRT_PI = np.sqrt(np.pi)
+_SQRT_PI = float(np.sqrt(np.pi))
 # the visible-slope inversion brackets its root in [−_SLOPE_MAX, _SLOPE_MAX]: a standard
 # Gaussian slope beyond 6 has probability below erfc(6) ≈ 2e−17, far under float32 resolution
 _SLOPE_MAX = 6.0
@@ -64,24 +73,28 @@ def _as64(w) -> np.ndarray:
 
 
 def _normalize(v: np.ndarray) -> np.ndarray:
-    """Unit vectors (3, n) float64 from vectors v (3, n); a zero vector stays zero."""
+    """Unit vectors (3, n) from vectors v (3, n), in v's precision; a zero vector stays zero."""
     length2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
-    return v * (1.0 / np.sqrt(np.maximum(length2, 1e-300)))
+    # the floor keeps 1/√ finite for a zero vector; 1e-300 underflows in float32
+    tiny = 1e-300 if length2.dtype == np.float64 else 1e-30
+    return v * (1.0 / np.sqrt(np.maximum(length2, tiny)))
 
 
-def _uniforms(u) -> np.ndarray:
-    u = np.asarray(u, dtype=np.float64)
+def _uniforms(u, dtype=np.float64) -> np.ndarray:
+    """u (2, n) as `dtype`, kept inside (0, 1). In float32 the upper bound rounds to 1: the
+    samplers' numbers are below 1 already (at most 1 − 2⁻²⁴)."""
+    u = np.asarray(u, dtype=dtype)
     if u.ndim != 2 or u.shape[0] != 2:
         raise ValueError(f"u must be a (2, n) array of uniform numbers in [0, 1), got shape {u.shape}")
     return np.clip(u, _U_EPS, 1.0 - _U_EPS)
 
 
 def _cos_sin_2pi(u: np.ndarray):
-    """(cos 2πu, sin 2πu) as float64 (n,), evaluated in float32: the angles only place a
+    """(cos 2πu, sin 2πu) (n,) in u's precision, evaluated in float32: the angles only place a
     sample, whose direction is returned in float32 anyway, and float32 trigonometry is several
     times faster."""
     phi = (2.0 * np.pi * u).astype(np.float32)
-    return np.cos(phi).astype(np.float64), np.sin(phi).astype(np.float64)
+    return np.cos(phi).astype(u.dtype), np.sin(phi).astype(u.dtype)
 
 
 class MicrofacetDistribution:
@@ -112,6 +125,14 @@ class MicrofacetDistribution:
 
     def __repr__(self):
         return f"MicrofacetDistribution({self.kind!r}, alpha_u={self.alpha_u:g}, alpha_v={self.alpha_v:g})"
+
+    @property
+    def dtype(self):
+        """The precision the BSDFs evaluate this distribution in: float32, or float64 when its
+        narrowest roughness is below `FLOAT32_ALPHA_MIN` (float32's rounding of the half vector
+        would then move D by more than ~5e-6 of itself)."""
+        narrowest = min(np.min(self.alpha_u), np.min(self.alpha_v))
+        return np.float32 if narrowest >= FLOAT32_ALPHA_MIN else np.float64
 
     @property
     def isotropic(self) -> bool:
@@ -319,7 +340,9 @@ class MicrofacetDistribution:
                                     np.maximum(p2 * t2z + pz * vz, 0.0)]))
 
     def _sample_visible_beckmann(self, v: np.ndarray, u: np.ndarray) -> np.ndarray:
-        """Heitz & d'Eon (2014), in slope space with α = 1, the view direction rotated into the
+        """Float64 whatever the precision of v and u (the inversion needs it).
+
+        Heitz & d'Eon (2014), in slope space with α = 1, the view direction rotated into the
         xz-plane (azimuth 0, polar angle θ).
 
         A facet with slopes (x, y) has projected area toward v proportional to
@@ -329,6 +352,7 @@ class MicrofacetDistribution:
             C(x) = [cos θ (1 + erf x) / 2 + sin θ exp(−x²) / (2√π)] / C(cot θ),
         inverted numerically. The slopes are rotated back to the view azimuth and stretched.
         """
+        v, u = v.astype(np.float64), u.astype(np.float64)
         sin_t = np.sqrt(np.maximum(0.0, 1.0 - v[2] * v[2]))
         cos_t = v[2]
         x = self._invert_visible_slope_cdf(cos_t, sin_t, u[0])

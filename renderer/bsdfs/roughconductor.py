@@ -212,12 +212,13 @@ class RoughConductor(BSDF):
         return self.distribution.with_alpha(tu.eval_1(uv), tv.eval_1(uv))
 
     def _terms(self, wo, wi, shadowing: bool = True, hit=None):
-        """The pieces shared by eval, pdf and sample, float64: (upper, cos_o, cos_i, D, G1(wo),
-        G1(wi), wo·h, h_z) for the half vector h of wo and wi, both (3, n). With
-        `shadowing=False` G1(wi) is left out (None): the pdf does not need it."""
-        wo = np.asarray(wo, dtype=np.float64)
-        wi = np.asarray(wi, dtype=np.float64)
+        """The pieces shared by eval, pdf and sample, in the distribution's precision (`dtype`:
+        float32 unless the lobe is narrow): (upper, cos_o, cos_i, D, G1(wo), G1(wi), wo·h,
+        h_z) for the half vector h of wo and wi, both (3, n). With `shadowing=False` G1(wi) is
+        left out (None): the pdf does not need it."""
         d = self._distr(hit)
+        wo = np.asarray(wo, dtype=d.dtype)
+        wi = np.asarray(wi, dtype=d.dtype)
         cos_o, cos_i = wo[2], wi[2]
         # one-sided: reflection needs both directions above the surface
         upper = (cos_o > 0) & (cos_i > 0)
@@ -274,15 +275,17 @@ class RoughConductor(BSDF):
         Returns BSDFSample(wi, weight = f cos θ_i / pdf, pdf per steradian of wi, is_delta
         False). Directions below the surface get pdf 0 and weight 0 (the sample is lost).
         """
-        wo = np.asarray(wo, dtype=np.float32)
         d = self._distr(hit)
-        wo64 = wo.astype(np.float64)
-        u = _uniforms(u)
-        m = d._visible_normals(wo64, u) if self.sample_visible else d._normals(u)
+        wo = np.asarray(wo, dtype=d.dtype)
+        u = _uniforms(u, d.dtype)
+        m = d._visible_normals(wo, u) if self.sample_visible else d._normals(u)
         # BEGIN EXERCISE ch09.bsdf-sampling
         # mirror wo about the facet normal
-        wi = (2.0 * (wo64[0] * m[0] + wo64[1] * m[1] + wo64[2] * m[2]) * m - wo64).astype(np.float32)
+        wi = (2.0 * (wo[0] * m[0] + wo[1] * m[1] + wo[2] * m[2]) * m - wo).astype(np.float32)
         # END EXERCISE
+        if d.dtype == np.float32:
+            # float32 arithmetic leaves |wi| off 1 by a few 1e-7: renormalised
+            wi = _normalize(wi)
         # pdf and weight are evaluated at the float32 direction returned, so that they agree
         # with pdf(wo, wi) and eval(wo, wi) to rounding
         terms = self._terms(wo, wi, hit=hit)

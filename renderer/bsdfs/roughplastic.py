@@ -34,7 +34,7 @@ from ..registry import register
 from ..sampling import _concentric_polar, cosine_hemisphere
 from ..scene.properties import located
 from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
-from .fresnel import fresnel_dielectric
+from .fresnel import fresnel_dielectric, fresnel_dielectric_reflectance
 from .microfacet import MicrofacetDistribution, _normalize, _uniforms
 from .plastic import CoatedBase
 
@@ -115,11 +115,15 @@ def rough_reflectance(kind: str, alpha: float, eta: float, beckmann_g1: str = "e
 
 
 def lookup_table(table: np.ndarray, cos_theta: np.ndarray) -> np.ndarray:
-    """Linear interpolation of a TABLE_SIZE table over [0, 1] at cos θ (n,): float64."""
-    x = np.clip(np.asarray(cos_theta, np.float64), 0.0, 1.0) * (TABLE_SIZE - 1)
-    i = np.minimum(np.floor(x).astype(np.int64), TABLE_SIZE - 2)
+    """Linear interpolation of a TABLE_SIZE table over [0, 1] at cos θ (n,), in the precision
+    of cos θ (float32 for the renderer's batches, float64 otherwise)."""
+    dtype = np.float32 if np.asarray(cos_theta).dtype == np.float32 else np.float64
+    x = np.clip(np.asarray(cos_theta, dtype), 0.0, 1.0) * (TABLE_SIZE - 1)
+    table = np.asarray(table, dtype)
+    # x ≥ 0, so truncating to an integer is the floor
+    i = np.minimum(x.astype(np.int64), TABLE_SIZE - 2)
     f = x - i
-    return table[i] * (1 - f) + table[i + 1] * f
+    return np.take(table, i) * (1 - f) + np.take(table, i + 1) * f
 
 
 @register("bsdf", "roughplastic")
@@ -172,20 +176,23 @@ class RoughPlastic(CoatedBase, BSDF):
                 "alpha": float(self.distribution.alpha_u), "sample_visible": self.sample_visible,
                 **self._coating_export()}
 
-    def _terms(self, wo, wi, uv):
-        """The specular value, diffuse value (3, n) float64, the half vector's D, G1(wo), wo·h,
-        h_z and t(cos θ_o), shared by eval, pdf and sample."""
-        wo = np.asarray(wo, np.float64)
-        wi = np.asarray(wi, np.float64)
+    def _terms(self, wo, wi, uv, t_o=None):
+        """The specular value, diffuse value (3, n), the half vector's D, G1(wo), wo·h, h_z and
+        t(cos θ_o), shared by eval, pdf and sample (t_o: t(cos θ_o) when the caller has it
+        already), in the distribution's precision (`dtype`: float32 unless the lobe is narrow)."""
         d = self.distribution
+        wo = np.asarray(wo, d.dtype)
+        wi = np.asarray(wi, d.dtype)
         h = _normalize(wo + wi)
         D = d._D(h)
         g1_o = d._G1(wo, h)
-        dot = (wo * h).sum(0)
-        F = fresnel_dielectric(dot, self.eta)[0].astype(np.float64)
+        dot = wo[0] * h[0] + wo[1] * h[1] + wo[2] * h[2]
+        # wo·h ≥ 0: h lies between wo and wi, so the light meets the coating from outside
+        F = fresnel_dielectric_reflectance(dot, self.eta)
         with np.errstate(divide="ignore", invalid="ignore"):
             spec = F * D * g1_o * d._G1(wi, h) / (4 * wo[2] * wi[2])
-        t_o = lookup_table(self.external_transmittance, wo[2])
+        if t_o is None:
+            t_o = lookup_table(self.external_transmittance, wo[2])
         t_i = lookup_table(self.external_transmittance, wi[2])
         diffuse = self._diffuse_albedo(uv, self.internal_reflectance) * (
             t_o * t_i / (self.eta * self.eta * np.pi))
@@ -219,7 +226,7 @@ class RoughPlastic(CoatedBase, BSDF):
 
     def pdf(self, wo, wi, hit=None):
         _, _, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit))
-        return self._pdf(np.asarray(wo, np.float64), np.asarray(wi, np.float64),
+        return self._pdf(np.asarray(wo, self.distribution.dtype), np.asarray(wi, self.distribution.dtype),
                          D, g1_o, dot, h_z, t_o).astype(np.float32)
 
     def eval_pdf(self, wo, wi, hit=None):
@@ -227,28 +234,32 @@ class RoughPlastic(CoatedBase, BSDF):
         upper = (wo[2] > 0) & (wi[2] > 0)
         specular, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit))
         f = np.where(upper, np.where(D > 0, specular, 0) + diffuse, 0)
-        pdf = self._pdf(np.asarray(wo, np.float64), np.asarray(wi, np.float64), D, g1_o, dot, h_z, t_o)
+        pdf = self._pdf(np.asarray(wo, self.distribution.dtype), np.asarray(wi, self.distribution.dtype), D, g1_o, dot, h_z, t_o)
         return f.astype(np.float32), pdf.astype(np.float32)
 
     def sample(self, wo, u, u_lobe=None, hit=None):
         if u_lobe is None:
             raise ValueError("roughplastic chooses between two lobes: sample() needs u_lobe")
-        wo = np.asarray(wo, np.float32)
-        wo64 = wo.astype(np.float64)
         uv = lookup_at(hit)
         d = self.distribution
-        t_o = lookup_table(self.external_transmittance, wo64[2])
-        specular = np.asarray(u_lobe) < self._lobe_probabilities(t_o)[0]
-        uu = _uniforms(u)
-        # the specular lobe mirrors wo about a sampled facet normal; the diffuse one is cosine
-        m = d._visible_normals(wo64, uu) if self.sample_visible else d._normals(uu)
-        wi_s = 2 * (wo64 * m).sum(0) * m - wo64
-        wi_d = cosine_hemisphere(u)[0].astype(np.float64)
-        wi = np.where(specular, wi_s, wi_d).astype(np.float32)
+        wo = np.asarray(wo, d.dtype)
+        t_o = lookup_table(self.external_transmittance, wo[2])
+        specular = np.flatnonzero(np.asarray(u_lobe) < self._lobe_probabilities(t_o)[0])
+        # the diffuse lobe's cosine-weighted directions, replaced where the specular lobe was
+        # chosen by wo mirrored about a sampled facet normal (computed for those rays only)
+        wi = cosine_hemisphere(u)[0]
+        if specular.size:
+            wo_s = np.take(wo, specular, axis=1)
+            uu = _uniforms(np.take(u, specular, axis=1), d.dtype)
+            m = d._visible_normals(wo_s, uu) if self.sample_visible else d._normals(uu)
+            # renormalised: float32 arithmetic leaves |wi| off 1 by a few 1e-7 (see roughconductor)
+            wi_s = _normalize(2 * (wo_s[0] * m[0] + wo_s[1] * m[1] + wo_s[2] * m[2]) * m - wo_s)
+            for row, value in zip(wi, wi_s):
+                row[specular] = value
         # value and density of the whole BSDF at the direction returned (both lobes could
         # have produced it)
-        spec, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, uv)
-        pdf = self._pdf(wo64, wi.astype(np.float64), D, g1_o, dot, h_z, t_o)
+        spec, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, uv, t_o)
+        pdf = self._pdf(wo, wi, D, g1_o, dot, h_z, t_o)
         f = np.where(D > 0, spec, 0) + diffuse
         valid = pdf > 0
         with np.errstate(divide="ignore", invalid="ignore"):

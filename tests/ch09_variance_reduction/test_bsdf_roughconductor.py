@@ -216,7 +216,11 @@ def test_roughconductor_reciprocity(kind):
         wo, wi = probe_pairs(b, 20000, seed=6)
         f, f_swapped = b.eval(wo, wi), b.eval(wi, wo)
         assert np.count_nonzero(f[0] > 0) > 1000
-        np.testing.assert_allclose(f, f_swapped, rtol=1e-5, atol=1e-30,
+        # evaluated in float32 (α ≥ FLOAT32_ALPHA_MIN), the two orders differ by F's argument:
+        # wo·h and wi·h round differently by a few ε₃₂ ≈ 6e-8 absolute, which near a grazing
+        # half vector (wo·h down to ~0.02 for these pairs) is ~1e-5 of it
+        rtol = 1e-5 if b.distribution.dtype == np.float64 else 4e-5
+        np.testing.assert_allclose(f, f_swapped, rtol=rtol, atol=1e-30,
                                    err_msg=f"f(wo, wi) ≠ f(wi, wo) for α = {alpha}")
 
 
