@@ -137,6 +137,16 @@ def wavefront_streams(job: RenderJob, sampler, start: int, stop: int, wavefront:
         yield a, b, sampler.stream(np.arange(a, b), n_pixels, job.seed, chunk_rng(job.seed, a))
 
 
+def film_places(pixels: np.ndarray, first: int, n_pixels: int) -> np.ndarray:
+    """(pixels − first) mod n_pixels: the places (n,) int64 in a chunk's film of the pixels
+    (n,) in [0, n_pixels) of its samples, the film starting at pixel `first` (0 ≤ first <
+    n_pixels). The difference lies in (−n_pixels, n_pixels): the negative ones wrap by one
+    n_pixels (numpy's % on int64 costs about as much as the camera's rays)."""
+    places = pixels - first
+    places += n_pixels * (places < 0)
+    return places
+
+
 def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) -> ChunkSums:
     """Render the camera samples [start, stop) of `job` and return their film sums.
 
@@ -176,7 +186,7 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
             film.add_splats(b - a, path, pixels, values, stream.group)
         else:
             pixels, o, d = cam.pixel_rays(stream, stream.pixel)
-            film.add((pixels - first) % n_pixels, integrator.radiance(scene, o, d, stream),
+            film.add(film_places(pixels, first, n_pixels), integrator.radiance(scene, o, d, stream),
                      stream.group)
     rays1, embree1 = embree_counts()
     return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,

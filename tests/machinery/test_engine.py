@@ -209,3 +209,16 @@ def test_the_allocator_thresholds_are_set_through_the_processs_own_c_library():
     from renderer.engine import heap
 
     assert heap.keep_freed_memory() is True
+
+
+def test_film_places_are_the_pixels_modulo_the_image_from_the_chunks_first_pixel():
+    """`film_places` is (pixel − first) mod P for every pixel and every first pixel of a chunk,
+    the ends included (first 0 and P − 1, the pixel equal to first, the last pixel)."""
+    from renderer.engine.chunks import film_places
+
+    P = 97
+    pixels = np.arange(P, dtype=np.int64)
+    for first in (0, 1, 40, P - 1):
+        places = film_places(pixels, first, P)
+        assert places.dtype == np.int64
+        assert np.array_equal(places, (pixels - first) % P)
