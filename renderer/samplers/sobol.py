@@ -18,8 +18,10 @@ four block means apart (`variance_groups` = 4, `group_block` = L) and estimates 
 the pixel mean from their spread, as it would from four randomisations of L points. That is the
 variance of four *independent* nets of L points, and the full net of 4L points does better
 whenever its variance falls at least as fast as 1/N from L to 4L points (for Owen-scrambled nets
-it falls as N^−2 … N^−3/2 on piecewise smooth integrands): the estimate is then conservative,
-about 4^{1/2} = 2 times the true variance, while the image has the error of one net of N points.
+it falls as N^−3/2 across a discontinuity, faster where the integrand is smooth; not a theorem
+for every integrand, so the chapter 3 tests measure it): the estimate is then conservative,
+about 4^{1/2} = 2 times the true variance at N^−3/2 (1.4–2.5× measured), while the image has
+the error of one net of N points.
 """
 from __future__ import annotations
 
