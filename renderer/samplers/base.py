@@ -36,8 +36,9 @@ class SampleStream:
 
     sample_index: (n,) int64 global indices of the chunk's camera samples; pixel: (n,) their
     flat pixel indices; replicate: (n,) which randomisation each belongs to; j: (n,) uint32 the
-    point of that randomisation's pattern; group: (n,) the variance group of each (see the module
-    docstring), which the film keeps apart. `dimension` counts the draws made so far.
+    point of that randomisation's pattern; group: (n,) the variance group of each (see the
+    module docstring), which the film keeps apart, or None for one group. `dimension` counts
+    the draws made so far.
     """
 
     def __init__(self, sampler: "Sampler", sample_index: np.ndarray, n_pixels: int, seed: int):
@@ -238,8 +239,11 @@ class Sampler:
         return (f"from {self.variance_groups} blocks of {L} sample{'s' if L > 1 else ''} of the "
                 "sequence (conservative)")
 
-    def group_of(self, k: np.ndarray) -> np.ndarray:
-        """The variance group (k div L) mod G of a pixel's k-th samples, (n,) int64."""
+    def group_of(self, k: np.ndarray) -> np.ndarray | None:
+        """The variance group (k div L) mod G of a pixel's k-th samples, (n,) int64; None for
+        one group (G = 1), whose film keeps no groups apart (two int64 divisions a wavefront saved)."""
+        if self.variance_groups < 2:
+            return None
         g = np.asarray(k, np.int64) // self.group_block
         return g - (g // self.variance_groups) * self.variance_groups
 
