@@ -35,7 +35,7 @@ from ..sampling import _concentric_polar, cosine_hemisphere
 from ..scene.properties import located
 from .base import BSDF, BSDFFlags, BSDFSample, lookup_at
 from .fresnel import fresnel_dielectric, fresnel_dielectric_reflectance
-from .microfacet import MicrofacetDistribution, _normalize, _uniforms
+from .microfacet import MicrofacetDistribution, _cos_sin_2pi, _normalize, _uniforms
 from .plastic import CoatedBase
 
 special = lazy_module("scipy.special")
@@ -68,17 +68,42 @@ def _beckmann_visible_normals_in_xz_plane(d, mu: np.ndarray, u: np.ndarray) -> n
     return d._normal_from_slopes(x[:, i0].ravel(), np.tile(y, mu.size))
 
 
+def _ggx_visible_normals_in_xz_plane(d, mu: np.ndarray, polar: np.ndarray) -> np.ndarray:
+    """`d._visible_normals` (GGX) for the directions (√(1 − μ²), 0, μ) and every node (2, k) of
+    polar parameters (r², φ/2π): (3, len(mu), k), the same numbers as the general sampler.
+    The disk point of a node does not depend on the view, and the basis (t1, t2, v) of a view
+    in the xz-plane only on μ (v_y = 0), so per (μ, node) only the squash of the disk toward
+    the rim and the lift onto the hemisphere remain."""
+    v = _normalize(np.stack([d.alpha_u * np.sqrt(1 - mu * mu), np.zeros_like(mu), mu]))
+    vx, vz = v[0][:, None], v[2][:, None]
+    # t1 horizontal, t2 = v × t1, as `_sample_visible_ggx` builds them (t1 = x at μ = 1)
+    tilted = vx != 0
+    t1x = np.where(tilted, -0.0, 1.0)
+    t1y = np.where(tilted, vx * (1.0 / np.sqrt(np.where(tilted, vx * vx, 1.0))), 0.0)
+    t2x, t2y, t2z = -vz * t1y, vz * t1x, vx * t1y
+    # the uniform disk point of each node, seen along v
+    r = np.sqrt(polar[0])
+    cos_p, sin_p = _cos_sin_2pi(polar[1])
+    p1, p2 = r * cos_p, r * sin_p
+    # the lower half of the disk squashed by v_z, then back onto the hemisphere along v
+    s = 0.5 * (1.0 + vz)
+    p2 = (1.0 - s) * np.sqrt(np.maximum(0.0, 1.0 - p1 * p1)) + s * p2
+    pz = np.sqrt(np.maximum(0.0, 1.0 - p1 * p1 - p2 * p2))
+    return _normalize(np.stack([d.alpha_u * (p1 * t1x + p2 * t2x + pz * vx),
+                                d.alpha_v * (p1 * t1y + p2 * t2y),
+                                np.maximum(p2 * t2z + pz * vz, 0.0)]))
+
+
 def _coating_quadrature(kind: str, alpha: float, eta: float, beckmann_g1: str):
-    """The directions w (3, 64·k), facet normals m, their Fresnel terms and the quadrature
-    weights (k,) over the visible normals of w, for the 64 tabulated cosines."""
+    """The distribution, the directions w (3, 64, 1), the visible facet normals m (3, 64, k) of
+    every node for each of the 64 tabulated cosines, w·m (64, k) and the quadrature weights (k,)."""
     d = MicrofacetDistribution(kind, alpha, beckmann_g1=beckmann_g1)
     mu = np.maximum(1e-6, np.linspace(0.0, 1.0, TABLE_SIZE))
     u, weights = _gauss_legendre_square(32 if eta > 1 else 128)
     k = u.shape[1]
-    # every cosine against every node: (3, TABLE_SIZE · k)
-    w = np.repeat(np.stack([np.sqrt(1 - mu * mu), np.zeros_like(mu), mu]), k, axis=1)
+    w = np.stack([np.sqrt(1 - mu * mu), np.zeros_like(mu), mu])[:, :, None]
     if d.kind == "beckmann":
-        m = _beckmann_visible_normals_in_xz_plane(d, mu, _uniforms(u))
+        m = _beckmann_visible_normals_in_xz_plane(d, mu, _uniforms(u)).reshape(3, TABLE_SIZE, k)
     else:
         # Mitsuba's GGX sampler places the disk point with the concentric map; with the same
         # nodes pushed through it (and back to our polar parameters r = √u_0, φ = 2πu_1) the
@@ -87,10 +112,8 @@ def _coating_quadrature(kind: str, alpha: float, eta: float, beckmann_g1: str):
         # (r, φ) with r < 0 is the point (−r, φ + π)
         phi = np.where(r < 0, phi + np.pi, phi)
         polar = np.stack([r * r, np.mod(phi / (2 * np.pi), 1.0)])
-        m = d._visible_normals(w, _uniforms(np.tile(polar, TABLE_SIZE)))
-    cos_wm = (w * m).sum(0)
-    F, cos_t, eta_it = (a.astype(np.float64) for a in fresnel_dielectric(cos_wm, eta))
-    return d, w, m, cos_wm, F, cos_t, eta_it, weights
+        m = _ggx_visible_normals_in_xz_plane(d, mu, _uniforms(polar))
+    return d, w, m, (w * m).sum(0), weights
 
 
 @lru_cache(maxsize=64)
@@ -98,7 +121,8 @@ def rough_transmittance(kind: str, alpha: float, eta: float, beckmann_g1: str = 
     """t(μ_j) (TABLE_SIZE,) float64 for μ_j = linspace(0, 1) clamped ≥ 1e-6: the share of light
     from direction μ that a rough dielectric interface (relative IOR η) lets through,
     ∫ D_w(m) (1 − F(w·m)) G1(w_t, m) dω_m, w_t refracted about m."""
-    d, w, m, cos_wm, F, cos_t, eta_it, weights = _coating_quadrature(kind, alpha, eta, beckmann_g1)
+    d, w, m, cos_wm, weights = _coating_quadrature(kind, alpha, eta, beckmann_g1)
+    F, cos_t, eta_it = (a.astype(np.float64) for a in fresnel_dielectric(cos_wm, eta))
     inv = 1.0 / eta_it
     wt = _normalize(m * (cos_wm * inv + cos_t) - w * inv)
     transmitted = (1.0 - F) * d._G1(wt, m)
@@ -109,7 +133,9 @@ def rough_transmittance(kind: str, alpha: float, eta: float, beckmann_g1: str = 
 def rough_reflectance(kind: str, alpha: float, eta: float, beckmann_g1: str = "exact") -> np.ndarray:
     """r(μ_j) (TABLE_SIZE,) float64: the share reflected and not masked on the way out,
     ∫ D_w(m) F(w·m) G1(w_r, m) dω_m, w_r mirrored about m (same nodes as the transmittance)."""
-    d, w, m, cos_wm, F, _, _, weights = _coating_quadrature(kind, alpha, eta, beckmann_g1)
+    d, w, m, cos_wm, weights = _coating_quadrature(kind, alpha, eta, beckmann_g1)
+    # m is visible from w (w·m ≥ 0): only the reflectance of light arriving from outside
+    F = fresnel_dielectric_reflectance(cos_wm, eta).astype(np.float64)
     wr = 2.0 * cos_wm * m - w
     return (F * d._G1(wr, m)).reshape(TABLE_SIZE, -1) @ weights
 
