@@ -17,7 +17,9 @@ that the rough underside reflects and does not mask. The diffuse lobe, as in `pl
 Both integrals have no closed form. We tabulate t at 64 cosines μ = 0 … 1 (clamped ≥ 1e-6) by
 Gauss–Legendre quadrature over the square of uniform numbers that the visible-normal sampler
 maps to m (the same rule for r_int) — 32×32 nodes from outside, 128×128 from inside where total internal reflection
-makes the integrand kink — and look t up linearly, as Mitsuba does.
+makes the integrand kink — and look t up linearly, as Mitsuba does. The tabulated directions lie
+in the xz-plane, where both integrands are even in m_y: half the nodes, weighted twice, sum the
+whole rule.
 
 Sampling picks the specular lobe with p_s ∝ (1 − t(cos θ_o)) w_s and the diffuse one with
 p_d ∝ t(cos θ_o)(1 − w_s) (w_s as in `plastic`), normalised; the pdf is the mixture
@@ -100,6 +102,11 @@ def _coating_quadrature(kind: str, alpha: float, eta: float, beckmann_g1: str):
     d = MicrofacetDistribution(kind, alpha, beckmann_g1=beckmann_g1)
     mu = np.maximum(1e-6, np.linspace(0.0, 1.0, TABLE_SIZE))
     u, weights = _gauss_legendre_square(32 if eta > 1 else 128)
+    # w lies in the xz-plane, so the integrands are even in m_y: the nodes mirrored about
+    # m_y = 0 (u_0 ↦ 1 − u_0 under GGX's concentric map, u_1 ↦ 1 − u_1 for Beckmann's y slope)
+    # add the same values, and half the rule with doubled weights sums the whole
+    half = u[1 if d.kind == "beckmann" else 0] < 0.5
+    u, weights = u[:, half], 2.0 * weights[half]
     k = u.shape[1]
     w = np.stack([np.sqrt(1 - mu * mu), np.zeros_like(mu), mu])[:, :, None]
     if d.kind == "beckmann":

@@ -1,16 +1,21 @@
 """roughplastic's coating tables (renderer/bsdfs/roughplastic.py): the quadrature's shortcuts
 give the numbers of the plain rule. The GGX visible normals of the tabulated views (all in the
-xz-plane) are the general sampler's, bit for bit."""
+xz-plane) are the general sampler's, bit for bit; half the tensor rule with doubled weights
+sums what the whole rule sums."""
 
 import numpy as np
 import pytest
 
-from renderer.bsdfs.microfacet import MicrofacetDistribution, _uniforms
+from renderer.bsdfs.fresnel import fresnel_dielectric
+from renderer.bsdfs.microfacet import MicrofacetDistribution, _normalize, _uniforms
 from renderer.bsdfs.roughplastic import (TABLE_SIZE, _ggx_visible_normals_in_xz_plane,
-                                          _gauss_legendre_square)
+                                          _gauss_legendre_square, rough_reflectance,
+                                          rough_transmittance)
 from renderer.sampling import _concentric_polar
 
 pytestmark = pytest.mark.chapter(9)
+
+EPS32 = float(np.finfo(np.float32).eps) / 2  # the unit roundoff 2⁻²⁴
 
 
 def ggx_polar_nodes(nodes):
@@ -31,3 +36,35 @@ def test_ggx_in_plane_normals_are_the_general_samplers(alpha):
     general = d._visible_normals(w, np.tile(polar, TABLE_SIZE))
     in_plane = _ggx_visible_normals_in_xz_plane(d, mu, polar).reshape(3, -1)
     assert np.array_equal(in_plane, general)
+
+
+def full_rule(kind, alpha, eta, reflected):
+    """The table by the whole tensor rule over the general visible-normal sampler: t(μ) (or r(μ)
+    when reflected) (TABLE_SIZE,), the integrand of `rough_transmittance` (`rough_reflectance`)."""
+    d = MicrofacetDistribution(kind, alpha)
+    mu = np.maximum(1e-6, np.linspace(0.0, 1.0, TABLE_SIZE))
+    nodes = 32 if eta > 1 else 128
+    u, weights = _gauss_legendre_square(nodes)
+    polar = ggx_polar_nodes(nodes) if kind == "ggx" else _uniforms(u)
+    k = u.shape[1]
+    w = np.repeat(np.stack([np.sqrt(1 - mu * mu), np.zeros_like(mu), mu]), k, axis=1)
+    m = d._visible_normals(w, np.tile(polar, TABLE_SIZE))
+    cos_wm = (w * m).sum(0)
+    F, cos_t, eta_it = (a.astype(np.float64) for a in fresnel_dielectric(cos_wm, eta))
+    if reflected:
+        value = F * d._G1(2.0 * cos_wm * m - w, m)
+    else:
+        wt = _normalize(m * (cos_wm / eta_it + cos_t) - w / eta_it)
+        value = (1.0 - F) * d._G1(wt, m)
+    return value.reshape(TABLE_SIZE, k) @ weights
+
+
+@pytest.mark.parametrize("kind, alpha, eta, reflected", [
+    ("ggx", 0.15, 1.5, False), ("ggx", 0.15, 1 / 1.5, True), ("ggx", 0.6, 1.5, True),
+    ("beckmann", 0.1, 1.5, False), ("beckmann", 0.3, 1.5, True)])
+def test_half_rule_sums_the_whole_rule(kind, alpha, eta, reflected):
+    # The tables sum half the nodes, doubled, by the integrands' symmetry in m_y. Mirrored
+    # nodes agree up to the rounding of their values, which are float32 quantities (F, and
+    # GGX's disk angle): a few units of 2⁻²⁴ each, so the weighted sums too (weights sum to 1).
+    table = (rough_reflectance if reflected else rough_transmittance).__wrapped__(kind, alpha, eta)
+    assert np.abs(table - full_rule(kind, alpha, eta, reflected)).max() < 8 * EPS32
