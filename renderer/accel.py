@@ -170,10 +170,15 @@ def leaves_back(ng: np.ndarray, direction: np.ndarray) -> np.ndarray:
     ng·ω < 0, for unit geometric normals ng (3, n); a ray in the tangent plane leaves by the
     front. The dot product is summed row by row, (x + y) + z, as `frame.to_local` sums a local
     z: on a flat frame (n = ng) that z is the same float, and its sign the same answer."""
+    return _normal_dot(ng, direction) < 0
+
+
+def _normal_dot(ng: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """ng·ω (n,) summed row by row, (x + y) + z."""
     dot = ng[0] * direction[0]
     dot += ng[1] * direction[1]
     dot += ng[2] * direction[2]
-    return dot < 0
+    return dot
 
 
 def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
@@ -251,11 +256,6 @@ class Departure:
             take = lambda a: np.take(a, at, axis=-1, mode="clip")
             origin[:, flip] = offset_origin(take(self.p), take(self.ng), ~take(self.back),
                                             take(self.offset))
-        return origin
-        at = flip if origin is self.origin else lanes[flip]
-        origin = origin.copy() if origin is self.origin else origin
-        take = lambda a: np.take(a, at, axis=-1, mode="clip")
-        origin[:, flip] = offset_origin(take(self.p), take(self.ng), ~take(self.back), take(self.offset))
         return origin
 
 
@@ -337,7 +337,11 @@ def shadow_rays_from(origin: np.ndarray, wi: np.ndarray, distance: np.ndarray, y
     # gathers and scatters only when some targets (and not all) are the environment
     every = finite.size == distance.size
     take = (lambda a: a) if every else (lambda a: np.take(a, finite, axis=1))
-    target = spawn_origin(take(y), take(ng_y), -take(wi), take(y_error))
+    y, ng_y, wi_y = take(y), take(ng_y), take(wi)
+    # the ray leaves the light point along −wi, through the light's back where ng_y·(−wi) < 0:
+    # where ng_y·wi > 0, the same dot product negated exactly (spawn_origin's side, with no
+    # negated copy of wi)
+    target = offset_origin(y, ng_y, _normal_dot(ng_y, wi_y) > 0, surface_offset(ng_y, take(y_error)))
     to_y = target - take(origin)
     length = np.sqrt((to_y * to_y).sum(0))
     to_target = to_y / np.maximum(length, np.float32(1e-38))

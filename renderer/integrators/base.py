@@ -187,13 +187,16 @@ def depth_limit(max_depth: int) -> float:
 def accumulate(L: np.ndarray, paths: np.ndarray, values: np.ndarray) -> None:
     """L[:, paths] += values for distinct camera-sample indices paths (k,) and values (3, k).
 
-    One channel at a time, each through its own row: numpy's scatter along the last axis of a
-    (3, n) array, and even `L[channel, paths]`, are about twice as slow as a one-dimensional
-    scatter into the row; the sums are the same.
+    The current sums are gathered in one call (np.take without the bounds check), added to,
+    and written back one row at a time: a one-dimensional scatter into each row is about twice
+    as fast as numpy's scatter along the last axis of a (3, n) array, and `row[paths] +=`
+    would gather each row again through fancy indexing (about 1.5 times the cost of the
+    whole). The sums are the same floats.
     """
-    for channel in range(L.shape[0]):
-        row = L[channel]
-        row[paths] += values[channel]
+    total = np.take(L, paths, axis=1, mode="clip")
+    total += values
+    for row, value in zip(L, total):
+        row[paths] = value
 
 
 def continue_rays(scene, si, wi_world: np.ndarray):

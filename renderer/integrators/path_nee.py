@@ -20,7 +20,7 @@ from ..interaction import surface_interaction
 from ..samplers import as_stream, draw_1d_2d
 from ..sampling import balance_heuristic, power_heuristic
 from .base import Integrator, accumulate, depth_limit
-from .dispatch import emitter_hits, emitter_points, eval_bsdfs, sample_bsdfs
+from .dispatch import emitter_hits, emitter_points, eval_bsdfs, sample_bsdfs, take_rays
 from .light_sampler import STRATEGIES
 from .russian_roulette import russian_roulette
 
@@ -90,7 +90,7 @@ class NEEPathIntegrator(Integrator):
                 if scene.environment is not None and miss.size and show:
                     w = self._emission_weight(prev_delta[miss], prev_pdf[miss],
                                               lights.pdf_environment(d[:, miss]))
-                    L[:, alive[miss]] += w * beta[:, miss] * scene.environment.eval(d[:, miss])
+                    accumulate(L, alive[miss], w * take_rays(beta, miss) * scene.environment.eval(take_rays(d, miss)))
             # the hits: what the previous vertex left (prev_p, prev_pdf, prev_delta) stays in
             # the lanes of the rays traced, read through `hits` where an emitter is hit
             hits = np.flatnonzero(found)
@@ -107,7 +107,7 @@ class NEEPathIntegrator(Integrator):
                                                   np.take(si.n, lit, axis=1), si.emitter[lit],
                                                   si.prim[lit], emitter_points(si, lit))
                     w = self._emission_weight(prev_delta[before], prev_pdf[before], p_light)
-                    L[:, alive[lit]] += w * beta[:, lit] * Le
+                    accumulate(L, alive[lit], w * take_rays(beta, lit) * Le)
             depth += 1
             if depth >= max_depth:
                 break
@@ -146,7 +146,7 @@ class NEEPathIntegrator(Integrator):
         """Add β·f·cos·L_e/p_light (times its MIS weight) for one light sample per path;
         leave: the `Departure` of the hit points si, where the shadow rays start."""
         # the light (1D: which light and triangle), then the point on it (2D)
-        u = np.concatenate([sampler.next_1d(alive)[None], sampler.next_2d(alive)])
+        u = draw_1d_2d(sampler, alive, alive.size)
         ls = lights.sample(si.p, u, choose=plan.light_choice)
         wi_local = to_local(ls.wi, si.s, si.t, si.n)
         f, bsdf_pdf = eval_bsdfs(scene, si, wo_local, wi_local)

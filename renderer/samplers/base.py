@@ -119,6 +119,12 @@ class IndependentStream:
         self.dimension += 1
         return self.rng.random((2, self.n if lanes is None else len(lanes)), dtype=np.float32)
 
+    def next_1d_2d(self, lanes=None) -> np.ndarray:
+        """`next_1d` then `next_2d`, stacked (3, k): the Generator fills the rows in order,
+        so one call draws the same numbers as the two, without the copy that stacks them."""
+        self.dimension += 2
+        return self.rng.random((3, self.n if lanes is None else len(lanes)), dtype=np.float32)
+
 
 def as_stream(source, n: int):
     """A stream from a stream, or from a numpy Generator (independent numbers) for n samples."""
@@ -275,8 +281,11 @@ def draw_1d(source, lanes, n: int) -> np.ndarray:
 def draw_1d_2d(source, lanes, n: int) -> np.ndarray:
     """A 1D draw (a discrete choice: a lobe, a light) then a 2D draw (a point), stacked: (3, n).
 
-    From a Generator this is exactly `rng.random((3, n), np.float32)` (rows in order)."""
+    From a Generator this is exactly `rng.random((3, n), np.float32)` (rows in order), which a
+    stream of independent numbers draws in one call (`IndependentStream.next_1d_2d`)."""
     s = as_stream(source, n)
+    if isinstance(s, IndependentStream):
+        return s.next_1d_2d(lanes)
     return np.concatenate([s.next_1d(lanes)[None], s.next_2d(lanes)])
 
 

@@ -181,3 +181,24 @@ def test_a_flat_frames_local_z_says_the_side_leaves_back_says():
     expected = spawn_origin(p, ng, wi, err)
     assert np.array_equal(told.origins(wi, lanes, wi_z < 0).view(np.int32),
                           expected[:, lanes].view(np.int32))
+
+
+def test_shadow_rays_offset_the_light_point_as_spawn_origin_does_along_minus_wi():
+    """`shadow_rays_from` offsets the light point to the side the ray leaves it by (along −wi)
+    from the sign of ng_y·wi, without negating wi: the targets, and so the rays, are those of
+    `spawn_origin(y, ng_y, −wi, y_error)` bit for bit, tangent and NaN directions included."""
+    from renderer.accel import SHADOW_EPSILON, shadow_rays_from
+
+    rng = np.random.default_rng(14)
+    m = 4000
+    y, ng_y, y_err, _, wi, _ = _departure_inputs(rng, m)
+    origin = rng.uniform(-4, 4, (3, m)).astype(np.float32)
+    distance = np.ones(m, np.float32)
+    assert (leaves_back(ng_y, -wi)).sum() > 100 and (~leaves_back(ng_y, -wi)).sum() > 100
+    got_o, got_d, got_t = shadow_rays_from(origin, wi, distance, y, ng_y, y_err)
+    to_y = spawn_origin(y, ng_y, -wi, y_err) - origin
+    length = np.sqrt((to_y * to_y).sum(0))
+    expected_d = to_y / np.maximum(length, np.float32(1e-38))
+    assert got_o is origin
+    assert np.array_equal(got_d.view(np.int32), expected_d.view(np.int32))
+    assert np.array_equal(got_t.view(np.int32), (length * (1 - SHADOW_EPSILON)).view(np.int32))

@@ -62,3 +62,22 @@ def test_taking_and_putting_a_groups_rays_is_numpys_indexing():
     put_rays(flags, rays, rays % 2 == 0)
     expected[rays] = rays % 2 == 0
     np.testing.assert_array_equal(flags, expected)
+
+
+def test_accumulating_into_the_paths_is_numpys_scatter_add():
+    """`accumulate` (one gather, the sum, a scatter per row) adds exactly what
+    `L[:, paths] += values` adds, float32 and float64 values alike, and touches no other path."""
+    from renderer.integrators.base import accumulate
+
+    rng = np.random.default_rng(5)
+    n = 1000
+    L = rng.uniform(0, 3, (3, n)).astype(np.float32)
+    paths = np.flatnonzero(rng.uniform(size=n) < 0.4)
+    for values in (rng.uniform(0, 1, (3, paths.size)).astype(np.float32),
+                   rng.uniform(0, 1, (3, paths.size))):
+        expected = L.copy()
+        expected[:, paths] += values
+        got = L.copy()
+        accumulate(got, paths, values)
+        assert got.dtype == np.float32
+        assert np.array_equal(got.view(np.int32), expected.view(np.int32))

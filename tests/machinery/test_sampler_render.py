@@ -160,3 +160,20 @@ def test_sobols_blocks_regroup_when_resumed_to_more_samples():
     assert not film.rep_sum[2:].any() and not film.rep_count[2:].any()
     with pytest.raises(ValueError, match="variance groups"):
         match_variance_groups(film, {"variance_groups": 4, "group_block": 4}, make_sampler("sobol", 8))
+
+
+def test_an_independent_stream_draws_a_1d_and_a_2d_number_in_one_call_as_in_two():
+    """`draw_1d_2d` on a stream of independent numbers draws the (3, k) rows in one call: the
+    same numbers as `next_1d` then `next_2d` stacked, for odd and even k (the Generator keeps
+    half of a 64-bit draw between calls), and the draws after it continue alike."""
+    from renderer.samplers import IndependentStream, draw_1d_2d
+
+    for k in (1, 6, 7, 1001):
+        one, two = (IndependentStream(np.random.default_rng([9, k]), k) for _ in range(2))
+        one.next_1d(), two.next_1d()
+        lanes = np.arange(k)
+        got = draw_1d_2d(one, lanes, k)
+        expected = np.concatenate([two.next_1d(lanes)[None], two.next_2d(lanes)])
+        assert np.array_equal(got, expected) and got.dtype == np.float32
+        assert one.dimension == two.dimension
+        assert np.array_equal(one.next_2d(), two.next_2d())
