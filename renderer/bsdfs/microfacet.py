@@ -131,7 +131,13 @@ class MicrofacetDistribution:
         """The precision the BSDFs evaluate this distribution in: float32, or float64 when its
         narrowest roughness is below `FLOAT32_ALPHA_MIN` (float32's rounding of the half vector
         would then move D by more than ~5e-6 of itself)."""
-        narrowest = min(np.min(self.alpha_u), np.min(self.alpha_v))
+        a_u, a_v = self.alpha_u, self.alpha_v
+        # the constructor's roughnesses are floats (asked for several times per call of a BSDF:
+        # np.min of a float costs a few microseconds); with_alpha's are arrays
+        if type(a_u) is float and type(a_v) is float:
+            narrowest = min(a_u, a_v)
+        else:
+            narrowest = min(np.min(a_u), np.min(a_v))
         return np.float32 if narrowest >= FLOAT32_ALPHA_MIN else np.float64
 
     @property

@@ -151,7 +151,8 @@ def lookup_table(table: np.ndarray, cos_theta: np.ndarray) -> np.ndarray:
     """Linear interpolation of a TABLE_SIZE table over [0, 1] at cos θ (n,), in the precision
     of cos θ (float32 for the renderer's batches, float64 otherwise)."""
     dtype = np.float32 if np.asarray(cos_theta).dtype == np.float32 else np.float64
-    x = np.clip(np.asarray(cos_theta, dtype), 0.0, 1.0) * (TABLE_SIZE - 1)
+    # clamped to [0, 1] (np.clip's wrapper costs more than the two ufuncs on small batches)
+    x = np.minimum(np.maximum(np.asarray(cos_theta, dtype), 0.0), 1.0) * (TABLE_SIZE - 1)
     table = np.asarray(table, dtype)
     # x ≥ 0, so truncating to an integer is the floor
     i = np.minimum(x.astype(np.int64), TABLE_SIZE - 2)
@@ -187,6 +188,8 @@ class RoughPlastic(CoatedBase, BSDF):
         kind = self.distribution.kind
         #: t(μ) of the coating from outside, and R_int from the inside's transmittance
         self.external_transmittance = rough_transmittance(kind, a, self.eta, beckmann_g1)
+        #: the same table in the precision the lobes are evaluated in, converted once
+        self._transmittance = self.external_transmittance.astype(self.distribution.dtype)
         r_int = rough_reflectance(kind, a, 1 / self.eta, beckmann_g1)
         mu = np.maximum(1e-6, np.linspace(0.0, 1.0, TABLE_SIZE))
         # cosine-weighted hemispherical average of what the underside reflects back
@@ -225,8 +228,8 @@ class RoughPlastic(CoatedBase, BSDF):
         with np.errstate(divide="ignore", invalid="ignore"):
             spec = F * D * g1_o * d._G1(wi, h) / (4 * wo[2] * wi[2])
         if t_o is None:
-            t_o = lookup_table(self.external_transmittance, wo[2])
-        t_i = lookup_table(self.external_transmittance, wi[2])
+            t_o = lookup_table(self._transmittance, wo[2])
+        t_i = lookup_table(self._transmittance, wi[2])
         diffuse = self._diffuse_albedo(uv, self.internal_reflectance) * (
             t_o * t_i / (self.eta * self.eta * np.pi))
         specular = self.specular_reflectance.eval(uv) * spec
@@ -276,7 +279,7 @@ class RoughPlastic(CoatedBase, BSDF):
         uv = lookup_at(hit)
         d = self.distribution
         wo = np.asarray(wo, d.dtype)
-        t_o = lookup_table(self.external_transmittance, wo[2])
+        t_o = lookup_table(self._transmittance, wo[2])
         specular = np.flatnonzero(np.asarray(u_lobe) < self._lobe_probabilities(t_o)[0])
         # the diffuse lobe's cosine-weighted directions, replaced where the specular lobe was
         # chosen by wo mirrored about a sampled facet normal (computed for those rays only)
