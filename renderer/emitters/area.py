@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..accel import barycentric_error
+from ..frame import dot
 from ..registry import register
 from ..sampling import uniform_triangle_barycentric
 from ..scene.export import rgb
@@ -67,7 +68,10 @@ class EmitterTriangles:
         float64, free to be used again)."""
         # per-ray gathers skip numpy's bounds check (valid ids)
         at = (lambda a: a[e]) if np.ndim(e) == 0 else (lambda a: np.take(a, e, mode="clip"))
-        target = at(self.start) + u[0].astype(np.float64) * at(self.area)
+        # the target on the running sum of areas: start + u₀·A, in place
+        target = u[0].astype(np.float64)
+        target *= at(self.area)
+        target += at(self.start)
         if np.ndim(e) == 0 and self.last[e] - self.first[e] < FEW_TRIANGLES:
             # one emitter of a few triangles (a rectangle has two): count the bin edges at or
             # below the target, one comparison per edge, instead of a binary search per ray;
@@ -85,8 +89,14 @@ class EmitterTriangles:
         else:
             k = np.clip(np.searchsorted(self.cum, target, side="right"), self.first[e], self.last[e])
         tri_area = np.take(self.tri_area, k, mode="clip")
-        below = np.take(self.cum, k, mode="clip") - tri_area
-        u0 = np.clip((target - below) / tri_area, 0.0, 1.0 - 2.0 ** -24)
+        # u₀ rescaled inside the chosen bin, (target − below)/A_k clamped to [0, 1 − 2⁻²⁴], in
+        # place (a clip through np.minimum/np.maximum: the same numbers, NaN kept, at a third
+        # of np.clip's cost)
+        u0 = np.take(self.cum, k, mode="clip")
+        u0 -= tri_area
+        np.subtract(target, u0, out=u0)
+        u0 /= tri_area
+        np.minimum(np.maximum(u0, 0.0, out=u0), 1.0 - 2.0 ** -24, out=u0)
         return k, u0
 
     def most_edges(self) -> int:
@@ -245,12 +255,15 @@ class AreaEmitter(Emitter):
         # BEGIN EXERCISE ch04.emission
         # one-sided: only directions on the side the normal points to see the emission
         front = cos_theta_o > 0
-        return np.where(front, self.rad, np.float32(0)).astype(np.float32, copy=False)
+        # L_e times the indicator of the front side (L_e is finite and non-negative: the product
+        # is L_e or 0, as a np.where would give, at a tenth of its cost over (3, n))
+        return self.rad * front.astype(np.float32)
         # END EXERCISE
 
     def eval(self, d, n=None, at=None):
         # the ray leaves the emitter toward the viewer along −d
-        return (self.emitted(-(n * d).sum(0)) * self.radiance_at(at)).astype(np.float32)
+        Le = self.emitted(-dot(n, d))
+        return Le if self.texture is None else (Le * self.radiance_at(at)).astype(np.float32)
 
     def power(self):
         if self.texture is not None:
@@ -267,12 +280,12 @@ class AreaEmitter(Emitter):
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
         y, n_y, ng_y, y_error, inv_density, at = self.sample_position(u)
         to_light = y - x
-        d2 = (to_light * to_light).sum(0)
+        d2 = dot(to_light, to_light)
         dist = np.sqrt(d2)
         # a light point on the shading point itself (adjacent triangles far from the origin)
         # gets direction 0, hence cos θ_light = 0 and density 0: no contribution, no NaN
         wi = to_light / np.maximum(dist, np.float32(1e-30))
-        cos_light = -(n_y * wi).sum(0)
+        cos_light = -dot(n_y, wi)
         # area density 1/A converted to solid angle: · r² / |cos θ_light| (in float32, as the
         # other per-ray values: 1/A is rounded to float32 once)
         # BEGIN EXERCISE ch09.light-sampling
