@@ -35,6 +35,11 @@ STRATEGIES = ("auto", "area", "solid_angle")
 #: falls in (its rounding error is far below one bin), so one comparison with each of the
 #: guessed bin's edges finds it
 GUESSED = 1 << 16
+#: a choice in proportion to power starts from a guide table of G cells (G a power of two, at
+#: most this many) and steps up through the bin edges of its cell: at most GUIDE_STEPS steps,
+#: else the binary search
+GUIDE_CELLS = 1 << 16
+GUIDE_STEPS = 4
 
 
 @dataclass
@@ -69,6 +74,36 @@ def guessed_bin(u0: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndar
     np.clip(chosen, 0, n - 1, out=chosen)
     chosen += np.take(upper, chosen, mode="clip") <= u0
     chosen -= u0 < np.take(lower, chosen, mode="clip")
+    return chosen
+
+
+def guide_table(upper: np.ndarray) -> tuple[np.ndarray, int] | None:
+    """A guide table for bins with upper edges `upper` (n,) float64 (nondecreasing, the last
+    +inf): (first (G,) intp, steps). first[c] is the bin of c/G, the lowest bin a number of the
+    cell [c/G, (c + 1)/G) can fall in, and steps the most bin edges inside any cell. G is the
+    smallest power of two ≥ 2n (at most GUIDE_CELLS) with steps ≤ GUIDE_STEPS; None if there
+    is none (many lights of nearly no power packed into one cell)."""
+    n = upper.size
+    cells = 1 << max(1, (2 * n - 1).bit_length())
+    while cells <= GUIDE_CELLS:
+        # c/G is exact in float64; the bin of a number is the count of upper edges at or below it
+        first = np.minimum(np.searchsorted(upper, np.arange(cells + 1) / cells, side="right"),
+                           n - 1)
+        steps = int(np.diff(first).max())
+        if steps <= GUIDE_STEPS:
+            return first[:-1], steps
+        cells *= 2
+    return None
+
+
+def guided_bin(u0: np.ndarray, upper: np.ndarray, first: np.ndarray, steps: int) -> np.ndarray:
+    """The bins (m,) intp, upper[i − 1] ≤ u₀ < upper[i], of numbers u₀ (m,) float32 in [0, 1)
+    by a guide table (`guide_table`): the cell c = ⌊u₀·G⌋ (exact: G is a power of two) gives
+    the lowest bin of its numbers, then each of `steps` steps moves up one bin where u₀ is at
+    or past the bin's upper edge (the last bin's edge is +inf: no step leaves it)."""
+    chosen = np.take(first, (u0 * np.float32(first.size)).astype(np.intp), mode="clip")
+    for _ in range(steps):
+        chosen += u0 >= np.take(upper, chosen, mode="clip")
     return chosen
 
 
@@ -108,9 +143,11 @@ class LightSampler:
         #: corrected by one step (`choose`); the bins' lower and upper edges, the last bin open
         self.uniform = selection == "uniform"
         self.guessed = self.uniform and 0 < self.n_lights <= GUESSED
-        if self.guessed:
+        if self.n_lights:
             self._upper = np.concatenate([self.cdf[:-1], [np.inf]])
             self._lower = np.concatenate([[-np.inf], self.cdf[:-1]])
+        #: any other choice (in proportion to power): its guide table, None for the search
+        self.guide = None if self.guessed or not self.n_lights else guide_table(self._upper)
         n_area = len(scene.area_emitters)
         #: (E,) the area emitters drawn by solid angle (`sample_direction_solid_angle`)
         if strategy == "auto" and n_area:
@@ -143,10 +180,13 @@ class LightSampler:
         falls in, cdf[i − 1] ≤ u₀ < cdf[i] (the last bin open above), as a binary search of
         the CDF finds it. A uniform choice guesses the bin as ⌊u₀·n⌋ and moves it by one
         where u₀ lies past the guessed bin's upper or below its lower edge: about a fifth of
-        the search's cost per ray."""
-        if not self.guessed:
-            return np.minimum(np.searchsorted(self.cdf, u0, side="right"), self.n_lights - 1)
-        return guessed_bin(u0, self._lower, self._upper)
+        the search's cost per ray. A choice in proportion to power starts from its guide
+        table's cell and steps up through the cell's few bin edges (`guided_bin`)."""
+        if self.guessed:
+            return guessed_bin(u0, self._lower, self._upper)
+        if self.guide is not None:
+            return guided_bin(u0, self._upper, *self.guide)
+        return np.minimum(np.searchsorted(self.cdf, u0, side="right"), self.n_lights - 1)
 
     def sample(self, x: np.ndarray, u: np.ndarray, choose: bool = True) -> LightSample:
         """Sample a light for shading points x (3, m) with uniform numbers u (3, m).
