@@ -242,9 +242,12 @@ def uniform_triangle_barycentric(u):
     """
     u = _uniform_pair(u)
     s = np.sqrt(u[0])
-    b1 = s * u[1]
-    b2 = s - b1
-    return np.stack([np.float32(1) - s, b1, b2]).astype(np.float32, copy=False)
+    # each coordinate computed into its row (the same floats as stacking them)
+    b = np.empty((3, s.size), np.float32)
+    np.subtract(np.float32(1), s, out=b[0])
+    np.multiply(s, u[1], out=b[1])
+    np.subtract(s, b[1], out=b[2])
+    return b
 
 
 def _vertices(v) -> np.ndarray:

@@ -59,7 +59,9 @@ class EmitterTriangles:
         inside the triangle's bin, with u₁ for the point on it.
         """
         k, u0 = self.choose_triangles(e, u)
-        b = uniform_triangle_barycentric(np.stack([u0.astype(np.float32), u[1]]))
+        pair = np.empty((2, u.shape[1]), np.float32)
+        pair[0], pair[1] = u0, u[1]
+        b = uniform_triangle_barycentric(pair)
         return self.points_on(self.tris[k], b)
 
     def choose_triangles(self, e, u: np.ndarray):
@@ -90,13 +92,12 @@ class EmitterTriangles:
             k = np.clip(np.searchsorted(self.cum, target, side="right"), self.first[e], self.last[e])
         tri_area = np.take(self.tri_area, k, mode="clip")
         # u₀ rescaled inside the chosen bin, (target − below)/A_k clamped to [0, 1 − 2⁻²⁴], in
-        # place (a clip through np.minimum/np.maximum: the same numbers, NaN kept, at a third
-        # of np.clip's cost)
+        # place
         u0 = np.take(self.cum, k, mode="clip")
         u0 -= tri_area
         np.subtract(target, u0, out=u0)
         u0 /= tri_area
-        np.minimum(np.maximum(u0, 0.0, out=u0), 1.0 - 2.0 ** -24, out=u0)
+        np.clip(u0, 0.0, 1.0 - 2.0 ** -24, out=u0)
         return k, u0
 
     def most_edges(self) -> int:
@@ -301,7 +302,9 @@ class AreaEmitter(Emitter):
             Le = Le * self.radiance_at(at)
         weight = Le / np.maximum(p, np.float32(1e-30))
         # no density, no weight: zeroed in place, a few lanes (faster than a (3, m) np.where)
-        weight[:, ~(p > 0)] = 0
+        no_density = ~(p > 0)
+        if no_density.any():
+            weight[:, no_density] = 0
         f32 = lambda a: a.astype(np.float32, copy=False)
         return DirectionSample(f32(wi), f32(dist), f32(weight), p, np.zeros(x.shape[1], bool),
                                f32(y), ng_y, y_error, at)
