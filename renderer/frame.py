@@ -36,7 +36,7 @@ def to_local(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.n
     (x + y) + z that `(v * s).sum(0)` adds them (the same floats), without the (3, n)
     temporary of the products or the copy `np.stack` makes: about twice as fast.
     """
-    shape = np.broadcast_shapes(v.shape, s.shape, t.shape, n.shape)
+    shape = _common_shape(v, s, t, n)
     if len(shape) != 2:
         # one direction (3,): no rows to fill in place
         return np.stack([(v * s).sum(0), (v * t).sum(0), (v * n).sum(0)])
@@ -54,7 +54,7 @@ def to_world(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.n
     Each world axis is summed into its row of the result in that order (the same floats as
     the expression on whole arrays), without its three (3, n) temporaries.
     """
-    shape = np.broadcast_shapes(v.shape, s.shape, t.shape, n.shape)
+    shape = _common_shape(v, s, t, n)
     if len(shape) != 2:
         return s * v[0] + t * v[1] + n * v[2]
     world = np.empty(shape, np.result_type(v, s, t, n))
@@ -63,3 +63,11 @@ def to_world(v: np.ndarray, s: np.ndarray, t: np.ndarray, n: np.ndarray) -> np.n
         row += t[axis] * v[1]
         row += n[axis] * v[2]
     return world
+
+
+def _common_shape(v, s, t, n) -> tuple:
+    """The shape the four arrays broadcast to; the bounce's batches all have one shape already,
+    which is checked without np.broadcast_shapes's per-call cost (about 25 microseconds)."""
+    if v.shape == s.shape == t.shape == n.shape:
+        return v.shape
+    return np.broadcast_shapes(v.shape, s.shape, t.shape, n.shape)

@@ -55,8 +55,10 @@ def surface_interaction(scene, prim: np.ndarray, u: np.ndarray, v: np.ndarray,
     prim = prim.astype(np.intp, copy=False)
     take = lambda a: np.take(a, prim, axis=1, mode="clip")
     # the hit triangles' first vertex, edges and flat frame, gathered in one call from the rows
-    # of the scene's table (about three times faster than six gathers)
-    p0, e1, e2, ng, s, t = np.split(take(scene.tri_hit_table), 6)
+    # of the scene's table (about three times faster than six gathers); views of its rows, as
+    # np.split makes them, without its per-call cost
+    rows = take(scene.tri_hit_table)
+    p0, e1, e2, ng, s, t = rows[0:3], rows[3:6], rows[6:9], rows[9:12], rows[12:15], rows[15:18]
     # BEGIN EXERCISE ch01.first-hit
     # p = p0 + u·(p1 − p0) + v·(p2 − p0): Embree's barycentrics weight the triangle's two edges
     p = p0 + e1 * u

@@ -123,11 +123,11 @@ def hit_attributes(si, rays=ALL):
     """The `HitAttributes` BSDFs may read, for the hits `rays` (indices, a mask or all): the
     UVs, and the tangents and geometric normal in the local shading frame when the interaction
     carries tangents; None when the scene has no textures (then the interaction has no uv)."""
-    from ..bsdfs.base import HitAttributes
-
     uv = getattr(si, "uv", None)
     if uv is None:
         return None
+    from ..bsdfs.base import HitAttributes
+
     attributes = None
     if getattr(si, "bary", None) is not None:
         from ..textures.mesh_attribute import MeshAttributes
@@ -223,11 +223,11 @@ def emitter_points(si, which):
     """The `SurfacePoints` of the hits `which` (indices) for textured area emitters: their
     triangles, uv and mesh attributes; None when the scene builds no uv (no texture reads
     them)."""
-    from ..emitters.base import SurfacePoints
-
     uv = getattr(si, "uv", None)
     if uv is None:
         return None
+    from ..emitters.base import SurfacePoints
+
     prim = np.take(si.prim, which)
     attributes = None
     if getattr(si, "bary", None) is not None:

@@ -99,4 +99,4 @@ def compact(keep: np.ndarray, n: int, *arrays, always: bool = False):
     """
     if not always and keep.size == n:
         return arrays
-    return tuple(np.take(a, keep, axis=-1, mode="clip") for a in arrays)
+    return tuple(a.take(keep, axis=-1, mode="clip") for a in arrays)
