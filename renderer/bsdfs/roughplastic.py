@@ -154,10 +154,12 @@ def lookup_table(table: np.ndarray, cos_theta: np.ndarray) -> np.ndarray:
     # clamped to [0, 1] (np.clip's wrapper costs more than the two ufuncs on small batches)
     x = np.minimum(np.maximum(np.asarray(cos_theta, dtype), 0.0), 1.0) * (TABLE_SIZE - 1)
     table = np.asarray(table, dtype)
-    # x ≥ 0, so truncating to an integer is the floor
-    i = np.minimum(x.astype(np.int64), TABLE_SIZE - 2)
-    f = x - i
-    return np.take(table, i) * (1 - f) + np.take(table, i + 1) * f
+    # the node below x, as a float of x's precision (an integer array would promote f and
+    # the result to float64), and the fraction of the way to the next one
+    below = np.minimum(np.floor(x), TABLE_SIZE - 2)
+    i = below.astype(np.intp)
+    f = x - below
+    return np.take(table, i) * (1 - f) + np.take(table[1:], i) * f
 
 
 @register("bsdf", "roughplastic")

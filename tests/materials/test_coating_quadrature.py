@@ -10,7 +10,7 @@ from renderer.bsdfs.fresnel import fresnel_dielectric
 from renderer.bsdfs.microfacet import MicrofacetDistribution, _normalize, _uniforms
 from renderer.bsdfs.roughplastic import (TABLE_SIZE, _ggx_visible_normals_in_xz_plane,
                                           _gauss_legendre_square, rough_reflectance,
-                                          rough_transmittance)
+                                          lookup_table, rough_transmittance)
 from renderer.sampling import _concentric_polar
 
 pytestmark = pytest.mark.chapter(9)
@@ -68,3 +68,21 @@ def test_half_rule_sums_the_whole_rule(kind, alpha, eta, reflected):
     # GGX's disk angle): a few units of 2⁻²⁴ each, so the weighted sums too (weights sum to 1).
     table = (rough_reflectance if reflected else rough_transmittance).__wrapped__(kind, alpha, eta)
     assert np.abs(table - full_rule(kind, alpha, eta, reflected)).max() < 8 * EPS32
+
+
+def test_table_lookup_stays_in_float32():
+    # the renderer's batches are float32: the lookup must not promote them to float64, and it
+    # interpolates what the float64 lookup does to float32 rounding (a product and a sum of
+    # numbers ≤ 1: a few units of 2⁻²⁴)
+    table = rough_transmittance("ggx", 0.15, 1.5)
+    rng = np.random.default_rng(12)
+    nodes = np.linspace(0.0, 1.0, TABLE_SIZE)
+    cos32 = np.concatenate([rng.random(20000), nodes, [-0.5, 1.5]]).astype(np.float32)
+    t32 = lookup_table(table.astype(np.float32), cos32)
+    t64 = lookup_table(table, cos32.astype(np.float64))
+    assert t32.dtype == np.float32 and t64.dtype == np.float64
+    assert np.abs(t32 - t64).max() <= 4 * EPS32
+    # at the nodes (and beyond the ends, clamped) the table's own values
+    at_nodes = lookup_table(table, nodes)
+    assert np.abs(at_nodes - table).max() <= 1e-15
+    assert lookup_table(table, np.array([-0.5, 1.5])).tolist() == [table[0], table[-1]]
