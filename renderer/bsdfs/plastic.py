@@ -154,5 +154,5 @@ class Plastic(CoatedBase, BSDF):
         valid = (wo[2] > 0) & (wi[2] > 0)
         weight = np.where(valid, np.where(specular, w_s, w_d), 0)
         pdf = np.where(valid & ~specular, pdf_d, 0)
-        return BSDFSample(wi, weight.astype(np.float32), pdf.astype(np.float32), specular & valid,
-                          np.ones(n, np.float32))
+        # a reflection: no crossing, η = 1 (None)
+        return BSDFSample(wi, weight.astype(np.float32), pdf.astype(np.float32), specular & valid)

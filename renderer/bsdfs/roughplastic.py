@@ -244,8 +244,10 @@ class RoughPlastic(CoatedBase, BSDF):
         total = p_s + p_d
         return p_s / total, p_d / total
 
-    def _pdf(self, wo, wi, D, g1_o, dot, h_z, t_o):
-        p_s, p_d = self._lobe_probabilities(t_o)
+    def _pdf(self, wo, wi, D, g1_o, dot, h_z, t_o, lobes=None, upper=None):
+        """The mixture's density per steradian of wi; lobes: (p_s, p_d) of t_o and upper
+        (both cosines > 0), when the caller has them."""
+        p_s, p_d = self._lobe_probabilities(t_o) if lobes is None else lobes
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.sample_visible:
                 # D_wo(h) / (4 wo·h) = G1(wo, h) D(h) / (4 cos θ_o)
@@ -253,7 +255,8 @@ class RoughPlastic(CoatedBase, BSDF):
             else:
                 p_spec = D * h_z / (4 * dot)
         p_spec = np.where(dot > 0, p_spec, 0)
-        upper = (wo[2] > 0) & (wi[2] > 0)
+        if upper is None:
+            upper = (wo[2] > 0) & (wi[2] > 0)
         return np.where(upper, p_s * p_spec + p_d * wi[2] / np.pi, 0)
 
     def eval(self, wo, wi, hit=None):
@@ -272,7 +275,8 @@ class RoughPlastic(CoatedBase, BSDF):
         upper = (wo[2] > 0) & (wi[2] > 0)
         specular, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit))
         f = np.where(upper, np.where(D > 0, specular, 0) + diffuse, 0)
-        pdf = self._pdf(np.asarray(wo, self.distribution.dtype), np.asarray(wi, self.distribution.dtype), D, g1_o, dot, h_z, t_o)
+        pdf = self._pdf(np.asarray(wo, self.distribution.dtype), np.asarray(wi, self.distribution.dtype), D, g1_o, dot, h_z, t_o,
+                        upper=upper)
         return f.astype(np.float32), pdf.astype(np.float32)
 
     def sample(self, wo, u, u_lobe=None, hit=None):
@@ -282,7 +286,8 @@ class RoughPlastic(CoatedBase, BSDF):
         d = self.distribution
         wo = np.asarray(wo, d.dtype)
         t_o = lookup_table(self._transmittance, wo[2])
-        specular = np.flatnonzero(np.asarray(u_lobe) < self._lobe_probabilities(t_o)[0])
+        lobes = self._lobe_probabilities(t_o)
+        specular = np.flatnonzero(np.asarray(u_lobe) < lobes[0])
         # the diffuse lobe's cosine-weighted directions, replaced where the specular lobe was
         # chosen by wo mirrored about a sampled facet normal (computed for those rays only)
         wi = cosine_hemisphere(u)[0]
@@ -297,11 +302,12 @@ class RoughPlastic(CoatedBase, BSDF):
         # value and density of the whole BSDF at the direction returned (both lobes could
         # have produced it)
         spec, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, uv, t_o)
-        pdf = self._pdf(wo, wi, D, g1_o, dot, h_z, t_o)
+        pdf = self._pdf(wo, wi, D, g1_o, dot, h_z, t_o, lobes)
         f = np.where(D > 0, spec, 0) + diffuse
         valid = pdf > 0
         with np.errstate(divide="ignore", invalid="ignore"):
             weight = np.where(valid, f * wi[2] / pdf, 0)
         n = wo.shape[1]
+        # a reflection: no crossing, η = 1 (None), nothing for the roulette's η² to multiply
         return BSDFSample(wi, weight.astype(np.float32), np.where(valid, pdf, 0).astype(np.float32),
-                          np.zeros(n, bool), np.ones(n, np.float32))
+                          np.zeros(n, bool))
