@@ -40,6 +40,8 @@ class EmitterTriangles:
         self.cum = np.cumsum(self.tri_area)
         owner = tri_emitter[order]
         self.area = np.bincount(owner, weights=self.tri_area, minlength=n)
+        #: (E,) the areas in float32, gathered per ray where emitters are chosen per ray
+        self.area32 = self.area.astype(np.float32)
         self.first = np.searchsorted(owner, np.arange(n), side="left")
         self.last = np.searchsorted(owner, np.arange(n), side="right") - 1
         self.start = self.cum[self.first] - self.tri_area[self.first]
@@ -318,7 +320,8 @@ class AreaEmitter(Emitter):
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
         if self.uv_sampler is None:
             y, n_y, ng_y, y_error, at = t.sample_points(e, u)
-            area = np.broadcast_to(np.asarray(t.area[e], np.float32), (u.shape[1],))
+            area = np.broadcast_to(t.area32[e], (u.shape[1],)) if np.ndim(e) == 0 else \
+                np.take(t.area32, e, mode="clip")
         else:
             tri, b, drawn = self.uv_sampler.sample(u)
             y, n_y, ng_y, y_error, at = t.points_on(tri, b)
