@@ -111,12 +111,27 @@ def bsdf_batches(scene, si, skip_delta: bool = False):
     """`each_group` over the hits' materials, worked out once per interaction: sampling and
     evaluating the BSDFs of one vertex (and NEE's evaluation) share the rays of each group and
     the gathered per-ray parameters. Returns a list of (rays, bsdf)."""
+    return [(rays, b) for rays, b, _ in _batches(scene, si, skip_delta)]
+
+
+def _batches(scene, si, skip_delta: bool = False):
+    """`bsdf_batches` with a third member per group: a dict in which the calls at one vertex
+    keep what they took of the same per-ray array (`_taken`)."""
     batches = getattr(si, "bsdf_batches", None)
     if batches is None:
-        batches = list(each_group(scene.bsdf_groups, si.material))
+        batches = [(rays, b, {}) for rays, b in each_group(scene.bsdf_groups, si.material)]
         if hasattr(si, "bsdf_batches"):
             si.bsdf_batches = batches
-    return [(rays, b) for rays, b in batches if not (skip_delta and b.is_delta)]
+    return [batch for batch in batches if not (skip_delta and batch[1].is_delta)]
+
+
+def _taken(kept: dict, name: str, a: np.ndarray, rays) -> np.ndarray:
+    """take_rays(a, rays), remembered in a group's dict under `name` while `a` is the same
+    array: NEE's evaluation and the BSDF sample of one vertex both take wo of the group's rays."""
+    held = kept.get(name)
+    if held is None or held[0] is not a:
+        held = kept[name] = (a, take_rays(a, rays))
+    return held[1]
 
 
 def hit_attributes(si, rays=ALL):
@@ -153,16 +168,17 @@ def sample_bsdfs(scene, si, wo_world: np.ndarray, u: np.ndarray, wo_local=None, 
     """
     m = si.prim.size
     wo = to_local(wo_world, si.s, si.t, si.n) if wo_local is None else wo_local
-    batches = bsdf_batches(scene, si)
+    batches = _batches(scene, si)
     if len(batches) != 1 or batches[0][0] is not ALL:
         # several groups: each fills its rays of the whole batch
         wi = np.zeros((3, m), np.float32)
         weight = np.zeros((3, m), np.float32)
         pdf = np.zeros(m, np.float32)
         is_delta = np.zeros(m, bool)
-    for rays, bsdf in batches:
-        s = bsdf.sample(take_rays(wo, rays), take_rays(u[1:3], rays), take_rays(u[0], rays),
-                        hit_attributes(si, rays))
+    for rays, bsdf, kept in batches:
+        # u's three rows in one gather
+        u_rays = take_rays(u, rays)
+        s = bsdf.sample(_taken(kept, "wo", wo, rays), u_rays[1:3], u_rays[0], hit_attributes(si, rays))
         if eta_squared is not None and s.eta is not None:
             eta_squared[rays] *= np.square(s.eta)
         if rays is ALL:
@@ -180,7 +196,7 @@ def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray, with_pdf: 
     Delta BSDFs are skipped: their f and pdf are 0 for every pair of directions.
     """
     m = si.prim.size
-    batches = bsdf_batches(scene, si, skip_delta=True)
+    batches = _batches(scene, si, skip_delta=True)
     if batches and batches[0][0] is ALL:
         bsdf, hit = batches[0][1], hit_attributes(si)
         if with_pdf:
@@ -188,8 +204,8 @@ def eval_bsdfs(scene, si, wo_local: np.ndarray, wi_local: np.ndarray, with_pdf: 
         return bsdf.eval(wo_local, wi_local, hit), None
     f = np.zeros((3, m), np.float32)
     pdf = np.zeros(m, np.float32) if with_pdf else None
-    for rays, bsdf in batches:
-        wo, wi, hit = take_rays(wo_local, rays), take_rays(wi_local, rays), hit_attributes(si, rays)
+    for rays, bsdf, kept in batches:
+        wo, wi, hit = _taken(kept, "wo", wo_local, rays), take_rays(wi_local, rays), hit_attributes(si, rays)
         if with_pdf:
             # value and density in one call: the microfacet BSDFs share their terms
             f_rays, pdf[rays] = bsdf.eval_pdf(wo, wi, hit)
