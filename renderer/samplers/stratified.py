@@ -52,10 +52,15 @@ class StratifiedSampler(Sampler):
         r = self.resolution
         kd = combine(key, mix_scalar(d, 0x52))
         # BEGIN EXERCISE ch03.stratification
-        # point j gets cell π(j) of the r × r grid (column π mod r, row π div r), uniform inside
+        # point j gets cell π(j) of the r × r grid (row π div r, column π mod r = π − row·r:
+        # numpy's % divides slowly), uniform inside
         s = permute(j, r * r, kd)
-        cell = np.stack([s % r, s // r]).astype(np.float32)
+        row = s // r
+        cell = np.empty((2, s.size), np.float32)
+        cell[0] = s - row * r
+        cell[1] = row
         cell[0] += jitter(self.jitter, kd, j, 0)
         cell[1] += jitter(self.jitter, kd, j, 1)
-        return unit(cell * np.float32(1 / r))
+        cell *= np.float32(1 / r)
+        return unit(cell)
         # END EXERCISE
