@@ -16,7 +16,8 @@ import numpy as np
 
 from ..registry import register
 from .base import Sampler, unit
-from .hashing import combine, mix_scalar, permute
+from .field import FieldShuffle, shuffler
+from .hashing import U32, combine, mix_scalar
 from .jitter import jitter
 
 
@@ -47,35 +48,42 @@ class MultijitterSampler(Sampler):
 
     def prepare(self):
         self.cols, self.rows = grid(self.pattern_count)
+        # the orders of the N points and of the sub-strata: affine maps of a finite field where
+        # the count is a prime power (field.py), Kensler's permutation elsewhere
+        self.shuffle = shuffler(self.pattern_count)
+        self.shuffle_x, self.shuffle_y = shuffler(self.cols), shuffler(self.rows)
+        # two field maps take their parameters from one hash: the x map reads key mod
+        # cols·(cols − 1), the y map the quotient (jointly uniform up to N²/2^32)
+        self.maps_x = self.cols * (self.cols - 1) if all(
+            isinstance(f, FieldShuffle) for f in (self.shuffle_x, self.shuffle_y)) else None
 
     def sample_1d(self, j, key, d):
         n = self.pattern_count
         kd = combine(key, mix_scalar(d, 0x61))
-        stratum = permute(j, n, kd).astype(np.float32)
+        stratum = self.shuffle(j, kd).astype(np.float32)
         return unit((stratum + jitter(self.jitter, kd, j, 0)) * np.float32(1 / n))
 
     def sample_2d(self, j, key, d):
         rx, ry = self.cols, self.rows
         kd = combine(key, mix_scalar(d, 0x62))
-        s = permute(j, rx * ry, kd)
+        s = self.shuffle(j, kd)
         # the cell: column s mod rx, row s div rx (x = s − y·rx: numpy's % is a slow division)
         y = s // rx
         x = s - y * rx
         # the sub-stratum inside the cell: the same permutation for every cell of a row/column
-        sx = permute(x, rx, combine(kd, 0x63))
-        sy = permute(y, ry, combine(kd, 0x64))
+        kx = combine(kd, 0x63)
+        ky = kx // self.maps_x if self.maps_x else combine(kd, 0x64)
+        sx = self.shuffle_x(x, kx)
+        sy = self.shuffle_y(y, ky)
+        # thin column x·ry + sy(y) of N and thin row y·rx + sx(x), jittered: (stratum + u) / N
         u = np.empty((2, s.size), np.float32)
-        u[0] = _in_cell(x, sy, jitter(self.jitter, kd, j, 0), rx, ry)
-        u[1] = _in_cell(y, sx, jitter(self.jitter, kd, j, 1), ry, rx)
+        x *= U32(ry)
+        x += sy
+        y *= U32(rx)
+        y += sx
+        u[0] = x
+        u[1] = y
+        u[0] += jitter(self.jitter, kd, j, 0)
+        u[1] += jitter(self.jitter, kd, j, 1)
+        u *= np.float32(1 / (rx * ry))
         return unit(u)
-
-
-def _in_cell(cell, sub, jit, cells, subs):
-    """(cell + (sub + jit) / subs) / cells in float64 (the integer strata with a float32 jitter
-    promote to it), in place on one temporary: (m,) float64."""
-    t = sub.astype(np.float64)
-    t += jit
-    t /= subs
-    t += cell
-    t /= cells
-    return t

@@ -26,7 +26,8 @@ SAMPLERS = ["sobol", "stratified", pytest.param("multijitter", marks=pytest.mark
 #: sobol's block variance in compare: renders of fixed seeds, image z-test at α_test
 CALIBRATION_SEEDS = range(7000, 7040)
 CALIBRATION_ALPHA = 0.1
-ALPHA = sidak(0.01, len(SAMPLERS) + 2)
+CALIBRATED = ["cornell-box", "glossy-box", "many-lights"]
+ALPHA = sidak(0.01, len(SAMPLERS) + 2 * len(CALIBRATED))
 
 
 @pytest.mark.chapter(3)
@@ -47,17 +48,18 @@ def test_sampler_renders_mitsubas_cornell_box(name, request):
 @pytest.mark.slow
 @pytest.mark.chapter(3)
 @pytest.mark.item("ch03.stratification")
-def test_compare_stays_calibrated_with_sobols_blocks_on_mitsubas_cornell_box():
+@pytest.mark.parametrize("reference", CALIBRATED)
+def test_compare_stays_calibrated_with_sobols_blocks_on_mitsubas_references(reference):
     """40 renders at fixed seeds (32 spp, sobol's default: one randomisation, four blocks of 8)
     compared with the reference at α_test = 0.1: rejected at most as Binomial(40, 0.1) allows
     (one-sided binomial test; the 95 % interval in the message). With variance layers a quarter
     of ours (an anti-conservative estimate) the same renders are rejected more often: the
-    count can fail."""
+    count can fail. The Cornell box (128²), and the glossy and many-light bench scenes (64²)."""
     from scipy import stats
 
     from renderer.compare import compare_images
 
-    ref = load_reference("cornell-box")
+    ref = load_reference(reference)
     scene = ref.scene()
     rejected = under = 0
     for seed in CALIBRATION_SEEDS:
