@@ -20,6 +20,8 @@ import numpy as np
 from embreex import rtcore_scene
 from embreex.mesh_construction import TriangleMesh
 
+from .frame import dot
+
 #: float32 unit roundoff (half an ulp of 1)
 _UNIT_ROUNDOFF = float(np.finfo(np.float32).eps) / 2
 #: shadow rays stop this fraction of their length short of the light point (pbrt's ShadowEpsilon)
@@ -170,15 +172,7 @@ def leaves_back(ng: np.ndarray, direction: np.ndarray) -> np.ndarray:
     ng·ω < 0, for unit geometric normals ng (3, n); a ray in the tangent plane leaves by the
     front. The dot product is summed row by row, (x + y) + z, as `frame.to_local` sums a local
     z: on a flat frame (n = ng) that z is the same float, and its sign the same answer."""
-    return _normal_dot(ng, direction) < 0
-
-
-def _normal_dot(ng: np.ndarray, direction: np.ndarray) -> np.ndarray:
-    """ng·ω (n,) summed row by row, (x + y) + z."""
-    dot = ng[0] * direction[0]
-    dot += ng[1] * direction[1]
-    dot += ng[2] * direction[2]
-    return dot
+    return dot(ng, direction) < 0
 
 
 def spawn_origin(p: np.ndarray, ng: np.ndarray, direction: np.ndarray,
@@ -341,7 +335,7 @@ def shadow_rays_from(origin: np.ndarray, wi: np.ndarray, distance: np.ndarray, y
     # the ray leaves the light point along −wi, through the light's back where ng_y·(−wi) < 0:
     # where ng_y·wi > 0, the same dot product negated exactly (spawn_origin's side, with no
     # negated copy of wi)
-    target = offset_origin(y, ng_y, _normal_dot(ng_y, wi_y) > 0, surface_offset(ng_y, take(y_error)))
+    target = offset_origin(y, ng_y, dot(ng_y, wi_y) > 0, surface_offset(ng_y, take(y_error)))
     to_y = target - take(origin)
     length = np.sqrt((to_y * to_y).sum(0))
     to_target = to_y / np.maximum(length, np.float32(1e-38))
