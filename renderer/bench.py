@@ -8,7 +8,10 @@ the same cost doubles it). With `--mitsuba` the same scene — exported from our
 for the references — is rendered by Mitsuba's scalar_rgb and (when a libLLVM ≥ 16 works)
 llvm_ad_rgb at the same ladder in the same run, alternating with ours at every rung so that a
 change in the machine's speed hits all of them. Every renderer renders once, untimed, before the
-ladder: that builds our BVH and JIT-compiles Mitsuba's LLVM kernels.
+ladder: that builds our BVH and JIT-compiles Mitsuba's LLVM kernels. Each render also records
+the cores it used (process CPU seconds over wall seconds), and the bench names the rungs that
+used fewer than their curve did at a cheaper rung: on a shared machine, another process took CPU
+from them, and their times are not a measure of the renderer.
 
 The reference has noise of its own (its rms σ is printed); RMSEs near it measure the reference.
 
@@ -28,7 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .bench_curves import crossing_report, format_table, plot_bench, target_table, write_csv
+from .bench_curves import (contended_report, crossing_report, format_table, plot_bench,
+                           target_table, write_csv)
 from .verify import metrics
 
 __all__ = ["run_bench", "raw_embree", "add_subparsers"]
@@ -85,11 +89,15 @@ class _Ours:
                 warnings.simplefilter("ignore")            # Mitsuba's rounding, said in the table
                 # one randomisation: the same estimator as Mitsuba's (the bench needs no variance)
                 sampler = make_sampler(self.sampler, spp, randomizations=1)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         result = renderer.render(self.scene, spp=None if sampler else spp, seed=self.seed + spp,
                                  integrator=self.name, threads=self.threads,
                                  backend=self.backend, sampler=sampler, **self.params)
         wall = time.perf_counter() - t0
+        # this process's CPU seconds count the render only when it runs on this process's
+        # threads (worker processes and a cluster keep theirs)
+        in_process = self.backend is None or self.backend.name == "threads"
+        self.cores_used = (time.process_time() - c0) / wall if in_process else float("nan")
         self.spp = int(result.stats["spp"])
         # Embree's seconds over the workers' wall seconds: how much of the render is ray queries
         self.embree_share = float(result.stats.get("embree_share", float("nan")))
@@ -116,10 +124,11 @@ class _Mitsuba:
 
     def run(self, spp: int):
         self.mi.set_variant(self.variant)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         image = np.array(self.mi.render(self.mi_scene, spp=spp, seed=self.seed + spp),
                          dtype=np.float32)[..., :3]
         wall = time.perf_counter() - t0
+        self.cores_used = (time.process_time() - c0) / wall    # its threads are this process's
         # Mitsuba rounds the count for its stratified samplers, as ours does
         self.spp = int(self.mi_scene.sensors()[0].sampler().sample_count())
         self.embree_share = float("nan")      # Mitsuba does not report it
@@ -174,7 +183,7 @@ def run_bench(scene, reference: np.ndarray, integrators=("path",), ladder=DEFAUL
                 err = _errors(image, reference, mask)
                 row = {"curve": runner.curve, **runner.row(), "spp": runner.spp, "time_s": wall,
                        "samples_per_s": samples / wall, "rays_per_s": rays / wall,
-                       "embree_share": runner.embree_share,
+                       "embree_share": runner.embree_share, "cores_used": runner.cores_used,
                        **{k: v for k, v in err.items() if not k.startswith("_")},
                        "efficiency": 1.0 / (err["_mse"] * wall) if err["_mse"] > 0 else math.inf}
                 rows.append(row)
@@ -430,6 +439,8 @@ def cmd_bench(args) -> int:
         print(line)
     if args.target_rmse:
         print(target_table(rows, args.target_rmse))
+    for line in contended_report(rows):
+        print(line)
     load_after = os.getloadavg()
     print(f"load average (1, 5, 15 min) before {', '.join(f'{x:.2f}' for x in load_before)}; "
           f"after {', '.join(f'{x:.2f}' for x in load_after)}; the bench took "

@@ -9,13 +9,17 @@ import math
 
 import numpy as np
 
-__all__ = ["COLUMNS", "time_to_reach", "crossing_report", "target_table", "format_table",
-           "write_csv", "plot_bench"]
+__all__ = ["COLUMNS", "time_to_reach", "crossing_report", "target_table", "contended_rungs",
+           "contended_report", "format_table", "write_csv", "plot_bench"]
 
 #: the columns of the table and of the CSV file, in order
 COLUMNS = ("curve", "renderer", "integrator", "variant", "sampler", "spp", "time_s",
-           "samples_per_s", "rays_per_s", "embree_share", "rmse", "relmse", "ssim", "rmse_masked",
-           "efficiency")
+           "samples_per_s", "rays_per_s", "embree_share", "cores_used", "rmse", "relmse", "ssim",
+           "rmse_masked", "efficiency")
+
+#: a rung whose render used less than this fraction of the cores its curve used at a cheaper
+#: rung ran beside something else (`contended_rungs`)
+CONTENDED = 0.8
 
 
 def time_to_reach(times, errors, target: float, extrapolate: bool = False,
@@ -176,6 +180,43 @@ def _fmt(value, key: str) -> str:
     if key in ("samples_per_s", "rays_per_s"):
         return f"{value / 1e6:.3g}M"
     return f"{value:.4g}"
+
+
+def contended_rungs(rows, fraction: float = CONTENDED) -> list[tuple[dict, float]]:
+    """The rows whose render ran on fewer cores than its curve managed at a cheaper rung, each
+    with that figure: [(row, best cores_used at or below its spp)].
+
+    cores_used is the process's CPU seconds over the render's wall seconds. A renderer's own
+    parallelism (its threads, its serial parts, how many chunks a render splits into) does not
+    fall as a curve's sample count grows; when another process takes cores from it, its CPU
+    seconds stay and its wall seconds grow, so the ratio falls. A row is flagged when its
+    cores_used is below `fraction` of the highest among its curve's rungs of at most its spp.
+    The cheapest rung of a curve has nothing to be compared with and is never flagged, nor are
+    rows without the figure (NaN: renders in worker processes).
+    """
+    flagged = []
+    for r in rows:
+        c = r.get("cores_used", math.nan)
+        if c != c:
+            continue
+        below = [o["cores_used"] for o in rows if o["curve"] == r["curve"]
+                 and o["spp"] <= r["spp"] and o.get("cores_used", math.nan) == o.get("cores_used")]
+        if c < fraction * max(below):
+            flagged.append((r, max(below)))
+    return flagged
+
+
+def contended_report(rows, fraction: float = CONTENDED) -> list[str]:
+    """Lines naming the contended rungs (`contended_rungs`), none when there are none: their
+    times measure the machine's load as much as the renderer."""
+    flagged = contended_rungs(rows, fraction)
+    if not flagged:
+        return []
+    lines = [f"contended rungs (fewer cores than the same curve used at a cheaper rung, below "
+             f"{fraction:g} of it: something else took CPU; rerun them before quoting their times):"]
+    lines += [f"  {r['curve']} {r['spp']} spp: {r['cores_used']:.2f} cores of {best:.2f}, "
+              f"{r['time_s']:.3g} s" for r, best in flagged]
+    return lines
 
 
 def format_table(rows) -> str:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import importlib.util
 import math
+import os
 
 import numpy as np
 import pytest
@@ -47,6 +48,29 @@ def test_rows_have_every_column_and_consistent_values(rows):
         assert -1 <= r["ssim"] <= 1 and r["relmse"] > 0
         # Embree's share of our wall time: ray queries are part of every render, never all of it
         assert 0 < r["embree_share"] < 1
+        # CPU seconds over wall seconds of a render on this process's threads: some, at most
+        # every core of the machine
+        assert 0 < r["cores_used"] <= os.cpu_count() * 1.05
+
+
+def test_a_rung_that_ran_on_fewer_cores_than_its_curve_is_flagged():
+    rows = [{"curve": "ours path", "spp": 16, "cores_used": 1.90, "time_s": 2.6},
+            {"curve": "ours path", "spp": 64, "cores_used": 1.10, "time_s": 21.0},
+            {"curve": "ours path", "spp": 256, "cores_used": 1.86, "time_s": 46.0},
+            # one chunk at 1 spp runs on one core: parallelism that grows with spp is no load
+            {"curve": "chunks", "spp": 1, "cores_used": 1.00, "time_s": 0.2},
+            {"curve": "chunks", "spp": 4, "cores_used": 1.80, "time_s": 0.5},
+            # a renderer that uses one core at every rung is not contended
+            {"curve": "serial", "spp": 16, "cores_used": 0.97, "time_s": 5.0},
+            {"curve": "serial", "spp": 64, "cores_used": 0.93, "time_s": 20.0},
+            # no figure (worker processes): never flagged
+            {"curve": "workers", "spp": 16, "cores_used": math.nan, "time_s": 1.0},
+            {"curve": "workers", "spp": 64, "cores_used": math.nan, "time_s": 4.0}]
+    flagged = bench_curves.contended_rungs(rows)
+    assert [(r["curve"], r["spp"], best) for r, best in flagged] == [("ours path", 64, 1.90)]
+    report = bench_curves.contended_report(rows)
+    assert len(report) == 2 and "ours path 64 spp: 1.10 cores of 1.90" in report[1]
+    assert bench_curves.contended_report(rows[2:]) == []
 
 
 def test_table_and_csv_list_the_columns(rows, tmp_path):
