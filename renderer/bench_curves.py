@@ -196,14 +196,19 @@ def contended_rungs(rows, fraction: float = CONTENDED) -> list[tuple[dict, float
     """
     flagged = []
     for r in rows:
-        c = r.get("cores_used", math.nan)
-        if c != c:
+        if math.isnan(_cores(r)):
             continue
-        below = [o["cores_used"] for o in rows if o["curve"] == r["curve"]
-                 and o["spp"] <= r["spp"] and o.get("cores_used", math.nan) == o.get("cores_used")]
-        if c < fraction * max(below):
-            flagged.append((r, max(below)))
+        cheaper = [_cores(o) for o in rows if o["curve"] == r["curve"] and o["spp"] <= r["spp"]]
+        best = max(c for c in cheaper if not math.isnan(c))     # r itself is among them
+        if _cores(r) < fraction * best:
+            flagged.append((r, best))
     return flagged
+
+
+def _cores(row) -> float:
+    """A row's cores_used, NaN where it has none (renders in worker processes)."""
+    value = row.get("cores_used")
+    return math.nan if value is None else float(value)
 
 
 def contended_report(rows, fraction: float = CONTENDED) -> list[str]:
