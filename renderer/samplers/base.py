@@ -86,6 +86,14 @@ class SampleStream:
         self.dimension += 1
         return self.sampler.sample_2d(j, key, d)
 
+    def next_1d_2d(self, lanes: np.ndarray | None = None) -> np.ndarray:
+        """`next_1d` then `next_2d` (the same numbers), stacked: (3, m) float32, drawn into one
+        block (a sampler that can writes its rows in place: no copy that stacks them)."""
+        j, key = self._lanes(lanes)
+        d = self.dimension
+        self.dimension += 2
+        return self.sampler.sample_1d_2d(j, key, d, np.empty((3, j.size), np.float32))
+
 
 class IndependentStream:
     """Independent uniform numbers from one numpy Generator, drawn in call order.
@@ -265,6 +273,13 @@ class Sampler:
     def sample_2d(self, j: np.ndarray, key: np.ndarray, d: int) -> np.ndarray:
         raise NotImplementedError
 
+    def sample_1d_2d(self, j: np.ndarray, key: np.ndarray, d: int, out: np.ndarray) -> np.ndarray:
+        """Dimension d's 1D draw in out[0] and dimension d + 1's 2D draw in out[1:], out (3, m)
+        float32 (a sampler that can write its draws in place overrides this)."""
+        out[0] = self.sample_1d(j, key, d)
+        out[1:] = self.sample_2d(j, key, d + 1)
+        return out
+
 
 def unit(x: np.ndarray) -> np.ndarray:
     """float32 values clamped below 1 (stratum + jitter divided by the strata may round to 1).
@@ -282,9 +297,10 @@ def draw_1d_2d(source, lanes, n: int) -> np.ndarray:
     """A 1D draw (a discrete choice: a lobe, a light) then a 2D draw (a point), stacked: (3, n).
 
     From a Generator this is exactly `rng.random((3, n), np.float32)` (rows in order), which a
-    stream of independent numbers draws in one call (`IndependentStream.next_1d_2d`)."""
+    stream of independent numbers draws in one call (`IndependentStream.next_1d_2d`); a
+    sampler's stream draws into one block (`SampleStream.next_1d_2d`)."""
     s = as_stream(source, n)
-    if isinstance(s, IndependentStream):
+    if isinstance(s, (IndependentStream, SampleStream)):
         return s.next_1d_2d(lanes)
     return np.concatenate([s.next_1d(lanes)[None], s.next_2d(lanes)])
 

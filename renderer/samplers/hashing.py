@@ -75,13 +75,25 @@ def to_unit_float(x: np.ndarray) -> np.ndarray:
     return f
 
 
+def to_unit_float_into(x: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """`to_unit_float` written into the float32 array out, overwriting x (a uint32 array of its
+    own): the top 24 bits converted and scaled in one pass (exact: they fit float32's
+    significand), at most (2^24 − 1)/2^24, so no clamp below 1 is needed."""
+    x >>= U32(8)
+    return np.multiply(x, _INV_2_24, out=out, dtype=np.float32, casting="unsafe")
+
+
 def reverse_bits(x: np.ndarray) -> np.ndarray:
     """Reverse the 32 bits of each value (the base-2 radical inverse as a fixed-point number).
 
     Swap neighbouring bits, pairs and nibbles inside each byte, then reverse the byte order.
     Returns a new array (in place on a copy, through one scratch array).
     """
-    x = np.array(x, U32)
+    return reverse_bits_inplace(np.array(x, U32))
+
+
+def reverse_bits_inplace(x: np.ndarray) -> np.ndarray:
+    """`reverse_bits` overwriting x, a uint32 array of its own (through one scratch array)."""
     t = np.empty_like(x)
     for shift, mask in ((1, 0x55555555), (2, 0x33333333), (4, 0x0F0F0F0F)):
         m = U32(mask)
@@ -209,8 +221,13 @@ def permute(i: np.ndarray, n: int, key: np.ndarray) -> np.ndarray:
 def scramble_reversed(v: np.ndarray, key) -> np.ndarray:
     """Burley's hash on bit-reversed values v: each bit flipped by a hash of the bits below it
     (multiplications carry information only from low bits to high bits). Returns a new array."""
+    return scramble_reversed_inplace(np.array(v, U32), key)
+
+
+def scramble_reversed_inplace(v: np.ndarray, key) -> np.ndarray:
+    """`scramble_reversed` overwriting v, a uint32 array of its own; key: one value, or an array
+    of v's shape (through one scratch array)."""
     key = np.asarray(key, U32)
-    v = np.array(v, U32)
     t = np.empty_like(v)
     v ^= np.multiply(v, U32(0x3D20ADEA), out=t)
     v += key

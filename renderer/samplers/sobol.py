@@ -27,8 +27,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Sampler, unit
-from .hashing import U32, combine, mix_scalar, reverse_bits, scramble_reversed, to_unit_float
+from .base import Sampler
+from .hashing import (U32, combine, mix_scalar, reverse_bits, reverse_bits_inplace,
+                      scramble_reversed_inplace, to_unit_float_into)
 from .sequences import sobol_second
 
 
@@ -59,6 +60,8 @@ class SobolSampler(Sampler):
         s = reverse_bits(u) >> U32(32 - k) if k else u
         self.x_rev = s.astype(U32)                      # reverse(van der Corput(s)) = s
         self.y_rev = reverse_bits(sobol_second(s))
+        # both tables side by side: a 2D draw gathers its two coordinates in one call
+        self.xy_rev = np.stack([self.x_rev, self.y_rev])
         self.j_shift = U32(32 - k) if k else None
         # the 32-bit reversal of every point index j < 2^k (a gather is cheaper than reversing)
         self.j_rev = reverse_bits(np.arange(1 << k, dtype=U32))
@@ -73,21 +76,37 @@ class SobolSampler(Sampler):
             return np.zeros(j.shape, U32)
         j_rev = (np.take(self.j_rev, j, mode="clip") if j.size and int(j.max()) < self.j_rev.size
                  else reverse_bits(j))
-        u = scramble_reversed(j_rev, combine(kd, 0x91))
+        u = scramble_reversed_inplace(j_rev, combine(kd, 0x91))
         u >>= self.j_shift
         return u
 
-    def _coordinate(self, table, u, key):
+    @staticmethod
+    def _coordinates(v, keys, out):
+        """Owen-scramble the gathered reversed coordinates v with their keys (both of out's
+        shape, uint32, overwritten) and write them to out as float32 in [0, 1)."""
+        scramble_reversed_inplace(v, keys)
+        return to_unit_float_into(reverse_bits_inplace(v), out)
+
+    def sample_1d(self, j, key, d, out=None):
+        """(m,) float32, written into out when given."""
+        kd = combine(key, mix_scalar(d, 0x90))
+        u = self._index(j, kd)
+        out = np.empty(kd.shape, np.float32) if out is None else out
         # u < 2^k, the table's size: no bounds check needed
-        return to_unit_float(reverse_bits(scramble_reversed(np.take(table, u, mode="clip"), key)))
+        return self._coordinates(np.take(self.x_rev, u, mode="clip"), combine(kd, 0x92), out)
 
-    def sample_1d(self, j, key, d):
+    def sample_2d(self, j, key, d, out=None):
+        """(2, m) float32, written into out when given."""
         kd = combine(key, mix_scalar(d, 0x90))
         u = self._index(j, kd)
-        return unit(self._coordinate(self.x_rev, u, combine(kd, 0x92)))
+        out = np.empty((2,) + kd.shape, np.float32) if out is None else out
+        # one coordinate at a time: a chunk's arrays stay in the processor's cache
+        for row, salt in ((0, 0x93), (1, 0x94)):
+            self._coordinates(np.take(self.xy_rev[row], u, mode="clip"), combine(kd, salt), out[row])
+        return out
 
-    def sample_2d(self, j, key, d):
-        kd = combine(key, mix_scalar(d, 0x90))
-        u = self._index(j, kd)
-        return unit(np.stack([self._coordinate(self.x_rev, u, combine(kd, 0x93)),
-                              self._coordinate(self.y_rev, u, combine(kd, 0x94))]))
+    def sample_1d_2d(self, j, key, d, out):
+        """Dimension d's 1D draw and dimension d + 1's 2D draw written into out's rows (3, m)."""
+        self.sample_1d(j, key, d, out[0])
+        self.sample_2d(j, key, d + 1, out[1:])
+        return out

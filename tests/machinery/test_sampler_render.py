@@ -177,3 +177,25 @@ def test_an_independent_stream_draws_a_1d_and_a_2d_number_in_one_call_as_in_two(
         assert np.array_equal(got, expected) and got.dtype == np.float32
         assert one.dimension == two.dimension
         assert np.array_equal(one.next_2d(), two.next_2d())
+
+
+@pytest.mark.parametrize("name", ["sobol", "stratified", "multijitter", "ldsampler", "orthogonal"])
+def test_a_samplers_stream_draws_a_1d_and_a_2d_number_into_one_block_as_in_two(name):
+    """`draw_1d_2d` on a sampler's stream (`SampleStream.next_1d_2d`, which sobol writes row by
+    row in place) gives the numbers of `next_1d` then `next_2d` stacked, bit for bit, on all
+    lanes and on a subset, and the dimensions after it are the same."""
+    from renderer.samplers import draw_1d_2d
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sampler = make_sampler(name, 16)
+    index = np.arange(5000, 5000 + 3000)
+    one, two = (sampler.stream(index, 700, 3) for _ in range(2))
+    for lanes in (None, np.arange(3000)[::3]):
+        one.next_2d(lanes), two.next_2d(lanes)
+        k = 3000 if lanes is None else lanes.size
+        got = draw_1d_2d(one, lanes, k)
+        expected = np.concatenate([two.next_1d(lanes)[None], two.next_2d(lanes)])
+        assert np.array_equal(got, expected) and got.dtype == np.float32 and got.shape == (3, k)
+        assert one.dimension == two.dimension
+        assert np.array_equal(one.next_1d(lanes), two.next_1d(lanes))
