@@ -107,6 +107,14 @@ class MicrofacetDistribution:
     within 0.35 % of the exact G1, for comparisons digit for digit); GGX's G1 is always exact.
     """
 
+    #: a gathered distribution's per-ray π α_u α_v and its precision (see `gather`); None for
+    #: one distribution, whose D computes π α_u α_v from its numbers
+    pi_alpha_uv = None
+    gathered_dtype = None
+    #: a gathered distribution's per-ray α_u, α_v in float64 (the members' numbers exactly),
+    #: for the float64 steps of a float32 batch (Beckmann's visible slopes)
+    alpha_u64 = alpha_v64 = None
+
     def __init__(self, kind: str = "beckmann", alpha_u: float = 0.1, alpha_v: float | None = None,
                  beckmann_g1: str = "exact"):
         kind = str(kind).lower()
@@ -131,6 +139,8 @@ class MicrofacetDistribution:
         """The precision the BSDFs evaluate this distribution in: float32, or float64 when its
         narrowest roughness is below `FLOAT32_ALPHA_MIN` (float32's rounding of the half vector
         would then move D by more than ~5e-6 of itself)."""
+        if self.gathered_dtype is not None:
+            return self.gathered_dtype
         a_u, a_v = self.alpha_u, self.alpha_v
         # the constructor's roughnesses are floats (asked for several times per call of a BSDF:
         # np.min of a float costs a few microseconds); with_alpha's are arrays
@@ -152,6 +162,41 @@ class MicrofacetDistribution:
         alpha_v = alpha_u if alpha_v is None else alpha_v
         d.alpha_u = np.maximum(np.asarray(alpha_u, np.float64), ALPHA_MIN)
         d.alpha_v = np.maximum(np.asarray(alpha_v, np.float64), ALPHA_MIN)
+        d.pi_alpha_uv = d.gathered_dtype = d.alpha_u64 = d.alpha_v64 = None
+        return d
+
+    @staticmethod
+    def gather(distributions: list, which: np.ndarray) -> "MicrofacetDistribution":
+        """One distribution whose roughness for ray j is that of `distributions[which[j]]`
+        (which (n,): positions into the list, the dispatch's groups). The distributions share
+        kind, G1 and `dtype`; the per-ray α_u, α_v and π α_u α_v are arrays of that precision,
+        each the float32 (float64) rounding of the member's own number, so that every ray
+        computes what its own distribution computes, to the bit."""
+        d = copy.copy(distributions[0])
+        dtype = d.dtype
+
+        def per_ray(values):
+            return np.take(np.array(values, dtype), which, mode="clip")
+
+        d.alpha_u = per_ray([x.alpha_u for x in distributions])
+        d.alpha_v = per_ray([x.alpha_v for x in distributions])
+        # D's normalisation as the members round it: π α_u α_v in float64, then to dtype
+        d.pi_alpha_uv = per_ray([np.pi * x.alpha_u * x.alpha_v for x in distributions])
+        d.gathered_dtype = dtype
+        d.alpha_u64 = np.take(np.array([x.alpha_u for x in distributions]), which, mode="clip")
+        d.alpha_v64 = np.take(np.array([x.alpha_v for x in distributions]), which, mode="clip")
+        return d
+
+    def take(self, rays: np.ndarray) -> "MicrofacetDistribution":
+        """The distribution of the rays `rays` (indices) of a batch: itself when its roughness
+        is one number, otherwise a copy with the per-ray arrays of those rays."""
+        if np.ndim(self.alpha_u) == 0 and np.ndim(self.alpha_v) == 0:
+            return self
+        d = copy.copy(self)
+        for name in ("alpha_u", "alpha_v", "pi_alpha_uv", "alpha_u64", "alpha_v64"):
+            value = getattr(self, name)
+            if value is not None and np.ndim(value) > 0:
+                setattr(d, name, np.take(value, rays, mode="clip"))
         return d
 
     # -----------------------------------------------------------------------------------------
@@ -165,16 +210,17 @@ class MicrofacetDistribution:
 
     def _D(self, m: np.ndarray) -> np.ndarray:
         au, av = self.alpha_u, self.alpha_v
+        norm = np.pi * au * av if self.pi_alpha_uv is None else self.pi_alpha_uv
         cos2 = m[2] * m[2]
         # the squared slope in the stretched frame: tan²θ_m weighted per axis by 1/α²
         sx, sy = m[0] / au, m[1] / av
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if self.kind == "beckmann":
                 # Gaussian slopes: exp(−tan²θ/α²) over the Jacobian cos⁴θ from slopes to normals
-                d = np.exp(-(sx * sx + sy * sy) / cos2) / (np.pi * au * av * cos2 * cos2)
+                d = np.exp(-(sx * sx + sy * sy) / cos2) / (norm * cos2 * cos2)
             else:
                 t = sx * sx + sy * sy + cos2
-                d = 1.0 / (np.pi * au * av * t * t)
+                d = 1.0 / (norm * t * t)
         # below the surface (and at the horizon, where the formulas give 0/0) there are no
         # facets; like Mitsuba, densities with D cos θ_m ≤ 1e-20 are flushed to 0, so that the
         # float32 results of eval and pdf (both ∝ D) become 0 together instead of one of them
@@ -268,7 +314,11 @@ class MicrofacetDistribution:
         Stretching back multiplies the slopes by (α_u, α_v); a facet with slopes (x, y) has the
         normal (−x, −y, 1) / |(−x, −y, 1)|.
         """
-        x, y = self.alpha_u * sx, self.alpha_v * sy
+        au, av = self.alpha_u, self.alpha_v
+        if self.alpha_u64 is not None and np.result_type(sx, sy) == np.float64:
+            # a gathered float32 batch's float64 slopes: its members multiply by their own α
+            au, av = self.alpha_u64, self.alpha_v64
+        x, y = au * sx, av * sy
         return _normalize(np.stack([-x, -y, np.ones_like(x)]))
 
     # -----------------------------------------------------------------------------------------

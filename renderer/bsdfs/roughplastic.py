@@ -27,6 +27,7 @@ p_s D_wo(h) / (4 wo·h) + p_d cos θ_i / π and the weight is f cos θ_i / pdf o
 """
 from __future__ import annotations
 
+import copy
 from functools import lru_cache
 
 import numpy as np
@@ -147,9 +148,11 @@ def rough_reflectance(kind: str, alpha: float, eta: float, beckmann_g1: str = "e
     return (F * d._G1(wr, m)).reshape(TABLE_SIZE, -1) @ weights
 
 
-def lookup_table(table: np.ndarray, cos_theta: np.ndarray) -> np.ndarray:
+def lookup_table(table: np.ndarray, cos_theta: np.ndarray, rows=None) -> np.ndarray:
     """Linear interpolation of a TABLE_SIZE table over [0, 1] at cos θ (n,), in the precision
-    of cos θ (float32 for the renderer's batches, float64 otherwise)."""
+    of cos θ (float32 for the renderer's batches, float64 otherwise). rows (n,) intp, optional:
+    per-ray offsets into several tables laid end to end (table (k·TABLE_SIZE,), the offset of
+    table r is r·TABLE_SIZE: a gathered batch of coatings)."""
     dtype = np.float32 if np.asarray(cos_theta).dtype == np.float32 else np.float64
     # clamped to [0, 1] (np.clip's wrapper costs more than the two ufuncs on small batches)
     x = np.minimum(np.maximum(np.asarray(cos_theta, dtype), 0.0), 1.0) * (TABLE_SIZE - 1)
@@ -159,6 +162,8 @@ def lookup_table(table: np.ndarray, cos_theta: np.ndarray) -> np.ndarray:
     below = np.minimum(np.floor(x), TABLE_SIZE - 2)
     i = below.astype(np.intp)
     f = x - below
+    if rows is not None:
+        i += rows
     return np.take(table, i) * (1 - f) + np.take(table[1:], i) * f
 
 
@@ -179,6 +184,10 @@ class RoughPlastic(CoatedBase, BSDF):
     """
 
     flags = BSDFFlags.DIFFUSE | BSDFFlags.GLOSSY
+    #: a gathered batch's per-ray parameters (`gather`); None for one coating, which computes
+    #: them from its own numbers: table offsets (n,), ρ/(1 − R_int) and the specular
+    #: reflectance (3, n), the lobe weights (w_s, 1 − w_s) (n,) each, ρ (3, n) for the AOV
+    _table_rows = _albedo_rays = _specular_rays = _lobe_weights = _reflectance_rays = None
 
     def __init__(self, distribution="beckmann", alpha=0.1, int_ior="polypropylene", ext_ior="air",
                  diffuse_reflectance=0.5, specular_reflectance=1.0, nonlinear=False,
@@ -196,6 +205,40 @@ class RoughPlastic(CoatedBase, BSDF):
         mu = np.maximum(1e-6, np.linspace(0.0, 1.0, TABLE_SIZE))
         # cosine-weighted hemispherical average of what the underside reflects back
         self.internal_reflectance = float(2 * np.mean(r_int * mu))
+
+    def batch_key(self):
+        """Coatings with constant reflectances, the same distribution kind, precision, IOR and
+        options are shaded in one call (their α, tables and reflectances per ray)."""
+        if not (self.diffuse_reflectance.is_constant and self.specular_reflectance.is_constant):
+            return None
+        d = self.distribution
+        return ("roughplastic", d.kind, d.beckmann_g1, d.dtype, self.eta, self.nonlinear,
+                self.sample_visible)
+
+    @staticmethod
+    def gather(bsdfs, which):
+        """One RoughPlastic whose parameters for ray j are those of `bsdfs[which[j]]` (bsdfs of
+        one `batch_key`): each per-ray number is the one its own coating computes with, in the
+        same precision, so that every ray's result is the same to the bit."""
+        out = copy.copy(bsdfs[0])
+        dtype = out.distribution.dtype
+
+        def per_ray(values):
+            return np.take(np.asarray(values, dtype), which, axis=-1, mode="clip")
+
+        out.distribution = MicrofacetDistribution.gather([b.distribution for b in bsdfs], which)
+        out._transmittance = np.concatenate([b._transmittance for b in bsdfs])
+        out._table_rows = np.take(np.arange(len(bsdfs)) * TABLE_SIZE, which, mode="clip")
+        out._albedo_rays = per_ray(np.concatenate(
+            [b._diffuse_albedo(None, b.internal_reflectance) for b in bsdfs], 1))
+        out._specular_rays = per_ray(np.concatenate([b.specular_reflectance.eval(None) for b in bsdfs], 1))
+        out._reflectance_rays = per_ray(np.concatenate([b.diffuse_reflectance.eval(None) for b in bsdfs], 1))
+        out._lobe_weights = (per_ray([b.specular_sampling_weight for b in bsdfs]),
+                             per_ray([1 - b.specular_sampling_weight for b in bsdfs]))
+        return out
+
+    def albedo(self):
+        return super().albedo() if self._reflectance_rays is None else self._reflectance_rays
 
     def __repr__(self):
         d = self.distribution
@@ -230,17 +273,23 @@ class RoughPlastic(CoatedBase, BSDF):
         with np.errstate(divide="ignore", invalid="ignore"):
             spec = F * D * g1_o * d._G1(wi, h) / (4 * wo[2] * wi[2])
         if t_o is None:
-            t_o = lookup_table(self._transmittance, wo[2])
-        t_i = lookup_table(self._transmittance, wi[2])
-        diffuse = self._diffuse_albedo(uv, self.internal_reflectance) * (
-            t_o * t_i / (self.eta * self.eta * np.pi))
-        specular = self.specular_reflectance.eval(uv) * spec
+            t_o = lookup_table(self._transmittance, wo[2], self._table_rows)
+        t_i = lookup_table(self._transmittance, wi[2], self._table_rows)
+        albedo = self._diffuse_albedo(uv, self.internal_reflectance) if self._albedo_rays is None \
+            else self._albedo_rays
+        diffuse = albedo * (t_o * t_i / (self.eta * self.eta * np.pi))
+        specular = (self.specular_reflectance.eval(uv) if self._specular_rays is None
+                    else self._specular_rays) * spec
         return specular, diffuse, D, g1_o, dot, h[2], t_o
 
     def _lobe_probabilities(self, t_o):
-        ws = self.specular_sampling_weight
+        if self._lobe_weights is None:
+            ws = self.specular_sampling_weight
+            wd = 1 - ws
+        else:
+            ws, wd = self._lobe_weights
         p_s = (1 - t_o) * ws
-        p_d = t_o * (1 - ws)
+        p_d = t_o * wd
         total = p_s + p_d
         return p_s / total, p_d / total
 
@@ -285,7 +334,7 @@ class RoughPlastic(CoatedBase, BSDF):
         uv = lookup_at(hit)
         d = self.distribution
         wo = np.asarray(wo, d.dtype)
-        t_o = lookup_table(self._transmittance, wo[2])
+        t_o = lookup_table(self._transmittance, wo[2], self._table_rows)
         lobes = self._lobe_probabilities(t_o)
         specular = np.flatnonzero(np.asarray(u_lobe) < lobes[0])
         # the diffuse lobe's cosine-weighted directions, replaced where the specular lobe was
@@ -294,7 +343,8 @@ class RoughPlastic(CoatedBase, BSDF):
         if specular.size:
             wo_s = np.take(wo, specular, axis=1)
             uu = _uniforms(np.take(u, specular, axis=1), d.dtype)
-            m = d._visible_normals(wo_s, uu) if self.sample_visible else d._normals(uu)
+            d_s = d.take(specular)
+            m = d_s._visible_normals(wo_s, uu) if self.sample_visible else d_s._normals(uu)
             # renormalised: float32 arithmetic leaves |wi| off 1 by a few 1e-7 (see roughconductor)
             wi_s = _normalize(2 * (wo_s[0] * m[0] + wo_s[1] * m[1] + wo_s[2] * m[2]) * m - wo_s)
             for row, value in zip(wi, wi_s):
