@@ -31,10 +31,14 @@ import numpy as np
 from ..accel import thread_counts as embree_counts
 from ..film import Film
 from .heap import keep_freed_memory
+from .stacked import StackedStream
 
 #: camera samples per chunk (and per wavefront, the batch one numpy call shades): large enough
 #: that numpy's per-call overhead is small, small enough that a wavefront's arrays stay in memory
 CHUNK = 1 << 16
+#: wavefronts traced as one batch (`render_chunks`, engine/stacked.py) by an integrator that allows
+#: it: the same samples and sums, with the fixed cost of each bounce shared by twice the lanes
+STACK = 2
 #: chunks per group of the reduction: a Dask worker adds a group's chunk sums before they travel
 #: to the client, which then receives one film per group instead of one per chunk
 GROUP = 8
@@ -147,14 +151,34 @@ def film_places(pixels: np.ndarray, first: int, n_pixels: int) -> np.ndarray:
     return places
 
 
-def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) -> ChunkSums:
+def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK,
+                 stack: int = STACK) -> ChunkSums:
     """Render the camera samples [start, stop) of `job` and return their film sums.
 
     A chunk longer than `wavefront` is traced as consecutive wavefronts cut at multiples of
     `wavefront`, each seeded by its own first sample and added to the chunk's film in order: the
     samples drawn do not depend on the chunk size, only the grouping of the float64 sums does.
-    A particle tracer's chunk is the light paths [start, stop), splatted into a film of the
-    whole image (see the module docstring), with the same wavefronts and streams.
+    Up to `stack` of them are traced as one batch (`render_chunks`). A particle tracer's chunk
+    is the light paths [start, stop), splatted into a film of the whole image (see the module
+    docstring), with the same wavefronts and streams.
+    """
+    return render_chunks(job, [(start, stop)], wavefront, stack)[0]
+
+
+def stacks(integrator) -> bool:
+    """Whether the integrator's radiance of a batch of wavefronts is that of each wavefront
+    alone (engine/stacked.py): it says so, and writes the camera's film (no splats)."""
+    return bool(getattr(integrator, "stacks_wavefronts", False)) and not getattr(integrator, "splats", False)
+
+
+def render_chunks(job: RenderJob, ranges: list[tuple[int, int]], wavefront: int = CHUNK,
+                  stack: int = STACK) -> list[ChunkSums]:
+    """`render_chunk` of each range (start, stop) of `ranges`, in order, with up to `stack`
+    consecutive wavefronts (of one chunk or of several) traced as one batch when the integrator
+    `stacks`: every sample, every chunk's film and the order of its adds are those of tracing
+    the wavefronts one by one, so the sums are the same bit for bit; only the fixed cost of a
+    bounce is shared. The chunks' seconds, CPU seconds, rays and Embree seconds, measured over
+    the whole call, are shared out in proportion to their samples.
     """
     # once per process: the bounces' temporaries reuse freed memory (heap.py), same numbers
     keep_freed_memory()
@@ -172,28 +196,51 @@ def render_chunk(job: RenderJob, start: int, stop: int, wavefront: int = CHUNK) 
     # the film keeps the sampler's variance groups apart (randomisations, or sobol's blocks)
     K = sampler.variance_groups
     splats = getattr(integrator, "splats", False)
-    if splats:
-        # a light path may land on any pixel: the film of the whole image
-        first = 0
-        film = Film(cam.width, cam.height, len(integrator.channels), K)
-    else:
-        # the chunk's own film over its m pixels, indexed from first_pixel
-        first = start % n_pixels
-        film = Film(min(stop - start, n_pixels), 1, len(integrator.channels), K)
-    for a, b, stream in wavefront_streams(job, sampler, start, stop, wavefront, n_pixels):
+    films, firsts = [], []
+    for start, stop in ranges:
         if splats:
-            path, pixels, values = integrator.splat(scene, stream, b - a)
-            film.add_splats(b - a, path, pixels, values, stream.group)
+            # a light path may land on any pixel: the film of the whole image
+            firsts.append(0)
+            films.append(Film(cam.width, cam.height, len(integrator.channels), K))
         else:
-            pixels, o, d = cam.pixel_rays(stream, stream.pixel)
-            film.add(film_places(pixels, first, n_pixels), integrator.radiance(scene, o, d, stream),
-                     stream.group)
+            # the chunk's own film over its m pixels, indexed from first_pixel
+            firsts.append(start % n_pixels)
+            films.append(Film(min(stop - start, n_pixels), 1, len(integrator.channels), K))
+    waves = [(k, a, b, stream) for k, (start, stop) in enumerate(ranges)
+             for a, b, stream in wavefront_streams(job, sampler, start, stop, wavefront, n_pixels)]
+    per_batch = max(1, int(stack)) if stacks(integrator) else 1
+    for w in range(0, len(waves), per_batch):
+        batch = waves[w:w + per_batch]
+        if splats:
+            (k, a, b, stream), = batch
+            path, pixels, values = integrator.splat(scene, stream, b - a)
+            films[k].add_splats(b - a, path, pixels, values, stream.group)
+            continue
+        rays = [cam.pixel_rays(stream, stream.pixel) for _, _, _, stream in batch]
+        if len(batch) == 1:
+            (_, o, d), = rays
+            stream = batch[0][3]
+        else:
+            o = np.concatenate([r[1] for r in rays], axis=1)
+            d = np.concatenate([r[2] for r in rays], axis=1)
+            stream = StackedStream([wave[3] for wave in batch], [wave[2] - wave[1] for wave in batch])
+        values = integrator.radiance(scene, o, d, stream)
+        at = 0
+        for (k, a, b, part), (pixels, _, _) in zip(batch, rays):
+            films[k].add(film_places(pixels, firsts[k], n_pixels), values[:, at:at + b - a], part.group)
+            at += b - a
     rays1, embree1 = embree_counts()
-    return ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
-                     rays1 - rays0, embree1 - embree0,
-                     time.perf_counter() - t0, time.thread_time() - cpu0,
-                     film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None,
-                     splatted=splats, image_sum_sq=film.image_sum_sq if splats else None)
+    seconds, cpu_s = time.perf_counter() - t0, time.thread_time() - cpu0
+    total = sum(stop - start for start, stop in ranges)
+    shares = [(stop - start) / total for start, stop in ranges]
+    # the rays as whole numbers that add up to the call's count
+    ray_ends = [round((rays1 - rays0) * x) for x in np.cumsum(shares)]
+    ray_counts = np.diff([0] + ray_ends)
+    return [ChunkSums(start, stop, first, film.sum, film.sum_sq, film.count, film.non_finite,
+                      int(n_rays), (embree1 - embree0) * share, seconds * share, cpu_s * share,
+                      film.rep_sum if K > 1 else None, film.rep_count if K > 1 else None,
+                      splatted=splats, image_sum_sq=film.image_sum_sq if splats else None)
+            for (start, stop), first, film, share, n_rays in zip(ranges, firsts, films, shares, ray_counts)]
 
 
 def group_chunks(n_chunks: int, fan_in: int = GROUP) -> list[range]:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import queue
 import threading
 
-from .chunks import render_chunk
+from .chunks import STACK, render_chunk, render_chunks, stacks
 
 
 class ThreadBackend:
@@ -35,16 +35,35 @@ class ThreadBackend:
         results = queue.SimpleQueue()
         stop = threading.Event()
 
+        # chunks of a stacking integrator are taken up to STACK at a time and their wavefronts
+        # traced as one batch (`render_chunks`: the same sums as one by one), while the queue
+        # keeps as many for each other thread (the last chunks go one by one)
+        together = STACK if task is render_chunk and stacks(job.integrator) else 1
+
+        def take():
+            first = [todo.get_nowait()]
+            while len(first) < together and todo.qsize() >= (self.workers - 1) * (len(first) + 1):
+                try:
+                    first.append(todo.get_nowait())
+                except queue.Empty:
+                    break
+            return first
+
         def work():
             while not stop.is_set():
                 try:
-                    i = todo.get_nowait()
+                    taken = take()
                 except queue.Empty:
                     return
                 try:
-                    results.put((i, task(job, *ranges[i]), None))
+                    if len(taken) == 1:
+                        done = [task(job, *ranges[taken[0]])]
+                    else:
+                        done = render_chunks(job, [ranges[i] for i in taken])
+                    for i, sums in zip(taken, done):
+                        results.put((i, sums, None))
                 except BaseException as exc:  # handed to the caller, who raises it
-                    results.put((i, None, exc))
+                    results.put((taken[0], None, exc))
                     return
 
         for _ in range(min(self.workers, len(ranges))):

@@ -25,6 +25,9 @@ class PathIntegrator(Integrator):
 
     name = "path_bsdf"
     chapter = 7
+    #: every lane is shaded on its own and draws for increasing lanes: the engine may trace
+    #: several wavefronts as one batch (engine/stacked.py)
+    stacks_wavefronts = True
     defaults = {"max_depth": -1, "rr_depth": 5, "rr": "mitsuba", "hide_emitters": False}
 
     def radiance(self, scene, origins, directions, sampler):

@@ -48,6 +48,9 @@ class NEEPathIntegrator(Integrator):
                 "light_sampling": "auto",
                 "light_selection": "uniform"}
     heuristic = "none"
+    #: every lane is shaded on its own and draws for increasing lanes: the engine may trace
+    #: several wavefronts as one batch (engine/stacked.py)
+    stacks_wavefronts = True
     #: area-light sampling for integrators built on this one that do not list it (direct)
     light_sampling = "auto"
 

@@ -113,6 +113,8 @@ class VolPathIntegrator(MISPathIntegrator):
 
     name = "volpath"
     chapter = 8
+    #: its steps set the stream's dimension (`_StepStream`): one stream per batch
+    stacks_wavefronts = False
     #: spectral MIS over the colour channels' free-flight densities (volpathmis)
     spectral_mis = False
 

@@ -298,9 +298,10 @@ def draw_1d_2d(source, lanes, n: int) -> np.ndarray:
 
     From a Generator this is exactly `rng.random((3, n), np.float32)` (rows in order), which a
     stream of independent numbers draws in one call (`IndependentStream.next_1d_2d`); a
-    sampler's stream draws into one block (`SampleStream.next_1d_2d`)."""
+    sampler's stream draws into one block (`SampleStream.next_1d_2d`), and the engine's batch of
+    wavefronts hands the draw to theirs (engine/stacked.py)."""
     s = as_stream(source, n)
-    if isinstance(s, (IndependentStream, SampleStream)):
+    if hasattr(type(s), "next_1d_2d"):
         return s.next_1d_2d(lanes)
     return np.concatenate([s.next_1d(lanes)[None], s.next_2d(lanes)])
 

@@ -88,6 +88,9 @@ class _WideRange(Integrator):
 
 def test_dask_gives_the_image_of_threads_bit_for_bit(local_cluster):
     scene, integrator = _box(), make_integrator("path")
+    # threads trace one chunk at a time, as the Dask workers do, so that the ray counts agree
+    # (chunks traced together may trace a few rays of ended paths; the image is the same)
+    integrator.stacks_wavefronts = False
     local = render_samples(scene, integrator, spp=4, seed=3, chunk=1000, backend=ThreadBackend(2))
     dask = render_samples(scene, integrator, spp=4, seed=3, chunk=1000, backend=local_cluster)
     assert dask.stats["backend"].startswith("Dask, 2 workers") and dask.stats["chunks"] == 5
@@ -220,6 +223,8 @@ def test_a_multithreaded_worker_counts_its_rays_exactly():
     backend = DaskBackend(cluster.scheduler_address)
     try:
         scene, integrator = _box(), make_integrator("path")
+        # one chunk at a time on the threads too, so that the ray counts agree
+        integrator.stacks_wavefronts = False
         dask = render_samples(scene, integrator, spp=8, seed=6, chunk=1024, backend=backend)
         local = render_samples(scene, integrator, spp=8, seed=6, chunk=1024,
                                backend=ThreadBackend(1))

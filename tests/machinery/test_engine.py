@@ -151,7 +151,12 @@ def test_processes_give_the_image_of_threads_bit_for_bit():
     assert procs.stats["backend"] == "2 processes" and procs.stats["chunks"] == 3
     np.testing.assert_array_equal(threads.image, procs.image)
     np.testing.assert_array_equal(threads.variance, procs.variance)
-    # the workers count their own rays: the same number as the threads sharing one scene
+    # the workers count their own rays: the same number as the threads sharing one scene, when
+    # these trace one chunk at a time too (chunks traced together may trace a few rays of ended
+    # paths, `BouncePlan.carry`)
+    integrator.stacks_wavefronts = False
+    threads = render_samples(scene, integrator, spp=4, seed=9, chunk=1500,
+                             backend=ThreadBackend(2))
     assert procs.stats["rays"] == threads.stats["rays"]
 
 
@@ -196,10 +201,13 @@ def test_each_chunk_counts_its_own_rays_while_other_threads_trace():
     """Three threads trace chunks of one scene at once: the chunks' own ray counts add up to
     the scene's total, none counts another's rays."""
     scene = _box(16)
-    result = render_samples(scene, make_integrator("path"), spp=16, seed=3, chunk=256,
+    # one chunk at a time (chunks traced together may trace a few rays of ended paths)
+    integrator = make_integrator("path")
+    integrator.stacks_wavefronts = False
+    result = render_samples(scene, integrator, spp=16, seed=3, chunk=256,
                             backend=ThreadBackend(3))
     scene.build()
-    job = RenderJob(scene, make_integrator("path"), seed=3)
+    job = RenderJob(scene, integrator, seed=3)
     alone = sum(render_chunk(job, a, b).rays for a, b in split_ranges(16 * 256, chunk=256))
     assert result.stats["rays"] == alone
 
