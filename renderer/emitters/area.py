@@ -6,15 +6,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..accel import barycentric_error
+from ..accel import barycentric_error, gamma
 from ..frame import dot
 from ..registry import register
 from ..sampling import uniform_triangle_barycentric
 from ..scene.export import rgb
 from ..textures.base import ConstantTexture, Texture, texture_to_mitsuba
-from .base import DirectionSample, Emitter, EmitterFlags, EmitterRay, SurfacePoints, surface_points
+from .base import (DirectionSample, Emitter, EmitterFlags, EmitterRay, SurfacePoints,
+                   surface_points)
 from . import solid_angle
-from .emitter_shapes import EmitterShapes
+from .emitter_shapes import RECTANGLE, EmitterShapes
 from .uv_sampling import UVPointSampler, tiles_unit_square, uv_triangles
 
 
@@ -51,6 +52,57 @@ class EmitterTriangles:
         self.smooth = bool(scene.tri_smooth[order].any())
         #: the rectangles and spheres among the emitters (solid-angle sampling takes them whole)
         self.shapes = EmitterShapes(scene, lambda e: order[self.first[e]:self.last[e] + 1])
+        self._parallelograms(scene)
+
+    def _parallelograms(self, scene):
+        """The emitters whose points are drawn on their rectangle directly (`parallelogram_points`):
+        `parallelogram` (E,) bool, the untextured rectangles of flat triangles with one n_g
+        (bit for bit) for both; `all_parallelograms`, every emitter is one; `plane` (15, E)
+        float32, per emitter its corner, edges ex and ey, n_g and the per-axis error bound of a
+        point on it; `plane_tris` (2, E) the scene triangles of its two halves."""
+        sh, n = self.shapes, self.area.size
+        tris = sh.rect_tris
+        table = scene.tri_hit_table
+        untextured = np.array([getattr(e, "texture", None) is None for e in scene.area_emitters],
+                              bool)
+        flat = ~(scene.tri_smooth[tris[0]] | scene.tri_smooth[tris[1]])
+        one_normal = (table[9:12, tris[0]] == table[9:12, tris[1]]).all(0)
+        self.parallelogram = (sh.kind == RECTANGLE) & untextured & flat & one_normal
+        self.all_parallelograms = n > 0 and bool(self.parallelogram.all())
+        corner, ex, ey = (a.astype(np.float32) for a in (sh.corner, sh.ex, sh.ey))
+        # |error| of y = corner + s·ex + t·ey in float32 for s, t in [0, 1]: the roundings of the
+        # sum (γ₇ of its terms, as `barycentric_error`), of the stored edges, and the distance of
+        # the second half from the mesh's second triangle: y − y_true = (s + t − 1)·(a + c − b − d)
+        # there, with corner b, far corner d and a + c = 2b + ex + ey (`EmitterShapes`),
+        # s + t − 1 in [0, 1]
+        bound = float(gamma(7)) * (np.abs(sh.corner) + np.abs(sh.ex) + np.abs(sh.ey))
+        bound += np.abs(ex - sh.ex) + np.abs(ey - sh.ey)
+        bound += np.abs(sh.corner + sh.ex + sh.ey - sh.far)
+        error = np.nextafter(bound.astype(np.float32), np.float32(np.inf))
+        self.plane = np.concatenate([corner, ex, ey, table[9:12, tris[0]], error]).astype(np.float32)
+        self.plane_tris = tris
+
+    def parallelogram_points(self, e, u: np.ndarray):
+        """Points uniform in area on the rectangles e (m,) (or one, an int, for every ray), as
+        `sample_points` returns them: y = corner + u₀·ex + u₁·ey, density 1/A, the same as a
+        triangle chosen by area and a point uniform on it; no choice of a triangle, no
+        barycentrics and no gather from the scene's triangle table. The point lies on the
+        first triangle where u₀ + u₁ ≤ 1, else on the second."""
+        m = u.shape[1]
+        if np.ndim(e) == 0:
+            corner, ex, ey, ng, error = np.split(self.plane[:, e:e + 1], 5)
+            tri0, tri1 = self.plane_tris[:, e]
+        else:
+            corner, ex, ey, ng, error = np.split(np.take(self.plane, e, axis=1, mode="clip"), 5)
+            tri0, tri1 = np.take(self.plane_tris, e, axis=1, mode="clip")
+        y = ex * u[0]
+        y += corner
+        y += ey * u[1]
+        if np.ndim(e) == 0:
+            # one column for every ray, made whole (the light sample's rays are gathered later)
+            ng, error = (np.repeat(a, m, axis=1) for a in (ng, error))
+        prim = np.where(u[0] + u[1] > 1, tri1, tri0)
+        return y, ng, ng, error, SurfacePoints(prim)
 
     def sample_points(self, e, u: np.ndarray):
         """Points uniform in area on the emitters e (m,) (or one emitter, an int, for every ray):
@@ -58,8 +110,13 @@ class EmitterTriangles:
         and the points' `SurfacePoints` (see `points_on`).
 
         u (2, m): u₀ chooses the triangle in proportion to its area and is then reused, rescaled
-        inside the triangle's bin, with u₁ for the point on it.
+        inside the triangle's bin, with u₁ for the point on it. A rectangle (`parallelogram`)
+        takes its point directly, (u₀, u₁) along its edges (`parallelogram_points`), when the
+        scene builds no uv.
         """
+        if (self.all_parallelograms if np.ndim(e) else self.parallelogram[e]) and \
+                not getattr(self.scene, "needs_uv", False):
+            return self.parallelogram_points(e, u)
         k, u0 = self.choose_triangles(e, u)
         pair = np.empty((2, u.shape[1]), np.float32)
         pair[0], pair[1] = u0, u[1]

@@ -39,8 +39,9 @@ OUTSIDE = 1e-5
 
 
 def _rectangle(mesh):
-    """(corner, edge x, edge y) (3,) float64 when the mesh's two triangles form a rectangle,
-    else None."""
+    """(corner, edge x, edge y, far corner) (3,) float64 when the mesh's two triangles form a
+    rectangle, else None. The first triangle holds the corner, the second the far corner (to
+    within 1e-5 of the edges' lengths, corner + ex + ey)."""
     if len(mesh.faces) != 2 or len(mesh.vertices) != 4:
         return None
     f0, f1 = (set(int(i) for i in f) for f in mesh.faces)
@@ -54,7 +55,7 @@ def _rectangle(mesh):
     lx, ly = np.linalg.norm(ex), np.linalg.norm(ey)
     square = abs(ex @ ey) <= 1e-5 * lx * ly
     closed = np.linalg.norm(v[a] + v[c] - v[b] - v[d]) <= 1e-5 * (lx + ly)
-    return (v[b], ex, ey) if square and closed else None
+    return (v[b], ex, ey, v[d]) if square and closed else None
 
 
 def _sphere(mesh):
@@ -96,7 +97,7 @@ class SphereTessellations:
 
 class EmitterShapes:
     """Per area emitter of a built scene (E of them): `kind` (E,) TRIANGLES, RECTANGLE or
-    SPHERE; for rectangles `corner`, `ex`, `ey` (3, E) float64 (zeros elsewhere); for spheres
+    SPHERE; for rectangles `corner`, `ex`, `ey` and `far` (3, E) float64 (zeros elsewhere); for spheres
     `centre` (3, E) and `radius` (E,) float64, and `spheres` their `SphereTessellations`
     (None without spheres). `tris_of(e)`: the scene triangle ids of emitter e, in face order.
     An untextured sphere emitter is `by_cone` (E,) bool: the default light sampling draws it
@@ -105,13 +106,13 @@ class EmitterShapes:
     def __init__(self, scene, tris_of):
         n = len(scene.area_emitters)
         self.kind = np.zeros(n, np.int8)
-        self.corner, self.ex, self.ey, self.centre = (np.zeros((3, n)) for _ in range(4))
+        self.corner, self.ex, self.ey, self.far, self.centre = (np.zeros((3, n)) for _ in range(5))
         self.radius = np.zeros(n)
         for i, mesh in enumerate(scene.emitter_meshes):
             rect = _rectangle(mesh)
             if rect is not None:
                 self.kind[i] = RECTANGLE
-                self.corner[:, i], self.ex[:, i], self.ey[:, i] = rect
+                self.corner[:, i], self.ex[:, i], self.ey[:, i], self.far[:, i] = rect
                 continue
             sphere = _sphere(mesh)
             if sphere is not None:
