@@ -1,9 +1,11 @@
 """Mitsuba's `ldsampler`: one (0, 2)-sequence for every dimension, scrambled and shuffled
 (Kollig and Keller 2002).
 
-Every 2D draw takes the first N points of van der Corput × Sobol (a (0, log2 N, 2)-net), XORed
+Every 2D draw takes the first N points of van der Corput × Sobol (a (0, log2 N, 2)-net),
 XORed with a random digital shift, in an order that a per-dimension permutation of the point index
-shuffles; a 1D draw takes van der Corput alone. The shuffle is what keeps dimensions apart:
+shuffles (an affine map of the field GF(N) for N ≤ 1024, which gives every pair of points the
+law of a uniform permutation, field.py; Kensler's hashed permutation above); a 1D draw takes
+van der Corput alone. The shuffle is what keeps dimensions apart:
 without it every bounce would reuse the same point. Inside its stratum each coordinate sits at
 the shift's offset, with no further jitter.
 Mitsuba draws one shift per pixel for all dimensions; then two dimensions of a sample share their
@@ -17,7 +19,8 @@ import numpy as np
 
 from ..registry import register
 from .base import Sampler, unit
-from .hashing import U32, combine, mix_scalar, permute, to_unit_float
+from .field import shuffler
+from .hashing import U32, combine, mix_scalar, to_unit_float
 from .sequences import sobol_second, van_der_corput
 
 
@@ -44,15 +47,19 @@ class LowDiscrepancySampler(Sampler):
         idx = np.arange(self.pattern_count, dtype=U32)
         self.vdc = van_der_corput(idx)
         self.sobol = sobol_second(idx)
+        # the point order per dimension: an affine map of the field GF(N) (N = 4^k up to 1024),
+        # as good as a uniform permutation for the pixel's variance and cheaper than Kensler's,
+        # which orders larger counts (field.py)
+        self.shuffle = shuffler(self.pattern_count)
 
     def sample_1d(self, j, key, d):
         kd = combine(key, mix_scalar(d, 0x81))
-        i = permute(j, self.pattern_count, kd)
+        i = self.shuffle(j, kd)
         return unit(to_unit_float(self._shifted(self.vdc, i, combine(kd, 0x82))))
 
     def sample_2d(self, j, key, d):
         kd = combine(key, mix_scalar(d, 0x81))
-        i = permute(j, self.pattern_count, kd)
+        i = self.shuffle(j, kd)
         return unit(np.stack([to_unit_float(self._shifted(self.vdc, i, combine(kd, 0x83))),
                               to_unit_float(self._shifted(self.sobol, i, combine(kd, 0x84)))]))
 

@@ -20,7 +20,9 @@ are sharply 2-transitive: any two distinct levels go to a uniformly random pair 
 levels, exactly as under a uniform permutation. Each point is uniform (one level) and the
 variance of the pixel mean, a sum over pairs of points, depends only on those two-level laws
 per column (the columns' maps are independent): so it is that of uniform permutations, for
-any integrand. The points themselves are still shuffled by Kensler's permutation of p² rows.
+any integrand. The rows (points) of each array are shuffled alike, by an affine map of the
+field GF(p²) (p ≤ 31: the pixel's variance is a sum over pairs of points, and the arrays' maps
+are independent, so again it is that of uniform permutations), by Kensler's permutation above.
 """
 from __future__ import annotations
 
@@ -30,7 +32,8 @@ import numpy as np
 
 from ..registry import register
 from .base import Sampler, unit
-from .hashing import U32, combine, mix_scalar, mod_u32, permute
+from .field import shuffler
+from .hashing import U32, combine, mix_scalar, mod_u32
 from .jitter import jitter
 
 
@@ -77,13 +80,16 @@ class OrthogonalSampler(Sampler):
             raise ValueError(f"the orthogonal sampler supports strength 2 only, got {self.strength}")
         self.p = math.isqrt(self.pattern_count)
         self.pairs = (self.p + 1) // 2     # column pairs per array
+        # the rows' order per array: an affine map of the field GF(p²) (p ≤ 31), as good as a
+        # uniform permutation for the pixel's variance; Kensler's above (field.py)
+        self.shuffle = shuffler(self.p * self.p)
 
     def _columns(self, j, key, d):
         """The point's shuffled index digits and its column pair for draw d."""
         p = self.p
         block, c = divmod(d, self.pairs)
         kb = combine(key, mix_scalar(block, 0x71))
-        i = permute(j, p * p, kb)
+        i = self.shuffle(j, kb)
         a0 = i // p
         a1 = i - a0 * p
         col = lambda t: a1 if t == p else mod_u32(a0 + t * a1, p)

@@ -12,6 +12,7 @@ import pytest
 
 from renderer.samplers.field import LARGEST, FieldShuffle, prime_power, shuffler
 from renderer.samplers.hashing import permute
+from renderer.verify import sidak
 
 U32 = np.uint32
 
@@ -82,3 +83,55 @@ def test_multijitters_two_sub_stratum_orders_are_independent():
     counts = np.bincount(strata[0][corner] * rx + strata[1][corner], minlength=rx * ry)
     p = stats.chisquare(counts).pvalue
     assert p > 0.01, f"(sy(0), sx(0)) not uniform over {rx * ry} pairs: p = {p:.3g}"
+
+
+#: field-shuffled samplers without jitter (each dimension's values are then a fixed set, ordered
+#: by the dimension's field map), the counts, and their draws: "2" a 2D draw, "1" a 1D draw
+PAIRED = [("stratified", 16, "212"), ("ldsampler", 16, "212"), ("ldsampler", 64, "212"),
+          ("orthogonal", 25, "2122"), ("orthogonal", 49, "21222")]
+#: Šidák over the 13 pairs of coordinates tested (3 per sampler, 2 for orthogonal)
+PAIRED_ALPHA = sidak(0.01, 13)
+
+
+def _draws(name, n, pattern, pixels=4000, seed=23):
+    """The coordinates of the draws in `pattern`, each (n, pixels): sample k of pixel p at [k, p]."""
+    from renderer.samplers import make_sampler
+
+    props = {} if name == "ldsampler" else {"jitter": False}
+    s = make_sampler(name, n, randomizations=1, **props)
+    assert s.sample_count == n
+    st = s.stream(np.arange(pixels * n), pixels, seed)
+    coords = []
+    for kind in pattern:
+        u = st.next_2d() if kind == "2" else st.next_1d()[None]
+        coords += [c.reshape(n, pixels).astype(np.float64) for c in u]
+    return coords
+
+
+@pytest.mark.parametrize("name,n,pattern", PAIRED, ids=[f"{a}-{b}" for a, b, _ in PAIRED])
+def test_two_dimensions_pair_their_points_as_a_uniform_permutation_would(name, n, pattern):
+    """Pearson's r over one pixel's n samples between two dimensions whose orders are independent
+    field maps. Each dimension's values are a fixed set (no jitter), so r² = Σ_k Σ_k' ã_π(k) ã_π(k')
+    b̃_σ(k) b̃_σ(k') depends on the maps only through the law of pairs of points, which is that of
+    a uniform permutation (sharply 2-transitive): E[(n − 1)·r²] = 1 exactly, a closed-form null
+    (Kensler's hashed permutation gives 1.3 for ldsampler at 16; unshuffled orders far more).
+    orthogonal's pairs are taken across its arrays (p + 1 columns each: its draws 0 and
+    (p + 1)/2 are in different arrays), whose rows are shuffled by independent maps; inside
+    an array its columns are tied on purpose. Two-sided z-test over 4000 pixels, seed 23."""
+    from scipy.stats import norm
+
+    coords = _draws(name, n, pattern)
+    if name == "orthogonal":
+        first = len(coords) - 2             # the last 2D draw: the first of the second array
+        pairs = [(0, first), (1, first + 1)]
+    else:
+        pairs = [(0, 3), (1, 4), (2, 0)]
+    for a, b in pairs:
+        x = coords[a] - coords[a].mean(0)
+        y = coords[b] - coords[b].mean(0)
+        r = (x * y).sum(0) / np.sqrt((x * x).sum(0) * (y * y).sum(0))
+        v = (n - 1) * r ** 2
+        z = (v.mean() - 1) / (v.std(ddof=1) / np.sqrt(v.size))
+        assert abs(z) < norm.isf(PAIRED_ALPHA / 2), (
+            f"{name} ({n} spp): coordinates {a} and {b}: (n − 1)·E[r²] = {v.mean():.3f} "
+            f"(z = {z:+.2f}; a uniform pairing gives 1 exactly)")
