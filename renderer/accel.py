@@ -337,7 +337,7 @@ def shadow_rays_from(origin: np.ndarray, wi: np.ndarray, distance: np.ndarray, y
     # negated copy of wi)
     target = offset_origin(y, ng_y, dot(ng_y, wi_y) > 0, surface_offset(ng_y, take(y_error)))
     to_y = target - take(origin)
-    length = np.sqrt((to_y * to_y).sum(0))
+    length = np.sqrt(dot(to_y, to_y))
     to_target = to_y / np.maximum(length, np.float32(1e-38))
     stop = length * (1 - SHADOW_EPSILON)
     if every:
