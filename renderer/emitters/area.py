@@ -58,8 +58,10 @@ class EmitterTriangles:
         """The emitters whose points are drawn on their rectangle directly (`parallelogram_points`):
         `parallelogram` (E,) bool, the untextured rectangles of flat triangles with one n_g
         (bit for bit) for both; `all_parallelograms`, every emitter is one; `plane` (15, E)
-        float32, per emitter its corner, edges ex and ey, n_g and the per-axis error bound of a
-        point on it; `plane_tris` (2, E) the scene triangles of its two halves."""
+        float32, per emitter its corner, edges ex and ey, the per-axis error bound of a point on
+        it and n_g; `one_normal` (3, 1) the n_g every emitter shares (lights on one ceiling: a
+        per-ray gather of 12 rows, not 15), else None; `plane_tris` (2, E) the scene triangles
+        of its two halves."""
         sh, n = self.shapes, self.area.size
         tris = sh.rect_tris
         table = scene.tri_hit_table
@@ -79,8 +81,10 @@ class EmitterTriangles:
         bound += np.abs(ex - sh.ex) + np.abs(ey - sh.ey)
         bound += np.abs(sh.corner + sh.ex + sh.ey - sh.far)
         error = np.nextafter(bound.astype(np.float32), np.float32(np.inf))
-        self.plane = np.concatenate([corner, ex, ey, table[9:12, tris[0]], error]).astype(np.float32)
+        ng = table[9:12, tris[0]]
+        self.plane = np.concatenate([corner, ex, ey, error, ng]).astype(np.float32)
         self.plane_tris = tris
+        self.one_normal = ng[:, :1].copy() if n and (ng == ng[:, :1]).all() else None
 
     def parallelogram_points(self, e, u: np.ndarray):
         """Points uniform in area on the rectangles e (m,) (or one, an int, for every ray), as
@@ -90,17 +94,23 @@ class EmitterTriangles:
         first triangle where u₀ + u₁ ≤ 1, else on the second."""
         m = u.shape[1]
         if np.ndim(e) == 0:
-            corner, ex, ey, ng, error = np.split(self.plane[:, e:e + 1], 5)
+            corner, ex, ey, error, ng = np.split(self.plane[:, e:e + 1], 5)
             tri0, tri1 = self.plane_tris[:, e]
+        elif self.one_normal is not None:
+            corner, ex, ey, error = np.split(np.take(self.plane[:12], e, axis=1, mode="clip"), 4)
+            ng = self.one_normal
+            tri0, tri1 = np.take(self.plane_tris, e, axis=1, mode="clip")
         else:
-            corner, ex, ey, ng, error = np.split(np.take(self.plane, e, axis=1, mode="clip"), 5)
+            corner, ex, ey, error, ng = np.split(np.take(self.plane, e, axis=1, mode="clip"), 5)
             tri0, tri1 = np.take(self.plane_tris, e, axis=1, mode="clip")
         y = ex * u[0]
         y += corner
         y += ey * u[1]
-        if np.ndim(e) == 0:
-            # one column for every ray, made whole (the light sample's rays are gathered later)
-            ng, error = (np.repeat(a, m, axis=1) for a in (ng, error))
+        # one column for every ray, made whole (the light sample's rays are gathered later)
+        if error.shape[1] != m:
+            error = np.repeat(error, m, axis=1)
+        if ng.shape[1] != m:
+            ng = np.repeat(ng, m, axis=1)
         prim = np.where(u[0] + u[1] > 1, tri1, tri0)
         return y, ng, ng, error, SurfacePoints(prim)
 
@@ -338,7 +348,8 @@ class AreaEmitter(Emitter):
         t = self.table
         # one emitter: its index as a scalar, so its start, area and range are not gathered per ray
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
-        y, n_y, ng_y, y_error, inv_density, at = self.sample_position(u)
+        y, n_y, ng_y, y_error, inv_density, at = self.sample_position(
+            u, density=self.uv_sampler is not None)
         to_light = y - x
         d2 = dot(to_light, to_light)
         dist = np.sqrt(d2)
@@ -368,17 +379,23 @@ class AreaEmitter(Emitter):
         return DirectionSample(f32(wi), f32(dist), f32(weight), p, np.zeros(x.shape[1], bool),
                                f32(y), ng_y, y_error, at)
 
-    def sample_position(self, u):
+    def sample_position(self, u, density: bool = True):
         """Points on the emitter(s) for u (2, m), drawn as `sample_direction` draws them (by
         area, or by the texture): (y, shading normal n_y, geometric normal ng_y, float32 error
         bound of y, each (3, m); A (m,), one over the density per unit area (1/A drawn by
-        area; 0 where a texture-drawn uv fell between the uv triangles); the `SurfacePoints`)."""
+        area; 0 where a texture-drawn uv fell between the uv triangles); the `SurfacePoints`).
+        density=False (`sample_direction` by area, which divides by the area itself) gives
+        None for A."""
         t = self.table
         e = self.index if np.ndim(self.index) == 0 else np.asarray(self.index)
         if self.uv_sampler is None:
             y, n_y, ng_y, y_error, at = t.sample_points(e, u)
-            area = np.broadcast_to(t.area32[e], (u.shape[1],)) if np.ndim(e) == 0 else \
-                np.take(t.area32, e, mode="clip")
+            if not density:
+                area = None
+            elif np.ndim(e) == 0:
+                area = np.broadcast_to(t.area32[e], (u.shape[1],))
+            else:
+                area = np.take(t.area32, e, mode="clip")
         else:
             tri, b, drawn = self.uv_sampler.sample(u)
             y, n_y, ng_y, y_error, at = t.points_on(tri, b)
