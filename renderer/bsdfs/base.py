@@ -6,6 +6,7 @@ light comes from, so `cos θ_i = wi[2]`.
 """
 from __future__ import annotations
 
+import copy
 import enum
 from dataclasses import dataclass
 
@@ -165,6 +166,34 @@ class BSDF:
     def albedo(self) -> np.ndarray:
         """A representative reflectance for the albedo AOV: (3, 1), or (3, n) per ray."""
         return np.zeros((3, 1), np.float32)
+
+    #: BSDFs whose calls at one vertex share terms of wo alone set this (see `for_vertex`)
+    keeps_wo_terms = False
+    #: on an object of one vertex: (the wo array, its terms) of the last call
+    _wo_kept = None
+
+    def for_vertex(self) -> "BSDF":
+        """The object the dispatch calls for the rays of one vertex (`dispatch.bsdf_batches`):
+        itself, or (`keeps_wo_terms`) a copy that keeps what its calls at that vertex share,
+        the terms of wo alone between NEE's `eval_pdf` and `sample` (`_wo_terms`). The copy
+        serves one vertex of one thread; the scene's object keeps nothing."""
+        if not self.keeps_wo_terms:
+            return self
+        out = copy.copy(self)
+        out._wo_kept = ()
+        return out
+
+    def _wo_terms(self, wo: np.ndarray, compute):
+        """compute(), the terms of the directions wo (3, n) alone, or on an object of one vertex
+        what it returned for this same wo array (the dispatch passes one array per vertex and
+        group, and nobody writes into it)."""
+        kept = self._wo_kept
+        if kept and kept[0] is wo:
+            return kept[1]
+        terms = compute()
+        if kept is not None:
+            self._wo_kept = (wo, terms)
+        return terms
 
     def batch_key(self):
         """BSDFs with the same non-None key can be shaded in one call (see `gather`)."""

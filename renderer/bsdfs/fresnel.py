@@ -28,7 +28,7 @@ def fresnel_conductor(cos_i: np.ndarray, eta: np.ndarray, k: np.ndarray) -> np.n
     t3 = c2 * a2b2 + s2 * s2
     t4 = t2 * s2
     rp = rs * (t3 - t4) / np.maximum(t3 + t4, 1e-30)
-    return (0.5 * (rs + rp)).astype(np.float32)
+    return (0.5 * (rs + rp)).astype(np.float32, copy=False)
 
 
 def fresnel_dielectric(cos_i: np.ndarray, eta: float):
@@ -68,7 +68,7 @@ def fresnel_dielectric_reflectance(cos_i: np.ndarray, eta: float) -> np.ndarray:
     ct = np.sqrt(np.maximum(cos_t2, 0))
     a_s = (c - eta * ct) / np.maximum(c + eta * ct, 1e-30)
     a_p = (eta * c - ct) / np.maximum(eta * c + ct, 1e-30)
-    return np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32)
+    return np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32, copy=False)
 
 
 def fresnel_diffuse_reflectance(eta: float) -> float:

@@ -257,7 +257,15 @@ class MicrofacetDistribution:
         """
         return self._G1(_as64(w), _as64(m)).astype(np.float32)
 
-    def _G1(self, w: np.ndarray, m: np.ndarray) -> np.ndarray:
+    def _G1(self, w: np.ndarray, m: np.ndarray, smith=None) -> np.ndarray:
+        """G1(w, m) in w's precision; smith: `_smith(w)` when the caller has it."""
+        g = self._smith(w) if smith is None else smith
+        # χ⁺: a facet can only be seen from the side its normal points to
+        facing = (w[0] * m[0] + w[1] * m[1] + w[2] * m[2]) * w[2] > 0
+        return np.where(facing, g, 0.0)
+
+    def _smith(self, w: np.ndarray) -> np.ndarray:
+        """1 / (1 + Λ(w)) (n,) in w's precision: G1 without its χ⁺, a function of w alone."""
         a = self._a(w)
         if self.kind == "beckmann" and self.beckmann_g1 == "mitsuba":
             # Mitsuba's rational fit of 1/(1 + Λ), 1 for a ≥ 1.6
@@ -266,9 +274,7 @@ class MicrofacetDistribution:
                              (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a))
         else:
             g = 1.0 / (1.0 + self._lambda(a))
-        # χ⁺: a facet can only be seen from the side its normal points to
-        facing = (w[0] * m[0] + w[1] * m[1] + w[2] * m[2]) * w[2] > 0
-        return np.where(facing, g, 0.0)
+        return g
 
     def G(self, wo, wi, m) -> np.ndarray:
         """Separable Smith shadowing–masking G1(wo, m) G1(wi, m). wo, wi, m: (3, n). (n,) float32."""

@@ -128,6 +128,8 @@ class RoughConductor(BSDF):
     """
 
     flags = BSDFFlags.GLOSSY
+    #: NEE's evaluation and the sample at one vertex share Smith's term of wo (`for_vertex`)
+    keeps_wo_terms = True
 
     def __init__(self, distribution: str = "beckmann", alpha=None, alpha_u=None, alpha_v=None,
                  material: str = "none", eta=None, k=None, specular_reflectance=1.0,
@@ -217,6 +219,7 @@ class RoughConductor(BSDF):
         h_z) for the half vector h of wo and wi, both (3, n). With `shadowing=False` G1(wi) is
         left out (None): the pdf does not need it."""
         d = self._distr(hit)
+        wo_given = wo
         wo = np.asarray(wo, dtype=d.dtype)
         wi = np.asarray(wi, dtype=d.dtype)
         cos_o, cos_i = wo[2], wi[2]
@@ -224,7 +227,9 @@ class RoughConductor(BSDF):
         upper = (cos_o > 0) & (cos_i > 0)
         h = _normalize(wo + wi)
         D = d._D(h)
-        g1_o = d._G1(wo, h)
+        # Smith's 1/(1 + Λ(wo)) depends on wo alone: NEE's evaluation and the sample at one
+        # vertex share it (`BSDF._wo_terms`)
+        g1_o = d._G1(wo, h, self._wo_terms(wo_given, lambda: d._smith(wo)))
         g1_i = d._G1(wi, h) if shadowing else None
         dot = wo[0] * h[0] + wo[1] * h[1] + wo[2] * h[2]
         return upper, cos_o, cos_i, D, g1_o, g1_i, dot, h[2]
@@ -249,11 +254,11 @@ class RoughConductor(BSDF):
             # END EXERCISE
         value = np.where(upper & (D > 0), value, 0.0)
         f = self.fresnel(dot) * self.specular_reflectance[:, None] * value * tint_at(self.reflectance_texture, hit)
-        return f.astype(np.float32)
+        return f.astype(np.float32, copy=False)
 
     def pdf(self, wo, wi, hit=None):
         """Density (n,) float32 of `sample` choosing wi given wo, per steradian of wi."""
-        return self._pdf(*self._terms(wo, wi, shadowing=False, hit=hit)).astype(np.float32)
+        return self._pdf(*self._terms(wo, wi, shadowing=False, hit=hit)).astype(np.float32, copy=False)
 
     def _pdf(self, upper, cos_o, cos_i, D, g1_o, g1_i, dot, h_z):
         """Density per steradian of wi: the normal density over the Jacobian 4 |wo·h|."""
@@ -302,5 +307,5 @@ class RoughConductor(BSDF):
         scalar = np.where(valid, scalar, 0.0)
         weight = self.fresnel(dot) * self.specular_reflectance[:, None] * scalar
         weight = weight * tint_at(self.reflectance_texture, hit)
-        return BSDFSample(wi, weight.astype(np.float32), pdf.astype(np.float32),
+        return BSDFSample(wi, weight.astype(np.float32, copy=False), pdf.astype(np.float32, copy=False),
                           np.zeros(wi.shape[1], bool))

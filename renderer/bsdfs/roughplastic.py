@@ -160,11 +160,13 @@ def lookup_table(table: np.ndarray, cos_theta: np.ndarray, rows=None) -> np.ndar
     # the node below x, as a float of x's precision (an integer array would promote f and
     # the result to float64), and the fraction of the way to the next one
     below = np.minimum(np.floor(x), TABLE_SIZE - 2)
-    i = below.astype(np.intp)
+    # int32 indices (half the conversion's cost of intp), and takes without numpy's bounds
+    # check: every index lies in [0, TABLE_SIZE − 2] of its table by the clamps above
+    i = below.astype(np.int32)
     f = x - below
     if rows is not None:
         i += rows
-    return np.take(table, i) * (1 - f) + np.take(table[1:], i) * f
+    return np.take(table, i, mode="clip") * (1 - f) + np.take(table[1:], i, mode="clip") * f
 
 
 @register("bsdf", "roughplastic")
@@ -188,6 +190,7 @@ class RoughPlastic(CoatedBase, BSDF):
     #: them from its own numbers: table offsets (n,), ρ/(1 − R_int) and the specular
     #: reflectance (3, n), the lobe weights (w_s, 1 − w_s) (n,) each, ρ (3, n) for the AOV
     _table_rows = _albedo_rays = _specular_rays = _lobe_weights = _reflectance_rays = None
+    keeps_wo_terms = True
 
     def __init__(self, distribution="beckmann", alpha=0.1, int_ior="polypropylene", ext_ior="air",
                  diffuse_reflectance=0.5, specular_reflectance=1.0, nonlinear=False,
@@ -228,7 +231,7 @@ class RoughPlastic(CoatedBase, BSDF):
 
         out.distribution = MicrofacetDistribution.gather([b.distribution for b in bsdfs], which)
         out._transmittance = np.concatenate([b._transmittance for b in bsdfs])
-        out._table_rows = np.take(np.arange(len(bsdfs)) * TABLE_SIZE, which, mode="clip")
+        out._table_rows = np.take(np.arange(len(bsdfs), dtype=np.int32) * TABLE_SIZE, which, mode="clip")
         out._albedo_rays = per_ray(np.concatenate(
             [b._diffuse_albedo(None, b.internal_reflectance) for b in bsdfs], 1))
         out._specular_rays = per_ray(np.concatenate([b.specular_reflectance.eval(None) for b in bsdfs], 1))
@@ -257,23 +260,33 @@ class RoughPlastic(CoatedBase, BSDF):
                 "alpha": float(self.distribution.alpha_u), "sample_visible": self.sample_visible,
                 **self._coating_export()}
 
-    def _terms(self, wo, wi, uv, t_o=None):
+    def _of_wo(self, wo):
+        """(t(cos θ_o), the lobe probabilities (p_s, p_d), Smith's 1/(1 + Λ(wo))) (n,) each in
+        the distribution's precision: the terms of wo alone, which NEE's evaluation and the
+        sample at one vertex share (`BSDF._wo_terms`)."""
+        def compute():
+            d = self.distribution
+            w = np.asarray(wo, d.dtype)
+            t_o = lookup_table(self._transmittance, w[2], self._table_rows)
+            return t_o, self._lobe_probabilities(t_o), d._smith(w)
+        return self._wo_terms(wo, compute)
+
+    def _terms(self, wo, wi, uv, of_wo=None):
         """The specular value, diffuse value (3, n), the half vector's D, G1(wo), wo·h, h_z and
-        t(cos θ_o), shared by eval, pdf and sample (t_o: t(cos θ_o) when the caller has it
-        already), in the distribution's precision (`dtype`: float32 unless the lobe is narrow)."""
+        t(cos θ_o), shared by eval, pdf and sample (of_wo: `_of_wo(wo)` when the caller has
+        it), in the distribution's precision (`dtype`: float32 unless the lobe is narrow)."""
         d = self.distribution
+        t_o, _, smith_o = self._of_wo(wo) if of_wo is None else of_wo
         wo = np.asarray(wo, d.dtype)
         wi = np.asarray(wi, d.dtype)
         h = _normalize(wo + wi)
         D = d._D(h)
-        g1_o = d._G1(wo, h)
+        g1_o = d._G1(wo, h, smith_o)
         dot = wo[0] * h[0] + wo[1] * h[1] + wo[2] * h[2]
         # wo·h ≥ 0: h lies between wo and wi, so the light meets the coating from outside
         F = fresnel_dielectric_reflectance(dot, self.eta)
         with np.errstate(divide="ignore", invalid="ignore"):
             spec = F * D * g1_o * d._G1(wi, h) / (4 * wo[2] * wi[2])
-        if t_o is None:
-            t_o = lookup_table(self._transmittance, wo[2], self._table_rows)
         t_i = lookup_table(self._transmittance, wi[2], self._table_rows)
         albedo = self._diffuse_albedo(uv, self.internal_reflectance) if self._albedo_rays is None \
             else self._albedo_rays
@@ -312,30 +325,32 @@ class RoughPlastic(CoatedBase, BSDF):
         upper = (wo[2] > 0) & (wi[2] > 0)
         specular, diffuse, D, *_ = self._terms(wo, wi, lookup_at(hit))
         f = np.where(D > 0, specular, 0) + diffuse
-        return np.where(upper, f, 0).astype(np.float32)
+        return np.where(upper, f, 0).astype(np.float32, copy=False)
 
     def pdf(self, wo, wi, hit=None):
-        _, _, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit))
+        of_wo = self._of_wo(wo)
+        _, _, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit), of_wo)
         return self._pdf(np.asarray(wo, self.distribution.dtype), np.asarray(wi, self.distribution.dtype),
-                         D, g1_o, dot, h_z, t_o).astype(np.float32)
+                         D, g1_o, dot, h_z, t_o, of_wo[1]).astype(np.float32, copy=False)
 
     def eval_pdf(self, wo, wi, hit=None):
         """(f (3, n), pdf (n,)) float32 of `eval` and `pdf` from one evaluation of the terms."""
         upper = (wo[2] > 0) & (wi[2] > 0)
-        specular, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit))
+        of_wo = self._of_wo(wo)
+        specular, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, lookup_at(hit), of_wo)
         f = np.where(upper, np.where(D > 0, specular, 0) + diffuse, 0)
         pdf = self._pdf(np.asarray(wo, self.distribution.dtype), np.asarray(wi, self.distribution.dtype), D, g1_o, dot, h_z, t_o,
-                        upper=upper)
-        return f.astype(np.float32), pdf.astype(np.float32)
+                        of_wo[1], upper=upper)
+        return f.astype(np.float32, copy=False), pdf.astype(np.float32, copy=False)
 
     def sample(self, wo, u, u_lobe=None, hit=None):
         if u_lobe is None:
             raise ValueError("roughplastic chooses between two lobes: sample() needs u_lobe")
         uv = lookup_at(hit)
         d = self.distribution
+        of_wo = self._of_wo(wo)
+        lobes = of_wo[1]
         wo = np.asarray(wo, d.dtype)
-        t_o = lookup_table(self._transmittance, wo[2], self._table_rows)
-        lobes = self._lobe_probabilities(t_o)
         specular = np.flatnonzero(np.asarray(u_lobe) < lobes[0])
         # the diffuse lobe's cosine-weighted directions, replaced where the specular lobe was
         # chosen by wo mirrored about a sampled facet normal (computed for those rays only)
@@ -351,7 +366,7 @@ class RoughPlastic(CoatedBase, BSDF):
                 row[specular] = value
         # value and density of the whole BSDF at the direction returned (both lobes could
         # have produced it)
-        spec, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, uv, t_o)
+        spec, diffuse, D, g1_o, dot, h_z, t_o = self._terms(wo, wi, uv, of_wo)
         pdf = self._pdf(wo, wi, D, g1_o, dot, h_z, t_o, lobes)
         f = np.where(D > 0, spec, 0) + diffuse
         valid = pdf > 0
@@ -359,5 +374,5 @@ class RoughPlastic(CoatedBase, BSDF):
             weight = np.where(valid, f * wi[2] / pdf, 0)
         n = wo.shape[1]
         # a reflection: no crossing, η = 1 (None), nothing for the roulette's η² to multiply
-        return BSDFSample(wi, weight.astype(np.float32), np.where(valid, pdf, 0).astype(np.float32),
+        return BSDFSample(wi, weight.astype(np.float32, copy=False), np.where(valid, pdf, 0).astype(np.float32, copy=False),
                           np.zeros(n, bool))

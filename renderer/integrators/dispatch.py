@@ -35,17 +35,21 @@ class Group:
         self.holds_all = np.array_equal(self.members, np.arange(n_objects))
 
     def select(self, ids: np.ndarray):
-        """For per-ray ids (m,): (mask of the rays in this group, or None when the group holds
-        every plugin and so every ray; the object to call)."""
+        """For per-ray ids (m,): (the rays of this group: ALL when it holds every ray, else
+        their index array, possibly empty; the object to call)."""
         if self.holds_all:
-            return None, (self.objects[0] if len(self.members) == 1
-                          else type(self.objects[0]).gather(self.objects, ids))
+            return ALL, (self.objects[0] if len(self.members) == 1
+                         else type(self.objects[0]).gather(self.objects, ids))
         if len(self.members) == 1:
-            return ids == self.members[0], self.objects[0]
-        on = self.in_group[ids]
-        # every ray in the group (a scene of one material kind): no boolean gather of the ids
-        which = self.position[ids if on.all() else ids[on]]
-        return on, type(self.objects[0]).gather(self.objects, which)
+            rays = np.flatnonzero(ids == self.members[0])
+            return (ALL if rays.size == ids.size else rays), self.objects[0]
+        rays = np.flatnonzero(self.in_group[ids])
+        if rays.size == ids.size:
+            # every ray in the group (a scene of one material kind): no gather of the ids
+            return ALL, type(self.objects[0]).gather(self.objects, self.position[ids])
+        # the group's rays and their ids are in range: gathers without numpy's bounds check
+        which = np.take(self.position, np.take(ids, rays, mode="clip"), mode="clip")
+        return rays, type(self.objects[0]).gather(self.objects, which)
 
 
 def make_groups(objects: list, apart=None) -> list[Group]:
@@ -78,11 +82,10 @@ def each_group(groups: list[Group], ids: np.ndarray, skip_delta: bool = False):
     for group in groups:
         if skip_delta and group.is_delta:
             continue
-        on, obj = group.select(ids)
-        if on is None or on.all():
+        rays, obj = group.select(ids)
+        if rays is ALL:
             yield ALL, obj
             return
-        rays = np.flatnonzero(on)
         if rays.size:
             yield rays, obj
 
@@ -119,7 +122,9 @@ def _batches(scene, si, skip_delta: bool = False):
     keep what they took of the same per-ray array (`_taken`)."""
     batches = getattr(si, "bsdf_batches", None)
     if batches is None:
-        batches = [(rays, b, {}) for rays, b in each_group(scene.bsdf_groups, si.material)]
+        # each group's object for this vertex (`BSDF.for_vertex`: it may keep the terms of wo
+        # that NEE's evaluation and the sample share)
+        batches = [(rays, b.for_vertex(), {}) for rays, b in each_group(scene.bsdf_groups, si.material)]
         if hasattr(si, "bsdf_batches"):
             si.bsdf_batches = batches
     return [batch for batch in batches if not (skip_delta and batch[1].is_delta)]
