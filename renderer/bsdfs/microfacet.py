@@ -46,6 +46,7 @@ BSDFs keep float64. The Beckmann visible-slope inversion always iterates in floa
 from __future__ import annotations
 
 import copy
+from functools import lru_cache
 
 import numpy as np
 
@@ -97,6 +98,20 @@ def _cos_sin_2pi(u: np.ndarray):
     return np.cos(phi).astype(u.dtype), np.sin(phi).astype(u.dtype)
 
 
+@lru_cache(maxsize=64)
+def _member_roughness(distributions: tuple):
+    """The members' α_u, α_v (None when every member is isotropic) and π α_u α_v (k,) in their
+    common `dtype` (π α_u α_v multiplied in float64 and rounded once, as a member's D does),
+    and (α_u, α_v) in float64: laid out once per group for `MicrofacetDistribution.gather`."""
+    dtype = distributions[0].dtype
+    alpha_u = np.array([d.alpha_u for d in distributions])
+    alpha_v = np.array([d.alpha_v for d in distributions])
+    pi_alpha_uv = np.array([np.pi * d.alpha_u * d.alpha_v for d in distributions])
+    isotropic = bool(np.array_equal(alpha_u, alpha_v))
+    return (alpha_u.astype(dtype), None if isotropic else alpha_v.astype(dtype),
+            pi_alpha_uv.astype(dtype), (alpha_u, alpha_v))
+
+
 class MicrofacetDistribution:
     """A microfacet normal distribution: D, Smith's Λ / G1 / G, and two normal samplers.
 
@@ -111,9 +126,9 @@ class MicrofacetDistribution:
     #: one distribution, whose D computes π α_u α_v from its numbers
     pi_alpha_uv = None
     gathered_dtype = None
-    #: a gathered distribution's per-ray α_u, α_v in float64 (the members' numbers exactly),
-    #: for the float64 steps of a float32 batch (Beckmann's visible slopes)
-    alpha_u64 = alpha_v64 = None
+    #: a gathered distribution's member per ray (n,) and the members' α_u, α_v in float64
+    #: (their numbers exactly), for the float64 steps of a float32 batch (Beckmann's slopes)
+    gathered_which = members_alpha64 = None
 
     def __init__(self, kind: str = "beckmann", alpha_u: float = 0.1, alpha_v: float | None = None,
                  beckmann_g1: str = "exact"):
@@ -162,7 +177,7 @@ class MicrofacetDistribution:
         alpha_v = alpha_u if alpha_v is None else alpha_v
         d.alpha_u = np.maximum(np.asarray(alpha_u, np.float64), ALPHA_MIN)
         d.alpha_v = np.maximum(np.asarray(alpha_v, np.float64), ALPHA_MIN)
-        d.pi_alpha_uv = d.gathered_dtype = d.alpha_u64 = d.alpha_v64 = None
+        d.pi_alpha_uv = d.gathered_dtype = d.gathered_which = d.members_alpha64 = None
         return d
 
     @staticmethod
@@ -173,18 +188,13 @@ class MicrofacetDistribution:
         each the float32 (float64) rounding of the member's own number, so that every ray
         computes what its own distribution computes, to the bit."""
         d = copy.copy(distributions[0])
-        dtype = d.dtype
-
-        def per_ray(values):
-            return np.take(np.array(values, dtype), which, mode="clip")
-
-        d.alpha_u = per_ray([x.alpha_u for x in distributions])
-        d.alpha_v = per_ray([x.alpha_v for x in distributions])
-        # D's normalisation as the members round it: π α_u α_v in float64, then to dtype
-        d.pi_alpha_uv = per_ray([np.pi * x.alpha_u * x.alpha_v for x in distributions])
-        d.gathered_dtype = dtype
-        d.alpha_u64 = np.take(np.array([x.alpha_u for x in distributions]), which, mode="clip")
-        d.alpha_v64 = np.take(np.array([x.alpha_v for x in distributions]), which, mode="clip")
+        alpha_u, alpha_v, pi_alpha_uv, d.members_alpha64 = _member_roughness(tuple(distributions))
+        d.alpha_u = np.take(alpha_u, which, mode="clip")
+        # isotropic members: one per-ray array for both axes
+        d.alpha_v = d.alpha_u if alpha_v is None else np.take(alpha_v, which, mode="clip")
+        d.pi_alpha_uv = np.take(pi_alpha_uv, which, mode="clip")
+        d.gathered_dtype = alpha_u.dtype.type
+        d.gathered_which = which
         return d
 
     def take(self, rays: np.ndarray) -> "MicrofacetDistribution":
@@ -193,7 +203,7 @@ class MicrofacetDistribution:
         if np.ndim(self.alpha_u) == 0 and np.ndim(self.alpha_v) == 0:
             return self
         d = copy.copy(self)
-        for name in ("alpha_u", "alpha_v", "pi_alpha_uv", "alpha_u64", "alpha_v64"):
+        for name in ("alpha_u", "alpha_v", "pi_alpha_uv", "gathered_which"):
             value = getattr(self, name)
             if value is not None and np.ndim(value) > 0:
                 setattr(d, name, np.take(value, rays, mode="clip"))
@@ -321,9 +331,9 @@ class MicrofacetDistribution:
         normal (−x, −y, 1) / |(−x, −y, 1)|.
         """
         au, av = self.alpha_u, self.alpha_v
-        if self.alpha_u64 is not None and np.result_type(sx, sy) == np.float64:
-            # a gathered float32 batch's float64 slopes: its members multiply by their own α
-            au, av = self.alpha_u64, self.alpha_v64
+        if self.gathered_which is not None and np.result_type(sx, sy) == np.float64:
+            # a gathered batch's float64 slopes: its members multiply by their own α
+            au, av = (np.take(a, self.gathered_which, mode="clip") for a in self.members_alpha64)
         x, y = au * sx, av * sy
         return _normalize(np.stack([-x, -y, np.ones_like(x)]))
 

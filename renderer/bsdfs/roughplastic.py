@@ -169,6 +169,28 @@ def lookup_table(table: np.ndarray, cos_theta: np.ndarray, rows=None) -> np.ndar
     return np.take(table, i, mode="clip") * (1 - f) + np.take(table[1:], i, mode="clip") * f
 
 
+@lru_cache(maxsize=64)
+def _member_parameters(members: tuple):
+    """The parameters of a batch of coatings (`RoughPlastic.gather`) laid side by side once per
+    group, each as its own coating computes with it, in the lobes' precision: the tables end
+    to end (k·TABLE_SIZE,), their offsets (k,) int32, ρ/(1 − R_int) (3, k), the specular
+    reflectance (3, k), or (3, 1) when every member has the same, w_s and 1 − w_s (k,)."""
+    dtype = members[0].distribution.dtype
+
+    def side_by_side(values):
+        return np.asarray(values, dtype)
+
+    specular = np.concatenate([b.specular_reflectance.eval(None) for b in members], 1)
+    if (specular == specular[:, :1]).all():
+        specular = specular[:, :1]
+    return (np.concatenate([b._transmittance for b in members]),
+            np.arange(len(members), dtype=np.int32) * TABLE_SIZE,
+            side_by_side(np.concatenate([b._diffuse_albedo(None, b.internal_reflectance) for b in members], 1)),
+            side_by_side(specular),
+            side_by_side([b.specular_sampling_weight for b in members]),
+            side_by_side([1 - b.specular_sampling_weight for b in members]))
+
+
 @register("bsdf", "roughplastic")
 class RoughPlastic(CoatedBase, BSDF):
     """Mitsuba's `roughplastic` (see the module docstring). Differences from Mitsuba: the
@@ -189,7 +211,7 @@ class RoughPlastic(CoatedBase, BSDF):
     #: a gathered batch's per-ray parameters (`gather`); None for one coating, which computes
     #: them from its own numbers: table offsets (n,), ρ/(1 − R_int) and the specular
     #: reflectance (3, n), the lobe weights (w_s, 1 − w_s) (n,) each, ρ (3, n) for the AOV
-    _table_rows = _albedo_rays = _specular_rays = _lobe_weights = _reflectance_rays = None
+    _table_rows = _albedo_rays = _specular_rays = _lobe_weights = _gathered = None
     keeps_wo_terms = True
 
     def __init__(self, distribution="beckmann", alpha=0.1, int_ior="polypropylene", ext_ior="air",
@@ -223,25 +245,29 @@ class RoughPlastic(CoatedBase, BSDF):
         """One RoughPlastic whose parameters for ray j are those of `bsdfs[which[j]]` (bsdfs of
         one `batch_key`): each per-ray number is the one its own coating computes with, in the
         same precision, so that every ray's result is the same to the bit."""
-        out = copy.copy(bsdfs[0])
-        dtype = out.distribution.dtype
+        members = tuple(bsdfs)
+        out = copy.copy(members[0])
+        table, rows, albedo, specular, ws, wd = _member_parameters(members)
 
         def per_ray(values):
-            return np.take(np.asarray(values, dtype), which, axis=-1, mode="clip")
+            return np.take(values, which, axis=-1, mode="clip")
 
-        out.distribution = MicrofacetDistribution.gather([b.distribution for b in bsdfs], which)
-        out._transmittance = np.concatenate([b._transmittance for b in bsdfs])
-        out._table_rows = np.take(np.arange(len(bsdfs), dtype=np.int32) * TABLE_SIZE, which, mode="clip")
-        out._albedo_rays = per_ray(np.concatenate(
-            [b._diffuse_albedo(None, b.internal_reflectance) for b in bsdfs], 1))
-        out._specular_rays = per_ray(np.concatenate([b.specular_reflectance.eval(None) for b in bsdfs], 1))
-        out._reflectance_rays = per_ray(np.concatenate([b.diffuse_reflectance.eval(None) for b in bsdfs], 1))
-        out._lobe_weights = (per_ray([b.specular_sampling_weight for b in bsdfs]),
-                             per_ray([1 - b.specular_sampling_weight for b in bsdfs]))
+        out.distribution = MicrofacetDistribution.gather([b.distribution for b in members], which)
+        out._transmittance = table
+        out._table_rows = per_ray(rows)
+        out._albedo_rays = per_ray(albedo)
+        # one specular reflectance for all (glossy-box's): its (3, 1), not a per-ray copy
+        out._specular_rays = specular if specular.shape[1] == 1 else per_ray(specular)
+        out._lobe_weights = per_ray(ws), per_ray(wd)
+        out._gathered = members, which
         return out
 
     def albedo(self):
-        return super().albedo() if self._reflectance_rays is None else self._reflectance_rays
+        if self._gathered is None:
+            return super().albedo()
+        members, which = self._gathered
+        return np.take(np.concatenate([b.diffuse_reflectance.eval(None) for b in members], 1), which,
+                       axis=1, mode="clip")
 
     def __repr__(self):
         d = self.distribution

@@ -104,7 +104,10 @@ def put_rays(out: np.ndarray, rays, values) -> None:
     if out.ndim == 1:
         out[rays] = values
         return
-    values = np.broadcast_to(values, out.shape[:-1] + (len(rays),))
+    values = np.asarray(values)
+    if values.ndim != out.ndim or values.shape[0] != out.shape[0]:
+        # a scalar or one row for every row (a row of values (k,) per row needs no broadcast)
+        values = np.broadcast_to(values, out.shape[:-1] + (len(rays),))
     for row, value in zip(out, values):
         row[rays] = value
 
