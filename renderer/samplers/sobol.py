@@ -6,6 +6,14 @@ points is still a net) and Owen-scrambles each coordinate, with keys hashed from
 randomisation, d). Owen scrambling makes every point uniform on [0, 1)², keeps the net's
 stratification in every dyadic box, and randomises the rest of each point; a separate key per
 dimension (padding) leaves different dimensions independent of each other.
+
+Keys. One hash per (pixel, randomisation, dimension) gives the draw's key kd; the index scramble
+uses kd itself, the x and y scrambles kd rotated left by 16 and 8 bits (one pass each instead of
+three more hashes). Burley's scramble adds its key and multiplies by the key's top half, so a
+rotation hands each of them other bits of kd; tested: every point of a draw is uniform on the
+square over pixels, jointly in x and y (tests/machinery/test_sampler_hashing.py). Keys hashed
+from kd XOR a small salt (0x93, 0x94) failed that test at 4 and 16 points, as does any fixed
+XOR of kd (its pairs of keys differ by one pattern).
 Owen-scrambled nets converge at O(N^-3/2) in variance for smooth 2D integrands and are never
 much worse than independent sampling; any N is allowed (powers of two are best).
 Burley, "Practical hash-based Owen scrambling" (JCGT 2020).
@@ -71,12 +79,13 @@ class SobolSampler(Sampler):
             self.variance_groups = -(-self.pattern_count // self.group_block)
 
     def _index(self, j, kd):
-        """u (m,): the point's shuffled index, as the top bits of a nested scramble of j."""
+        """u (m,): the point's shuffled index, as the top bits of a nested scramble of j (with
+        the draw's key kd itself)."""
         if self.j_shift is None:
             return np.zeros(j.shape, U32)
         j_rev = (np.take(self.j_rev, j, mode="clip") if j.size and int(j.max()) < self.j_rev.size
                  else reverse_bits(j))
-        u = scramble_reversed_inplace(j_rev, combine(kd, 0x91))
+        u = scramble_reversed_inplace(j_rev, kd)
         u >>= self.j_shift
         return u
 
@@ -93,7 +102,7 @@ class SobolSampler(Sampler):
         u = self._index(j, kd)
         out = np.empty(kd.shape, np.float32) if out is None else out
         # u < 2^k, the table's size: no bounds check needed
-        return self._coordinates(np.take(self.x_rev, u, mode="clip"), combine(kd, 0x92), out)
+        return self._coordinates(np.take(self.x_rev, u, mode="clip"), rotated(kd, X_TURN), out)
 
     def sample_2d(self, j, key, d, out=None):
         """(2, m) float32, written into out when given."""
@@ -101,8 +110,8 @@ class SobolSampler(Sampler):
         u = self._index(j, kd)
         out = np.empty((2,) + kd.shape, np.float32) if out is None else out
         # one coordinate at a time: a chunk's arrays stay in the processor's cache
-        for row, salt in ((0, 0x93), (1, 0x94)):
-            self._coordinates(np.take(self.xy_rev[row], u, mode="clip"), combine(kd, salt), out[row])
+        for row, turn in ((0, X_TURN), (1, Y_TURN)):
+            self._coordinates(np.take(self.xy_rev[row], u, mode="clip"), rotated(kd, turn), out[row])
         return out
 
     def sample_1d_2d(self, j, key, d, out):
@@ -110,3 +119,14 @@ class SobolSampler(Sampler):
         self.sample_1d(j, key, d, out[0])
         self.sample_2d(j, key, d + 1, out[1:])
         return out
+
+
+#: the coordinates' keys are the draw's key rotated left by these many bits (module docstring)
+X_TURN, Y_TURN = 16, 8
+
+
+def rotated(key: np.ndarray, turn: int) -> np.ndarray:
+    """(m,) uint32: key rotated left by `turn` bits (a new array)."""
+    out = np.left_shift(key, U32(turn))
+    out |= np.right_shift(key, U32(32 - turn))
+    return out
