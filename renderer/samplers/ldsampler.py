@@ -18,9 +18,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..registry import register
-from .base import Sampler, unit
+from .base import Sampler
 from .field import shuffler
-from .hashing import U32, combine, mix_scalar, to_unit_float
+from .hashing import U32, combine, mix_scalar, to_unit_float_into
 from .sequences import sobol_second, van_der_corput
 
 
@@ -52,20 +52,32 @@ class LowDiscrepancySampler(Sampler):
         # which orders larger counts (field.py)
         self.shuffle = shuffler(self.pattern_count)
 
-    def sample_1d(self, j, key, d):
+    def sample_1d(self, j, key, d, out=None):
+        """(m,) float32, written into out when given."""
         kd = combine(key, mix_scalar(d, 0x81))
         i = self.shuffle(j, kd)
-        return unit(to_unit_float(self._shifted(self.vdc, i, combine(kd, 0x82))))
+        out = np.empty(kd.shape, np.float32) if out is None else out
+        return to_unit_float_into(self._shifted(self.vdc, i, combine(kd, 0x82)), out)
 
-    def sample_2d(self, j, key, d):
+    def sample_2d(self, j, key, d, out=None):
+        """(2, m) float32, written into out when given."""
         kd = combine(key, mix_scalar(d, 0x81))
         i = self.shuffle(j, kd)
-        return unit(np.stack([to_unit_float(self._shifted(self.vdc, i, combine(kd, 0x83))),
-                              to_unit_float(self._shifted(self.sobol, i, combine(kd, 0x84)))]))
+        out = np.empty((2,) + kd.shape, np.float32) if out is None else out
+        to_unit_float_into(self._shifted(self.vdc, i, combine(kd, 0x83)), out[0])
+        to_unit_float_into(self._shifted(self.sobol, i, combine(kd, 0x84)), out[1])
+        return out
+
+    def sample_1d_2d(self, j, key, d, out):
+        """Dimension d's 1D draw and dimension d + 1's 2D draw written into out's rows (3, m)."""
+        self.sample_1d(j, key, d, out[0])
+        self.sample_2d(j, key, d + 1, out[1:])
+        return out
 
     @staticmethod
     def _shifted(table, i, shift):
         """Point i of a table XORed with the digital shift (the shift's array is overwritten);
-        i < N, the table's size, so the gather needs no bounds check."""
+        i < N, the table's size, so the gather needs no bounds check. Its float (the top 24
+        bits, `to_unit_float_into`) is at most 1 − 2^−24: no clamp below 1 is needed."""
         shift ^= np.take(table, i, mode="clip")
         return shift
