@@ -95,19 +95,30 @@ class OrthogonalSampler(Sampler):
         col = lambda t: a1 if t == p else mod_u32(a0 + t * a1, p)
         return kb, col, 2 * c
 
-    def _value(self, kb, col, t, partner, j, axis):
+    def _value(self, kb, level, partner, t, j, axis, out):
+        """Column t's coordinate, written into out (m,) float32: its level's stratum, refined
+        by the partner column's level and the jitter."""
         p = self.p
         kt = combine(kb, mix_scalar(t, 0x72))
-        stratum = relabel(col(t), p, kt).astype(np.float32)
-        sub = relabel(col(partner), p, combine(kt, 0x73)).astype(np.float32)
-        return (stratum + (sub + jitter(self.jitter, kt, j, axis)) / np.float32(p)) / np.float32(p)
+        stratum = relabel(level, p, kt).astype(np.float32)
+        sub = relabel(partner, p, combine(kt, 0x73)).astype(np.float32)
+        # (stratum + (sub + jitter) / p) / p, step by step in place
+        np.add(sub, jitter(self.jitter, kt, j, axis), out=out)
+        out /= np.float32(p)
+        out += stratum
+        out /= np.float32(p)
+        return out
 
     def sample_1d(self, j, key, d):
         kb, col, t = self._columns(j, key, d)
-        return unit(self._value(kb, col, t, t + 1, j, 0))
+        return unit(self._value(kb, col(t), col(t + 1), t, j, 0, np.empty(j.shape, np.float32)))
 
     def sample_2d(self, j, key, d):
         kb, col, t = self._columns(j, key, d)
-        # p = 2 has three columns: its only pair is (0, 1); odd p has (p + 1) / 2 full pairs
-        return unit(np.stack([self._value(kb, col, t, t + 1, j, 0),
-                              self._value(kb, col, t + 1, t, j, 1)]))
+        # p = 2 has three columns: its only pair is (0, 1); odd p has (p + 1) / 2 full pairs.
+        # The two columns are each other's partners: each level is computed once
+        first, second = col(t), col(t + 1)
+        out = np.empty((2,) + j.shape, np.float32)
+        self._value(kb, first, second, t, j, 0, out[0])
+        self._value(kb, second, first, t + 1, j, 1, out[1])
+        return unit(out)
