@@ -313,12 +313,16 @@ class AreaEmitter(Emitter):
         stacked = getattr(emitters[0], "_stacked", None)
         if stacked is None or len(stacked[0]) != len(key) or not all(
                 a is b and r is s and i == j for (a, r, i), (b, s, j) in zip(key, stacked[0])):
-            stacked = (key, np.concatenate([e.rad for e in emitters], 1),
-                       np.array([e.index for e in emitters]))
+            index = np.array([e.index for e in emitters])
+            # emitter k of the group has index k (every area emitter in one group, in order):
+            # the per-ray positions are the indices, no gather
+            stacked = (key, np.concatenate([e.rad for e in emitters], 1), index,
+                       np.array_equal(index, np.arange(index.size)))
             emitters[0]._stacked = stacked
-        _, rad, index = stacked
+        _, rad, index, identity = stacked
         return AreaEmitter(np.take(rad, which, axis=1, mode="clip"),
-                           np.take(index, which, mode="clip"), emitters[0].table)
+                           which if identity else np.take(index, which, mode="clip"),
+                           emitters[0].table)
 
     def emitted(self, cos_theta_o: np.ndarray) -> np.ndarray:
         """L_e toward directions with cosine `cos_theta_o` (n,) to the normal: `(3, n)`."""
@@ -355,7 +359,8 @@ class AreaEmitter(Emitter):
         dist = np.sqrt(d2)
         # a light point on the shading point itself (adjacent triangles far from the origin)
         # gets direction 0, hence cos θ_light = 0 and density 0: no contribution, no NaN
-        wi = to_light / np.maximum(dist, np.float32(1e-30))
+        # the direction in the difference's own array (the same quotients, no new (3, m))
+        wi = np.divide(to_light, np.maximum(dist, np.float32(1e-30)), out=to_light)
         cos_light = -dot(n_y, wi)
         # area density 1/A converted to solid angle: · r² / |cos θ_light| (in float32, as the
         # other per-ray values: 1/A is rounded to float32 once)
@@ -370,7 +375,10 @@ class AreaEmitter(Emitter):
         Le = self.emitted(cos_light)
         if self.texture is not None:
             Le = Le * self.radiance_at(at)
-        weight = Le / np.maximum(p, np.float32(1e-30))
+        # L_e / p in L_e's own array where it is a new (3, m) one (as `emitted` and the
+        # texture's product give it)
+        own = Le.shape == (3, x.shape[1]) and Le.flags.writeable and Le.flags.owndata
+        weight = np.divide(Le, np.maximum(p, np.float32(1e-30)), out=Le if own else None)
         # no density, no weight: zeroed in place, a few lanes (faster than a (3, m) np.where)
         no_density = ~(p > 0)
         if no_density.any():
