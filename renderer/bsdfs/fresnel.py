@@ -23,11 +23,12 @@ def fresnel_conductor(cos_i: np.ndarray, eta: np.ndarray, k: np.ndarray) -> np.n
     # s-polarised
     t1 = a2b2 + c2
     t2 = 2 * a * c
-    rs = (t1 - t2) / np.maximum(t1 + t2, 1e-30)
+    # the denominators' floors as np.clip (the same bits as np.maximum for a floor > 0, faster)
+    rs = (t1 - t2) / np.clip(t1 + t2, 1e-30, np.inf)
     # p-polarised
     t3 = c2 * a2b2 + s2 * s2
     t4 = t2 * s2
-    rp = rs * (t3 - t4) / np.maximum(t3 + t4, 1e-30)
+    rp = rs * (t3 - t4) / np.clip(t3 + t4, 1e-30, np.inf)
     return (0.5 * (rs + rp)).astype(np.float32, copy=False)
 
 
@@ -66,8 +67,9 @@ def fresnel_dielectric_reflectance(cos_i: np.ndarray, eta: float) -> np.ndarray:
     # Snell: cos²θ_t = 1 − sin²θ_i / η²
     cos_t2 = 1 - (1 - c * c) * (1 / (eta * eta))
     ct = np.sqrt(np.maximum(cos_t2, 0))
-    a_s = (c - eta * ct) / np.maximum(c + eta * ct, 1e-30)
-    a_p = (eta * c - ct) / np.maximum(eta * c + ct, 1e-30)
+    # the denominators' floors as np.clip (the same bits as np.maximum for a floor > 0, faster)
+    a_s = (c - eta * ct) / np.clip(c + eta * ct, 1e-30, np.inf)
+    a_p = (eta * c - ct) / np.clip(eta * c + ct, 1e-30, np.inf)
     return np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32, copy=False)
 
 

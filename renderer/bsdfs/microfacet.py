@@ -78,7 +78,9 @@ def _normalize(v: np.ndarray) -> np.ndarray:
     length2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
     # the floor keeps 1/√ finite for a zero vector; 1e-300 underflows in float32
     tiny = 1e-300 if length2.dtype == np.float64 else 1e-30
-    return v * (1.0 / np.sqrt(np.maximum(length2, tiny)))
+    # max(length², tiny) as np.clip: the same bits for a floor > 0, and numpy 2's clip is about
+    # twice as fast as np.maximum on float32 batches
+    return v * (1.0 / np.sqrt(np.clip(length2, tiny, np.inf)))
 
 
 def _uniforms(u, dtype=np.float64) -> np.ndarray:

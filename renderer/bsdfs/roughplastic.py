@@ -154,12 +154,12 @@ def lookup_table(table: np.ndarray, cos_theta: np.ndarray, rows=None) -> np.ndar
     per-ray offsets into several tables laid end to end (table (k·TABLE_SIZE,), the offset of
     table r is r·TABLE_SIZE: a gathered batch of coatings)."""
     dtype = np.float32 if np.asarray(cos_theta).dtype == np.float32 else np.float64
-    # clamped to [0, 1] (np.clip's wrapper costs more than the two ufuncs on small batches)
-    x = np.minimum(np.maximum(np.asarray(cos_theta, dtype), 0.0), 1.0) * (TABLE_SIZE - 1)
+    # clamped to [0, 1] (numpy 2's np.clip is one ufunc, faster than np.maximum and np.minimum)
+    x = np.clip(np.asarray(cos_theta, dtype), 0.0, 1.0) * (TABLE_SIZE - 1)
     table = np.asarray(table, dtype)
     # the node below x, as a float of x's precision (an integer array would promote f and
     # the result to float64), and the fraction of the way to the next one
-    below = np.minimum(np.floor(x), TABLE_SIZE - 2)
+    below = np.clip(np.floor(x), -np.inf, TABLE_SIZE - 2)
     # int32 indices (half the conversion's cost of intp), and takes without numpy's bounds
     # check: every index lies in [0, TABLE_SIZE − 2] of its table by the clamps above
     i = below.astype(np.int32)
